@@ -1,0 +1,138 @@
+// scanfeat simulate: ray-cast scans of a built-in scene with ground truth.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+#include "scanfeat/io/json.h"
+#include "scanfeat/io/pcd.h"
+#include "scanfeat/simulation/scenes.h"
+#include "scanfeat/simulation/simulator.h"
+
+namespace fs = std::filesystem;
+
+namespace scanfeat {
+namespace app {
+
+namespace {
+
+struct SimulateOptions {
+  std::string scene = "laboratory";
+  std::string out_dir;
+  int scans = 0;
+  int beams = 361;
+  double fov_deg = 180.0;
+  double max_range = 8.0;
+  double sigma_range = 0.01;
+  double sigma_bearing = 0.0;
+  double dropout = 0.0;
+  double mixed = 0.0;
+  unsigned seed = 1;
+};
+
+pcl::PointCloud<PointLaser> toCloud(const sim::SimulatedScan& s) {
+  pcl::PointCloud<PointLaser> c;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  c.resize(s.ranges.size());
+  c.width = static_cast<std::uint32_t>(s.ranges.size());
+  c.height = 1;
+  c.is_dense = false;
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    PointLaser& p = c[i];
+    const double ph = s.angle_min + s.angle_increment * static_cast<double>(i);
+    const double r = s.ranges[i];
+    p.bearing = static_cast<float>(ph);
+    p.intensity = 0.f;
+    if (std::isfinite(r)) {
+      p.x = static_cast<float>(r * std::cos(ph));
+      p.y = static_cast<float>(r * std::sin(ph));
+      p.z = 0.f;
+      p.range = static_cast<float>(r);
+    } else {
+      p.x = p.y = p.z = p.range = nan;
+    }
+  }
+  return c;
+}
+
+int runSimulate(const SimulateOptions& o) {
+  sim::Scene scene;
+  if (!sim::sceneByName(o.scene, scene)) {
+    std::ostringstream os;
+    os << "unknown scene '" << o.scene << "'; known:";
+    for (const auto& n : sim::sceneNames()) os << " " << n;
+    std::cerr << "scanfeat: " << os.str() << "\n";
+    return 2;
+  }
+  sim::SensorModel sensor;
+  sensor.beams = o.beams;
+  sensor.fov = deg2rad(o.fov_deg);
+  sensor.max_range = o.max_range;
+  sensor.sigma_range = o.sigma_range;
+  sensor.sigma_bearing = o.sigma_bearing;
+  sensor.dropout_probability = o.dropout;
+  sensor.mixed_pixel_probability = o.mixed;
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  std::ofstream gt(fs::path(o.out_dir) / "ground_truth.jsonl");
+  if (!gt) {
+    reportError(o.out_dir, "cannot create ground_truth.jsonl");
+    return 2;
+  }
+  sim::Simulator simulator(scene, sensor, o.seed);
+  const int n = o.scans > 0 ? o.scans : static_cast<int>(scene.trajectory.size());
+  for (int k = 0; k < n; ++k) {
+    const sim::Pose2& pose = scene.trajectory[k % scene.trajectory.size()];
+    const sim::SimulatedScan s = simulator.scan(pose);
+    std::ostringstream name;
+    name << "scan_" << std::setw(4) << std::setfill('0') << k << ".pcd";
+    const std::string path = (fs::path(o.out_dir) / name.str()).string();
+    Status st = io::writeScanPcd(path, toCloud(s));
+    if (!st.ok()) {
+      reportError(path, st.message);
+      return 2;
+    }
+    nlohmann::json j;
+    j["file"] = name.str();
+    j["scan"] = k;
+    j["scene"] = scene.name;
+    j["pose"] = {pose.x, pose.y, pose.theta};
+    j["visible"] = nlohmann::json::parse(io::landmarksToJson(s.truth.visible));
+    j["acceptable"] = nlohmann::json::parse(io::landmarksToJson(s.truth.acceptable));
+    j["marginal_edges"] = s.truth.marginal_edges;
+    gt << j.dump() << '\n';
+  }
+  std::cerr << "scanfeat: wrote " << n << " scans of scene '" << scene.name << "' to " << o.out_dir << "\n";
+  return gt ? 0 : 2;
+}
+
+}  // namespace
+
+void setupSimulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
+  cmd->add_option("--scene", o->scene, "laboratory, corridor, wall, circle, corner or virtual-corner")->capture_default_str();
+  cmd->add_option("-o,--output", o->out_dir, "output directory (scan_NNNN.pcd + ground_truth.jsonl)")->required();
+  cmd->add_option("--scans", o->scans, "number of scans (default: one per trajectory pose)");
+  cmd->add_option("--beams", o->beams, "beams per scan")->capture_default_str()->check(CLI::Range(3, 1000000));
+  cmd->add_option("--fov-deg", o->fov_deg, "field of view [deg]")->capture_default_str()->check(CLI::Range(1.0, 360.0));
+  cmd->add_option("--max-range", o->max_range, "maximum range [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--sigma-range", o->sigma_range, "range noise [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--sigma-bearing", o->sigma_bearing, "bearing jitter [rad]")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--dropout", o->dropout, "probability that a return is lost")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--mixed-pixels", o->mixed, "probability of a mixed pixel at a depth jump")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->callback([o]() {
+    const int rc = runSimulate(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace app
+}  // namespace scanfeat

@@ -1,0 +1,22 @@
+// scanfeat: natural landmarks from 2D laser scans.
+#include <iostream>
+
+#include <pcl/console/print.h>
+
+#include "common.h"
+
+int main(int argc, char** argv) {
+  // The app reports problems itself, naming the file; PCL's own console messages would repeat them.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  CLI::App app{"scanfeat: natural landmarks (lines, circles, corners, edges) with covariances from 2D laser scans"};
+  app.require_subcommand(1);
+  scanfeat::app::setupExtract(app);
+  scanfeat::app::setupSimulate(app);
+  scanfeat::app::setupEvaluate(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return 0;
+}

@@ -1,0 +1,48 @@
+#pragma once
+/// \file line_fit.h
+/// Total-least-squares line fit in normal form x cos(theta) + y sin(theta) = d (Nunez eq. 5)
+/// with the first-order covariance of (theta, d) from range and bearing noise.
+#include <Eigen/Core>
+
+#include "scanfeat/scan.h"
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+
+/// A line fit without covariance, from moments (O(1) on a Scan's prefix sums).
+struct LineEstimate {
+  double theta = 0.0;  ///< [rad] normal angle, (-pi, pi]
+  double d = 0.0;      ///< [m] distance to the origin, >= 0
+  double rss = 0.0;    ///< [m^2] sum of squared orthogonal residuals
+  int n = 0;
+  bool ok = false;     ///< false if fewer than 2 points or all points coincide
+};
+
+struct LineFit {
+  Status status;
+  double theta = 0.0;     ///< [rad] normal angle, (-pi, pi]
+  double d = 0.0;         ///< [m] >= 0
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();  ///< over (theta, d)
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero();   ///< projection of the first point
+  Eigen::Vector2d p1 = Eigen::Vector2d::Zero();   ///< projection of the last point
+  double rms = 0.0;       ///< [m] RMS orthogonal residual
+  int n = 0;
+  double length() const { return (p1 - p0).norm(); }
+};
+
+/// Line from the sums of x, y, x^2, xy, y^2 over n points.
+LineEstimate lineFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy);
+/// Line through the Scan's readings [first, last] (compact indices), O(1).
+LineEstimate lineFromScan(const Scan& scan, int first, int last);
+
+/// Fit n points given in Cartesian and polar form (the polar values give each point's
+/// covariance). Needs n >= 2 distinct points.
+LineFit fitLineTLS(const double* x, const double* y, const double* r, const double* phi, int n,
+                   const NoiseModel& noise);
+/// Same over the Scan's readings [first, last].
+LineFit fitLineTLS(const Scan& scan, int first, int last, const NoiseModel& noise);
+
+/// Orthogonal projection of (px, py) onto the line.
+Eigen::Vector2d projectOntoLine(double theta, double d, double px, double py);
+
+}  // namespace scanfeat

@@ -1,0 +1,41 @@
+#pragma once
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+
+#include "scanfeat/point_types.h"
+#include "scanfeat/scan.h"
+
+namespace scanfeat {
+
+template <typename PointT>
+Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
+                     const std::vector<int>* indices) {
+  // Scratch buffers are reused across calls (no per-scan allocation once warm).
+  thread_local std::vector<double> px, py, pb;
+  const std::size_t n = cloud.size();
+  px.resize(n);
+  py.resize(n);
+  // Beam bearings are known for PointLaser clouds (also for no-return beams); for other
+  // point types they are estimated from x, y.
+  constexpr bool has_bearing = std::is_same_v<PointT, PointLaser>;
+  if (has_bearing) pb.resize(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < n; ++i) {
+    px[i] = cloud[i].x;
+    py[i] = cloud[i].y;
+    if constexpr (has_bearing) pb[i] = cloud[i].bearing;
+  }
+  if (indices) {
+    thread_local std::vector<std::uint8_t> keep;
+    keep.assign(n, 0);
+    for (int idx : *indices)
+      if (idx >= 0 && static_cast<std::size_t>(idx) < n) keep[idx] = 1;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!keep[i]) px[i] = py[i] = nan;
+  }
+  return scanFromPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n, scan);
+}
+
+}  // namespace scanfeat

@@ -1,0 +1,34 @@
+#pragma once
+/// \file json.h
+/// Landmarks as JSON Lines (schema in docs/schema.md).
+#include <optional>
+#include <string>
+
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+namespace io {
+
+/// The per-scan header fields of an output record.
+struct ScanRecord {
+  std::string source;           ///< input file name
+  int scan = 0;                 ///< index within the source, from 0
+  std::optional<double> stamp;  ///< [s] or null
+  int beams = 0;
+  double time_us = 0.0;         ///< extraction time of this scan
+};
+
+/// One JSON object on one line (no trailing newline).
+std::string toJsonLine(const ScanRecord& record, const Landmarks& landmarks);
+
+/// The landmark arrays alone, as one JSON object {"lines": ..., "circles": ..., ...}.
+std::string landmarksToJson(const Landmarks& landmarks);
+
+/// Parse a line written by toJsonLine.
+Status fromJsonLine(const std::string& line, ScanRecord& record, Landmarks& landmarks);
+/// Parse an object written by landmarksToJson (or any record with landmark arrays).
+Status landmarksFromJson(const std::string& text, Landmarks& landmarks);
+
+}  // namespace io
+}  // namespace scanfeat

@@ -1,0 +1,23 @@
+#pragma once
+/// \file pcd.h
+/// Reading and writing scan clouds as PCD files.
+#include <string>
+
+#include <pcl/point_cloud.h>
+
+#include "scanfeat/point_types.h"
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+namespace io {
+
+/// Read any PCD with at least x and y fields (float or double) in beam order, NaN = no
+/// return. range, bearing and intensity are taken when present (bearing NaN otherwise).
+/// Errors name the problem; the caller adds the file name.
+Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud);
+
+/// Write a scan cloud (binary PCD by default).
+Status writeScanPcd(const std::string& path, const pcl::PointCloud<PointLaser>& cloud, bool binary = true);
+
+}  // namespace io
+}  // namespace scanfeat

@@ -1,0 +1,23 @@
+#pragma once
+/// \file corners.h
+/// Corners (eq. 13-14) and edges (eq. 15) with first-order covariances.
+#include <Eigen/Core>
+
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/scan.h"
+
+namespace scanfeat {
+
+/// Intersection of lines (theta1, d1) and (theta2, d2); J (if given) receives
+/// d(x, y) / d(theta1, d1, theta2, d2). Returns false for (nearly) parallel lines.
+bool intersectLines(double theta1, double d1, double theta2, double d2, Eigen::Vector2d& p,
+                    Eigen::Matrix<double, 2, 4>* J = nullptr);
+
+/// Corner of two line segments: intersection, bisector orientation (pointing into the angle
+/// spanned by the segments) and the 3x3 covariance from both lines' covariances.
+bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type, Corner& out);
+
+/// Edge at the reading (r, phi) that ends `line`.
+Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseModel& noise);
+
+}  // namespace scanfeat

@@ -1,0 +1,51 @@
+#pragma once
+/// \file landmark_extractor.h
+/// LandmarkExtractor<PointT>: the whole pipeline on an organised PCL scan cloud.
+#include <memory>
+
+#include <pcl/pcl_base.h>
+
+#include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/point_types.h"
+#include "scanfeat/scan.h"
+
+namespace scanfeat {
+
+/// \code
+///   scanfeat::LandmarkExtractor<pcl::PointXYZ> extractor;   // default parameters
+///   extractor.setInputCloud(cloud);                          // 1xN, beam order, NaN = no return
+///   scanfeat::Landmarks landmarks;
+///   if (!extractor.extract(landmarks)) std::cerr << extractor.lastStatus().message;
+/// \endcode
+/// Indices (setIndices) select the beams that count as readings; the others are no-returns.
+template <typename PointT>
+class LandmarkExtractor : public pcl::PCLBase<PointT> {
+ public:
+  using Ptr = std::shared_ptr<LandmarkExtractor<PointT>>;
+  using ConstPtr = std::shared_ptr<const LandmarkExtractor<PointT>>;
+
+  LandmarkExtractor() = default;
+  explicit LandmarkExtractor(const LandmarkParams& params) { pipeline_.setParams(params); }
+
+  /// Returns the validation status; invalid parameters are not applied.
+  Status setParams(const LandmarkParams& params) { return pipeline_.setParams(params); }
+  const LandmarkParams& getParams() const { return pipeline_.params(); }
+
+  bool extract(Landmarks& out);
+  const Status& lastStatus() const { return status_; }
+
+  /// The scan and intermediate results of the last extract().
+  const Scan& scan() const { return scan_; }
+  const LandmarkPipeline& pipeline() const { return pipeline_; }
+
+ private:
+  LandmarkPipeline pipeline_;
+  Scan scan_;
+  Status status_;
+  using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::use_indices_;
+  using pcl::PCLBase<PointT>::fake_indices_;
+};
+
+}  // namespace scanfeat

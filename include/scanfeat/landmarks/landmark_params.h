@@ -1,0 +1,61 @@
+#pragma once
+/// \file landmark_params.h
+/// All parameters of the landmark pipeline in one struct (maps 1:1 onto the YAML config).
+#include "scanfeat/features/adaptive_curvature.h"
+#include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/math.h"
+#include "scanfeat/scan.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+#include "scanfeat/segmentation/curvature_segmentation.h"
+
+namespace scanfeat {
+
+struct LineRules {
+  int min_points = 6;          ///< readings a line needs
+  double min_length = 0.25;    ///< [m] length a line needs
+  /// [m] model error added to the sensor noise in the acceptance tests only (surface
+  /// roughness, quantisation); the covariances use the sensor noise alone.
+  double model_sigma = 0.005;
+  double significance = 1e-3;  ///< false-rejection rate of the chi-square line / circle tests
+  int corner_margin = 1;       ///< readings left out on each side of a corner when fitting
+  int refine_radius = 3;       ///< the split between two lines moves by at most this much
+  int max_split_depth = 8;     ///< recursion limit of the end-point-fit fallback
+};
+
+struct CircleRules {
+  int min_points = 5;
+  double min_radius = 0.05;    ///< [m]
+  double max_radius = 1.5;     ///< [m]
+  CircleFitOptions fit;
+};
+
+struct CornerRules {
+  double min_angle = deg2rad(30.0);   ///< direction change a corner needs
+  double max_angle = deg2rad(150.0);
+  double real_max_distance = 0.2;     ///< [m] real corner: intersection to the junction reading
+  bool virtual_corners = true;
+  double virtual_max_distance = 2.0;  ///< [m] virtual corner: intersection to an end-point of each line
+  double dedup_distance = 0.1;        ///< [m] corners closer than this to an earlier one are dropped
+};
+
+struct EdgeRules {
+  bool enabled = true;
+  double same_line_distance = 0.05;   ///< [m] the other side this close to the line: no edge
+};
+
+struct LandmarkParams {
+  NoiseModel noise;
+  BreakpointParams breakpoints;
+  CurvatureParams curvature;
+  CurvatureSegmentationParams segmentation;
+  LineRules lines;
+  CircleRules circles;
+  CornerRules corners;
+  EdgeRules edges;
+
+  /// Checks every field; the message names the first bad one. The breakpoint lambda is
+  /// checked against the scan's angular step when a scan is processed.
+  Status validate() const;
+};
+
+}  // namespace scanfeat

@@ -1,0 +1,68 @@
+#pragma once
+/// \file landmark_pipeline.h
+/// The whole curvature-based landmark pipeline on a Scan (non-template core). Buffers are
+/// reused across scans, so a warm pipeline does not allocate.
+#include <vector>
+
+#include "scanfeat/features/adaptive_curvature.h"
+#include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/landmarks/landmark_params.h"
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+
+namespace scanfeat {
+
+/// A piece of a cluster between corners, with its class after verification.
+struct Piece {
+  enum class Type { line, curve, rejected };
+  int first = 0, last = 0;  ///< compact reading indices
+  int cluster = 0;
+  Type type = Type::rejected;
+  int landmark = -1;        ///< index into Landmarks::lines or ::circles, or -1
+};
+
+class LandmarkPipeline {
+ public:
+  explicit LandmarkPipeline(const LandmarkParams& params = {});
+
+  /// Replace the parameters; returns the validation status (parameters kept only if ok).
+  Status setParams(const LandmarkParams& params);
+  const LandmarkParams& params() const { return params_; }
+
+  /// Extract all landmarks of the scan. Fails (with an empty result) when the scan has fewer
+  /// valid readings than the smallest landmark needs or its angular step is incompatible
+  /// with the breakpoint parameters.
+  Status run(const Scan& scan, Landmarks& out);
+
+  // Intermediate results of the last run, for inspection and rendering.
+  const BreakpointSegmentation& segmentation() const { return segmentation_; }
+  const CurvatureProfile& curvature() const { return profile_; }
+  const std::vector<Piece>& pieces() const { return pieces_; }
+
+ private:
+  bool lineConsistent(int first, int last) const;
+  bool circleConsistent(int first, int last, CircleFit* fit) const;
+  bool circleBeatsTwoLines(int first, int last) const;
+  double bestTwoLineSplit(int first, int last, int& split) const;
+  double meanLineVariance(int first, int last, double theta) const;
+  void classify(int first, int last, int cluster, int depth);
+  void mergeAdjacentLines(std::size_t begin);
+  void refineJunctions(std::size_t begin);
+  void fitPieces(Landmarks& out);
+  void findRealCorners(Landmarks& out);
+  void findVirtualCorners(Landmarks& out);
+  void findEdges(Landmarks& out);
+  double chi2(int dof) const;
+
+  LandmarkParams params_;
+  const Scan* scan_ = nullptr;
+  BreakpointSegmentation segmentation_;
+  CurvatureProfile profile_;
+  std::vector<int> corners_;
+  std::vector<Piece> raw_, pieces_;
+  std::vector<std::pair<int, int>> fit_range_;  ///< per line landmark: compact fit range
+  std::vector<std::pair<int, int>> real_pairs_;
+  mutable std::vector<double> chi2_table_;
+};
+
+}  // namespace scanfeat

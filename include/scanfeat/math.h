@@ -1,0 +1,33 @@
+#pragma once
+/// \file math.h
+/// Small numeric helpers shared by the algorithms.
+#include <cmath>
+
+namespace scanfeat {
+
+constexpr double kPi = 3.14159265358979323846;
+
+inline double deg2rad(double d) { return d * kPi / 180.0; }
+inline double rad2deg(double r) { return r * 180.0 / kPi; }
+
+/// Wrap an angle to (-pi, pi].
+inline double wrapAngle(double a) {
+  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+/// Acute-or-obtuse angle between two undirected lines with normal angles a and b, in [0, pi).
+inline double lineDirectionDifference(double a, double b) {
+  double d = std::fmod(std::fabs(a - b), kPi);
+  return d < 0 ? d + kPi : d;
+}
+
+/// Upper quantile of the chi-square distribution with k degrees of freedom:
+/// returns q with P(X > q) = alpha. Exact table for k = 1, 2 at common alphas,
+/// Wilson-Hilferty otherwise (relative error < 1 % for k >= 3).
+double chiSquareQuantile(int k, double alpha);
+
+/// Standard normal upper quantile z with P(Z > z) = alpha (Acklam's rational approximation).
+double normalUpperQuantile(double alpha);
+
+}  // namespace scanfeat

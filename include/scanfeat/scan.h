@@ -1,0 +1,79 @@
+#pragma once
+/// \file scan.h
+/// Scan model: an ordered 2D scan in beam order, its angular geometry and the noise model.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <pcl/point_cloud.h>
+
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+
+/// Range/bearing noise of the sensor: independent, zero-mean Gaussian.
+struct NoiseModel {
+  double sigma_range = 0.01;   ///< [m] range standard deviation
+  double sigma_bearing = 0.0;  ///< [rad] bearing standard deviation
+
+  /// Covariance of the Cartesian point of a reading (r, phi): J diag(sr^2, sp^2) J^T.
+  Eigen::Matrix2d pointCovariance(double range, double bearing) const;
+  /// Variance of the reading's displacement along the unit direction (nx, ny).
+  double varianceAlong(double range, double bearing, double nx, double ny) const;
+  Status validate() const;
+};
+
+/// A scan as contiguous arrays. Beam i has bearing angle_min + i * angle_increment.
+/// The compact arrays hold the valid readings only, in beam order, so that every
+/// algorithm can run over contiguous memory without branches on validity.
+struct Scan {
+  // Per beam (size N).
+  std::vector<std::uint8_t> valid;
+  double angle_min = 0.0;        ///< [rad] bearing of beam 0
+  double angle_increment = 0.0;  ///< [rad] step between beams (> 0)
+
+  // Per valid reading (size M <= N), in beam order.
+  std::vector<int> beam;  ///< beam index of each valid reading
+  std::vector<double> r, phi, x, y;
+
+  // Prefix sums over the valid readings for O(1) line fits on any range:
+  // entry k holds the sum over readings [0, k).
+  std::vector<double> sx, sy, sxx, sxy, syy;
+  // ... and of cos^2(phi), sin(phi)cos(phi), sin^2(phi), for the mean noise variance along a
+  // line's normal (the range-noise part of the chi-square line test).
+  std::vector<double> scc, scs, sss;
+  // ... and of z = x^2 + y^2 times z, x, y, 1, for O(1) algebraic circle fits.
+  std::vector<double> sz, szx, szy, szz;
+
+  std::size_t beams() const { return valid.size(); }
+  std::size_t readings() const { return r.size(); }
+
+  /// Reset to n beams with no readings (keeps capacity).
+  void reset(std::size_t n);
+  /// Append a valid reading for beam b (beams must be added in increasing order).
+  void addReading(int b, double range, double bearing);
+  /// Compute the prefix sums; call after the last addReading.
+  void finalize();
+};
+
+/// Build a scan from polar readings (NaN or non-positive range = no return).
+/// Checks: non-empty, at least one valid reading, positive increment.
+Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
+                      Scan& scan);
+
+/// Build a scan from an organised cloud in beam order (NaN = no return). The range and
+/// bearing fields are used when the point type has them; otherwise they are computed from
+/// x, y and the angular step is estimated from the valid beams. If indices is non-null,
+/// beams not listed are treated as no-returns.
+/// Rejects: an empty cloud, a cloud without valid readings, bearings that do not increase
+/// with the beam index, repeated points (zero angular step) and irregular bearings.
+template <typename PointT>
+Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
+                     const std::vector<int>* indices = nullptr);
+
+/// Lower-level form used by scanFromCloud: n beams with x, y (NaN = no return) and
+/// optional per-beam bearings (null, or NaN entries, to estimate them from x, y).
+Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
+                      Scan& scan);
+
+}  // namespace scanfeat

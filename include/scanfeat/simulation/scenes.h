@@ -1,0 +1,28 @@
+#pragma once
+/// \file scenes.h
+/// The built-in evaluation scenes, each with a 50-pose trajectory.
+#include <string>
+#include <vector>
+
+#include "scanfeat/simulation/scene.h"
+
+namespace scanfeat {
+namespace sim {
+
+/// Furnished laboratory: walls with an alcove and a doorway, cabinets, desks, a rotated box,
+/// pillars and bins.
+Scene laboratoryScene();
+/// Corridor with door recesses on both sides, open doors into rooms, a column and bins.
+Scene corridorScene();
+/// A single wall, circle, real corner or virtual corner seen from a fixed pose (Monte Carlo).
+Scene wallScene();
+Scene circleScene();
+Scene cornerScene();
+Scene virtualCornerScene();
+
+/// Names accepted by sceneByName: laboratory, corridor, wall, circle, corner, virtual-corner.
+std::vector<std::string> sceneNames();
+bool sceneByName(const std::string& name, Scene& out);
+
+}  // namespace sim
+}  // namespace scanfeat

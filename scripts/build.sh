@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configure and build scanfeat (Release) in ./build. Extra arguments go to cmake.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build build -j"$(nproc)"

@@ -1,0 +1,141 @@
+#include "scanfeat/features/adaptive_curvature.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scanfeat/segmentation/curvature_segmentation.h"
+
+namespace scanfeat {
+
+Status CurvatureParams::validate() const {
+  if (k_min < 1) return Status::error(StatusCode::invalid_parameter, "curvature.k_min must be >= 1");
+  if (k_max < k_min)
+    return Status::error(StatusCode::invalid_parameter, "curvature.k_max must be >= curvature.k_min");
+  if (k_max > 200) return Status::error(StatusCode::invalid_parameter, "curvature.k_max must be <= 200");
+  if (!(u_k >= 0.0) || !std::isfinite(u_k))
+    return Status::error(StatusCode::invalid_parameter, "curvature.u_k must be a finite value >= 0 (m)");
+  if (!(smoothing_sigma >= 0.0) || smoothing_sigma > 10.0)
+    return Status::error(StatusCode::invalid_parameter, "curvature.smoothing_sigma must lie in [0, 10] readings");
+  return Status::success();
+}
+
+Status CurvatureSegmentationParams::validate() const {
+  if (!(corner_threshold > 0.0 && corner_threshold < 1.0))
+    return Status::error(StatusCode::invalid_parameter, "segmentation.corner_threshold must lie in (0, 1)");
+  if (nms_radius < 0) return Status::error(StatusCode::invalid_parameter, "segmentation.nms_radius must be >= 0");
+  if (!(curve_mean_min >= 0.0) || !(curve_ss_max >= 0.0) || !(curve_ratio_min >= 0.0))
+    return Status::error(StatusCode::invalid_parameter, "segmentation.curve_* thresholds must be >= 0");
+  return Status::success();
+}
+
+void computeAdaptiveCurvature(const Scan& scan, const std::vector<Cluster>& clusters,
+                              const CurvatureParams& params, CurvatureProfile& out) {
+  const int m = static_cast<int>(scan.readings());
+  out.kf.assign(m, 0);
+  out.kb.assign(m, 0);
+  out.kappa.assign(m, 0.0);
+  out.arc.resize(m);
+  const double* x = scan.x.data();
+  const double* y = scan.y.data();
+  double* arc = out.arc.data();
+  if (m > 0) arc[0] = 0.0;
+  for (int k = 1; k < m; ++k) arc[k] = arc[k - 1] + std::hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+  const double uk = params.u_k;
+  for (const Cluster& c : clusters) {
+    for (int i = c.first; i <= c.last; ++i) {
+      // Forward window: grow while chord + U_k > arc (compared squared, no sqrt per step).
+      const int fmax = std::min(params.k_max, c.last - i);
+      int kf = std::min(params.k_min, c.last - i);
+      for (int k = kf + 1; k <= fmax; ++k) {
+        const double excess = arc[i + k] - arc[i] - uk;
+        if (excess > 0) {
+          const double dx = x[i + k] - x[i], dy = y[i + k] - y[i];
+          if (dx * dx + dy * dy <= excess * excess) break;
+        }
+        kf = k;
+      }
+      const int bmax = std::min(params.k_max, i - c.first);
+      int kb = std::min(params.k_min, i - c.first);
+      for (int k = kb + 1; k <= bmax; ++k) {
+        const double excess = arc[i] - arc[i - k] - uk;
+        if (excess > 0) {
+          const double dx = x[i - k] - x[i], dy = y[i - k] - y[i];
+          if (dx * dx + dy * dy <= excess * excess) break;
+        }
+        kb = k;
+      }
+      out.kf[i] = kf;
+      out.kb[i] = kb;
+      if (kf == 0 || kb == 0) continue;
+      const double fx = x[i + kf] - x[i], fy = y[i + kf] - y[i];
+      const double bx = x[i - kb] - x[i], by = y[i - kb] - y[i];
+      const double nn = (fx * fx + fy * fy) * (bx * bx + by * by);
+      // Duplicate points give zero-length vectors: curvature 0 (c = -1).
+      const double cosang = nn > 0 ? (fx * bx + fy * by) / std::sqrt(nn) : -1.0;
+      const double sign = (fx * by - fy * bx) > 0 ? 1.0 : -1.0;
+      out.kappa[i] = sign * std::fabs(0.5 + 0.5 * cosang);
+    }
+  }
+  if (params.smoothing_sigma > 0.0) {
+    // Gaussian smoothing inside each cluster, renormalised at the ends.
+    const double sg = params.smoothing_sigma;
+    const int rad = static_cast<int>(std::ceil(3 * sg));
+    out.tmp.assign(out.kappa.begin(), out.kappa.end());
+    for (const Cluster& c : clusters)
+      for (int i = c.first; i <= c.last; ++i) {
+        double s = 0, w = 0;
+        for (int j = std::max(c.first, i - rad); j <= std::min(c.last, i + rad); ++j) {
+          const double wj = std::exp(-0.5 * (j - i) * (j - i) / (sg * sg));
+          s += wj * out.tmp[j];
+          w += wj;
+        }
+        out.kappa[i] = s / w;
+      }
+  }
+}
+
+void findCurvatureCorners(const CurvatureProfile& profile, const Cluster& cluster, int k_min,
+                          const CurvatureSegmentationParams& params, std::vector<int>& corners) {
+  corners.clear();
+  const double* kap = profile.kappa.data();
+  const int lo = cluster.first + k_min, hi = cluster.last - k_min;
+  for (int i = lo; i <= hi; ++i) {
+    const double a = std::fabs(kap[i]);
+    if (a <= params.corner_threshold) continue;
+    // Local maximum (>= on the left, > on the right keeps one reading of a plateau).
+    if (i > cluster.first && a < std::fabs(kap[i - 1])) continue;
+    if (i < cluster.last && a <= std::fabs(kap[i + 1])) continue;
+    corners.push_back(i);
+  }
+  // Non-maximum suppression: keep the largest peak within +-radius.
+  const int radius = params.nms_radius > 0 ? params.nms_radius : k_min;
+  bool changed = true;
+  while (changed && corners.size() > 1) {
+    changed = false;
+    for (std::size_t j = 0; j + 1 < corners.size(); ++j) {
+      if (corners[j + 1] - corners[j] <= radius) {
+        const bool drop_left = std::fabs(kap[corners[j]]) < std::fabs(kap[corners[j + 1]]);
+        corners.erase(corners.begin() + static_cast<long>(drop_left ? j : j + 1));
+        changed = true;
+        break;
+      }
+    }
+  }
+}
+
+bool isCurvePiece(const CurvatureProfile& profile, int first, int last,
+                  const CurvatureSegmentationParams& params) {
+  if (last <= first) return false;
+  double sum = 0, mx = 0;
+  for (int i = first; i <= last; ++i) {
+    sum += profile.kappa[i];
+    mx = std::max(mx, std::fabs(profile.kappa[i]));
+  }
+  const double mean = sum / (last - first + 1);
+  double ss = 0;
+  for (int i = first; i <= last; ++i) ss += (profile.kappa[i] - mean) * (profile.kappa[i] - mean);
+  return std::fabs(mean) > params.curve_mean_min && ss < params.curve_ss_max && mx > 0 &&
+         std::fabs(mean) / mx > params.curve_ratio_min;
+}
+
+}  // namespace scanfeat

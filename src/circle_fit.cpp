@@ -1,0 +1,215 @@
+#include "scanfeat/fitting/circle_fit.h"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace scanfeat {
+
+bool circleThroughThreePoints(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
+                              const Eigen::Vector2d& p3, double& xc, double& yc, double& rho) {
+  // Eq. 11-12 (solved for yc first, then xc), written to avoid dividing by a = 0.
+  const double a = 2 * (p2.x() - p1.x()), b = 2 * (p2.y() - p1.y());
+  const double c = p1.squaredNorm() - p2.squaredNorm();
+  const double d = 2 * (p3.x() - p1.x()), e = 2 * (p3.y() - p1.y());
+  const double f = p1.squaredNorm() - p3.squaredNorm();
+  // The two perpendicular bisectors: a xc + b yc + c = 0, d xc + e yc + f = 0.
+  const double det = a * e - b * d;
+  const double scale = (std::fabs(a) + std::fabs(b)) * (std::fabs(d) + std::fabs(e));
+  if (!(std::fabs(det) > 1e-12 * scale) || !(scale > 0)) return false;
+  xc = (b * f - c * e) / det;
+  yc = (c * d - a * f) / det;
+  rho = std::hypot(p1.x() - xc, p1.y() - yc);
+  return std::isfinite(xc) && std::isfinite(yc) && std::isfinite(rho);
+}
+
+bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy, double sz,
+                       double szx, double szy, double szz, double& xc, double& yc, double& rho,
+                       double& rss_geometric) {
+  if (n < 3) return false;
+  Eigen::Matrix3d A;
+  A << sxx, sxy, sx, sxy, syy, sy, sx, sy, n;
+  const Eigen::Vector3d b(szx, szy, sz);
+  Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-12 * A.diagonal().maxCoeff()))
+    return false;
+  const Eigen::Vector3d u = ldlt.solve(-b);  // (D, E, F)
+  xc = -u[0] / 2;
+  yc = -u[1] / 2;
+  const double r2 = xc * xc + yc * yc - u[2];
+  if (!(r2 > 0) || !std::isfinite(r2)) return false;
+  rho = std::sqrt(r2);
+  const double rss_alg = std::max(0.0, szz + u.dot(b));  // minimum of the quadratic form
+  rss_geometric = rss_alg / (4 * r2);
+  return true;
+}
+
+bool circleFromScan(const Scan& s, int first, int last, double& xc, double& yc, double& rho,
+                    double& rss_geometric) {
+  const int a = first, b = last + 1;
+  return circleFromMoments(b - a, s.sx[b] - s.sx[a], s.sy[b] - s.sy[a], s.sxx[b] - s.sxx[a], s.sxy[b] - s.sxy[a],
+                           s.syy[b] - s.syy[a], s.sz[b] - s.sz[a], s.szx[b] - s.szx[a], s.szy[b] - s.szy[a],
+                           s.szz[b] - s.szz[a], xc, yc, rho, rss_geometric);
+}
+
+namespace {
+
+struct Residuals {
+  // Residual of point i and its derivatives with respect to (xc, yc, rho) and to the point.
+  static void eval(CircleFitOptions::Residual kind, double px, double py, const Eigen::Vector3d& u,
+                   double& e, Eigen::Vector3d& J, Eigen::Vector2d& g) {
+    const double dx = px - u[0], dy = py - u[1];
+    const double dist = std::hypot(dx, dy);
+    if (kind == CircleFitOptions::Residual::geometric) {
+      e = dist - u[2];
+      const double inv = dist > 0 ? 1.0 / dist : 0.0;
+      J << -dx * inv, -dy * inv, -1.0;
+      g << dx * inv, dy * inv;
+    } else {
+      e = dist * dist - u[2] * u[2];
+      J << -2 * dx, -2 * dy, -2 * u[2];
+      g << 2 * dx, 2 * dy;
+    }
+  }
+};
+
+double cost(CircleFitOptions::Residual kind, const double* x, const double* y, int n,
+            const Eigen::Vector3d& u) {
+  double s = 0;
+  Eigen::Vector3d J;
+  Eigen::Vector2d g;
+  for (int i = 0; i < n; ++i) {
+    double e;
+    Residuals::eval(kind, x[i], y[i], u, e, J, g);
+    s += e * e;
+  }
+  return s;
+}
+
+Eigen::Matrix3d threePointCovariance(const Eigen::Vector2d* p, const double* r, const double* phi,
+                                     const NoiseModel& noise) {
+  // Paper appendix: propagate the three points' covariances through eq. 11 (central differences).
+  Eigen::Matrix<double, 3, 6> J;
+  const double h = 1e-6;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Vector2d q[3] = {p[0], p[1], p[2]};
+    Eigen::Vector3d plus, minus;
+    q[k / 2][k % 2] += h;
+    circleThroughThreePoints(q[0], q[1], q[2], plus[0], plus[1], plus[2]);
+    q[k / 2][k % 2] -= 2 * h;
+    circleThroughThreePoints(q[0], q[1], q[2], minus[0], minus[1], minus[2]);
+    J.col(k) = (plus - minus) / (2 * h);
+  }
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < 3; ++k) C.block<2, 2>(2 * k, 2 * k) = noise.pointCovariance(r[k], phi[k]);
+  return J * C * J.transpose();
+}
+
+}  // namespace
+
+CircleFit fitCircleLM(const double* x, const double* y, const double* r, const double* phi, int n,
+                      const NoiseModel& noise, const CircleFitOptions& options) {
+  CircleFit f;
+  f.n = n;
+  if (n < 3) {
+    f.status = Status::error(StatusCode::too_few_points, "a circle needs at least 3 points");
+    return f;
+  }
+  const int mid = n / 2;
+  const Eigen::Vector2d p3[3] = {{x[0], y[0]}, {x[mid], y[mid]}, {x[n - 1], y[n - 1]}};
+  Eigen::Vector3d u;
+  if (!circleThroughThreePoints(p3[0], p3[1], p3[2], u[0], u[1], u[2])) {
+    // The three points are collinear: start from the algebraic circle of all points.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, szx = 0, szy = 0, szz = 0, rss;
+    for (int i = 0; i < n; ++i) {
+      const double z = x[i] * x[i] + y[i] * y[i];
+      sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i], syy += y[i] * y[i];
+      sz += z, szx += z * x[i], szy += z * y[i], szz += z * z;
+    }
+    if (!circleFromMoments(n, sx, sy, sxx, sxy, syy, sz, szx, szy, szz, u[0], u[1], u[2], rss)) {
+      f.status = Status::error(StatusCode::degenerate, "the points are collinear");
+      return f;
+    }
+  }
+  // Levenberg-Marquardt with Marquardt's diagonal scaling.
+  const auto kind = options.residual;
+  double lambda = 1e-3;
+  double c = cost(kind, x, y, n, u);
+  bool converged = false;
+  int it = 0;
+  Eigen::Vector3d Ji;
+  Eigen::Vector2d gi;
+  for (; it < options.max_iterations && !converged; ++it) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      double e;
+      Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
+      A.noalias() += Ji * Ji.transpose();
+      b.noalias() += Ji * e;
+    }
+    for (int tries = 0; tries < 20; ++tries) {
+      Eigen::Matrix3d Ad = A;
+      Ad.diagonal() *= (1.0 + lambda);
+      const Eigen::Vector3d h = Ad.ldlt().solve(-b);
+      const Eigen::Vector3d un = u + h;
+      const double cn = cost(kind, x, y, n, un);
+      if (std::isfinite(cn) && cn <= c) {
+        converged = h.norm() <= options.tolerance * (1.0 + u.norm()) || (c - cn) <= 1e-15 * c;
+        u = un;
+        c = cn;
+        lambda = std::max(lambda * 0.1, 1e-12);
+        break;
+      }
+      lambda *= 10.0;
+      if (lambda > 1e12) {
+        converged = true;  // no descent direction left: at a minimum to machine precision
+        break;
+      }
+    }
+  }
+  f.iterations = it;
+  if (!u.allFinite() || !(u[2] > 0.0)) {
+    f.status = Status::error(StatusCode::not_converged, "circle fit diverged");
+    return f;
+  }
+  f.xc = u[0];
+  f.yc = u[1];
+  f.rho = u[2];
+  // RMS geometric residual and the first-order (sandwich) covariance of the unweighted fit:
+  // du = -(J^T J)^-1 J^T de, de_i = g_i^T dp_i, so C = A^-1 (sum_i J_i var_i J_i^T) A^-1.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero(), B = Eigen::Matrix3d::Zero();
+  double rss = 0;
+  for (int i = 0; i < n; ++i) {
+    double e;
+    Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
+    const double var = gi.dot(noise.pointCovariance(r[i], phi[i]) * gi);
+    A.noalias() += Ji * Ji.transpose();
+    B.noalias() += var * Ji * Ji.transpose();
+    const double geo = std::hypot(x[i] - u[0], y[i] - u[1]) - u[2];
+    rss += geo * geo;
+  }
+  f.rms = std::sqrt(rss / n);
+  Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+  if (!lu.isInvertible()) {
+    f.status = Status::error(StatusCode::degenerate, "circle parameters are not determined by the points");
+    return f;
+  }
+  if (options.covariance == CircleFitOptions::Covariance::three_point) {
+    const double r3[3] = {r[0], r[mid], r[n - 1]}, ph3[3] = {phi[0], phi[mid], phi[n - 1]};
+    f.cov = threePointCovariance(p3, r3, ph3, noise);
+  } else {
+    const Eigen::Matrix3d Ai = lu.inverse();
+    f.cov = Ai * B * Ai;
+  }
+  if (!converged) f.status = Status::error(StatusCode::not_converged, "iteration limit reached");
+  return f;
+}
+
+CircleFit fitCircleLM(const Scan& scan, int first, int last, const NoiseModel& noise,
+                      const CircleFitOptions& options) {
+  return fitCircleLM(scan.x.data() + first, scan.y.data() + first, scan.r.data() + first,
+                     scan.phi.data() + first, last - first + 1, noise, options);
+}
+
+}  // namespace scanfeat

@@ -1,0 +1,24 @@
+// Explicit instantiations of every template for the supported point types, compiled once here.
+#include <pcl/impl/pcl_base.hpp>
+#include <pcl/point_types.h>
+
+#include "scanfeat/features/impl/adaptive_curvature.hpp"
+#include "scanfeat/impl/scan.hpp"
+#include "scanfeat/landmarks/impl/landmark_extractor.hpp"
+#include "scanfeat/point_types.h"
+#include "scanfeat/segmentation/impl/scan_segmentation.hpp"
+
+#define SCANFEAT_INSTANTIATE(T)                                                              \
+  template scanfeat::Status scanfeat::scanFromCloud<T>(const pcl::PointCloud<T>&, Scan&,     \
+                                                       const std::vector<int>*);             \
+  template class scanfeat::ScanSegmentation<T>;                                              \
+  template class scanfeat::AdaptiveBreakpointSegmentation<T>;                                \
+  template class scanfeat::AdaptiveCurvatureEstimation<T>;                                   \
+  template class scanfeat::LandmarkExtractor<T>;
+
+// PCL ships PCLBase compiled for its own point types only.
+template class pcl::PCLBase<scanfeat::PointLaser>;
+
+SCANFEAT_INSTANTIATE(pcl::PointXYZ)
+SCANFEAT_INSTANTIATE(pcl::PointXYZI)
+SCANFEAT_INSTANTIATE(scanfeat::PointLaser)

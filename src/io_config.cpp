@@ -1,0 +1,145 @@
+#include "scanfeat/io/config.h"
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace scanfeat {
+namespace io {
+
+namespace {
+
+// One entry per configuration key: how to read it into the struct and how to print it.
+struct Key {
+  std::function<void(const YAML::Node&, LandmarkParams&)> set;
+  std::function<std::string(const LandmarkParams&)> get;
+};
+
+template <typename T, typename Ref>
+Key plain(Ref ref) {
+  return {[ref](const YAML::Node& n, LandmarkParams& p) { ref(p) = n.as<T>(); },
+          [ref](const LandmarkParams& p) {
+            std::ostringstream os;
+            os << std::boolalpha << ref(const_cast<LandmarkParams&>(p));
+            return os.str();
+          }};
+}
+
+template <typename Ref>
+Key degrees(Ref ref) {
+  return {[ref](const YAML::Node& n, LandmarkParams& p) { ref(p) = deg2rad(n.as<double>()); },
+          [ref](const LandmarkParams& p) {
+            std::ostringstream os;
+            os << rad2deg(ref(const_cast<LandmarkParams&>(p)));
+            return os.str();
+          }};
+}
+
+const std::map<std::string, std::map<std::string, Key>>& keys() {
+  using P = LandmarkParams;
+  static const std::map<std::string, std::map<std::string, Key>> k = {
+      {"noise",
+       {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
+        {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
+      {"breakpoints",
+       {{"lambda_deg", degrees([](P& p) -> double& { return p.breakpoints.lambda; })},
+        {"min_cluster_points", plain<int>([](P& p) -> int& { return p.breakpoints.min_cluster_points; })},
+        {"max_gap_beams", plain<int>([](P& p) -> int& { return p.breakpoints.max_gap_beams; })}}},
+      {"curvature",
+       {{"k_min", plain<int>([](P& p) -> int& { return p.curvature.k_min; })},
+        {"k_max", plain<int>([](P& p) -> int& { return p.curvature.k_max; })},
+        {"u_k", plain<double>([](P& p) -> double& { return p.curvature.u_k; })},
+        {"smoothing_sigma", plain<double>([](P& p) -> double& { return p.curvature.smoothing_sigma; })}}},
+      {"segmentation",
+       {{"corner_threshold", plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
+        {"nms_radius", plain<int>([](P& p) -> int& { return p.segmentation.nms_radius; })},
+        {"curve_mean_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_mean_min; })},
+        {"curve_ss_max", plain<double>([](P& p) -> double& { return p.segmentation.curve_ss_max; })},
+        {"curve_ratio_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_ratio_min; })}}},
+      {"lines",
+       {{"min_points", plain<int>([](P& p) -> int& { return p.lines.min_points; })},
+        {"min_length", plain<double>([](P& p) -> double& { return p.lines.min_length; })},
+        {"model_sigma", plain<double>([](P& p) -> double& { return p.lines.model_sigma; })},
+        {"significance", plain<double>([](P& p) -> double& { return p.lines.significance; })},
+        {"corner_margin", plain<int>([](P& p) -> int& { return p.lines.corner_margin; })},
+        {"refine_radius", plain<int>([](P& p) -> int& { return p.lines.refine_radius; })},
+        {"max_split_depth", plain<int>([](P& p) -> int& { return p.lines.max_split_depth; })}}},
+      {"circles",
+       {{"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
+        {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
+        {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
+        {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })}}},
+      {"corners",
+       {{"min_angle_deg", degrees([](P& p) -> double& { return p.corners.min_angle; })},
+        {"max_angle_deg", degrees([](P& p) -> double& { return p.corners.max_angle; })},
+        {"real_max_distance", plain<double>([](P& p) -> double& { return p.corners.real_max_distance; })},
+        {"virtual_corners", plain<bool>([](P& p) -> bool& { return p.corners.virtual_corners; })},
+        {"virtual_max_distance", plain<double>([](P& p) -> double& { return p.corners.virtual_max_distance; })},
+        {"dedup_distance", plain<double>([](P& p) -> double& { return p.corners.dedup_distance; })}}},
+      {"edges",
+       {{"enabled", plain<bool>([](P& p) -> bool& { return p.edges.enabled; })},
+        {"same_line_distance", plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })}}},
+  };
+  return k;
+}
+
+}  // namespace
+
+Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return Status::error(StatusCode::invalid_parameter, std::string("YAML syntax error: ") + e.what());
+  }
+  if (root.IsNull()) return Status::success();
+  if (!root.IsMap()) return Status::error(StatusCode::invalid_parameter, "the configuration must be a YAML mapping");
+  LandmarkParams p = params;
+  for (const auto& sec : root) {
+    const std::string name = sec.first.as<std::string>();
+    auto it = keys().find(name);
+    if (it == keys().end())
+      return Status::error(StatusCode::invalid_parameter, "unknown configuration section '" + name + "'");
+    if (!sec.second.IsMap())
+      return Status::error(StatusCode::invalid_parameter, "section '" + name + "' must be a mapping");
+    for (const auto& kv : sec.second) {
+      const std::string key = kv.first.as<std::string>();
+      auto k = it->second.find(key);
+      if (k == it->second.end())
+        return Status::error(StatusCode::invalid_parameter, "unknown configuration key '" + name + "." + key + "'");
+      try {
+        k->second.set(kv.second, p);
+      } catch (const YAML::Exception&) {
+        return Status::error(StatusCode::invalid_parameter,
+                             "configuration key '" + name + "." + key + "' has a value of the wrong type");
+      }
+    }
+  }
+  Status s = p.validate();
+  if (!s.ok()) return s;
+  params = p;
+  return Status::success();
+}
+
+Status loadParamsYaml(const std::string& path, LandmarkParams& params) {
+  std::ifstream f(path);
+  if (!f) return Status::error(StatusCode::io_error, "cannot open configuration file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parseParamsYaml(ss.str(), params);
+}
+
+std::string paramsToYaml(const LandmarkParams& params) {
+  std::ostringstream os;
+  for (const auto& [sec, ks] : keys()) {
+    os << sec << ":\n";
+    for (const auto& [name, key] : ks) os << "  " << name << ": " << key.get(params) << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace io
+}  // namespace scanfeat

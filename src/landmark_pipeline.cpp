@@ -1,0 +1,420 @@
+#include "scanfeat/landmarks/landmark_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/landmarks/corners.h"
+#include "scanfeat/math.h"
+#include "scanfeat/segmentation/curvature_segmentation.h"
+
+namespace scanfeat {
+
+LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) : params_(params) {}
+
+Status LandmarkPipeline::setParams(const LandmarkParams& params) {
+  Status s = params.validate();
+  if (s.ok()) {
+    params_ = params;
+    chi2_table_.clear();
+  }
+  return s;
+}
+
+double LandmarkPipeline::chi2(int dof) const {
+  if (dof <= 0) return 0.0;
+  if (static_cast<int>(chi2_table_.size()) <= dof) {
+    const int old = static_cast<int>(chi2_table_.size());
+    chi2_table_.resize(std::max(dof + 1, 2 * old));
+    for (int k = old; k < static_cast<int>(chi2_table_.size()); ++k)
+      chi2_table_[k] = chiSquareQuantile(k, params_.lines.significance);
+  }
+  return chi2_table_[dof];
+}
+
+// Mean noise variance along the normal of a line with normal angle theta over readings
+// [first, last], plus the model variance, in O(1) from the prefix sums.
+double LandmarkPipeline::meanLineVariance(int first, int last, double theta) const {
+  const Scan& s = *scan_;
+  const int a = first, b = last + 1;
+  const double c = std::cos(theta), sn = std::sin(theta);
+  const double radial = c * c * (s.scc[b] - s.scc[a]) + 2 * c * sn * (s.scs[b] - s.scs[a]) +
+                        sn * sn * (s.sss[b] - s.sss[a]);
+  const NoiseModel& nm = params_.noise;
+  double var = nm.sigma_range * nm.sigma_range * radial;
+  if (nm.sigma_bearing > 0) {
+    const double tang = sn * sn * (s.sxx[b] - s.sxx[a]) - 2 * c * sn * (s.sxy[b] - s.sxy[a]) +
+                        c * c * (s.syy[b] - s.syy[a]);
+    var += nm.sigma_bearing * nm.sigma_bearing * tang;
+  }
+  const double ms = params_.lines.model_sigma;
+  return var / (b - a) + ms * ms;
+}
+
+// Chi-square test of the line hypothesis on readings [first, last], in O(1): the residual
+// sum of squares against the mean variance along the normal times the chi-square quantile.
+bool LandmarkPipeline::lineConsistent(int first, int last) const {
+  const int n = last - first + 1;
+  if (n <= 2) return true;
+  const LineEstimate e = lineFromScan(*scan_, first, last);
+  if (!e.ok) return false;
+  return e.rss <= meanLineVariance(first, last, e.theta) * chi2(n - 2);
+}
+
+// Smallest residual of two lines that split [first, last] (each part >= 3 readings), O(n).
+double LandmarkPipeline::bestTwoLineSplit(int first, int last, int& split) const {
+  double best = std::numeric_limits<double>::infinity();
+  split = -1;
+  for (int k = first + 2; k <= last - 3; ++k) {
+    const double rss = lineFromScan(*scan_, first, k).rss + lineFromScan(*scan_, k + 1, last).rss;
+    if (rss < best) {
+      best = rss;
+      split = k;
+    }
+  }
+  return best;
+}
+
+// Model selection between a circle and a corner (two lines) on [first, last], O(n): the
+// algebraic circle must pass the chi-square test (radial noise) and explain the readings at
+// least as well as the best pair of lines, by the Bayesian information criterion.
+bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
+  const int n = last - first + 1;
+  if (n < params_.circles.min_points) return false;
+  double xc, yc, rho, rss;
+  if (!circleFromScan(*scan_, first, last, xc, yc, rho, rss)) return false;
+  if (rho < params_.circles.min_radius || rho > params_.circles.max_radius) return false;
+  const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
+  if (rss > (sr * sr + ms * ms) * chi2(n - 3)) return false;
+  // Two lines have two more parameters (BIC penalty ln(n) each, in units of the variance).
+  int split;
+  const double var = sr * sr + ms * ms;
+  return rss <= bestTwoLineSplit(first, last, split) + 2.0 * std::log(static_cast<double>(n)) * var;
+}
+
+bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
+  const int n = last - first + 1;
+  if (n < 3) return false;
+  const Scan& s = *scan_;
+  CircleFit f = fitCircleLM(s, first, last, params_.noise, params_.circles.fit);
+  bool ok = f.status.ok() && f.rho >= params_.circles.min_radius && f.rho <= params_.circles.max_radius;
+  if (ok) {
+    double var = 0;
+    for (int k = first; k <= last; ++k) {
+      const double dx = s.x[k] - f.xc, dy = s.y[k] - f.yc, dist = std::hypot(dx, dy);
+      var += params_.noise.varianceAlong(s.r[k], s.phi[k], dx / dist, dy / dist);
+    }
+    const double ms = params_.lines.model_sigma;
+    const double rss = f.rms * f.rms * n;
+    ok = rss <= (var / n + ms * ms) * chi2(n - 3);
+  }
+  if (out) *out = f;
+  return ok;
+}
+
+// Classify readings [first, last]: line if the line test passes, else curve if a circle
+// explains it, else split at the reading farthest from the chord (end-point fit) and recurse.
+void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
+  if (last < first) return;
+  Piece p;
+  p.first = first;
+  p.last = last;
+  p.cluster = cluster;
+  const int n = last - first + 1;
+  if (lineConsistent(first, last)) {
+    p.type = Piece::Type::line;
+  } else if (circleBeatsTwoLines(first, last) && circleConsistent(first, last, nullptr)) {
+    p.type = Piece::Type::curve;
+  } else if (depth < params_.lines.max_split_depth && n >= 4) {
+    // Split where two lines explain the piece best if both are lines (a corner the curvature
+    // missed), else at the reading farthest from the chord (end-point fit).
+    int best;
+    bestTwoLineSplit(first, last, best);
+    if (best < 0 || !lineConsistent(first, best) || !lineConsistent(best + 1, last)) {
+      const Scan& s = *scan_;
+      const double ax = s.x[first], ay = s.y[first];
+      const double dx = s.x[last] - ax, dy = s.y[last] - ay, len = std::hypot(dx, dy);
+      best = first + n / 2;
+      if (len > 0) {
+        double dmax = -1;
+        for (int k = first + 1; k < last; ++k) {
+          const double dist = std::fabs((s.x[k] - ax) * dy - (s.y[k] - ay) * dx) / len;
+          if (dist > dmax) {
+            dmax = dist;
+            best = k;
+          }
+        }
+      }
+    }
+    classify(first, best, cluster, depth + 1);
+    classify(best + 1, last, cluster, depth + 1);
+    return;
+  }
+  pieces_.push_back(p);
+}
+
+// Join adjacent line pieces whose union is still a line: splitting a piece that held a few
+// readings of its neighbour leaves a sliver that belongs to the neighbour.
+void LandmarkPipeline::mergeAdjacentLines(std::size_t begin) {
+  std::size_t out = begin;
+  for (std::size_t j = begin; j < pieces_.size(); ++j) {
+    if (out > begin) {
+      Piece& a = pieces_[out - 1];
+      const Piece& b = pieces_[j];
+      if (a.type == Piece::Type::line && b.type == Piece::Type::line && b.first == a.last + 1 &&
+          lineConsistent(a.first, b.last)) {
+        a.last = b.last;
+        continue;
+      }
+    }
+    pieces_[out++] = pieces_[j];
+  }
+  pieces_.resize(out);
+}
+
+// Move each split between two adjacent line pieces to where the two fits leave the least
+// residual (the curvature peak can be off by a reading or two).
+void LandmarkPipeline::refineJunctions(std::size_t begin) {
+  const int radius = params_.lines.refine_radius;
+  for (std::size_t j = begin; j + 1 < pieces_.size(); ++j) {
+    Piece& a = pieces_[j];
+    Piece& b = pieces_[j + 1];
+    if (a.type != Piece::Type::line || b.type != Piece::Type::line || b.first != a.last + 1) continue;
+    const int lo = std::max(a.first + 1, a.last - radius);
+    const int hi = std::min(b.last - 2, a.last + radius);
+    int best = a.last;
+    double best_rss = lineFromScan(*scan_, a.first, a.last).rss + lineFromScan(*scan_, b.first, b.last).rss;
+    for (int k = lo; k <= hi; ++k) {
+      const double rss = lineFromScan(*scan_, a.first, k).rss + lineFromScan(*scan_, k + 1, b.last).rss;
+      if (rss < best_rss) {
+        best_rss = rss;
+        best = k;
+      }
+    }
+    a.last = best;
+    b.first = best + 1;
+  }
+}
+
+void LandmarkPipeline::fitPieces(Landmarks& out) {
+  const Scan& s = *scan_;
+  const int margin = params_.lines.corner_margin;
+  fit_range_.clear();
+  for (std::size_t j = 0; j < pieces_.size(); ++j) {
+    Piece& p = pieces_[j];
+    if (p.type == Piece::Type::line) {
+      // Leave out the readings next to a corner with another line: they may belong to either.
+      auto joined = [&](std::size_t o) {
+        return pieces_[o].type == Piece::Type::line && pieces_[o].cluster == p.cluster;
+      };
+      const bool join_left = j > 0 && joined(j - 1) && pieces_[j - 1].last + 1 == p.first;
+      const bool join_right = j + 1 < pieces_.size() && joined(j + 1) && pieces_[j + 1].first == p.last + 1;
+      int first = p.first + (join_left ? margin : 0), last = p.last - (join_right ? margin : 0);
+      auto accept = [&](const LineFit& f) {
+        return f.status.ok() && f.n >= params_.lines.min_points && f.length() >= params_.lines.min_length;
+      };
+      LineFit f;
+      if (last - first + 1 >= 2) f = fitLineTLS(s, first, last, params_.noise);
+      if (!accept(f) && (first != p.first || last != p.last)) {
+        // ... unless only the margin makes the line too short: then fit the whole piece.
+        first = p.first;
+        last = p.last;
+        f = fitLineTLS(s, first, last, params_.noise);
+      }
+      if (!accept(f)) continue;
+      const int n = last - first + 1;
+      LineSegment l;
+      l.theta = f.theta;
+      l.d = f.d;
+      l.cov = f.cov;
+      l.p0 = f.p0;
+      l.p1 = f.p1;
+      l.first = s.beam[first];
+      l.last = s.beam[last];
+      l.n = n;
+      l.rms = f.rms;
+      p.landmark = static_cast<int>(out.lines.size());
+      out.lines.push_back(l);
+      fit_range_.emplace_back(first, last);
+    } else if (p.type == Piece::Type::curve) {
+      const int n = p.last - p.first + 1;
+      if (n < params_.circles.min_points) continue;
+      CircleFit f;
+      if (!circleConsistent(p.first, p.last, &f)) continue;
+      CircleSegment c;
+      c.xc = f.xc;
+      c.yc = f.yc;
+      c.rho = f.rho;
+      c.cov = f.cov;
+      c.first = s.beam[p.first];
+      c.last = s.beam[p.last];
+      c.n = n;
+      c.rms = f.rms;
+      p.landmark = static_cast<int>(out.circles.size());
+      out.circles.push_back(c);
+    }
+  }
+}
+
+void LandmarkPipeline::findRealCorners(Landmarks& out) {
+  real_pairs_.clear();
+  const Scan& s = *scan_;
+  const auto& rules = params_.corners;
+  for (std::size_t j = 0; j + 1 < pieces_.size(); ++j) {
+    const Piece& a = pieces_[j];
+    const Piece& b = pieces_[j + 1];
+    if (a.type != Piece::Type::line || b.type != Piece::Type::line) continue;
+    if (a.landmark < 0 || b.landmark < 0 || a.cluster != b.cluster || b.first != a.last + 1) continue;
+    const LineSegment& la = out.lines[a.landmark];
+    const LineSegment& lb = out.lines[b.landmark];
+    const double delta = lineDirectionDifference(la.theta, lb.theta);
+    if (delta < rules.min_angle || delta > rules.max_angle) continue;
+    Corner c;
+    if (!cornerFromLines(la, lb, CornerType::real, c)) continue;
+    const double jx = 0.5 * (s.x[a.last] + s.x[b.first]), jy = 0.5 * (s.y[a.last] + s.y[b.first]);
+    if (std::hypot(c.x - jx, c.y - jy) > rules.real_max_distance) continue;
+    c.line_a = a.landmark;
+    c.line_b = b.landmark;
+    out.corners.push_back(c);
+    real_pairs_.emplace_back(a.landmark, b.landmark);
+  }
+}
+
+void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
+  const auto& rules = params_.corners;
+  if (!rules.virtual_corners) return;
+  const int nl = static_cast<int>(out.lines.size());
+  const double vmax2 = rules.virtual_max_distance * rules.virtual_max_distance;
+  const double dd2 = rules.dedup_distance * rules.dedup_distance;
+  const std::size_t n_real = out.corners.size();
+  auto near_end = [&](const LineSegment& l, const Corner& c) {
+    const double d0 = (l.p0 - Eigen::Vector2d(c.x, c.y)).squaredNorm();
+    const double d1 = (l.p1 - Eigen::Vector2d(c.x, c.y)).squaredNorm();
+    return std::min(d0, d1) <= vmax2;
+  };
+  for (int i = 0; i < nl; ++i)
+    for (int j = i + 1; j < nl; ++j) {
+      bool is_real = false;
+      for (std::size_t k = 0; k < n_real && !is_real; ++k)
+        is_real = (real_pairs_[k].first == i && real_pairs_[k].second == j) ||
+                  (real_pairs_[k].first == j && real_pairs_[k].second == i);
+      if (is_real) continue;
+      const LineSegment& a = out.lines[i];
+      const LineSegment& b = out.lines[j];
+      const double delta = lineDirectionDifference(a.theta, b.theta);
+      if (delta < rules.min_angle || delta > rules.max_angle) continue;
+      Corner c;
+      if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
+      if (!near_end(a, c) || !near_end(b, c)) continue;
+      bool dup = false;
+      for (const Corner& o : out.corners)
+        if ((o.x - c.x) * (o.x - c.x) + (o.y - c.y) * (o.y - c.y) < dd2) dup = true;
+      if (dup) continue;
+      c.line_a = i;
+      c.line_b = j;
+      out.corners.push_back(c);
+    }
+}
+
+// Edges: the end reading of a line that is a cluster end, nearer than the reading on the
+// other side of the breakpoint or next to a no-return beam, not at the scan's angular
+// limits, and not continued by the other side on the same line.
+void LandmarkPipeline::findEdges(Landmarks& out) {
+  if (!params_.edges.enabled) return;
+  const Scan& s = *scan_;
+  const int m = static_cast<int>(s.readings());
+  const int last_beam = static_cast<int>(s.beams()) - 1;
+  for (std::size_t li = 0; li < out.lines.size(); ++li) {
+    const LineSegment& line = out.lines[li];
+    const auto [first, last] = fit_range_[li];
+    for (int side = 0; side < 2; ++side) {
+      const int k = side == 0 ? first : last;
+      const int other = side == 0 ? k - 1 : k + 1;
+      // The line must reach its cluster's end: the neighbour reading must be across a breakpoint.
+      const Cluster* cl = nullptr;
+      for (const Cluster& c : segmentation_.clusters)
+        if (k >= c.first && k <= c.last) cl = &c;
+      if (!cl || (side == 0 ? cl->first != k : cl->last != k)) continue;
+      const int beam = s.beam[k];
+      if (beam == 0 || beam == last_beam) continue;  // angular limit of the scan
+      bool edge;
+      if (other < 0 || other >= m) {
+        edge = true;  // only no-returns beyond: next to a no-return beam
+      } else {
+        const bool gap = std::abs(s.beam[other] - beam) > 1;
+        edge = gap || s.r[k] < s.r[other];
+        const double off = std::fabs(s.x[other] * std::cos(line.theta) + s.y[other] * std::sin(line.theta) - line.d);
+        if (off <= params_.edges.same_line_distance) edge = false;
+      }
+      if (!edge) continue;
+      Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);
+      e.index = beam;
+      e.line = static_cast<int>(li);
+      out.edges.push_back(e);
+    }
+  }
+}
+
+Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
+  out.clear();
+  pieces_.clear();
+  scan_ = &scan;
+  const int need = std::min(params_.lines.min_points, params_.circles.min_points);
+  if (static_cast<int>(scan.readings()) < need) {
+    std::ostringstream os;
+    os << "too few valid readings (" << scan.readings() << ") for any landmark (at least " << need << " needed)";
+    return Status::error(StatusCode::invalid_input, os.str());
+  }
+  Status st = params_.breakpoints.validate(scan.angle_increment);
+  if (!st.ok()) return st;
+  segmentAdaptiveBreakpoints(scan, params_.breakpoints, params_.noise, segmentation_);
+  computeAdaptiveCurvature(scan, segmentation_.clusters, params_.curvature, profile_);
+  for (std::size_t ci = 0; ci < segmentation_.clusters.size(); ++ci) {
+    const Cluster& c = segmentation_.clusters[ci];
+    if (c.size() < need) continue;
+    findCurvatureCorners(profile_, c, params_.curvature.k_min, params_.segmentation, corners_);
+    raw_.clear();
+    int start = c.first;
+    for (int k : corners_) {
+      raw_.push_back({start, k, static_cast<int>(ci)});
+      start = k + 1;
+    }
+    raw_.push_back({start, c.last, static_cast<int>(ci)});
+    // Grow pieces while their union still passes the line test, or is better explained by a
+    // circle than by two lines: this removes corner candidates that noise put on a straight
+    // wall or a curved surface.
+    const std::size_t begin = pieces_.size();
+    Piece cur = raw_[0];
+    for (std::size_t j = 1; j < raw_.size(); ++j) {
+      const Piece& nx = raw_[j];
+      if (lineConsistent(cur.first, nx.last)) {
+        cur.last = nx.last;
+        continue;
+      }
+      // A curved surface is split by many candidates, and a short union does not yet tell a
+      // circle from two lines: try the longest union first.
+      std::size_t e = raw_.size();
+      while (--e >= j && !circleBeatsTwoLines(cur.first, raw_[e].last)) {
+      }
+      if (e >= j && e < raw_.size()) {
+        cur.last = raw_[e].last;
+        j = e;
+        continue;
+      }
+      classify(cur.first, cur.last, static_cast<int>(ci), 0);
+      cur = nx;
+    }
+    classify(cur.first, cur.last, static_cast<int>(ci), 0);
+    mergeAdjacentLines(begin);
+    refineJunctions(begin);
+  }
+  fitPieces(out);
+  findRealCorners(out);
+  findVirtualCorners(out);
+  findEdges(out);
+  return Status::success();
+}
+
+}  // namespace scanfeat

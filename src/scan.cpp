@@ -1,0 +1,196 @@
+#include "scanfeat/scan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "scanfeat/math.h"
+
+namespace scanfeat {
+
+const char* toString(StatusCode code) {
+  switch (code) {
+    case StatusCode::ok: return "ok";
+    case StatusCode::too_few_points: return "too_few_points";
+    case StatusCode::degenerate: return "degenerate";
+    case StatusCode::not_converged: return "not_converged";
+    case StatusCode::rejected: return "rejected";
+    case StatusCode::invalid_input: return "invalid_input";
+    case StatusCode::invalid_parameter: return "invalid_parameter";
+    case StatusCode::io_error: return "io_error";
+  }
+  return "unknown";
+}
+
+Eigen::Matrix2d NoiseModel::pointCovariance(double range, double bearing) const {
+  const double c = std::cos(bearing), s = std::sin(bearing);
+  const double vr = sigma_range * sigma_range;
+  const double vp = range * range * sigma_bearing * sigma_bearing;
+  Eigen::Matrix2d C;
+  C(0, 0) = vr * c * c + vp * s * s;
+  C(1, 1) = vr * s * s + vp * c * c;
+  C(0, 1) = C(1, 0) = (vr - vp) * s * c;
+  return C;
+}
+
+double NoiseModel::varianceAlong(double range, double bearing, double nx, double ny) const {
+  // Radial component cos(phi - n), tangential sin(phi - n).
+  const double c = std::cos(bearing), s = std::sin(bearing);
+  const double radial = c * nx + s * ny;
+  const double tangential = -s * nx + c * ny;
+  return sigma_range * sigma_range * radial * radial +
+         range * range * sigma_bearing * sigma_bearing * tangential * tangential;
+}
+
+Status NoiseModel::validate() const {
+  if (!(sigma_range > 0.0) || !std::isfinite(sigma_range))
+    return Status::error(StatusCode::invalid_parameter,
+                         "noise.sigma_range must be a finite value > 0 (m)");
+  if (!(sigma_bearing >= 0.0) || !std::isfinite(sigma_bearing))
+    return Status::error(StatusCode::invalid_parameter,
+                         "noise.sigma_bearing must be a finite value >= 0 (rad)");
+  return Status::success();
+}
+
+void Scan::reset(std::size_t n) {
+  valid.assign(n, 0);
+  beam.clear();
+  r.clear();
+  phi.clear();
+  x.clear();
+  y.clear();
+}
+
+void Scan::addReading(int b, double range, double bearing) {
+  valid[b] = 1;
+  beam.push_back(b);
+  r.push_back(range);
+  phi.push_back(bearing);
+  x.push_back(range * std::cos(bearing));
+  y.push_back(range * std::sin(bearing));
+}
+
+void Scan::finalize() {
+  const std::size_t m = r.size();
+  for (auto* v : {&sx, &sy, &sxx, &sxy, &syy, &scc, &scs, &sss, &sz, &szx, &szy, &szz}) v->resize(m + 1);
+  sx[0] = sy[0] = sxx[0] = sxy[0] = syy[0] = scc[0] = scs[0] = sss[0] = 0.0;
+  sz[0] = szx[0] = szy[0] = szz[0] = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double z = x[k] * x[k] + y[k] * y[k];
+    sz[k + 1] = sz[k] + z;
+    szx[k + 1] = szx[k] + z * x[k];
+    szy[k + 1] = szy[k] + z * y[k];
+    szz[k + 1] = szz[k] + z * z;
+    const double c = x[k] / r[k], s = y[k] / r[k];
+    scc[k + 1] = scc[k] + c * c;
+    scs[k + 1] = scs[k] + c * s;
+    sss[k + 1] = sss[k] + s * s;
+    sx[k + 1] = sx[k] + x[k];
+    sy[k + 1] = sy[k] + y[k];
+    sxx[k + 1] = sxx[k] + x[k] * x[k];
+    sxy[k + 1] = sxy[k] + x[k] * y[k];
+    syy[k + 1] = syy[k] + y[k] * y[k];
+  }
+}
+
+Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
+                      Scan& scan) {
+  if (ranges.empty()) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
+  if (!(angle_increment > 0.0) || !std::isfinite(angle_increment) || !std::isfinite(angle_min))
+    return Status::error(StatusCode::invalid_input, "angular increment must be finite and > 0");
+  scan.reset(ranges.size());
+  scan.angle_min = angle_min;
+  scan.angle_increment = angle_increment;
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const double rr = ranges[i];
+    if (std::isfinite(rr) && rr > 0.0)
+      scan.addReading(static_cast<int>(i), rr, angle_min + angle_increment * static_cast<double>(i));
+  }
+  if (scan.readings() == 0)
+    return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
+  scan.finalize();
+  return Status::success();
+}
+
+Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
+                      Scan& scan) {
+  if (n == 0) return Status::error(StatusCode::invalid_input, "empty cloud (0 points)");
+  scan.reset(n);
+  // Collect the valid readings with their (possibly estimated) bearings.
+  int prev = -1;
+  double prev_phi = 0.0;
+  bool given_bearings = bearings != nullptr;
+  if (given_bearings)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(bearings[i])) given_bearings = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = px[i], yi = py[i];
+    if (!std::isfinite(xi) || !std::isfinite(yi)) continue;
+    const double ri = std::hypot(xi, yi);
+    if (!(ri > 0.0)) continue;
+    double ph = given_bearings ? bearings[i] : std::atan2(yi, xi);
+    if (prev >= 0) {
+      if (xi == scan.x.back() && yi == scan.y.back()) {
+        std::ostringstream os;
+        os << "duplicate points at beams " << prev << " and " << i;
+        return Status::error(StatusCode::invalid_input, os.str());
+      }
+      if (!given_bearings && ph < prev_phi - kPi) ph += 2.0 * kPi;  // unwrap past +-pi
+      if (!(ph > prev_phi)) {
+        std::ostringstream os;
+        os << "non-monotonic bearings: beam " << i << " (" << rad2deg(ph) << " deg) does not follow beam "
+           << prev << " (" << rad2deg(prev_phi) << " deg)";
+        return Status::error(StatusCode::invalid_input, os.str());
+      }
+    }
+    scan.valid[i] = 1;
+    scan.beam.push_back(static_cast<int>(i));
+    scan.r.push_back(ri);
+    scan.phi.push_back(ph);
+    scan.x.push_back(xi);
+    scan.y.push_back(yi);
+    prev = static_cast<int>(i);
+    prev_phi = ph;
+  }
+  const std::size_t m = scan.readings();
+  if (m == 0) return Status::error(StatusCode::invalid_input, "no valid readings (all points are NaN)");
+
+  // Angular geometry.
+  if (given_bearings && n >= 2) {
+    for (std::size_t i = 1; i < n; ++i)
+      if (!(bearings[i] > bearings[i - 1])) {
+        std::ostringstream os;
+        os << "non-monotonic bearings at beams " << i - 1 << " and " << i;
+        return Status::error(StatusCode::invalid_input, os.str());
+      }
+    scan.angle_min = bearings[0];
+    scan.angle_increment = (bearings[n - 1] - bearings[0]) / static_cast<double>(n - 1);
+  } else {
+    if (m < 2)
+      return Status::error(StatusCode::invalid_input,
+                           "cannot infer the angular step from a single valid reading");
+    // Step = median of per-beam increments between consecutive valid readings.
+    thread_local std::vector<double> steps;
+    steps.clear();
+    for (std::size_t k = 1; k < m; ++k)
+      steps.push_back((scan.phi[k] - scan.phi[k - 1]) / static_cast<double>(scan.beam[k] - scan.beam[k - 1]));
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    scan.angle_increment = steps[steps.size() / 2];
+    scan.angle_min = scan.phi[0] - scan.angle_increment * scan.beam[0];
+  }
+  // The bearings must lie on the regular grid angle_min + i * increment.
+  for (std::size_t k = 0; k < m; ++k) {
+    const double expect = scan.angle_min + scan.angle_increment * scan.beam[k];
+    if (std::fabs(scan.phi[k] - expect) > 0.5 * scan.angle_increment) {
+      std::ostringstream os;
+      os << "irregular bearings: beam " << scan.beam[k] << " is at " << rad2deg(scan.phi[k])
+         << " deg, expected " << rad2deg(expect) << " deg from the angular step "
+         << rad2deg(scan.angle_increment) << " deg";
+      return Status::error(StatusCode::invalid_input, os.str());
+    }
+  }
+  scan.finalize();
+  return Status::success();
+}
+
+}  // namespace scanfeat

@@ -1,0 +1,150 @@
+#include "scanfeat/simulation/scenes.h"
+
+#include <cmath>
+
+#include "scanfeat/math.h"
+
+namespace scanfeat {
+namespace sim {
+
+namespace {
+Polyline chain(std::initializer_list<std::pair<double, double>> pts, bool closed = false) {
+  Polyline p;
+  p.closed = closed;
+  for (const auto& [x, y] : pts) p.points.emplace_back(x, y);
+  return p;
+}
+}  // namespace
+
+Scene laboratoryScene() {
+  Scene s;
+  s.name = "laboratory";
+  // Outer walls (10 x 7 m) with an alcove in the south wall and a doorway in the east wall
+  // that opens onto a hallway.
+  s.polylines.push_back(chain({{10, 4}, {10, 7}, {0, 7}, {0, 0}, {4, 0}, {4, -0.8}, {5.5, -0.8}, {5.5, 0},
+                               {10, 0}, {10, 3}}));
+  s.polylines.push_back(chain({{12.5, 0.5}, {12.5, 6.5}}));  // hallway wall behind the door
+  // Cabinets against the walls (three faces each), desks and a rotated box.
+  s.polylines.push_back(chain({{0, 4.5}, {0.6, 4.5}, {0.6, 6.0}, {0, 6.0}}));
+  s.polylines.push_back(chain({{7, 0}, {7, 0.5}, {8.5, 0.5}, {8.5, 0}}));
+  s.polylines.push_back(chain({{9.5, 5.0}, {9.5, 6.4}, {10, 6.4}}));
+  s.addBox(3.5, 5.4, 1.6, 0.8);
+  s.addBox(7.2, 5.3, 0.8, 0.8, deg2rad(30));
+  s.addBox(2.2, 1.2, 0.6, 0.9, deg2rad(-20));
+  // Pillars and bins.
+  s.circles.push_back({{5.0, 1.8}, 0.25});
+  s.circles.push_back({{8.7, 2.3}, 0.15});
+  s.circles.push_back({{1.6, 3.4}, 0.2});
+  s.circles.push_back({{5.6, 5.4}, 0.3});
+  // 50 poses on an elliptic loop through the room, heading along the motion.
+  for (int k = 0; k < 50; ++k) {
+    const double t = 2 * kPi * k / 50.0;
+    Pose2 p;
+    p.x = 5.0 + 2.8 * std::cos(t);
+    p.y = 3.5 + 0.8 * std::sin(t);
+    p.theta = std::atan2(0.8 * std::cos(t), -2.8 * std::sin(t));
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
+Scene corridorScene() {
+  Scene s;
+  s.name = "corridor";
+  // South wall with door recesses (1.0 m wide, 0.4 m deep), the end wall, and the north wall
+  // with recesses and one open door into a room.
+  Polyline south;
+  south.points.emplace_back(0, 0);
+  for (double a : {3.0, 9.0, 15.0, 21.0}) {
+    south.points.emplace_back(a, 0);
+    south.points.emplace_back(a, -0.4);
+    south.points.emplace_back(a + 1, -0.4);
+    south.points.emplace_back(a + 1, 0);
+  }
+  south.points.emplace_back(28, 0);
+  south.points.emplace_back(28, 2.4);
+  for (double a : {24.0, 18.0}) {
+    south.points.emplace_back(a + 1, 2.4);
+    south.points.emplace_back(a + 1, 2.8);
+    south.points.emplace_back(a, 2.8);
+    south.points.emplace_back(a, 2.4);
+  }
+  south.points.emplace_back(14, 2.4);  // open door between x = 13 and 14
+  s.polylines.push_back(south);
+  Polyline north;
+  north.points.emplace_back(13, 2.4);
+  for (double a : {6.0}) {
+    north.points.emplace_back(a + 1, 2.4);
+    north.points.emplace_back(a + 1, 2.8);
+    north.points.emplace_back(a, 2.8);
+    north.points.emplace_back(a, 2.4);
+  }
+  north.points.emplace_back(0, 2.4);
+  north.points.emplace_back(0, 0);
+  s.polylines.push_back(north);
+  // The room behind the open door.
+  s.polylines.push_back(chain({{11.0, 2.4}, {11.0, 5.2}, {16.0, 5.2}, {16.0, 2.4}}));
+  // A column against the south wall, a bin and a pillar.
+  s.circles.push_back({{7.5, 0.25}, 0.2});
+  s.circles.push_back({{19.5, 1.95}, 0.15});
+  s.circles.push_back({{26.3, 1.0}, 0.25});
+  for (int k = 0; k < 50; ++k) {
+    Pose2 p;
+    p.x = 0.8 + 23.5 * k / 49.0;
+    p.y = 1.2 + 0.25 * std::sin(0.5 * p.x);
+    p.theta = std::atan(0.125 * std::cos(0.5 * p.x));
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
+Scene wallScene() {
+  Scene s;
+  s.name = "wall";
+  s.polylines.push_back(chain({{2.0, -1.5}, {2.6, 2.0}}));
+  s.trajectory.push_back({});
+  return s;
+}
+
+Scene circleScene() {
+  Scene s;
+  s.name = "circle";
+  s.circles.push_back({{2.5, 0.4}, 0.3});
+  s.trajectory.push_back({});
+  return s;
+}
+
+Scene cornerScene() {
+  Scene s;
+  s.name = "corner";
+  s.polylines.push_back(chain({{3.0, -2.0}, {3.0, 1.0}, {0.5, 2.5}}));
+  s.trajectory.push_back({});
+  return s;
+}
+
+Scene virtualCornerScene() {
+  Scene s;
+  s.name = "virtual-corner";
+  s.polylines.push_back(chain({{3.0, -2.0}, {3.0, 0.3}}));
+  s.polylines.push_back(chain({{2.6, 1.0}, {0.5, 2.4}}));
+  s.trajectory.push_back({});
+  return s;
+}
+
+std::vector<std::string> sceneNames() {
+  return {"laboratory", "corridor", "wall", "circle", "corner", "virtual-corner"};
+}
+
+bool sceneByName(const std::string& name, Scene& out) {
+  if (name == "laboratory" || name == "lab") out = laboratoryScene();
+  else if (name == "corridor") out = corridorScene();
+  else if (name == "wall") out = wallScene();
+  else if (name == "circle") out = circleScene();
+  else if (name == "corner") out = cornerScene();
+  else if (name == "virtual-corner") out = virtualCornerScene();
+  else return false;
+  return true;
+}
+
+}  // namespace sim
+}  // namespace scanfeat

@@ -1,0 +1,302 @@
+#include "scanfeat/simulation/simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/landmarks/corners.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+
+namespace scanfeat {
+namespace sim {
+
+VisibilityRules VisibilityRules::fromParams(const LandmarkParams& p) {
+  VisibilityRules r;
+  r.line_min_points = p.lines.min_points;
+  r.line_min_length = p.lines.min_length;
+  r.circle_min_points = p.circles.min_points;
+  r.corner_min_angle = p.corners.min_angle;
+  r.corner_max_angle = p.corners.max_angle;
+  r.virtual_max_distance = p.corners.virtual_max_distance;
+  r.dedup_distance = p.corners.dedup_distance;
+  r.lambda = p.breakpoints.lambda;
+  r.max_gap_beams = p.breakpoints.max_gap_beams;
+  return r;
+}
+
+Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned seed)
+    : scene_(scene), sensor_(sensor), rng_(seed) {}
+
+namespace {
+
+// Segment endpoints of primitive id (polyline segment), and whether two ids are adjacent
+// segments of one polyline (sharing the returned vertex).
+struct SegmentIndex {
+  std::vector<std::pair<int, int>> where;  // (polyline, segment) per segment primitive
+  explicit SegmentIndex(const Scene& s) {
+    for (std::size_t p = 0; p < s.polylines.size(); ++p)
+      for (std::size_t k = 0; k < s.polylines[p].segments(); ++k) where.emplace_back(int(p), int(k));
+  }
+};
+
+Eigen::Vector2d toSensor(const Pose2& pose, const Eigen::Vector2d& w) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Eigen::Vector2d d = w - Eigen::Vector2d(pose.x, pose.y);
+  return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+}
+
+void normalForm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double& theta, double& d) {
+  const Eigen::Vector2d t = (b - a).normalized();
+  theta = std::atan2(-t.x(), t.y());  // normal = t rotated by -90 deg; the sign is fixed below
+  d = a.x() * std::cos(theta) + a.y() * std::sin(theta);
+  if (d < 0) {
+    d = -d;
+    theta = wrapAngle(theta + kPi);
+  }
+}
+
+}  // namespace
+
+void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
+                            const Pose2& pose, double amin, double inc, int min_line, double min_len,
+                            int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal) const {
+  out.clear();
+  if (marginal) marginal->clear();
+  const int n = static_cast<int>(hits.size());
+  const int cbase = circlePrimitiveBase(scene_);
+  const SegmentIndex seg(scene_);
+  auto point = [&](int i) {
+    const double ph = amin + inc * i;
+    return Eigen::Vector2d(hits[i].range * std::cos(ph), hits[i].range * std::sin(ph));
+  };
+  // Signed margin of the breakpoint test between beams j < k (both with returns): positive
+  // when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
+  auto margin = [&](int j, int k) {
+    if (k - j - 1 > rules_.max_gap_beams) return -std::numeric_limits<double>::infinity();
+    const double dmax = adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules_.lambda, sensor_.sigma_range);
+    return dmax - (point(k) - point(j)).norm();
+  };
+  auto continuous = [&](int j, int k) { return margin(j, k) >= 0; };
+  const double noise_margin = 3.0 * std::sqrt(2.0) * sensor_.sigma_range;  // of the gap between two readings
+  struct Run { int prim, first, last, count; };
+  std::vector<Run> runs;
+  for (int i = 0; i < n; ++i) {
+    if (!on_surface[i]) continue;
+    if (!runs.empty()) {
+      Run& r = runs.back();
+      if (r.prim == hits[i].primitive && continuous(r.last, i)) {
+        r.last = i;
+        ++r.count;
+        continue;
+      }
+    }
+    runs.push_back({hits[i].primitive, i, i, 1});
+  }
+  // Lines and circles. Each carries the covariance the noise model predicts for its true
+  // geometry (the fit's first-order covariance at the noise-free readings), so that the
+  // evaluator can tell which landmarks the sensor can measure within a tolerance at all.
+  NoiseModel noise;
+  noise.sigma_range = std::max(sensor_.sigma_range, 1e-6);
+  noise.sigma_bearing = sensor_.sigma_bearing;
+  std::vector<double> px, py, pr, pp;
+  auto gather = [&](const Run& r) {
+    px.clear(), py.clear(), pr.clear(), pp.clear();
+    for (int i = r.first; i <= r.last; ++i) {
+      if (!on_surface[i] || hits[i].primitive != r.prim) continue;
+      const Eigen::Vector2d q = point(i);
+      px.push_back(q.x());
+      py.push_back(q.y());
+      pr.push_back(hits[i].range);
+      pp.push_back(amin + inc * i);
+    }
+    return static_cast<int>(px.size());
+  };
+  std::vector<int> line_of_run(runs.size(), -1);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Run& r = runs[k];
+    if (r.prim < cbase) {
+      const Eigen::Vector2d p0 = point(r.first), p1 = point(r.last);
+      if (r.count < min_line || (p1 - p0).norm() < min_len) continue;
+      const auto [pl, s] = seg.where[r.prim];
+      const Polyline& poly = scene_.polylines[pl];
+      LineSegment l;
+      normalForm(toSensor(pose, poly.a(s)), toSensor(pose, poly.b(s)), l.theta, l.d);
+      l.p0 = p0;
+      l.p1 = p1;
+      l.first = r.first;
+      l.last = r.last;
+      l.n = r.count;
+      const int m = gather(r);
+      const LineFit f = fitLineTLS(px.data(), py.data(), pr.data(), pp.data(), m, noise);
+      if (f.status.ok()) l.cov = f.cov;
+      line_of_run[k] = static_cast<int>(out.lines.size());
+      out.lines.push_back(l);
+    } else if (r.count >= min_circle) {
+      const CircleObject& c = scene_.circles[r.prim - cbase];
+      CircleSegment cs;
+      const Eigen::Vector2d cc = toSensor(pose, c.centre);
+      cs.xc = cc.x();
+      cs.yc = cc.y();
+      cs.rho = c.radius;
+      cs.first = r.first;
+      cs.last = r.last;
+      cs.n = r.count;
+      const int m = gather(r);
+      const CircleFit f = fitCircleLM(px.data(), py.data(), pr.data(), pp.data(), m, noise);
+      if (f.status.ok()) cs.cov = f.cov;
+      out.circles.push_back(cs);
+    }
+  }
+  // Real corners: two visible line runs adjacent in the scan, on adjacent segments of one
+  // polyline, with no breakpoint between them.
+  std::vector<std::pair<int, int>> real_pairs;
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+    const int la = line_of_run[k], lb = line_of_run[k + 1];
+    if (la < 0 || lb < 0) continue;
+    // The two surfaces must touch: the lines' intersection lies on both segments (a vertex of
+    // one polyline, or a cabinet side meeting a wall).
+    const auto [pa, sa] = seg.where[runs[k].prim];
+    const auto [pb, sb] = seg.where[runs[k + 1].prim];
+    const Polyline &qa = scene_.polylines[pa], &qb = scene_.polylines[pb];
+    auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      const Eigen::Vector2d ab = b - a;
+      const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      return (a + t * ab - p).norm();
+    };
+    Eigen::Vector2d vtx;
+    const Eigen::Vector2d a0 = qa.a(sa), a1 = qa.b(sa), b0 = qb.a(sb), b1 = qb.b(sb);
+    {
+      const Eigen::Vector2d da = a1 - a0, db = b1 - b0;
+      const double den = da.x() * db.y() - da.y() * db.x();
+      if (std::fabs(den) < 1e-12) continue;
+      const Eigen::Vector2d w = b0 - a0;
+      vtx = a0 + da * ((w.x() * db.y() - w.y() * db.x()) / den);
+    }
+    if (distToSegment(vtx, a0, a1) > 1e-6 || distToSegment(vtx, b0, b1) > 1e-6) continue;
+    if (!continuous(runs[k].last, runs[k + 1].first)) continue;
+    const double delta = lineDirectionDifference(out.lines[la].theta, out.lines[lb].theta);
+    if (delta < rules_.corner_min_angle || delta > rules_.corner_max_angle) continue;
+    Corner c;
+    if (!cornerFromLines(out.lines[la], out.lines[lb], CornerType::real, c)) continue;
+    c.line_a = la;
+    c.line_b = lb;
+    out.corners.push_back(c);
+    real_pairs.emplace_back(la, lb);
+  }
+  // Virtual corners: as the detector defines them, on the true lines and visible extents.
+  const double vmax = rules_.virtual_max_distance;
+  for (int i = 0; i < static_cast<int>(out.lines.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(out.lines.size()); ++j) {
+      bool real = false;
+      for (const auto& rp : real_pairs) real = real || (rp.first == i && rp.second == j);
+      if (real) continue;
+      const LineSegment &a = out.lines[i], &b = out.lines[j];
+      const double delta = lineDirectionDifference(a.theta, b.theta);
+      if (delta < rules_.corner_min_angle || delta > rules_.corner_max_angle) continue;
+      Corner c;
+      if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
+      const Eigen::Vector2d p(c.x, c.y);
+      auto near = [&](const LineSegment& l) { return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax; };
+      if (!near(a) || !near(b)) continue;
+      bool dup = false;
+      for (const Corner& o : out.corners) dup = dup || std::hypot(o.x - c.x, o.y - c.y) < rules_.dedup_distance;
+      if (dup) continue;
+      c.line_a = i;
+      c.line_b = j;
+      out.corners.push_back(c);
+    }
+  // Edges: ends of visible line runs at an occluding breakpoint or next to a no-return beam.
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const int li = line_of_run[k];
+    if (li < 0) continue;
+    const LineSegment& l = out.lines[li];
+    for (int side = 0; side < 2; ++side) {
+      const int e = side == 0 ? runs[k].first : runs[k].last;
+      if (e == 0 || e == n - 1) continue;
+      const int step = side == 0 ? -1 : 1;
+      int o = e + step;
+      while (o >= 0 && o < n && !hits[o].hit) o += step;  // next beam with a return
+      int in = e - step;  // the previous reading of the run
+      while (in >= runs[k].first && in <= runs[k].last && !on_surface[in]) in -= step;
+      bool is_marginal = false;
+      if (in >= runs[k].first && in <= runs[k].last)
+        is_marginal = margin(std::min(in, e), std::max(in, e)) < noise_margin;
+      if (o >= 0 && o < n) is_marginal = is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
+      bool edge = true;
+      if (o >= 0 && o < n) {
+        const int j = std::min(e, o), kk = std::max(e, o);
+        const int gap = kk - j - 1;
+        if (continuous(j, kk)) edge = false;  // the surface goes on: no discontinuity
+        else edge = gap >= 1 || hits[e].range < hits[o].range;
+        const Eigen::Vector2d q = point(o);
+        if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05) edge = false;
+      }
+      if (!edge) continue;
+      Edge ed = edgeAtReading(hits[e].range, amin + inc * e, l, noise);
+      ed.index = e;
+      ed.line = li;
+      out.edges.push_back(ed);
+      if (marginal) marginal->push_back(is_marginal);
+    }
+  }
+}
+
+SimulatedScan Simulator::scan(const Pose2& pose) {
+  SimulatedScan out;
+  const int n = sensor_.beams;
+  const double inc = sensor_.angleIncrement(), amin = sensor_.angleMin();
+  out.angle_min = amin;
+  out.angle_increment = inc;
+  out.pose = pose;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  std::vector<RayHit> hits(n);
+  const Eigen::Vector2d o(pose.x, pose.y);
+  for (int i = 0; i < n; ++i) {
+    const double jitter = sensor_.sigma_bearing > 0 ? sensor_.sigma_bearing * gauss(rng_) : 0.0;
+    hits[i] = castRay(scene_, o, pose.theta + amin + inc * i + jitter, sensor_.max_range);
+  }
+  // Returned ranges: mixed pixels at depth jumps, dropouts, then noise.
+  std::vector<std::uint8_t> on_surface(n, 0);
+  std::vector<RayHit> returned = hits;
+  for (int i = 0; i < n; ++i) on_surface[i] = hits[i].hit;
+  if (sensor_.mixed_pixel_probability > 0) {
+    for (int i = 1; i + 1 < n; ++i) {
+      if (!hits[i].hit) continue;
+      for (int nb : {i - 1, i + 1}) {
+        const double far = hits[nb].hit ? hits[nb].range : sensor_.max_range;
+        if (far - hits[i].range > sensor_.mixed_pixel_jump && uni(rng_) < sensor_.mixed_pixel_probability) {
+          // The footprint straddles the jump: a range between the two surfaces.
+          returned[i].range = hits[i].range + uni(rng_) * (far - hits[i].range);
+          returned[i].primitive = -1;
+          on_surface[i] = 0;
+          break;
+        }
+      }
+    }
+  }
+  out.ranges.assign(n, std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < n; ++i) {
+    if (!returned[i].hit) continue;
+    if (sensor_.dropout_probability > 0 && uni(rng_) < sensor_.dropout_probability) {
+      returned[i].hit = false;
+      on_surface[i] = 0;
+      continue;
+    }
+    const double r = returned[i].range + sensor_.sigma_range * gauss(rng_);
+    if (r > 0 && r < sensor_.max_range) out.ranges[i] = r;
+    else {
+      returned[i].hit = false;
+      on_surface[i] = 0;
+    }
+  }
+  groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
+              rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
+  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr);
+  return out;
+}
+
+}  // namespace sim
+}  // namespace scanfeat

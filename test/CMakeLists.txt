@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(scanfeat_tests
+  test_scan.cpp
+  test_adaptive_breakpoint.cpp
+  test_adaptive_curvature.cpp
+  test_line_fit.cpp
+  test_circle_fit.cpp
+  test_corners.cpp
+  test_landmark_pipeline.cpp
+  test_io.cpp
+  test_simulator.cpp
+)
+target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main)
+target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
+
+if(SCANFEAT_BUILD_APPS)
+  add_test(NAME cli_end_to_end
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:scanfeat_app>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)
+endif()
+add_test(NAME install_and_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer)

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# End-to-end tests of the scanfeat command on data/ and on bad input.
+set -uo pipefail
+bin=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+fail=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1"; fail=1; fi; }
+
+# Extract the bundled scans: one JSON line per file, every key of the schema present.
+"$bin" extract "$src/data/laboratory" "$src/data/real" -o "$work/out.jsonl" 2>"$work/err.txt"
+rc=$?
+check "extract on data/ exits 0" "[ $rc -eq 0 ]"
+n=$(ls "$src"/data/laboratory/*.pcd "$src"/data/real/*.pcd | wc -l)
+check "one line per scan" "[ $(wc -l < "$work/out.jsonl") -eq $n ]"
+for key in '"source"' '"scan"' '"stamp"' '"beams"' '"time_us"' '"lines"' '"circles"' '"corners"' '"edges"' '"cov"' '"theta"' '"alpha"'; do
+  check "key $key present" "grep -q '$key' '$work/out.jsonl'"
+done
+check "stdout without -o" "[ \$(\"$bin\" extract \"$src/data/real/intel_0100.pcd\" | wc -l) -eq 1 ]"
+
+# Bad inputs: each gives a message naming the file, exit status 2, and the good file after
+# them is still processed.
+bad="$work/bad" && mkdir -p "$bad"
+printf 'VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n' > "$bad/empty.pcd"
+printf 'VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\nnan nan\nnan nan\nnan nan\n' > "$bad/allnan.pcd"
+printf 'VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 0\n1 0.01\n1 0.02\n' > "$bad/fewpoints.pcd"
+printf 'VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA ascii\n1 0\n1 0.1\n1 0.1\n1 0.2\n' > "$bad/duplicate.pcd"
+printf 'VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA ascii\n1 0\n1 0.2\n1 0.1\n1 0.3\n' > "$bad/nonmonotonic.pcd"
+echo "this is not a point cloud" > "$bad/garbage.pcd"
+head -c 400 "$src/data/laboratory/scan_0000.pcd" > "$bad/truncated.pcd"
+for f in empty allnan fewpoints duplicate nonmonotonic garbage truncated; do
+  "$bin" extract "$bad/$f.pcd" "$src/data/real/intel_0100.pcd" > "$work/$f.jsonl" 2> "$work/$f.err"
+  rc=$?
+  check "$f: exit status 2" "[ $rc -eq 2 ]"
+  check "$f: message names the file" "grep -q '$f.pcd' '$work/$f.err'"
+  check "$f: the good file is still processed" "[ \$(grep -c intel_0100 '$work/$f.jsonl') -eq 1 ]"
+done
+check "missing file" "! \"$bin\" extract \"$bad/nope.pcd\" 2>&1 | grep -q 'nope.pcd' && false || true"
+"$bin" extract "$bad/nope.pcd" 2> "$work/nope.err"; rc=$?
+check "missing file: exit 2 and named" "[ $rc -eq 2 ] && grep -q 'nope.pcd.*cannot open' '$work/nope.err'"
+printf 'lines:\n  min_points: 1\n' > "$work/bad.yaml"
+"$bin" extract "$src/data/real" --config "$work/bad.yaml" > /dev/null 2> "$work/cfg.err"; rc=$?
+check "bad config value names the key" "[ $rc -eq 2 ] && grep -q 'lines.min_points' '$work/cfg.err'"
+"$bin" extract --sigma-range -1 "$src/data/real" > /dev/null 2> "$work/sig.err"; rc=$?
+check "negative sigma rejected" "[ $rc -eq 2 ] && grep -q 'sigma_range' '$work/sig.err'"
+
+# Simulate + evaluate round trip, and evaluate of saved detections.
+"$bin" simulate --scene corner --scans 3 --sigma-range 0.005 -o "$work/sim" 2>/dev/null
+check "simulate writes scans and ground truth" "[ -f '$work/sim/scan_0002.pcd' ] && [ \$(wc -l < '$work/sim/ground_truth.jsonl') -eq 3 ]"
+"$bin" evaluate "$work/sim" > "$work/eval.md"
+check "evaluate finds the real corner in every scan" "grep -q '| real corners | 3 | 3 | 1.000' '$work/eval.md'"
+"$bin" extract "$work/sim" -o "$work/sim.jsonl" && "$bin" evaluate "$work/sim" --detections "$work/sim.jsonl" > "$work/eval2.md"
+check "evaluate --detections gives the same table" "diff -q '$work/eval.md' '$work/eval2.md'"
+"$bin" simulate --scene nowhere -o "$work/x" 2> "$work/scene.err"; rc=$?
+check "unknown scene rejected" "[ $rc -eq 2 ] && grep -q 'unknown scene' '$work/scene.err'"
+
+[ $fail -eq 0 ] && echo "cli: all checks passed"
+exit $fail

@@ -1,0 +1,7 @@
+# A project outside scanfeat's tree that uses the installed package.
+cmake_minimum_required(VERSION 3.16)
+project(scanfeat_consumer LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(scanfeat REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE scanfeat::scanfeat)

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Install scanfeat into a scratch prefix, build an outside project with find_package(scanfeat)
+# and run it.
+set -euo pipefail
+build=$1 src=$2 work=$3
+rm -rf "$work"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$work/build" >/dev/null
+"$work/build/consumer"

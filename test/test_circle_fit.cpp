@@ -1,0 +1,146 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/math.h"
+
+using namespace scanfeat;
+
+namespace {
+struct Readings {
+  std::vector<double> x, y, r, phi;
+};
+// Laser readings of the near side of a circle seen from the origin.
+Readings arc(double xc, double yc, double rho, double step, double sr, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Readings o;
+  const double dist = std::hypot(xc, yc), half = std::asin(rho / dist) * 0.98, mid = std::atan2(yc, xc);
+  for (double ph = mid - half; ph <= mid + half; ph += step) {
+    const Eigen::Vector2d u(std::cos(ph), std::sin(ph)), w(-xc, -yc);
+    const double b = u.dot(w), c = w.squaredNorm() - rho * rho;
+    const double r = -b - std::sqrt(b * b - c) + sr * g(rng);
+    o.r.push_back(r);
+    o.phi.push_back(ph);
+    o.x.push_back(r * std::cos(ph));
+    o.y.push_back(r * std::sin(ph));
+  }
+  return o;
+}
+CircleFit fit(const Readings& a, const NoiseModel& n, const CircleFitOptions& o = {}) {
+  return fitCircleLM(a.x.data(), a.y.data(), a.r.data(), a.phi.data(), static_cast<int>(a.x.size()), n, o);
+}
+}  // namespace
+
+TEST(CircleFit, ThreePointCircle) {
+  double xc, yc, rho;
+  ASSERT_TRUE(circleThroughThreePoints({1, 0}, {0, 1}, {-1, 0}, xc, yc, rho));
+  EXPECT_NEAR(xc, 0, 1e-12);
+  EXPECT_NEAR(yc, 0, 1e-12);
+  EXPECT_NEAR(rho, 1, 1e-12);
+  // x2 = x1 (a = 0 in eq. 12) still works.
+  ASSERT_TRUE(circleThroughThreePoints({1, 0}, {1, 2}, {0, 1}, xc, yc, rho));
+  EXPECT_NEAR(xc, 1, 1e-12);
+  EXPECT_NEAR(yc, 1, 1e-12);
+  EXPECT_FALSE(circleThroughThreePoints({0, 0}, {1, 1}, {2, 2}, xc, yc, rho));
+}
+
+TEST(CircleFit, ExactRecoveryOnArcsAndFullCircles) {
+  std::mt19937 rng(1);
+  const Readings a = arc(2.5, 0.4, 0.3, deg2rad(0.5), 0, rng);
+  const CircleFit f = fit(a, NoiseModel());
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  EXPECT_NEAR(f.xc, 2.5, 1e-9);
+  EXPECT_NEAR(f.yc, 0.4, 1e-9);
+  EXPECT_NEAR(f.rho, 0.3, 1e-9);
+  // Full circle and a 30 deg arc, from points.
+  for (double span : {360.0, 30.0}) {
+    std::vector<double> x, y, r, phi;
+    for (int i = 0; i < 40; ++i) {
+      const double t = deg2rad(span) * i / (span == 360.0 ? 40 : 39);
+      x.push_back(1 + 0.5 * std::cos(t));
+      y.push_back(-2 + 0.5 * std::sin(t));
+      r.push_back(std::hypot(x.back(), y.back()));
+      phi.push_back(std::atan2(y.back(), x.back()));
+    }
+    const CircleFit g = fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 40, NoiseModel());
+    ASSERT_TRUE(g.status.ok()) << span;
+    EXPECT_NEAR(g.xc, 1, 1e-9);
+    EXPECT_NEAR(g.yc, -2, 1e-9);
+    EXPECT_NEAR(g.rho, 0.5, 1e-9);
+  }
+}
+
+TEST(CircleFit, GanderSixPointExample) {
+  // Gander, Golub & Strebel (1994): geometric fit centre (4.7398, 2.9835), radius 4.7142.
+  std::vector<double> x = {1, 2, 5, 7, 9, 3}, y = {7, 6, 8, 7, 5, 7}, r, phi;
+  for (int i = 0; i < 6; ++i) {
+    r.push_back(std::hypot(x[i], y[i]));
+    phi.push_back(std::atan2(y[i], x[i]));
+  }
+  const CircleFit f = fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 6, NoiseModel());
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  EXPECT_NEAR(f.xc, 4.7398, 1e-4);
+  EXPECT_NEAR(f.yc, 2.9835, 1e-4);
+  EXPECT_NEAR(f.rho, 4.7142, 1e-4);
+}
+
+TEST(CircleFit, DegenerateInputHasAStatus) {
+  std::vector<double> x = {0, 1, 2, 3}, y = {0, 1, 2, 3}, r = {0, 1, 2, 3}, phi(4, 0.78);
+  EXPECT_FALSE(fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 4, NoiseModel()).status.ok());
+  EXPECT_EQ(fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 2, NoiseModel()).status.code,
+            StatusCode::too_few_points);
+}
+
+TEST(CircleFit, AlgebraicMomentsFitIsExactWithoutNoise) {
+  std::mt19937 rng(2);
+  const Readings a = arc(3.0, -1.0, 0.4, deg2rad(0.5), 0, rng);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, szx = 0, szy = 0, szz = 0;
+  for (std::size_t i = 0; i < a.x.size(); ++i) {
+    const double z = a.x[i] * a.x[i] + a.y[i] * a.y[i];
+    sx += a.x[i], sy += a.y[i], sxx += a.x[i] * a.x[i], sxy += a.x[i] * a.y[i], syy += a.y[i] * a.y[i];
+    sz += z, szx += z * a.x[i], szy += z * a.y[i], szz += z * z;
+  }
+  double xc, yc, rho, rss;
+  ASSERT_TRUE(circleFromMoments(a.x.size(), sx, sy, sxx, sxy, syy, sz, szx, szy, szz, xc, yc, rho, rss));
+  EXPECT_NEAR(xc, 3.0, 1e-6);
+  EXPECT_NEAR(yc, -1.0, 1e-6);
+  EXPECT_NEAR(rho, 0.4, 1e-6);
+  EXPECT_NEAR(rss, 0.0, 1e-9);
+}
+
+TEST(CircleFit, MonteCarloNeesIsCalibratedAndUnbiased) {
+  std::mt19937 rng(5);
+  NoiseModel n;
+  n.sigma_range = 0.01;
+  double nees = 0, bias_r = 0;
+  const int trials = 1000;
+  for (int t = 0; t < trials; ++t) {
+    const Readings a = arc(2.5, 0.4, 0.3, deg2rad(0.5), n.sigma_range, rng);
+    const CircleFit f = fit(a, n);
+    ASSERT_TRUE(f.status.ok());
+    const Eigen::Vector3d e(f.xc - 2.5, f.yc - 0.4, f.rho - 0.3);
+    nees += e.dot(f.cov.inverse() * e) / 3;
+    bias_r += e[2];
+  }
+  nees /= trials;
+  EXPECT_GT(nees, 0.85);
+  EXPECT_LT(nees, 1.2);
+  EXPECT_LT(std::fabs(bias_r / trials), 2e-3);
+}
+
+TEST(CircleFit, ThreePointCovarianceOption) {
+  std::mt19937 rng(6);
+  const Readings a = arc(2.5, 0.4, 0.3, deg2rad(0.5), 0.0, rng);
+  CircleFitOptions o;
+  o.covariance = CircleFitOptions::Covariance::three_point;
+  const CircleFit f3 = fit(a, NoiseModel(), o);
+  const CircleFit fp = fit(a, NoiseModel());
+  ASSERT_TRUE(f3.status.ok());
+  // Three points carry far less information than the whole arc.
+  EXPECT_GT(f3.cov.trace(), fp.cov.trace());
+  o.residual = CircleFitOptions::Residual::algebraic;
+  const CircleFit fa = fit(a, NoiseModel(), o);
+  EXPECT_NEAR(fa.rho, 0.3, 1e-9);  // exact data: both residuals have the same minimum
+}

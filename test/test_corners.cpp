@@ -1,0 +1,78 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/landmarks/corners.h"
+#include "scanfeat/math.h"
+
+using namespace scanfeat;
+
+namespace {
+LineSegment line(double theta, double d, Eigen::Vector2d p0, Eigen::Vector2d p1) {
+  LineSegment l;
+  l.theta = theta;
+  l.d = d;
+  l.p0 = p0;
+  l.p1 = p1;
+  l.cov << 1e-4, 2e-5, 2e-5, 4e-4;
+  return l;
+}
+}  // namespace
+
+TEST(Corners, IntersectionAndJacobianMatchFiniteDifferences) {
+  Eigen::Vector2d p;
+  Eigen::Matrix<double, 2, 4> J;
+  const double t1 = 0.3, d1 = 2.0, t2 = 1.7, d2 = 1.5;
+  ASSERT_TRUE(intersectLines(t1, d1, t2, d2, p, &J));
+  EXPECT_NEAR(p.x() * std::cos(t1) + p.y() * std::sin(t1), d1, 1e-12);
+  EXPECT_NEAR(p.x() * std::cos(t2) + p.y() * std::sin(t2), d2, 1e-12);
+  const double h = 1e-7;
+  double v[4] = {t1, d1, t2, d2};
+  for (int k = 0; k < 4; ++k) {
+    double a[4], b[4];
+    std::copy(v, v + 4, a);
+    std::copy(v, v + 4, b);
+    a[k] += h;
+    b[k] -= h;
+    Eigen::Vector2d pa, pb;
+    intersectLines(a[0], a[1], a[2], a[3], pa, nullptr);
+    intersectLines(b[0], b[1], b[2], b[3], pb, nullptr);
+    EXPECT_TRUE(((pa - pb) / (2 * h)).isApprox(J.col(k), 1e-6)) << k;
+  }
+  EXPECT_FALSE(intersectLines(0.2, 1, 0.2, 2, p));
+}
+
+TEST(Corners, RealCornerPositionOrientationAndCovariance) {
+  // Walls x = 3 (theta 0) and y = 1 (theta 90 deg) meeting at (3, 1); segments extend
+  // towards -y and -x from the corner, so the bisector points to (-1, -1).
+  const LineSegment a = line(0.0, 3.0, {3, -2}, {3, 0.9});
+  const LineSegment b = line(kPi / 2, 1.0, {2.9, 1}, {0.5, 1});
+  Corner c;
+  ASSERT_TRUE(cornerFromLines(a, b, CornerType::real, c));
+  EXPECT_NEAR(c.x, 3.0, 1e-12);
+  EXPECT_NEAR(c.y, 1.0, 1e-12);
+  EXPECT_NEAR(c.alpha, std::atan2(-1, -1), 1e-12);
+  // Orientation variance = (var theta_a + var theta_b) / 4; position from the Jacobian.
+  EXPECT_NEAR(c.cov(2, 2), (a.cov(0, 0) + b.cov(0, 0)) / 4, 1e-15);
+  Eigen::Vector2d p;
+  Eigen::Matrix<double, 2, 4> J;
+  intersectLines(a.theta, a.d, b.theta, b.d, p, &J);
+  Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
+  C.topLeftCorner<2, 2>() = a.cov;
+  C.bottomRightCorner<2, 2>() = b.cov;
+  EXPECT_TRUE((c.cov.topLeftCorner<2, 2>().isApprox(J * C * J.transpose(), 1e-12)));
+  EXPECT_TRUE(c.cov.isApprox(c.cov.transpose(), 1e-15));
+}
+
+TEST(Corners, EdgeCovarianceIsEquation15) {
+  NoiseModel n;
+  n.sigma_range = 0.02;
+  n.sigma_bearing = 0.01;
+  const LineSegment l = line(0.2, 2, {0, 0}, {1, 1});
+  const Edge e = edgeAtReading(2.0, 0.5, l, n);
+  EXPECT_NEAR(e.x, 2 * std::cos(0.5), 1e-12);
+  EXPECT_NEAR(e.alpha, 0.2, 1e-15);
+  EXPECT_TRUE((e.cov.topLeftCorner<2, 2>().isApprox(n.pointCovariance(2.0, 0.5))));
+  EXPECT_EQ(e.cov(0, 2), 0.0);
+  EXPECT_EQ(e.cov(2, 2), l.cov(0, 0));
+}

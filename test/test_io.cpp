@@ -1,0 +1,144 @@
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/io/config.h"
+#include "scanfeat/io/json.h"
+#include "scanfeat/io/pcd.h"
+#include "scanfeat/math.h"
+
+using namespace scanfeat;
+namespace fs = std::filesystem;
+
+namespace {
+std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("scanfeat_test_" + name)).string(); }
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+}  // namespace
+
+TEST(Pcd, RoundTripKeepsNoReturnsAndBearings) {
+  pcl::PointCloud<PointLaser> c;
+  for (int i = 0; i < 5; ++i) {
+    PointLaser p;
+    p.bearing = 0.1f * i;
+    p.range = 2.f;
+    p.x = 2 * std::cos(p.bearing);
+    p.y = 2 * std::sin(p.bearing);
+    p.z = 0;
+    p.intensity = 7;
+    c.push_back(p);
+  }
+  c[2].x = c[2].y = c[2].z = c[2].range = std::numeric_limits<float>::quiet_NaN();
+  for (bool binary : {true, false}) {
+    const std::string f = tmp(binary ? "rt_bin.pcd" : "rt_ascii.pcd");
+    ASSERT_TRUE(io::writeScanPcd(f, c, binary).ok());
+    pcl::PointCloud<PointLaser> d;
+    ASSERT_TRUE(io::readScanPcd(f, d).ok());
+    ASSERT_EQ(d.size(), 5u);
+    EXPECT_TRUE(std::isnan(d[2].x));
+    EXPECT_FLOAT_EQ(d[2].bearing, 0.2f);
+    EXPECT_FLOAT_EQ(d[4].x, c[4].x);
+    EXPECT_FLOAT_EQ(d[4].intensity, 7.f);
+  }
+}
+
+TEST(Pcd, ReadsAnyCloudWithXY) {
+  const std::string f = tmp("xy.pcd");
+  write(f, "VERSION 0.7\nFIELDS x y\nSIZE 8 8\nTYPE F F\nCOUNT 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 0\n1 0.1\nnan nan\n");
+  pcl::PointCloud<PointLaser> d;
+  ASSERT_TRUE(io::readScanPcd(f, d).ok());
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_NEAR(d[1].range, std::hypot(1.0, 0.1), 1e-6);
+  EXPECT_TRUE(std::isnan(d[1].bearing));  // estimated later from x, y
+}
+
+TEST(Pcd, BadFilesGiveReasons) {
+  pcl::PointCloud<PointLaser> d;
+  EXPECT_NE(io::readScanPcd(tmp("does_not_exist.pcd"), d).message.find("cannot open"), std::string::npos);
+  const std::string a = tmp("not_pcd.pcd");
+  write(a, "hello world\n");
+  EXPECT_NE(io::readScanPcd(a, d).message.find("not a PCD"), std::string::npos);
+  const std::string b = tmp("no_xy.pcd");
+  write(b, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  EXPECT_NE(io::readScanPcd(b, d).message.find("no x and y"), std::string::npos);
+  const std::string c = tmp("trunc.pcd");
+  write(c, "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n1234");
+  EXPECT_NE(io::readScanPcd(c, d).message.find("truncated"), std::string::npos);
+  const std::string h = tmp("huge.pcd");
+  write(h, "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000000000000\nHEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2\n");
+  EXPECT_FALSE(io::readScanPcd(h, d).ok());
+}
+
+TEST(Json, RoundTrip) {
+  Landmarks lm;
+  LineSegment l;
+  l.theta = 0.5;
+  l.d = 2;
+  l.cov << 1, 2, 2, 5;
+  l.p0 << 1, 2;
+  l.p1 << 3, 4;
+  l.first = 3;
+  l.last = 40;
+  lm.lines.push_back(l);
+  CircleSegment c;
+  c.xc = 1;
+  c.rho = 0.3;
+  c.cov = Eigen::Matrix3d::Identity();
+  lm.circles.push_back(c);
+  Corner k;
+  k.type = CornerType::virtual_corner;
+  k.x = 4;
+  lm.corners.push_back(k);
+  Edge e;
+  e.index = 17;
+  lm.edges.push_back(e);
+  io::ScanRecord rec;
+  rec.source = "a.pcd";
+  rec.scan = 2;
+  rec.beams = 361;
+  const std::string line = io::toJsonLine(rec, lm);
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+  EXPECT_NE(line.find("\"stamp\":null"), std::string::npos);
+  io::ScanRecord r2;
+  Landmarks l2;
+  ASSERT_TRUE(io::fromJsonLine(line, r2, l2).ok());
+  EXPECT_EQ(r2.source, "a.pcd");
+  EXPECT_EQ(r2.scan, 2);
+  ASSERT_EQ(l2.lines.size(), 1u);
+  EXPECT_EQ(l2.lines[0].cov(1, 1), 5);
+  EXPECT_EQ(l2.lines[0].last, 40);
+  EXPECT_EQ(l2.corners[0].type, CornerType::virtual_corner);
+  EXPECT_EQ(l2.edges[0].index, 17);
+  EXPECT_FALSE(io::fromJsonLine("{\"lines\": [{\"theta\": 1}]}", r2, l2).ok());
+  EXPECT_FALSE(io::fromJsonLine("not json", r2, l2).ok());
+}
+
+TEST(Config, YamlOverlaysAndValidatesByKey) {
+  LandmarkParams p;
+  ASSERT_TRUE(io::parseParamsYaml("noise:\n  sigma_range: 0.02\nbreakpoints:\n  lambda_deg: 12\n", p).ok());
+  EXPECT_DOUBLE_EQ(p.noise.sigma_range, 0.02);
+  EXPECT_NEAR(p.breakpoints.lambda, deg2rad(12), 1e-12);
+  EXPECT_EQ(p.lines.min_points, 6);  // untouched defaults stay
+  Status s = io::parseParamsYaml("lines:\n  min_pts: 3\n", p);
+  EXPECT_NE(s.message.find("lines.min_pts"), std::string::npos);
+  s = io::parseParamsYaml("foo: {a: 1}\n", p);
+  EXPECT_NE(s.message.find("unknown configuration section 'foo'"), std::string::npos);
+  s = io::parseParamsYaml("lines:\n  min_points: many\n", p);
+  EXPECT_NE(s.message.find("lines.min_points"), std::string::npos);
+  s = io::parseParamsYaml("noise:\n  sigma_range: -1\n", p);
+  EXPECT_NE(s.message.find("noise.sigma_range"), std::string::npos);
+  EXPECT_DOUBLE_EQ(p.noise.sigma_range, 0.02);  // a failed load leaves the parameters alone
+  s = io::parseParamsYaml("noise: [1, 2\n", p);
+  EXPECT_NE(s.message.find("YAML"), std::string::npos);
+  // Every key printed by paramsToYaml parses back to the same values.
+  LandmarkParams q;
+  q.curvature.k_max = 12;
+  q.corners.virtual_corners = false;
+  LandmarkParams r;
+  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(q), r).ok());
+  EXPECT_EQ(r.curvature.k_max, 12);
+  EXPECT_FALSE(r.corners.virtual_corners);
+  EXPECT_NEAR(r.corners.min_angle, q.corners.min_angle, 1e-9);
+}

@@ -1,0 +1,254 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <pcl/point_types.h>
+
+#include "scanfeat/evaluation/evaluator.h"
+#include "scanfeat/landmarks/landmark_extractor.h"
+#include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/math.h"
+#include "test_helpers.h"
+
+using namespace scanfeat;
+using scanfeat::testing::simulate;
+using scanfeat::testing::toScan;
+
+namespace {
+Landmarks extract(const sim::SimulatedScan& s, LandmarkPipeline& p) {
+  const Scan scan = toScan(s);
+  Landmarks lm;
+  EXPECT_TRUE(p.run(scan, lm).ok());
+  return lm;
+}
+// Nearest detection to a reference, by a distance function.
+template <typename T, typename F>
+const T* nearest(const std::vector<T>& v, F dist, double tol) {
+  const T* best = nullptr;
+  double bd = tol;
+  for (const T& x : v)
+    if (dist(x) < bd) {
+      bd = dist(x);
+      best = &x;
+    }
+  return best;
+}
+}  // namespace
+
+TEST(LandmarkPipeline, NoiseFreeWallIsRecoveredExactly) {
+  LandmarkPipeline p;
+  const auto s = simulate(sim::wallScene(), 0.0, 1);
+  const Landmarks lm = extract(s, p);
+  ASSERT_EQ(lm.lines.size(), 1u);
+  const LineSegment& g = s.truth.visible.lines.at(0);
+  EXPECT_NEAR(wrapAngle(lm.lines[0].theta - g.theta), 0, 1e-9);
+  EXPECT_NEAR(lm.lines[0].d, g.d, 1e-9);
+  EXPECT_EQ(lm.lines[0].first, g.first);
+  EXPECT_EQ(lm.lines[0].last, g.last);
+  EXPECT_TRUE(lm.circles.empty());
+  EXPECT_TRUE(lm.corners.empty());
+  // Both wall ends are next to no-return beams, inside the field of view: two edges.
+  EXPECT_EQ(lm.edges.size(), 2u);
+}
+
+TEST(LandmarkPipeline, NoiseFreeCornerCircleAndVirtualCorner) {
+  LandmarkPipeline p;
+  {
+    const auto s = simulate(sim::cornerScene(), 0.0, 1);
+    const Landmarks lm = extract(s, p);
+    ASSERT_EQ(lm.lines.size(), 2u);
+    ASSERT_EQ(lm.corners.size(), 1u);
+    EXPECT_EQ(lm.corners[0].type, CornerType::real);
+    EXPECT_NEAR(lm.corners[0].x, 3.0, 1e-6);
+    EXPECT_NEAR(lm.corners[0].y, 1.0, 1e-6);
+    EXPECT_NEAR(lm.corners[0].alpha, s.truth.visible.corners.at(0).alpha, 1e-6);
+  }
+  {
+    const auto s = simulate(sim::circleScene(), 0.0, 1);
+    const Landmarks lm = extract(s, p);
+    ASSERT_EQ(lm.circles.size(), 1u);
+    EXPECT_NEAR(lm.circles[0].xc, 2.5, 1e-6);
+    EXPECT_NEAR(lm.circles[0].yc, 0.4, 1e-6);
+    EXPECT_NEAR(lm.circles[0].rho, 0.3, 1e-6);
+    EXPECT_TRUE(lm.lines.empty());
+  }
+  {
+    const auto s = simulate(sim::virtualCornerScene(), 0.0, 1);
+    const Landmarks lm = extract(s, p);
+    ASSERT_EQ(lm.lines.size(), 2u);
+    ASSERT_EQ(lm.corners.size(), 1u);
+    EXPECT_EQ(lm.corners[0].type, CornerType::virtual_corner);
+    // Line x = 3 meets the line through (2.6, 1.0) and (0.5, 2.4).
+    const double y = 1.0 + (2.4 - 1.0) / (0.5 - 2.6) * (3.0 - 2.6);
+    EXPECT_NEAR(lm.corners[0].x, 3.0, 1e-6);
+    EXPECT_NEAR(lm.corners[0].y, y, 1e-6);
+  }
+  {
+    // A near wall x = 2 (|y| <= 0.5) in front of a far wall x = 4 (|y| <= 3): the near wall's
+    // ends are edges; the far wall's readings next to them are occluded, not edges (its own
+    // ends, next to no-return beams, are).
+    sim::Scene scene;
+    scene.polylines.push_back({{Eigen::Vector2d(2, -0.5), Eigen::Vector2d(2, 0.5)}, false});
+    scene.polylines.push_back({{Eigen::Vector2d(4, -3), Eigen::Vector2d(4, 3)}, false});
+    scene.trajectory.push_back({});
+    const auto s = simulate(scene, 0.0, 1);
+    const Landmarks lm = extract(s, p);
+    ASSERT_EQ(lm.lines.size(), 3u);
+    int near = 0;
+    for (const Edge& e : lm.edges) {
+      if (e.x > 3.0) EXPECT_GT(std::fabs(e.y), 2.9) << "edge on the occluded far wall at " << e.y;
+      near += std::fabs(e.x - 2.0) < 0.01 && std::fabs(std::fabs(e.y) - 0.5) < 0.02;
+    }
+    EXPECT_EQ(near, 2);
+  }
+}
+
+// Mean NEES / dof of one landmark over Monte Carlo runs of the whole pipeline.
+struct NeesCase {
+  const char* name;
+  sim::Scene (*scene)();
+  int dof;
+};
+
+class PipelineMonteCarlo : public ::testing::TestWithParam<NeesCase> {};
+
+TEST_P(PipelineMonteCarlo, MeanNeesPerDofIsCalibrated) {
+  const NeesCase c = GetParam();
+  const sim::Scene scene = c.scene();
+  sim::SensorModel sensor;
+  sensor.sigma_range = 0.01;
+  sim::Simulator simulator(scene, sensor, 12345);
+  LandmarkPipeline p;
+  double nees = 0, bias = 0;
+  int samples = 0;
+  const int trials = 1000;
+  for (int t = 0; t < trials; ++t) {
+    const auto s = simulator.scan(scene.trajectory.front());
+    const Landmarks lm = extract(s, p);
+    Eigen::VectorXd e;
+    Eigen::MatrixXd C;
+    if (std::string(c.name) == "wall") {
+      const auto& g = s.truth.visible.lines.at(0);
+      ASSERT_EQ(lm.lines.size(), 1u);
+      e = Eigen::Vector2d(wrapAngle(lm.lines[0].theta - g.theta), lm.lines[0].d - g.d);
+      C = lm.lines[0].cov;
+      bias += e[1];
+    } else if (std::string(c.name) == "circle") {
+      ASSERT_EQ(lm.circles.size(), 1u);
+      const auto& g = s.truth.visible.circles.at(0);
+      e = Eigen::Vector3d(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc, lm.circles[0].rho - g.rho);
+      C = lm.circles[0].cov;
+      bias += e[2];
+    } else {
+      const auto& g = s.truth.visible.corners.at(0);
+      const Corner* d = nearest(lm.corners, [&](const Corner& x) { return std::hypot(x.x - g.x, x.y - g.y); }, 0.1);
+      ASSERT_NE(d, nullptr);
+      ASSERT_EQ(d->type, g.type);
+      e = Eigen::Vector3d(d->x - g.x, d->y - g.y, wrapAngle(d->alpha - g.alpha));
+      C = d->cov;
+      bias += e[0];
+    }
+    nees += e.dot(C.ldlt().solve(e)) / c.dof;
+    ++samples;
+  }
+  nees /= samples;
+  RecordProperty("mean_nees_per_dof", std::to_string(nees));
+  std::cout << c.name << ": mean NEES/dof over " << samples << " scans = " << nees << "\n";
+  EXPECT_GE(nees, 0.8);
+  EXPECT_LE(nees, 1.25);
+  EXPECT_LT(std::fabs(bias / samples), 2e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Landmarks, PipelineMonteCarlo,
+                         ::testing::Values(NeesCase{"wall", sim::wallScene, 2}, NeesCase{"circle", sim::circleScene, 3},
+                                           NeesCase{"corner", sim::cornerScene, 3},
+                                           NeesCase{"virtual", sim::virtualCornerScene, 3}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(LandmarkPipeline, SimulatedScenesMeetTheRobustnessTargets) {
+  // sigma_r = 1 cm, fixed seed, the targets on the landmarks observable within tolerance.
+  for (const sim::Scene& scene : {sim::laboratoryScene(), sim::corridorScene()}) {
+    sim::SensorModel sensor;
+    sim::Simulator simulator(scene, sensor, 1);
+    LandmarkPipeline p;
+    eval::Evaluation ev;
+    for (const auto& pose : scene.trajectory) {
+      const auto s = simulator.scan(pose);
+      ev.add(s.truth, extract(s, p));
+    }
+    SCOPED_TRACE(scene.name + "\n" + ev.table());
+    EXPECT_GE(ev.observableRobustness(eval::kLine), 0.98);
+    EXPECT_GE(ev.observableRobustness(eval::kCircle), 0.90);
+    EXPECT_GE(ev.observableRobustness(eval::kRealCorner), 0.95);
+    EXPECT_GE(ev.observableRobustness(eval::kVirtualCorner), 0.98);
+    EXPECT_GE(ev.observableRobustness(eval::kEdge), 0.98);
+    for (int t = 0; t < eval::kTypes; ++t) {
+      EXPECT_LE(ev.falsePositiveShare(t), 0.05) << eval::typeName(t);
+      EXPECT_LE(ev.perScan(ev.stats(t).multiple), 0.02) << eval::typeName(t);
+    }
+  }
+}
+
+TEST(LandmarkPipeline, TooFewReadingsIsAnError) {
+  Scan s;
+  ASSERT_TRUE(scanFromRanges({1.0, 1.0, 1.0, 1.0}, 0.0, 0.01, s).ok());
+  LandmarkPipeline p;
+  Landmarks lm;
+  const Status st = p.run(s, lm);
+  EXPECT_EQ(st.code, StatusCode::invalid_input);
+  EXPECT_NE(st.message.find("too few valid readings"), std::string::npos);
+}
+
+TEST(LandmarkPipeline, InvalidParametersAreRejectedByName) {
+  LandmarkPipeline p;
+  LandmarkParams bad;
+  bad.lines.min_points = 1;
+  EXPECT_NE(p.setParams(bad).message.find("lines.min_points"), std::string::npos);
+  bad = LandmarkParams();
+  bad.corners.min_angle = deg2rad(160);
+  EXPECT_NE(p.setParams(bad).message.find("corners.min_angle"), std::string::npos);
+  bad = LandmarkParams();
+  bad.circles.max_radius = 0.01;
+  EXPECT_NE(p.setParams(bad).message.find("circles.max_radius"), std::string::npos);
+  // A lambda below the scan's angular step is caught when the scan is processed.
+  bad = LandmarkParams();
+  bad.breakpoints.lambda = deg2rad(0.5);
+  ASSERT_TRUE(p.setParams(bad).ok());
+  const auto s = simulate(sim::wallScene(), 0.0, 1);
+  Landmarks lm;
+  EXPECT_NE(p.run(toScan(s), lm).message.find("breakpoints.lambda"), std::string::npos);
+}
+
+template <typename PointT>
+class ExtractorTypes : public ::testing::Test {};
+using PointTypes = ::testing::Types<pcl::PointXYZ, pcl::PointXYZI, scanfeat::PointLaser>;
+TYPED_TEST_SUITE(ExtractorTypes, PointTypes);
+
+TYPED_TEST(ExtractorTypes, SameLandmarksFromEveryPointType) {
+  const auto s = simulate(sim::cornerScene(), 0.005, 3);
+  typename pcl::PointCloud<TypeParam>::Ptr cloud(new pcl::PointCloud<TypeParam>);
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    TypeParam p;
+    const double ph = s.angle_min + s.angle_increment * i, r = s.ranges[i];
+    p.x = static_cast<float>(r * std::cos(ph));
+    p.y = static_cast<float>(r * std::sin(ph));
+    p.z = 0;
+    if constexpr (std::is_same_v<TypeParam, PointLaser>) {
+      p.range = static_cast<float>(r);
+      p.bearing = static_cast<float>(ph);
+    }
+    cloud->push_back(p);
+  }
+  LandmarkExtractor<TypeParam> ex;
+  ex.setInputCloud(cloud);
+  Landmarks lm;
+  ASSERT_TRUE(ex.extract(lm)) << ex.lastStatus().message;
+  ASSERT_EQ(lm.corners.size(), 1u);
+  EXPECT_NEAR(lm.corners[0].x, 3.0, 0.02);
+  EXPECT_NEAR(lm.corners[0].y, 1.0, 0.02);
+  // Restricting the beams with indices removes the corner.
+  pcl::IndicesPtr idx(new pcl::Indices);
+  for (int i = 0; i < 150; ++i) idx->push_back(i);
+  ex.setIndices(idx);
+  ASSERT_TRUE(ex.extract(lm));
+  EXPECT_TRUE(lm.corners.empty());
+}

@@ -1,0 +1,76 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/math.h"
+#include "scanfeat/simulation/scenes.h"
+#include "scanfeat/simulation/simulator.h"
+
+using namespace scanfeat;
+using namespace scanfeat::sim;
+
+TEST(Simulator, RayCastHitsTheNearestSurface) {
+  Scene s;
+  s.polylines.push_back({{Eigen::Vector2d(2, -1), Eigen::Vector2d(2, 1)}, false});
+  s.circles.push_back({Eigen::Vector2d(1, 0), 0.2});
+  RayHit h = castRay(s, {0, 0}, 0.0, 8.0);
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.range, 0.8, 1e-12);
+  EXPECT_EQ(h.primitive, 1);  // the circle comes after the single segment
+  h = castRay(s, {0, 0}, deg2rad(20), 8.0);
+  EXPECT_NEAR(h.range, 2 / std::cos(deg2rad(20)), 1e-12);
+  EXPECT_FALSE(castRay(s, {0, 0}, kPi, 8.0).hit);
+}
+
+TEST(Simulator, GroundTruthOfASingleWall) {
+  SensorModel sensor;
+  sensor.sigma_range = 0;
+  Simulator sim(wallScene(), sensor, 1);
+  const SimulatedScan s = sim.scan({});
+  ASSERT_EQ(s.ranges.size(), 361u);
+  ASSERT_EQ(s.truth.visible.lines.size(), 1u);
+  const LineSegment& l = s.truth.visible.lines[0];
+  // Both ends of the wall, (2, -1.5) and (2.6, 2), satisfy the normal form; d >= 0.
+  EXPECT_NEAR(2.0 * std::cos(l.theta) - 1.5 * std::sin(l.theta), l.d, 1e-9);
+  EXPECT_NEAR(2.6 * std::cos(l.theta) + 2.0 * std::sin(l.theta), l.d, 1e-9);
+  EXPECT_GT(l.d, 0.0);
+  for (int i = l.first; i <= l.last; ++i) EXPECT_TRUE(std::isfinite(s.ranges[i]));
+  EXPECT_EQ(s.truth.visible.edges.size(), 2u);
+  EXPECT_GT(l.cov(0, 0), 0.0);  // predicted covariance for sigma 0 uses a floor, not zero
+}
+
+TEST(Simulator, DropoutsAndMixedPixels) {
+  SensorModel sensor;
+  sensor.dropout_probability = 1.0;
+  Simulator drop(laboratoryScene(), sensor, 1);
+  const SimulatedScan s = drop.scan(laboratoryScene().trajectory[0]);
+  for (double r : s.ranges) EXPECT_TRUE(std::isnan(r));
+  EXPECT_TRUE(s.truth.visible.lines.empty());
+  sensor.dropout_probability = 0;
+  sensor.sigma_range = 0;
+  sensor.mixed_pixel_probability = 1.0;
+  Simulator mix(virtualCornerScene(), sensor, 1);
+  const SimulatedScan m = mix.scan({});
+  SensorModel clean;
+  clean.sigma_range = 0;
+  const SimulatedScan c = Simulator(virtualCornerScene(), clean, 1).scan({});
+  int changed = 0;
+  for (std::size_t i = 0; i < m.ranges.size(); ++i)
+    if (std::isfinite(c.ranges[i]) && std::fabs(m.ranges[i] - c.ranges[i]) > 1e-9) {
+      ++changed;
+      EXPECT_GT(m.ranges[i], c.ranges[i]);  // between the near surface and what is behind it
+    }
+  EXPECT_GE(changed, 2);
+}
+
+TEST(Simulator, ScenesHaveFiftyPoseTrajectories) {
+  for (const auto& name : sceneNames()) {
+    Scene s;
+    ASSERT_TRUE(sceneByName(name, s)) << name;
+    EXPECT_FALSE(s.trajectory.empty());
+  }
+  EXPECT_EQ(laboratoryScene().trajectory.size(), 50u);
+  EXPECT_EQ(corridorScene().trajectory.size(), 50u);
+  Scene s;
+  EXPECT_FALSE(sceneByName("moon", s));
+}
