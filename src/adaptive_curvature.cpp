@@ -39,31 +39,33 @@ void computeAdaptiveCurvature(const Scan& scan, const std::vector<Cluster>& clus
   const double* y = scan.y.data();
   double* arc = out.arc.data();
   if (m > 0) arc[0] = 0.0;
-  for (int k = 1; k < m; ++k) arc[k] = arc[k - 1] + std::hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+  for (int k = 1; k < m; ++k) {
+    const double dx = x[k] - x[k - 1], dy = y[k] - y[k - 1];
+    arc[k] = arc[k - 1] + std::sqrt(dx * dx + dy * dy);
+  }
   const double uk = params.u_k;
+  // Excess of path length over chord between readings a < b; the window grows while it stays
+  // below U_k. It never decreases when a window grows and a sub-path's excess is never larger
+  // (triangle inequality), so the window ends i + kf[i] and starts i - kb[i] never move
+  // backwards: two pointers give the exact windows of the definition in O(1) per reading.
+  auto exceeds = [&](int a, int b) {
+    const double excess = arc[b] - arc[a] - uk;
+    if (!(excess > 0)) return false;
+    const double dx = x[b] - x[a], dy = y[b] - y[a];
+    return dx * dx + dy * dy <= excess * excess;  // chord + U_k <= arc
+  };
   for (const Cluster& c : clusters) {
+    int end = c.first;    // last accepted window end
+    int start = c.first;  // first window start not yet known to fail
     for (int i = c.first; i <= c.last; ++i) {
-      // Forward window: grow while chord + U_k > arc (compared squared, no sqrt per step).
-      const int fmax = std::min(params.k_max, c.last - i);
-      int kf = std::min(params.k_min, c.last - i);
-      for (int k = kf + 1; k <= fmax; ++k) {
-        const double excess = arc[i + k] - arc[i] - uk;
-        if (excess > 0) {
-          const double dx = x[i + k] - x[i], dy = y[i + k] - y[i];
-          if (dx * dx + dy * dy <= excess * excess) break;
-        }
-        kf = k;
-      }
-      const int bmax = std::min(params.k_max, i - c.first);
-      int kb = std::min(params.k_min, i - c.first);
-      for (int k = kb + 1; k <= bmax; ++k) {
-        const double excess = arc[i] - arc[i - k] - uk;
-        if (excess > 0) {
-          const double dx = x[i - k] - x[i], dy = y[i - k] - y[i];
-          if (dx * dx + dy * dy <= excess * excess) break;
-        }
-        kb = k;
-      }
+      const int fmin = std::min(params.k_min, c.last - i), fmax = std::min(params.k_max, c.last - i);
+      end = std::max(end, i + fmin);
+      while (end + 1 <= i + fmax && !exceeds(i, end + 1)) ++end;
+      const int kf = std::max(end - i, fmin);
+      const int bmin = std::min(params.k_min, i - c.first), bmax = std::min(params.k_max, i - c.first);
+      start = std::max(start, i - bmax);
+      while (start < i - bmin && exceeds(start, i)) ++start;
+      const int kb = std::max(i - start, bmin);
       out.kf[i] = kf;
       out.kb[i] = kb;
       if (kf == 0 || kb == 0) continue;

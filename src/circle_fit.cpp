@@ -59,7 +59,7 @@ struct Residuals {
   static void eval(CircleFitOptions::Residual kind, double px, double py, const Eigen::Vector3d& u,
                    double& e, Eigen::Vector3d& J, Eigen::Vector2d& g) {
     const double dx = px - u[0], dy = py - u[1];
-    const double dist = std::hypot(dx, dy);
+    const double dist = std::sqrt(dx * dx + dy * dy);
     if (kind == CircleFitOptions::Residual::geometric) {
       e = dist - u[2];
       const double inv = dist > 0 ? 1.0 / dist : 0.0;
@@ -73,18 +73,6 @@ struct Residuals {
   }
 };
 
-double cost(CircleFitOptions::Residual kind, const double* x, const double* y, int n,
-            const Eigen::Vector3d& u) {
-  double s = 0;
-  Eigen::Vector3d J;
-  Eigen::Vector2d g;
-  for (int i = 0; i < n; ++i) {
-    double e;
-    Residuals::eval(kind, x[i], y[i], u, e, J, g);
-    s += e * e;
-  }
-  return s;
-}
 
 Eigen::Matrix3d threePointCovariance(const Eigen::Vector2d* p, const double* r, const double* phi,
                                      const NoiseModel& noise) {
@@ -118,8 +106,8 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   const int mid = n / 2;
   const Eigen::Vector2d p3[3] = {{x[0], y[0]}, {x[mid], y[mid]}, {x[n - 1], y[n - 1]}};
   Eigen::Vector3d u;
-  if (!circleThroughThreePoints(p3[0], p3[1], p3[2], u[0], u[1], u[2])) {
-    // The three points are collinear: start from the algebraic circle of all points.
+  if (options.initial == CircleFitOptions::Initial::algebraic ||
+      !circleThroughThreePoints(p3[0], p3[1], p3[2], u[0], u[1], u[2])) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, szx = 0, szy = 0, szz = 0, rss;
     for (int i = 0; i < n; ++i) {
       const double z = x[i] * x[i] + y[i] * y[i];
@@ -131,40 +119,52 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       return f;
     }
   }
-  // Levenberg-Marquardt with Marquardt's diagonal scaling.
+  // Levenberg-Marquardt with Marquardt's diagonal scaling. Each trial point costs one pass,
+  // which also gives the normal equations for the next step when the trial is accepted.
   const auto kind = options.residual;
-  double lambda = 1e-3;
-  double c = cost(kind, x, y, n, u);
-  bool converged = false;
-  int it = 0;
   Eigen::Vector3d Ji;
   Eigen::Vector2d gi;
-  for (; it < options.max_iterations && !converged; ++it) {
-    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  auto normal = [&](const Eigen::Vector3d& at, Eigen::Matrix3d& A, Eigen::Vector3d& b) {
+    A.setZero();
+    b.setZero();
+    double c = 0;
     for (int i = 0; i < n; ++i) {
       double e;
-      Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
+      Residuals::eval(kind, x[i], y[i], at, e, Ji, gi);
       A.noalias() += Ji * Ji.transpose();
       b.noalias() += Ji * e;
+      c += e * e;
     }
-    for (int tries = 0; tries < 20; ++tries) {
+    return c;
+  };
+  Eigen::Matrix3d A, An;
+  Eigen::Vector3d b, bn;
+  double lambda = 1e-3;
+  double c = normal(u, A, b);
+  bool converged = false;
+  int it = 0;
+  for (; it < options.max_iterations && !converged; ++it) {
+    bool accepted = false;
+    while (!accepted) {
       Eigen::Matrix3d Ad = A;
       Ad.diagonal() *= (1.0 + lambda);
       const Eigen::Vector3d h = Ad.ldlt().solve(-b);
       const Eigen::Vector3d un = u + h;
-      const double cn = cost(kind, x, y, n, un);
+      const double cn = normal(un, An, bn);
       if (std::isfinite(cn) && cn <= c) {
-        converged = h.norm() <= options.tolerance * (1.0 + u.norm()) || (c - cn) <= 1e-15 * c;
+        converged = h.norm() <= options.tolerance * (1.0 + u.norm()) || (c - cn) <= 1e-14 * c;
         u = un;
         c = cn;
+        A = An;
+        b = bn;
         lambda = std::max(lambda * 0.1, 1e-12);
-        break;
-      }
-      lambda *= 10.0;
-      if (lambda > 1e12) {
-        converged = true;  // no descent direction left: at a minimum to machine precision
-        break;
+        accepted = true;
+      } else {
+        lambda *= 10.0;
+        if (lambda > 1e12) {
+          converged = true;  // no descent direction left: at a minimum to machine precision
+          break;
+        }
       }
     }
   }
@@ -178,15 +178,17 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   f.rho = u[2];
   // RMS geometric residual and the first-order (sandwich) covariance of the unweighted fit:
   // du = -(J^T J)^-1 J^T de, de_i = g_i^T dp_i, so C = A^-1 (sum_i J_i var_i J_i^T) A^-1.
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero(), B = Eigen::Matrix3d::Zero();
+  A.setZero();
+  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
   double rss = 0;
   for (int i = 0; i < n; ++i) {
     double e;
     Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
-    const double var = gi.dot(noise.pointCovariance(r[i], phi[i]) * gi);
+    const double var = gi.dot(noise.pointCovarianceCS(r[i], x[i] / r[i], y[i] / r[i]) * gi);
     A.noalias() += Ji * Ji.transpose();
     B.noalias() += var * Ji * Ji.transpose();
-    const double geo = std::hypot(x[i] - u[0], y[i] - u[1]) - u[2];
+    const double gx = x[i] - u[0], gy = y[i] - u[1];
+    const double geo = std::sqrt(gx * gx + gy * gy) - u[2];
     rss += geo * geo;
   }
   f.rms = std::sqrt(rss / n);

@@ -4,6 +4,8 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -35,6 +37,27 @@ Key degrees(Ref ref) {
             std::ostringstream os;
             os << rad2deg(ref(const_cast<LandmarkParams&>(p)));
             return os.str();
+          }};
+}
+
+// An enumeration written as one of the given names.
+template <typename E, typename Ref>
+Key choice(Ref ref, std::vector<std::pair<std::string, E>> names) {
+  return {[ref, names](const YAML::Node& n, LandmarkParams& p) {
+            const std::string v = n.as<std::string>();
+            for (const auto& [name, e] : names)
+              if (name == v) {
+                ref(p) = e;
+                return;
+              }
+            std::string allowed;
+            for (const auto& kv : names) allowed += (allowed.empty() ? "" : ", ") + kv.first;
+            throw std::invalid_argument("must be one of: " + allowed);
+          },
+          [ref, names](const LandmarkParams& p) {
+            for (const auto& [name, e] : names)
+              if (ref(const_cast<LandmarkParams&>(p)) == e) return name;
+            return std::string("?");
           }};
 }
 
@@ -71,7 +94,16 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
        {{"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
-        {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })}}},
+        {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},
+        {"residual", choice<CircleFitOptions::Residual>([](P& p) -> CircleFitOptions::Residual& { return p.circles.fit.residual; },
+                                                        {{"geometric", CircleFitOptions::Residual::geometric},
+                                                         {"algebraic", CircleFitOptions::Residual::algebraic}})},
+        {"covariance", choice<CircleFitOptions::Covariance>([](P& p) -> CircleFitOptions::Covariance& { return p.circles.fit.covariance; },
+                                                            {{"propagated", CircleFitOptions::Covariance::propagated},
+                                                             {"three_point", CircleFitOptions::Covariance::three_point}})},
+        {"initial_guess", choice<CircleFitOptions::Initial>([](P& p) -> CircleFitOptions::Initial& { return p.circles.fit.initial; },
+                                                            {{"three_point", CircleFitOptions::Initial::three_point},
+                                                             {"algebraic", CircleFitOptions::Initial::algebraic}})}}},
       {"corners",
        {{"min_angle_deg", degrees([](P& p) -> double& { return p.corners.min_angle; })},
         {"max_angle_deg", degrees([](P& p) -> double& { return p.corners.max_angle; })},
@@ -115,6 +147,9 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
       } catch (const YAML::Exception&) {
         return Status::error(StatusCode::invalid_parameter,
                              "configuration key '" + name + "." + key + "' has a value of the wrong type");
+      } catch (const std::invalid_argument& e) {
+        return Status::error(StatusCode::invalid_parameter,
+                             "configuration key '" + name + "." + key + "' " + e.what());
       }
     }
   }

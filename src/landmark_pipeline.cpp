@@ -34,19 +34,16 @@ double LandmarkPipeline::chi2(int dof) const {
   return chi2_table_[dof];
 }
 
-// Mean noise variance along the normal of a line with normal angle theta over readings
-// [first, last], plus the model variance, in O(1) from the prefix sums.
-double LandmarkPipeline::meanLineVariance(int first, int last, double theta) const {
+// Mean noise variance along a line's normal (given by cos^2, sin cos, sin^2 of its angle)
+// over readings [first, last], plus the model variance, in O(1) from the prefix sums.
+double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double cs, double ss) const {
   const Scan& s = *scan_;
   const int a = first, b = last + 1;
-  const double c = std::cos(theta), sn = std::sin(theta);
-  const double radial = c * c * (s.scc[b] - s.scc[a]) + 2 * c * sn * (s.scs[b] - s.scs[a]) +
-                        sn * sn * (s.sss[b] - s.sss[a]);
+  const double radial = cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * (s.sss[b] - s.sss[a]);
   const NoiseModel& nm = params_.noise;
   double var = nm.sigma_range * nm.sigma_range * radial;
   if (nm.sigma_bearing > 0) {
-    const double tang = sn * sn * (s.sxx[b] - s.sxx[a]) - 2 * c * sn * (s.sxy[b] - s.sxy[a]) +
-                        c * c * (s.syy[b] - s.syy[a]);
+    const double tang = ss * (s.sxx[b] - s.sxx[a]) - 2 * cs * (s.sxy[b] - s.sxy[a]) + cc * (s.syy[b] - s.syy[a]);
     var += nm.sigma_bearing * nm.sigma_bearing * tang;
   }
   const double ms = params_.lines.model_sigma;
@@ -58,9 +55,9 @@ double LandmarkPipeline::meanLineVariance(int first, int last, double theta) con
 bool LandmarkPipeline::lineConsistent(int first, int last) const {
   const int n = last - first + 1;
   if (n <= 2) return true;
-  const LineEstimate e = lineFromScan(*scan_, first, last);
+  const LineResidual e = lineResidualFromScan(*scan_, first, last);
   if (!e.ok) return false;
-  return e.rss <= meanLineVariance(first, last, e.theta) * chi2(n - 2);
+  return e.rss <= meanLineVariance(first, last, e.cc, e.cs, e.ss) * chi2(n - 2);
 }
 
 // Smallest residual of two lines that split [first, last] (each part >= 3 readings), O(n).
@@ -68,7 +65,7 @@ double LandmarkPipeline::bestTwoLineSplit(int first, int last, int& split) const
   double best = std::numeric_limits<double>::infinity();
   split = -1;
   for (int k = first + 2; k <= last - 3; ++k) {
-    const double rss = lineFromScan(*scan_, first, k).rss + lineFromScan(*scan_, k + 1, last).rss;
+    const double rss = lineResidualFromScan(*scan_, first, k).rss + lineResidualFromScan(*scan_, k + 1, last).rss;
     if (rss < best) {
       best = rss;
       split = k;
@@ -103,8 +100,8 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   if (ok) {
     double var = 0;
     for (int k = first; k <= last; ++k) {
-      const double dx = s.x[k] - f.xc, dy = s.y[k] - f.yc, dist = std::hypot(dx, dy);
-      var += params_.noise.varianceAlong(s.r[k], s.phi[k], dx / dist, dy / dist);
+      const double dx = s.x[k] - f.xc, dy = s.y[k] - f.yc, inv = 1.0 / std::sqrt(dx * dx + dy * dy);
+      var += params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], dx * inv, dy * inv);
     }
     const double ms = params_.lines.model_sigma;
     const double rss = f.rms * f.rms * n;
@@ -125,8 +122,10 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   const int n = last - first + 1;
   if (lineConsistent(first, last)) {
     p.type = Piece::Type::line;
-  } else if (circleBeatsTwoLines(first, last) && circleConsistent(first, last, nullptr)) {
+  } else if (circleBeatsTwoLines(first, last) && circleConsistent(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
+    p.fit = static_cast<int>(circle_fits_.size());
+    circle_fits_.push_back(circle_fit_);
   } else if (depth < params_.lines.max_split_depth && n >= 4) {
     // Split where two lines explain the piece best if both are lines (a corner the curvature
     // missed), else at the reading farthest from the chord (end-point fit).
@@ -135,7 +134,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     if (best < 0 || !lineConsistent(first, best) || !lineConsistent(best + 1, last)) {
       const Scan& s = *scan_;
       const double ax = s.x[first], ay = s.y[first];
-      const double dx = s.x[last] - ax, dy = s.y[last] - ay, len = std::hypot(dx, dy);
+      const double dx = s.x[last] - ax, dy = s.y[last] - ay, len = std::sqrt(dx * dx + dy * dy);
       best = first + n / 2;
       if (len > 0) {
         double dmax = -1;
@@ -185,9 +184,10 @@ void LandmarkPipeline::refineJunctions(std::size_t begin) {
     const int lo = std::max(a.first + 1, a.last - radius);
     const int hi = std::min(b.last - 2, a.last + radius);
     int best = a.last;
-    double best_rss = lineFromScan(*scan_, a.first, a.last).rss + lineFromScan(*scan_, b.first, b.last).rss;
+    double best_rss =
+        lineResidualFromScan(*scan_, a.first, a.last).rss + lineResidualFromScan(*scan_, b.first, b.last).rss;
     for (int k = lo; k <= hi; ++k) {
-      const double rss = lineFromScan(*scan_, a.first, k).rss + lineFromScan(*scan_, k + 1, b.last).rss;
+      const double rss = lineResidualFromScan(*scan_, a.first, k).rss + lineResidualFromScan(*scan_, k + 1, b.last).rss;
       if (rss < best_rss) {
         best_rss = rss;
         best = k;
@@ -240,9 +240,8 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       fit_range_.emplace_back(first, last);
     } else if (p.type == Piece::Type::curve) {
       const int n = p.last - p.first + 1;
-      if (n < params_.circles.min_points) continue;
-      CircleFit f;
-      if (!circleConsistent(p.first, p.last, &f)) continue;
+      if (n < params_.circles.min_points || p.fit < 0) continue;
+      const CircleFit& f = circle_fits_[p.fit];
       CircleSegment c;
       c.xc = f.xc;
       c.yc = f.yc;
@@ -289,11 +288,11 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
   const double vmax2 = rules.virtual_max_distance * rules.virtual_max_distance;
   const double dd2 = rules.dedup_distance * rules.dedup_distance;
   const std::size_t n_real = out.corners.size();
-  auto near_end = [&](const LineSegment& l, const Corner& c) {
-    const double d0 = (l.p0 - Eigen::Vector2d(c.x, c.y)).squaredNorm();
-    const double d1 = (l.p1 - Eigen::Vector2d(c.x, c.y)).squaredNorm();
-    return std::min(d0, d1) <= vmax2;
+  auto near_end = [&](const LineSegment& l, const Eigen::Vector2d& q) {
+    return std::min((l.p0 - q).squaredNorm(), (l.p1 - q).squaredNorm()) <= vmax2;
   };
+  line_cs_.resize(nl);
+  for (int i = 0; i < nl; ++i) line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
   for (int i = 0; i < nl; ++i)
     for (int j = i + 1; j < nl; ++j) {
       bool is_real = false;
@@ -305,9 +304,14 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
       const LineSegment& b = out.lines[j];
       const double delta = lineDirectionDifference(a.theta, b.theta);
       if (delta < rules.min_angle || delta > rules.max_angle) continue;
+      // The cheap gate first, the covariance only for accepted pairs.
+      const auto [c1, s1] = line_cs_[i];
+      const auto [c2, s2] = line_cs_[j];
+      const double sn = s2 * c1 - c2 * s1;  // sin(theta_b - theta_a), non-zero past the angle gate
+      const Eigen::Vector2d q((a.d * s2 - b.d * s1) / sn, (b.d * c1 - a.d * c2) / sn);
+      if (!near_end(a, q) || !near_end(b, q)) continue;
       Corner c;
       if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
-      if (!near_end(a, c) || !near_end(b, c)) continue;
       bool dup = false;
       for (const Corner& o : out.corners)
         if ((o.x - c.x) * (o.x - c.x) + (o.y - c.y) * (o.y - c.y) < dd2) dup = true;
@@ -360,6 +364,7 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
 Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
   out.clear();
   pieces_.clear();
+  circle_fits_.clear();
   scan_ = &scan;
   const int need = std::min(params_.lines.min_points, params_.circles.min_points);
   if (static_cast<int>(scan.readings()) < need) {

@@ -14,7 +14,7 @@ LineEstimate lineFromMoments(double n, double sx, double sy, double sxx, double 
   const double cxx = sxx - n * mx * mx, cxy = sxy - n * mx * my, cyy = syy - n * my * my;
   // Eq. 5: theta = 1/2 atan2(N, D) with N = -2 Sxy, D = Syy - Sxx (centred sums).
   const double N = -2.0 * cxy, D = cyy - cxx;
-  const double M = std::hypot(N, D);
+  const double M = std::sqrt(N * N + D * D);
   if (!(cxx + cyy > 0.0)) return e;
   double theta = 0.5 * std::atan2(N, D);
   double d = mx * std::cos(theta) + my * std::sin(theta);
@@ -36,14 +36,38 @@ LineEstimate lineFromScan(const Scan& scan, int first, int last) {
                          scan.syy[b] - scan.syy[a]);
 }
 
+LineResidual lineResidualFromScan(const Scan& s, int first, int last) {
+  LineResidual o;
+  const int a = first, b = last + 1;
+  const double n = b - a;
+  if (n < 2) return o;
+  const double sx = s.sx[b] - s.sx[a], sy = s.sy[b] - s.sy[a];
+  const double cxx = s.sxx[b] - s.sxx[a] - sx * sx / n;
+  const double cxy = s.sxy[b] - s.sxy[a] - sx * sy / n;
+  const double cyy = s.syy[b] - s.syy[a] - sy * sy / n;
+  if (!(cxx + cyy > 0.0)) return o;
+  // 2 theta = atan2(N, D): cos 2theta = D / M, sin 2theta = N / M.
+  const double N = -2.0 * cxy, D = cyy - cxx, M = std::sqrt(N * N + D * D);
+  o.rss = std::max(0.0, 0.5 * (cxx + cyy - M));
+  if (M > 0) {
+    o.cc = 0.5 * (1 + D / M);
+    o.ss = 0.5 * (1 - D / M);
+    o.cs = 0.5 * N / M;
+  } else {
+    o.cc = 1;  // isotropic scatter: any normal
+  }
+  o.ok = true;
+  return o;
+}
+
 Eigen::Vector2d projectOntoLine(double theta, double d, double px, double py) {
   const double c = std::cos(theta), s = std::sin(theta);
   const double off = px * c + py * s - d;
   return {px - off * c, py - off * s};
 }
 
-LineFit fitLineTLS(const double* x, const double* y, const double* r, const double* phi, int n,
-                   const NoiseModel& noise) {
+LineFit fitLineTLS(const double* x, const double* y, const double* r, [[maybe_unused]] const double* phi,
+                   int n, const NoiseModel& noise) {
   LineFit f;
   f.n = n;
   if (n < 2) {
@@ -90,7 +114,7 @@ LineFit fitLineTLS(const double* x, const double* y, const double* r, const doub
     const double dty = -(D * dx + N * dy) / M2;
     const double ddx = inv_n * ct + lever * dtx;
     const double ddy = inv_n * st + lever * dty;
-    const Eigen::Matrix2d P = noise.pointCovariance(r[i], phi[i]);
+    const Eigen::Matrix2d P = noise.pointCovarianceCS(r[i], x[i] / r[i], y[i] / r[i]);
     const double a0 = P(0, 0) * dtx + P(0, 1) * dty, a1 = P(1, 0) * dtx + P(1, 1) * dty;
     const double b0 = P(0, 0) * ddx + P(0, 1) * ddy, b1 = P(1, 0) * ddx + P(1, 1) * ddy;
     c00 += dtx * a0 + dty * a1;

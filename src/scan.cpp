@@ -23,23 +23,11 @@ const char* toString(StatusCode code) {
 }
 
 Eigen::Matrix2d NoiseModel::pointCovariance(double range, double bearing) const {
-  const double c = std::cos(bearing), s = std::sin(bearing);
-  const double vr = sigma_range * sigma_range;
-  const double vp = range * range * sigma_bearing * sigma_bearing;
-  Eigen::Matrix2d C;
-  C(0, 0) = vr * c * c + vp * s * s;
-  C(1, 1) = vr * s * s + vp * c * c;
-  C(0, 1) = C(1, 0) = (vr - vp) * s * c;
-  return C;
+  return pointCovarianceCS(range, std::cos(bearing), std::sin(bearing));
 }
 
 double NoiseModel::varianceAlong(double range, double bearing, double nx, double ny) const {
-  // Radial component cos(phi - n), tangential sin(phi - n).
-  const double c = std::cos(bearing), s = std::sin(bearing);
-  const double radial = c * nx + s * ny;
-  const double tangential = -s * nx + c * ny;
-  return sigma_range * sigma_range * radial * radial +
-         range * range * sigma_bearing * sigma_bearing * tangential * tangential;
+  return varianceAlongCS(range, std::cos(bearing), std::sin(bearing), nx, ny);
 }
 
 Status NoiseModel::validate() const {
@@ -126,7 +114,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = px[i], yi = py[i];
     if (!std::isfinite(xi) || !std::isfinite(yi)) continue;
-    const double ri = std::hypot(xi, yi);
+    const double ri = std::sqrt(xi * xi + yi * yi);
     if (!(ri > 0.0)) continue;
     double ph = given_bearings ? bearings[i] : std::atan2(yi, xi);
     if (prev >= 0) {

@@ -18,8 +18,23 @@ struct NoiseModel {
 
   /// Covariance of the Cartesian point of a reading (r, phi): J diag(sr^2, sp^2) J^T.
   Eigen::Matrix2d pointCovariance(double range, double bearing) const;
+  /// Same with the bearing given by its cosine and sine (no trigonometry in hot loops).
+  Eigen::Matrix2d pointCovarianceCS(double range, double c, double s) const {
+    const double vr = sigma_range * sigma_range, vp = range * range * sigma_bearing * sigma_bearing;
+    Eigen::Matrix2d C;
+    C(0, 0) = vr * c * c + vp * s * s;
+    C(1, 1) = vr * s * s + vp * c * c;
+    C(0, 1) = C(1, 0) = (vr - vp) * s * c;
+    return C;
+  }
   /// Variance of the reading's displacement along the unit direction (nx, ny).
   double varianceAlong(double range, double bearing, double nx, double ny) const;
+  /// Same with the bearing's cosine and sine.
+  double varianceAlongCS(double range, double c, double s, double nx, double ny) const {
+    const double radial = c * nx + s * ny, tangential = -s * nx + c * ny;
+    return sigma_range * sigma_range * radial * radial +
+           range * range * sigma_bearing * sigma_bearing * tangential * tangential;
+  }
   Status validate() const;
 };
 

@@ -28,8 +28,12 @@ struct CircleFitOptions {
   /// three_point (the paper's appendix: the three initial points propagated through eq. 11).
   enum class Covariance { propagated, three_point };
   Covariance covariance = Covariance::propagated;
+  /// Initial guess: the circle through the first, middle and last points (eq. 11, the
+  /// paper's choice) or the algebraic circle of all points (closer, so fewer iterations).
+  enum class Initial { three_point, algebraic };
+  Initial initial = Initial::three_point;
   int max_iterations = 50;
-  double tolerance = 1e-12;  ///< relative step size that stops the iteration
+  double tolerance = 1e-10;  ///< relative step size that stops the iteration
 };
 
 /// Circle through three points (eq. 11-12). Returns false if they are (nearly) collinear.
@@ -46,8 +50,8 @@ bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, d
 bool circleFromScan(const Scan& scan, int first, int last, double& xc, double& yc, double& rho,
                     double& rss_geometric);
 
-/// Fit n >= 3 points (Cartesian and polar form). The initial guess is the circle through the
-/// first, middle and last points (eq. 11), or the algebraic circle if those are collinear.
+/// Fit n >= 3 points (Cartesian and polar form) from the chosen initial guess; the
+/// three-point guess falls back to the algebraic circle if those points are collinear.
 CircleFit fitCircleLM(const double* x, const double* y, const double* r, const double* phi, int n,
                       const NoiseModel& noise, const CircleFitOptions& options = {});
 CircleFit fitCircleLM(const Scan& scan, int first, int last, const NoiseModel& noise,

@@ -35,8 +35,18 @@ LineEstimate lineFromMoments(double n, double sx, double sy, double sxx, double 
 /// Line through the Scan's readings [first, last] (compact indices), O(1).
 LineEstimate lineFromScan(const Scan& scan, int first, int last);
 
-/// Fit n points given in Cartesian and polar form (the polar values give each point's
-/// covariance). Needs n >= 2 distinct points.
+/// Residual sum of squares of the best line through [first, last] and the products of the
+/// normal's components (cos^2, sin cos, sin^2 of theta), O(1) and without trigonometry.
+struct LineResidual {
+  double rss = 0.0;
+  double cc = 0.0, cs = 0.0, ss = 0.0;
+  bool ok = false;
+};
+LineResidual lineResidualFromScan(const Scan& scan, int first, int last);
+
+/// Fit n points given in Cartesian and polar form (the range and bearing give each point's
+/// covariance; the bearing's cosine and sine are taken as x / r and y / r, so the two forms
+/// must describe the same points). Needs n >= 2 distinct points.
 LineFit fitLineTLS(const double* x, const double* y, const double* r, const double* phi, int n,
                    const NoiseModel& noise);
 /// Same over the Scan's readings [first, last].

@@ -26,7 +26,12 @@ struct CircleRules {
   int min_points = 5;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]
-  CircleFitOptions fit;
+  /// The pipeline starts its fits from the algebraic circle (same minimum, fewer iterations).
+  CircleFitOptions fit = [] {
+    CircleFitOptions o;
+    o.initial = CircleFitOptions::Initial::algebraic;
+    return o;
+  }();
 };
 
 struct CornerRules {

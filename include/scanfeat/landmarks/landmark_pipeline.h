@@ -19,6 +19,7 @@ struct Piece {
   int cluster = 0;
   Type type = Type::rejected;
   int landmark = -1;        ///< index into Landmarks::lines or ::circles, or -1
+  int fit = -1;             ///< curve pieces: index of the circle fit made when classifying
 };
 
 class LandmarkPipeline {
@@ -44,7 +45,7 @@ class LandmarkPipeline {
   bool circleConsistent(int first, int last, CircleFit* fit) const;
   bool circleBeatsTwoLines(int first, int last) const;
   double bestTwoLineSplit(int first, int last, int& split) const;
-  double meanLineVariance(int first, int last, double theta) const;
+  double meanLineVariance(int first, int last, double cc, double cs, double ss) const;
   void classify(int first, int last, int cluster, int depth);
   void mergeAdjacentLines(std::size_t begin);
   void refineJunctions(std::size_t begin);
@@ -60,8 +61,11 @@ class LandmarkPipeline {
   CurvatureProfile profile_;
   std::vector<int> corners_;
   std::vector<Piece> raw_, pieces_;
+  std::vector<CircleFit> circle_fits_;
+  CircleFit circle_fit_;
   std::vector<std::pair<int, int>> fit_range_;  ///< per line landmark: compact fit range
   std::vector<std::pair<int, int>> real_pairs_;
+  std::vector<std::pair<double, double>> line_cs_;  ///< cos, sin of each line's theta
   mutable std::vector<double> chi2_table_;
 };
 

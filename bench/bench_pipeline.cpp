@@ -1,0 +1,140 @@
+// Speed of the landmark pipeline and of its stages (Google Benchmark, Release build).
+// Results: bench/RESULTS.md.
+#include <benchmark/benchmark.h>
+#include <pcl/point_types.h>
+
+#include "scanfeat/features/adaptive_curvature.h"
+#include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/landmarks/landmark_extractor.h"
+#include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/math.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+#include "scanfeat/simulation/scenes.h"
+#include "scanfeat/simulation/simulator.h"
+
+using namespace scanfeat;
+
+namespace {
+
+// The laboratory scan from the first pose at sigma_r = 1 cm, over 180 deg with `beams` beams.
+Scan labScan(int beams, int pose = 0) {
+  const sim::Scene scene = sim::laboratoryScene();
+  sim::SensorModel sensor;
+  sensor.beams = beams;
+  sim::Simulator s(scene, sensor, 42);
+  const sim::SimulatedScan sc = s.scan(scene.trajectory[pose]);
+  Scan scan;
+  scanFromRanges(sc.ranges, sc.angle_min, sc.angle_increment, scan);
+  return scan;
+}
+
+void BM_Pipeline(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  const Scan scan = labScan(beams);
+  LandmarkPipeline p;
+  Landmarks lm;
+  for (auto _ : state) {
+    p.run(scan, lm);
+    benchmark::DoNotOptimize(lm.lines.data());
+  }
+  state.counters["beams"] = beams;
+  state.counters["ns_per_beam"] = benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["landmarks"] = static_cast<double>(lm.size());
+}
+BENCHMARK(BM_Pipeline)->Arg(361)->Arg(1081)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// All 50 poses of the laboratory trajectory in turn (a mix of scenes, not one lucky scan).
+void BM_PipelineTrajectory(benchmark::State& state) {
+  std::vector<Scan> scans;
+  for (int k = 0; k < 50; ++k) scans.push_back(labScan(361, k));
+  LandmarkPipeline p;
+  Landmarks lm;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    p.run(scans[k++ % scans.size()], lm);
+    benchmark::DoNotOptimize(lm.lines.data());
+  }
+}
+BENCHMARK(BM_PipelineTrajectory)->Unit(benchmark::kMicrosecond);
+
+// Each pose of the laboratory trajectory separately: bench/run.sh reports the median and the
+// 90th percentile over the 50 scans.
+void BM_PipelineLabPose(benchmark::State& state) {
+  const Scan scan = labScan(361, static_cast<int>(state.range(0)));
+  LandmarkPipeline p;
+  Landmarks lm;
+  for (auto _ : state) {
+    p.run(scan, lm);
+    benchmark::DoNotOptimize(lm.lines.data());
+  }
+  state.counters["landmarks"] = static_cast<double>(lm.size());
+}
+BENCHMARK(BM_PipelineLabPose)->DenseRange(0, 49)->MinTime(0.05)->Unit(benchmark::kMicrosecond);
+
+// The whole extractor from a PCL cloud (cloud -> scan conversion included).
+void BM_ExtractorFromCloud(benchmark::State& state) {
+  const Scan scan = labScan(361);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(scan.beams());
+  for (std::size_t i = 0; i < scan.beams(); ++i) (*cloud)[i].x = (*cloud)[i].y = (*cloud)[i].z = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t k = 0; k < scan.readings(); ++k) {
+    auto& q = (*cloud)[scan.beam[k]];
+    q.x = static_cast<float>(scan.x[k]);
+    q.y = static_cast<float>(scan.y[k]);
+    q.z = 0;
+  }
+  LandmarkExtractor<pcl::PointXYZ> ex;
+  ex.setInputCloud(cloud);
+  Landmarks lm;
+  for (auto _ : state) {
+    ex.extract(lm);
+    benchmark::DoNotOptimize(lm.lines.data());
+  }
+}
+BENCHMARK(BM_ExtractorFromCloud)->Unit(benchmark::kMicrosecond);
+
+void BM_Breakpoints(benchmark::State& state) {
+  const Scan scan = labScan(361);
+  BreakpointSegmentation seg;
+  for (auto _ : state) {
+    segmentAdaptiveBreakpoints(scan, BreakpointParams(), NoiseModel(), seg);
+    benchmark::DoNotOptimize(seg.clusters.data());
+  }
+}
+BENCHMARK(BM_Breakpoints)->Unit(benchmark::kMicrosecond);
+
+void BM_Curvature(benchmark::State& state) {
+  const Scan scan = labScan(361);
+  BreakpointSegmentation seg;
+  segmentAdaptiveBreakpoints(scan, BreakpointParams(), NoiseModel(), seg);
+  CurvatureProfile prof;
+  for (auto _ : state) {
+    computeAdaptiveCurvature(scan, seg.clusters, CurvatureParams(), prof);
+    benchmark::DoNotOptimize(prof.kappa.data());
+  }
+}
+BENCHMARK(BM_Curvature)->Unit(benchmark::kMicrosecond);
+
+void BM_LineFit50(benchmark::State& state) {
+  const Scan scan = labScan(361);
+  for (auto _ : state) benchmark::DoNotOptimize(fitLineTLS(scan, 20, 69, NoiseModel()));
+}
+BENCHMARK(BM_LineFit50)->Unit(benchmark::kNanosecond);
+
+void BM_CircleFit50(benchmark::State& state) {
+  std::vector<double> x, y, r, phi;
+  for (int i = 0; i < 50; ++i) {
+    const double t = deg2rad(-60 + 2.4 * i);
+    x.push_back(2.5 - 0.3 * std::cos(t) + 0.003 * std::sin(7.0 * i));
+    y.push_back(0.4 + 0.3 * std::sin(t));
+    r.push_back(std::hypot(x.back(), y.back()));
+    phi.push_back(std::atan2(y.back(), x.back()));
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 50, NoiseModel()));
+}
+BENCHMARK(BM_CircleFit50)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
