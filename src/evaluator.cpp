@@ -140,6 +140,30 @@ bool observable(const Corner& g, const Tolerances& t) {
 }
 bool observable(const Edge& g, const Tolerances& t) { return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= t.edge; }
 
+// Tolerances widened to k predicted standard deviations of the truth g.
+Tolerances widened(const LineSegment& g, Tolerances t) {
+  const double k = t.false_positive_sigmas;
+  t.line_angle = std::max(t.line_angle, k * std::sqrt(g.cov(0, 0)));
+  t.line_distance = std::max(t.line_distance, k * std::sqrt(g.cov(1, 1)));
+  return t;
+}
+Tolerances widened(const CircleSegment& g, Tolerances t) {
+  const double k = t.false_positive_sigmas;
+  t.circle_centre_min = std::max(t.circle_centre_min, k * maxSigma(g.cov.topLeftCorner<2, 2>()));
+  t.circle_radius_min = std::max(t.circle_radius_min, k * std::sqrt(g.cov(2, 2)));
+  return t;
+}
+Tolerances widened(const Corner& g, Tolerances t) {
+  const double k = t.false_positive_sigmas, s = k * maxSigma(g.cov.topLeftCorner<2, 2>());
+  t.real_corner = std::max(t.real_corner, s);
+  t.virtual_corner = std::max(t.virtual_corner, s);
+  return t;
+}
+Tolerances widened(const Edge& g, Tolerances t) {
+  t.edge = std::max(t.edge, t.false_positive_sigmas * maxSigma(g.cov.topLeftCorner<2, 2>()));
+  return t;
+}
+
 template <typename G, typename D, typename F, typename CovOf>
 void score(const std::vector<G>& visible, const std::vector<G>& acceptable, const std::vector<D>& det,
            F match, CovOf cov_of, bool (*nees_ok)(const G&, const D&), TypeStats& st,
@@ -154,7 +178,7 @@ void score(const std::vector<G>& visible, const std::vector<G>& acceptable, cons
     int gi = -1;
     Match bm;
     for (std::size_t i = 0; i < visible.size(); ++i) {
-      Match m = match(visible[i], det[j]);
+      Match m = match(visible[i], det[j], tol);
       if (m.score < bm.score) {
         bm = m;
         gi = static_cast<int>(i);
@@ -169,7 +193,8 @@ void score(const std::vector<G>& visible, const std::vector<G>& acceptable, cons
       continue;
     }
     bool ok = false;
-    for (const G& a : acceptable) ok = ok || match(a, det[j]).score < kInf;
+    for (const auto* set : {&visible, &acceptable})
+      for (const G& a : *set) ok = ok || match(a, det[j], widened(a, tol)).score < kInf;
     if (!ok) {
       ++st.false_positives;
       if (log) log->push_back("scan " + std::to_string(scan) + ": false positive " + describe(det[j]));
@@ -218,22 +243,23 @@ void Evaluation::add(const sim::GroundTruth& truth, const Landmarks& det) {
   const Tolerances& t = tol_;
   std::vector<std::string>* lg = logging_ ? &log_ : nullptr;
   score(truth.visible.lines, truth.acceptable.lines, det.lines,
-        [&](const LineSegment& g, const LineSegment& d) { return matchLine(g, d, t); },
+        [](const LineSegment& g, const LineSegment& d, const Tolerances& tt) { return matchLine(g, d, tt); },
         [](const LineSegment& d) { return Eigen::MatrixXd(d.cov); }, always<LineSegment>, stats_[kLine], lg, scans_ - 1, t);
   score(truth.visible.circles, truth.acceptable.circles, det.circles,
-        [&](const CircleSegment& g, const CircleSegment& d) { return matchCircle(g, d, t); },
+        [](const CircleSegment& g, const CircleSegment& d, const Tolerances& tt) { return matchCircle(g, d, tt); },
         [](const CircleSegment& d) { return Eigen::MatrixXd(d.cov); }, always<CircleSegment>, stats_[kCircle], lg, scans_ - 1, t);
   for (int type : {kRealCorner, kVirtualCorner}) {
     const CornerType ct = type == kRealCorner ? CornerType::real : CornerType::virtual_corner;
-    const double tol = type == kRealCorner ? t.real_corner : t.virtual_corner;
     score(ofType(truth.visible.corners, ct), ofType(truth.acceptable.corners, ct), ofType(det.corners, ct),
-          [&](const Corner& g, const Corner& d) { return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, tol); },
+          [type](const Corner& g, const Corner& d, const Tolerances& tt) {
+            return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, type == kRealCorner ? tt.real_corner : tt.virtual_corner);
+          },
           [](const Corner& d) { return Eigen::MatrixXd(d.cov); }, always<Corner>, stats_[type], lg, scans_ - 1, t);
   }
   // Edge NEES only where the detection is the same reading as the truth: otherwise the error
   // is the beam spacing, which no reading covariance describes.
   score(truth.visible.edges, truth.acceptable.edges, det.edges,
-        [&](const Edge& g, const Edge& d) { return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, t.edge); },
+        [](const Edge& g, const Edge& d, const Tolerances& tt) { return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, tt.edge); },
         [](const Edge& d) { return Eigen::MatrixXd(d.cov); }, sameBeam, stats_[kEdge], lg, scans_ - 1, t,
         &truth.marginal_edges);
 }

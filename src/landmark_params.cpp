@@ -26,6 +26,7 @@ Status LandmarkParams::validate() const {
   if (lines.corner_margin < 0 || lines.corner_margin > 10) return bad("lines.corner_margin must lie in [0, 10]");
   if (lines.refine_radius < 0 || lines.refine_radius > 50) return bad("lines.refine_radius must lie in [0, 50]");
   if (lines.max_split_depth < 0 || lines.max_split_depth > 30) return bad("lines.max_split_depth must lie in [0, 30]");
+  if (lines.max_end_outliers < 0 || lines.max_end_outliers > 5) return bad("lines.max_end_outliers must lie in [0, 5]");
   if (circles.min_points < 3) return bad("circles.min_points must be >= 3");
   if (!finitePos(circles.min_radius)) return bad("circles.min_radius must be > 0 (m)");
   if (!(circles.max_radius > circles.min_radius) || !std::isfinite(circles.max_radius))

@@ -12,6 +12,12 @@
 
 namespace scanfeat {
 
+namespace {
+// An end reading this many standard deviations off the line through the rest is an outlier
+// (a Gaussian reading falls there with probability 6e-5).
+constexpr double kOutlierSigmas = 4.0;
+}  // namespace
+
 LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) : params_(params) {}
 
 Status LandmarkPipeline::setParams(const LandmarkParams& params) {
@@ -111,6 +117,38 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   return ok;
 }
 
+// A stray reading at a cluster's end (a mixed pixel at a depth jump) breaks the line test:
+// leave out up to max_end_outliers readings there if the rest is a line. Left-out readings
+// belong to no piece. Ends inside a cluster are corners, handled by the junction refinement.
+bool LandmarkPipeline::trimEnds(int first, int last, int cluster, int depth) {
+  const int n = last - first + 1;
+  const Cluster& c = segmentation_.clusters[cluster];
+  const bool at_start = first == c.first, at_end = last == c.last;
+  for (int drop = 1; drop <= params_.lines.max_end_outliers && n - drop >= params_.lines.min_points; ++drop) {
+    if (at_start && lineConsistent(first + drop, last)) {
+      classify(first + drop, last, cluster, depth + 1);
+      return true;
+    }
+    if (at_end && lineConsistent(first, last - drop)) {
+      classify(first, last - drop, cluster, depth + 1);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Residual of reading k, in standard deviations, from the line through readings [a, b]
+// (k outside them): sensor noise along the line's normal plus the model variance.
+double LandmarkPipeline::endResidual(int k, int a, int b) const {
+  const Scan& s = *scan_;
+  const LineEstimate e = lineFromScan(s, a, b);
+  if (!e.ok) return 0.0;
+  const double c = std::cos(e.theta), sn = std::sin(e.theta);
+  const double var = params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], c, sn) +
+                     params_.lines.model_sigma * params_.lines.model_sigma;
+  return std::fabs(s.x[k] * c + s.y[k] * sn - e.d) / std::sqrt(var);
+}
+
 // Classify readings [first, last]: line if the line test passes, else curve if a circle
 // explains it, else split at the reading farthest from the chord (end-point fit) and recurse.
 void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
@@ -121,11 +159,24 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   p.cluster = cluster;
   const int n = last - first + 1;
   if (lineConsistent(first, last)) {
+    // One stray reading at a cluster end (a mixed pixel) passes the sum-of-squares test of a
+    // long line: test the end readings against the line through the others.
+    const Cluster& c = segmentation_.clusters[cluster];
+    const int m = params_.lines.max_end_outliers, need = params_.lines.min_points;
+    int f = first, l = last;
+    while (f == c.first && f - first < m && l - f >= need && endResidual(f, f + 1, l) > kOutlierSigmas) ++f;
+    while (l == c.last && last - l < m && l - f >= need && endResidual(l, f, l - 1) > kOutlierSigmas) --l;
+    if (f != first || l != last) {
+      classify(f, l, cluster, depth + 1);
+      return;
+    }
     p.type = Piece::Type::line;
   } else if (circleBeatsTwoLines(first, last) && circleConsistent(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);
+  } else if (trimEnds(first, last, cluster, depth)) {
+    return;
   } else if (depth < params_.lines.max_split_depth && n >= 4) {
     // Split where two lines explain the piece best if both are lines (a corner the curvature
     // missed), else at the reading farthest from the chord (end-point fit).
@@ -335,12 +386,14 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
     const auto [first, last] = fit_range_[li];
     for (int side = 0; side < 2; ++side) {
       const int k = side == 0 ? first : last;
-      const int other = side == 0 ? k - 1 : k + 1;
-      // The line must reach its cluster's end: the neighbour reading must be across a breakpoint.
+      // The line must reach its cluster's end, so that the neighbour reading lies across a
+      // breakpoint. (A line whose end reading was left out as an outlier does not: that
+      // reading may be a glimpse of the next surface, and the breakpoint is not the line's.)
       const Cluster* cl = nullptr;
       for (const Cluster& c : segmentation_.clusters)
         if (k >= c.first && k <= c.last) cl = &c;
       if (!cl || (side == 0 ? cl->first != k : cl->last != k)) continue;
+      const int other = side == 0 ? k - 1 : k + 1;
       const int beam = s.beam[k];
       if (beam == 0 || beam == last_beam) continue;  // angular limit of the scan
       bool edge;

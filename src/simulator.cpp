@@ -216,20 +216,28 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
       const int e = side == 0 ? runs[k].first : runs[k].last;
       if (e == 0 || e == n - 1) continue;
       const int step = side == 0 ? -1 : 1;
+      // The other side: the next reading on a surface. Mixed pixels lie between two
+      // surfaces and belong to neither, so they are passed over like no-returns.
       int o = e + step;
-      while (o >= 0 && o < n && !hits[o].hit) o += step;  // next beam with a return
-      int in = e - step;  // the previous reading of the run
-      while (in >= runs[k].first && in <= runs[k].last && !on_surface[in]) in -= step;
+      while (o >= 0 && o < n && !on_surface[o]) o += step;
+      // Marginal: noise may split the run within min_line readings of this end (leaving too
+      // few readings for the line), or join it to the other side.
       bool is_marginal = false;
-      if (in >= runs[k].first && in <= runs[k].last)
-        is_marginal = margin(std::min(in, e), std::max(in, e)) < noise_margin;
+      int prev = e, seen = 1;
+      for (int q = e - step; q >= runs[k].first && q <= runs[k].last && seen < min_line; q -= step) {
+        if (!on_surface[q]) continue;
+        is_marginal = is_marginal || margin(std::min(prev, q), std::max(prev, q)) < noise_margin;
+        prev = q;
+        ++seen;
+      }
       if (o >= 0 && o < n) is_marginal = is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
       bool edge = true;
       if (o >= 0 && o < n) {
         const int j = std::min(e, o), kk = std::max(e, o);
-        const int gap = kk - j - 1;
-        if (continuous(j, kk)) edge = false;  // the surface goes on: no discontinuity
-        else edge = gap >= 1 || hits[e].range < hits[o].range;
+        int gap = 0, mixed = 0;  // no-return beams and mixed pixels between the two readings
+        for (int q = j + 1; q < kk; ++q) (hits[q].hit ? mixed : gap)++;
+        const bool goes_on = mixed == 0 && continuous(j, kk);  // no discontinuity
+        edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
         const Eigen::Vector2d q = point(o);
         if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05) edge = false;
       }
@@ -266,6 +274,9 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
     for (int i = 1; i + 1 < n; ++i) {
       if (!hits[i].hit) continue;
       for (int nb : {i - 1, i + 1}) {
+        // Only where the footprint straddles two surfaces (or a surface and nothing): a
+        // continuous surface at grazing incidence also has large range steps.
+        if (hits[nb].hit && hits[nb].primitive == hits[i].primitive) continue;
         const double far = hits[nb].hit ? hits[nb].range : sensor_.max_range;
         if (far - hits[i].range > sensor_.mixed_pixel_jump && uni(rng_) < sensor_.mixed_pixel_probability) {
           // The footprint straddles the jump: a range between the two surfaces.

@@ -25,6 +25,10 @@ struct Tolerances {
   double real_corner = 0.10;
   double virtual_corner = 0.20;
   double edge = 0.10;
+  /// A detection is a false positive only if it matches no true landmark even with each
+  /// tolerance widened to this many predicted standard deviations of that landmark: a true
+  /// landmark measured less precisely than the tolerance is a miss, not a false positive.
+  double false_positive_sigmas = 4.0;
 };
 
 enum Type { kLine = 0, kCircle, kRealCorner, kVirtualCorner, kEdge, kTypes };

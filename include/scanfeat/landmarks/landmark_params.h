@@ -20,6 +20,7 @@ struct LineRules {
   int corner_margin = 1;       ///< readings left out on each side of a corner when fitting
   int refine_radius = 3;       ///< the split between two lines moves by at most this much
   int max_split_depth = 8;     ///< recursion limit of the end-point-fit fallback
+  int max_end_outliers = 2;    ///< stray readings a piece may leave out at each end
 };
 
 struct CircleRules {

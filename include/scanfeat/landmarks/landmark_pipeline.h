@@ -47,6 +47,8 @@ class LandmarkPipeline {
   double bestTwoLineSplit(int first, int last, int& split) const;
   double meanLineVariance(int first, int last, double cc, double cs, double ss) const;
   void classify(int first, int last, int cluster, int depth);
+  bool trimEnds(int first, int last, int cluster, int depth);
+  double endResidual(int k, int a, int b) const;
   void mergeAdjacentLines(std::size_t begin);
   void refineJunctions(std::size_t begin);
   void fitPieces(Landmarks& out);

@@ -31,9 +31,9 @@ struct SensorModel {
 struct GroundTruth {
   Landmarks visible;
   Landmarks acceptable;
-  /// Per visible edge: 1 if a breakpoint test that makes the edge (the end reading still on
-  /// the surface, the jump to the other side) is within 3 sigma of its threshold, so that
-  /// noise decides whether the edge exists at that reading.
+  /// Per visible edge: 1 if a breakpoint test that makes the edge is within 3 sigma of its
+  /// threshold (between any two of the line's last min_points readings, or the jump to the
+  /// other side), so that noise decides whether the edge exists at that reading.
   std::vector<std::uint8_t> marginal_edges;
 };
 
