@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Reproduce the figures of docs/evaluation.md: simulated laboratory and corridor at
+# sigma_r = 1 cm and at 2 cm with mixed pixels and dropouts, and 1000-scan Monte Carlo runs of
+# a fixed wall, circle, real corner and virtual corner. Writes out/evaluation/*.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ -x build/scanfeat ] || bash scripts/build.sh -DSCANFEAT_BUILD_TESTS=OFF -DSCANFEAT_BUILD_BENCH=OFF
+bin=./build/scanfeat
+out=out/evaluation
+mkdir -p "$out"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for scene in laboratory corridor; do
+  $bin simulate --scene $scene --seed 1 -o "$tmp/$scene-1cm" 2>/dev/null
+  $bin evaluate "$tmp/$scene-1cm" --json "$out/$scene-1cm.json" > "$out/$scene-1cm.md"
+  $bin simulate --scene $scene --seed 1 --sigma-range 0.02 --mixed-pixels 0.5 --dropout 0.02 -o "$tmp/$scene-2cm" 2>/dev/null
+  $bin evaluate "$tmp/$scene-2cm" --sigma-range 0.02 --json "$out/$scene-2cm-mixed.json" > "$out/$scene-2cm-mixed.md"
+done
+for scene in wall circle corner virtual-corner; do
+  $bin simulate --scene $scene --scans 1000 --seed 12345 -o "$tmp/$scene" 2>/dev/null
+  $bin evaluate "$tmp/$scene" --json "$out/mc-$scene.json" > "$out/mc-$scene.md"
+done
+for f in "$out"/*.md; do echo "== $(basename "$f" .md)"; cat "$f"; done
