@@ -26,6 +26,7 @@ add_library(scanfeat
   src/math.cpp
   src/adaptive_breakpoint.cpp
   src/adaptive_curvature.cpp
+  src/segmenters.cpp
   src/line_fit.cpp
   src/circle_fit.cpp
   src/corners.cpp

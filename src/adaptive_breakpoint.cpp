@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "scanfeat/math.h"
+#include "pair_segmentation.h"
 
 namespace scanfeat {
 
@@ -29,9 +30,6 @@ double adaptiveBreakpointThreshold(double r_prev, double dphi, double lambda, do
 
 void segmentAdaptiveBreakpoints(const Scan& scan, const BreakpointParams& params,
                                 const NoiseModel& noise, BreakpointSegmentation& out) {
-  out.clear();
-  const int m = static_cast<int>(scan.readings());
-  if (m == 0) return;
   // Threshold factor per bridged gap: sin(k dphi) / sin(lambda - k dphi), k = 1..max_gap+1.
   double factor[12];
   for (int k = 1; k <= params.max_gap_beams + 1; ++k) {
@@ -39,30 +37,10 @@ void segmentAdaptiveBreakpoints(const Scan& scan, const BreakpointParams& params
     factor[k] = std::sin(a) / std::sin(params.lambda - a);
   }
   const double noise_term = 3.0 * noise.sigma_range;
-  int start = 0;
-  auto close = [&](int last) {
-    if (last - start + 1 >= params.min_cluster_points) out.clusters.push_back({start, last});
-  };
-  for (int k = 1; k < m; ++k) {
-    const int beams_apart = scan.beam[k] - scan.beam[k - 1];
-    const int gap = beams_apart - 1;
-    bool split = gap > params.max_gap_beams;
-    if (!split) {
-      const double dx = scan.x[k] - scan.x[k - 1], dy = scan.y[k] - scan.y[k - 1];
-      const double dmax = scan.r[k - 1] * factor[beams_apart] + noise_term;
-      split = dx * dx + dy * dy > dmax * dmax;
-    }
-    if (split) {
-      Breakpoint bp;
-      bp.left = k - 1;
-      bp.gap_beams = gap;
-      bp.nearer = scan.r[k - 1] < scan.r[k] ? Breakpoint::Nearer::left : Breakpoint::Nearer::right;
-      out.breakpoints.push_back(bp);
-      close(k - 1);
-      start = k;
-    }
-  }
-  close(m - 1);
+  detail::segmentByPairs(scan, params, [&](int j, int k, int apart) {
+    const double dmax = scan.r[j] * factor[apart] + noise_term;
+    return detail::gap2(scan, j, k) > dmax * dmax;
+  }, out);
 }
 
 }  // namespace scanfeat

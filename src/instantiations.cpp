@@ -13,6 +13,12 @@
                                                        const std::vector<int>*);             \
   template class scanfeat::ScanSegmentation<T>;                                              \
   template class scanfeat::AdaptiveBreakpointSegmentation<T>;                                \
+  template class scanfeat::MethodSegmentation<T, scanfeat::DietmayerParams>;                 \
+  template class scanfeat::MethodSegmentation<T, scanfeat::SantosParams>;                    \
+  template class scanfeat::MethodSegmentation<T, scanfeat::LeeParams>;                       \
+  template class scanfeat::MethodSegmentation<T, scanfeat::KalmanBreakpointParams>;          \
+  template class scanfeat::MethodSegmentation<T, scanfeat::SegmentsParams>;                  \
+  template class scanfeat::MethodSegmentation<T, scanfeat::AdaParams>;                       \
   template class scanfeat::AdaptiveCurvatureEstimation<T>;                                   \
   template class scanfeat::LandmarkExtractor<T>;
 

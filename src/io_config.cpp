@@ -68,9 +68,25 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
       {"breakpoints",
-       {{"lambda_deg", degrees([](P& p) -> double& { return p.breakpoints.lambda; })},
-        {"min_cluster_points", plain<int>([](P& p) -> int& { return p.breakpoints.min_cluster_points; })},
-        {"max_gap_beams", plain<int>([](P& p) -> int& { return p.breakpoints.max_gap_beams; })}}},
+       {{"lambda_deg", degrees([](P& p) -> double& { return p.segmenter.breakpoints.lambda; })},
+        {"min_cluster_points", plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.min_cluster_points; })},
+        {"max_gap_beams", plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.max_gap_beams; })}}},
+      {"dietmayer", {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.dietmayer.c0; })}}},
+      {"santos",
+       {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.santos.c0; })},
+        {"beta_deg", degrees([](P& p) -> double& { return p.segmenter.santos.beta; })}}},
+      {"lee", {{"threshold", plain<double>([](P& p) -> double& { return p.segmenter.lee.threshold; })}}},
+      {"kf",
+       {{"q", plain<double>([](P& p) -> double& { return p.segmenter.kf.q; })},
+        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.kf.alpha; })}}},
+      {"segments",
+       {{"q_range", plain<double>([](P& p) -> double& { return p.segmenter.segments.q_range; })},
+        {"q_angle", plain<double>([](P& p) -> double& { return p.segmenter.segments.q_angle; })},
+        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.segments.alpha; })}}},
+      {"ada",
+       {{"q_range", plain<double>([](P& p) -> double& { return p.segmenter.ada.q_range; })},
+        {"q_slope", plain<double>([](P& p) -> double& { return p.segmenter.ada.q_slope; })},
+        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.ada.alpha; })}}},
       {"curvature",
        {{"k_min", plain<int>([](P& p) -> int& { return p.curvature.k_min; })},
         {"k_max", plain<int>([](P& p) -> int& { return p.curvature.k_max; })},
@@ -133,6 +149,15 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
   LandmarkParams p = params;
   for (const auto& sec : root) {
     const std::string name = sec.first.as<std::string>();
+    if (name == "segmenter") {  // the one top-level scalar: which segmenter runs first
+      const std::string v = sec.second.IsScalar() ? sec.second.as<std::string>() : "";
+      if (!segmenterFromName(v, p.segmenter.kind)) {
+        std::string allowed;
+        for (auto k : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(k);
+        return Status::error(StatusCode::invalid_parameter, "configuration key 'segmenter' must be one of: " + allowed);
+      }
+      continue;
+    }
     auto it = keys().find(name);
     if (it == keys().end())
       return Status::error(StatusCode::invalid_parameter, "unknown configuration section '" + name + "'");
@@ -170,6 +195,7 @@ Status loadParamsYaml(const std::string& path, LandmarkParams& params) {
 
 std::string paramsToYaml(const LandmarkParams& params) {
   std::ostringstream os;
+  os << "segmenter: " << segmenterName(params.segmenter.kind) << "\n";
   for (const auto& [sec, ks] : keys()) {
     os << sec << ":\n";
     for (const auto& [name, key] : ks) os << "  " << name << ": " << key.get(params) << "\n";

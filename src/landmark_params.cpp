@@ -12,8 +12,12 @@ bool finitePos(double v) { return std::isfinite(v) && v > 0; }
 Status LandmarkParams::validate() const {
   Status s = noise.validate();
   if (!s.ok()) return s;
+  const BreakpointParams& breakpoints = segmenter.breakpoints;
   if (!(breakpoints.lambda > 0 && breakpoints.lambda < kPi / 2))
     return bad("breakpoints.lambda must lie in (0, 90) deg");
+  // The remaining checks of the segmenter need the scan's angular step (validate(step) on run);
+  // those that do not are made here with a step of 0.
+  if (segmenter.kind != SegmenterParams::Kind::abd && !(s = segmenter.validate(0.0)).ok()) return s;
   if (breakpoints.min_cluster_points < 1) return bad("breakpoints.min_cluster_points must be >= 1");
   if (breakpoints.max_gap_beams < 0 || breakpoints.max_gap_beams > 10)
     return bad("breakpoints.max_gap_beams must lie in [0, 10]");

@@ -425,9 +425,9 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
     os << "too few valid readings (" << scan.readings() << ") for any landmark (at least " << need << " needed)";
     return Status::error(StatusCode::invalid_input, os.str());
   }
-  Status st = params_.breakpoints.validate(scan.angle_increment);
+  Status st = params_.segmenter.validate(scan.angle_increment);
   if (!st.ok()) return st;
-  segmentAdaptiveBreakpoints(scan, params_.breakpoints, params_.noise, segmentation_);
+  runSegmenter(scan, params_.segmenter, params_.noise, segmentation_);
   computeAdaptiveCurvature(scan, segmentation_.clusters, params_.curvature, profile_);
   for (std::size_t ci = 0; ci < segmentation_.clusters.size(); ++ci) {
     const Cluster& c = segmentation_.clusters[ci];

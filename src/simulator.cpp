@@ -21,8 +21,8 @@ VisibilityRules VisibilityRules::fromParams(const LandmarkParams& p) {
   r.corner_max_angle = p.corners.max_angle;
   r.virtual_max_distance = p.corners.virtual_max_distance;
   r.dedup_distance = p.corners.dedup_distance;
-  r.lambda = p.breakpoints.lambda;
-  r.max_gap_beams = p.breakpoints.max_gap_beams;
+  r.lambda = p.segmenter.breakpoints.lambda;
+  r.max_gap_beams = p.segmenter.breakpoints.max_gap_beams;
   return r;
 }
 

@@ -119,7 +119,7 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   LandmarkParams p;
   ASSERT_TRUE(io::parseParamsYaml("noise:\n  sigma_range: 0.02\nbreakpoints:\n  lambda_deg: 12\n", p).ok());
   EXPECT_DOUBLE_EQ(p.noise.sigma_range, 0.02);
-  EXPECT_NEAR(p.breakpoints.lambda, deg2rad(12), 1e-12);
+  EXPECT_NEAR(p.segmenter.breakpoints.lambda, deg2rad(12), 1e-12);
   EXPECT_EQ(p.lines.min_points, 6);  // untouched defaults stay
   Status s = io::parseParamsYaml("lines:\n  min_pts: 3\n", p);
   EXPECT_NE(s.message.find("lines.min_pts"), std::string::npos);

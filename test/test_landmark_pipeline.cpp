@@ -211,7 +211,7 @@ TEST(LandmarkPipeline, InvalidParametersAreRejectedByName) {
   EXPECT_NE(p.setParams(bad).message.find("circles.max_radius"), std::string::npos);
   // A lambda below the scan's angular step is caught when the scan is processed.
   bad = LandmarkParams();
-  bad.breakpoints.lambda = deg2rad(0.5);
+  bad.segmenter.breakpoints.lambda = deg2rad(0.5);
   ASSERT_TRUE(p.setParams(bad).ok());
   const auto s = simulate(sim::wallScene(), 0.0, 1);
   Landmarks lm;

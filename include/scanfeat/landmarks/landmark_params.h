@@ -7,6 +7,7 @@
 #include "scanfeat/scan.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
 #include "scanfeat/segmentation/curvature_segmentation.h"
+#include "scanfeat/segmentation/segmenters.h"
 
 namespace scanfeat {
 
@@ -51,7 +52,9 @@ struct EdgeRules {
 
 struct LandmarkParams {
   NoiseModel noise;
-  BreakpointParams breakpoints;
+  /// The first stage: which segmenter (default the adaptive breakpoint detector) and every
+  /// segmenter's parameters; segmenter.breakpoints holds the ABD's and the shared ones.
+  SegmenterParams segmenter;
   CurvatureParams curvature;
   CurvatureSegmentationParams segmentation;
   LineRules lines;

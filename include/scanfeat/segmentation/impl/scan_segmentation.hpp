@@ -1,6 +1,7 @@
 #pragma once
 #include "scanfeat/impl/scan.hpp"
 #include "scanfeat/segmentation/adaptive_breakpoint_segmentation.h"
+#include "scanfeat/segmentation/method_segmentation.h"
 #include "scanfeat/segmentation/scan_segmentation.h"
 
 namespace scanfeat {
@@ -36,6 +37,28 @@ Status AdaptiveBreakpointSegmentation<PointT>::segmentScan(const Scan& scan,
   s = noise_.validate();
   if (!s.ok()) return s;
   segmentAdaptiveBreakpoints(scan, params_, noise_, result_);
+  ranges.clear();
+  for (const auto& c : result_.clusters) ranges.emplace_back(c.first, c.last);
+  return Status::success();
+}
+
+namespace detail {
+inline void runMethod(const Scan& s, const DietmayerParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentDietmayer(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const SantosParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentSantos(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const LeeParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentLee(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentKalman(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const SegmentsParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentSegments(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const AdaParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentAda(s, p, c, n, o); }
+}  // namespace detail
+
+template <typename PointT, typename Params>
+Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan, std::vector<std::pair<int, int>>& ranges) {
+  Status s = noise_.validate();
+  if (s.ok()) s = params_.validate(scan.angle_increment);
+  if (s.ok() && (common_.min_cluster_points < 1 || common_.max_gap_beams < 0 || common_.max_gap_beams > 10))
+    s = Status::error(StatusCode::invalid_parameter, "breakpoints.min_cluster_points / max_gap_beams out of range");
+  if (!s.ok()) return s;
+  detail::runMethod(scan, params_, common_, noise_, result_);
   ranges.clear();
   for (const auto& c : result_.clusters) ranges.emplace_back(c.first, c.last);
   return Status::success();

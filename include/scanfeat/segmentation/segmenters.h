@@ -1,0 +1,112 @@
+#pragma once
+/// \file segmenters.h
+/// The scan segmenters of the comparative study (Premebida & Nunes, §2): distance-based
+/// (Dietmayer, Santos, Lee, the adaptive breakpoint detector) and Kalman-based (the KF
+/// breakpoint detector, SEGMENTS, ADA). Each turns a Scan into clusters and breakpoints;
+/// any of them can be the first stage of the landmark pipeline.
+#include <string>
+#include <vector>
+
+#include "scanfeat/math.h"
+#include "scanfeat/scan.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+
+namespace scanfeat {
+
+/// Dietmayer et al. 2001 (eq. 3-4): split if D > C0 + C1 min(r_i, r_i+1), C1 = sqrt(2(1 - cos da)).
+struct DietmayerParams {
+  static constexpr const char* name = "dietmayer";
+  double c0 = 0.1;  ///< [m] noise allowance
+  Status validate(double angle_increment) const;
+};
+/// The threshold for two readings at ranges ri, rj, dphi apart.
+double dietmayerThreshold(double ri, double rj, double dphi, const DietmayerParams& p);
+
+/// Santos et al. 2003 (eq. 5): D > C0 + C1 min(r) / (cot(beta) [cos(da/2) - sin(da/2)]), with
+/// beta a fixed parameter (not recomputed from each pair, unlike a common implementation).
+struct SantosParams {
+  static constexpr const char* name = "santos";
+  double c0 = 0.1;                  ///< [m]
+  double beta = deg2rad(60.0);      ///< [rad] auxiliary angle, (0, 90) deg
+  Status validate(double angle_increment) const;
+};
+double santosThreshold(double ri, double rj, double dphi, const SantosParams& p);
+
+/// Lee 2001 (eq. 6): split if |r_i - r_i+1| / (r_i + r_i+1) > T, a dimensionless ratio against a
+/// dimensionless threshold (a common implementation compares the ratio with a distance).
+struct LeeParams {
+  static constexpr const char* name = "lee";
+  double threshold = 0.05;  ///< dimensionless
+  Status validate(double angle_increment) const;
+};
+double leeRatio(double ri, double rj);
+
+/// Kalman-filter breakpoint detector (Borges & Aldon 2004; eq. 10-12): state [r, dr/dphi],
+/// constant-velocity model in angle, chi-square validation gate.
+struct KalmanBreakpointParams {
+  static constexpr const char* name = "kf";
+  double q = 5.0;              ///< [m^2 / rad^3] white-noise acceleration density of r(phi)
+  double alpha = 1e-4;         ///< gate false-alarm probability
+  Status validate(double angle_increment) const;
+};
+
+/// SEGMENTS (Roumeliotis & Bekey 2000, Table 1): EKF with state [r, phi], phi the angle
+/// between the wall and the ray at the last reading; exact for planar surfaces.
+struct SegmentsParams {
+  static constexpr const char* name = "segments";
+  double q_range = 1e-6;          ///< [m^2] process noise of r per step (surface roughness)
+  double q_angle = 1e-4;          ///< [rad^2] process noise of phi per step (curvature)
+  double alpha = 1e-4;
+  Status validate(double angle_increment) const;
+};
+
+/// ADA (Adams 2001, eq. 13-15 in the exact planar form of the notes §4): EKF with state
+/// [r, dr/dphi] and the exact prediction of a plane.
+struct AdaParams {
+  static constexpr const char* name = "ada";
+  double q_range = 1e-6;          ///< [m^2] per step
+  double q_slope = 1e-3;          ///< [(m/rad)^2] per step
+  double alpha = 1e-4;
+  Status validate(double angle_increment) const;
+};
+
+// Each segmenter: clusters of at least `common.min_cluster_points` readings; a gap of at most
+// `common.max_gap_beams` no-returns is bridged (tested across its true angle, or predicted
+// through by the filters). The ABD's own parameters live in BreakpointParams.
+void segmentDietmayer(const Scan& scan, const DietmayerParams& p, const BreakpointParams& common,
+                      const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentSantos(const Scan& scan, const SantosParams& p, const BreakpointParams& common,
+                   const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentLee(const Scan& scan, const LeeParams& p, const BreakpointParams& common,
+                const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentKalman(const Scan& scan, const KalmanBreakpointParams& p, const BreakpointParams& common,
+                   const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentSegments(const Scan& scan, const SegmentsParams& p, const BreakpointParams& common,
+                     const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentAda(const Scan& scan, const AdaParams& p, const BreakpointParams& common,
+                const NoiseModel& noise, BreakpointSegmentation& out);
+
+/// A segmenter chosen by name, with every method's parameters.
+struct SegmenterParams {
+  enum class Kind { abd, dietmayer, santos, lee, kf, segments, ada };
+  Kind kind = Kind::abd;
+  BreakpointParams breakpoints;  ///< ABD parameters, and min_cluster_points / max_gap_beams for all
+  DietmayerParams dietmayer;
+  SantosParams santos;
+  LeeParams lee;
+  KalmanBreakpointParams kf;
+  SegmentsParams segments;
+  AdaParams ada;
+  Status validate(double angle_increment) const;
+};
+
+/// Names: abd, dietmayer, santos, lee, kf, segments, ada.
+const char* segmenterName(SegmenterParams::Kind kind);
+bool segmenterFromName(const std::string& name, SegmenterParams::Kind& kind);
+std::vector<SegmenterParams::Kind> allSegmenters();
+
+/// Run the chosen segmenter.
+void runSegmenter(const Scan& scan, const SegmenterParams& params, const NoiseModel& noise,
+                  BreakpointSegmentation& out);
+
+}  // namespace scanfeat
