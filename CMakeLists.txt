@@ -34,12 +34,14 @@ add_library(scanfeat
   src/landmark_pipeline.cpp
   src/instantiations.cpp
   src/io_pcd.cpp
+  src/io_carmen.cpp
   src/io_json.cpp
   src/io_config.cpp
   src/scene.cpp
   src/simulator.cpp
   src/scenes.cpp
   src/evaluator.cpp
+  src/segmentation_evaluator.cpp
 )
 add_library(scanfeat::scanfeat ALIAS scanfeat)
 target_include_directories(scanfeat PUBLIC
@@ -54,7 +56,7 @@ target_compile_options(scanfeat PRIVATE -Wall -Wextra)
 if(SCANFEAT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(scanfeat_app
-    apps/main.cpp apps/common.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp)
+    apps/main.cpp apps/common.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp apps/cmd_segment.cpp)
   set_target_properties(scanfeat_app PROPERTIES OUTPUT_NAME scanfeat)
   target_link_libraries(scanfeat_app PRIVATE scanfeat CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(scanfeat_app PRIVATE -Wall -Wextra)

@@ -1,4 +1,6 @@
 // scanfeat evaluate: detections against simulated ground truth (the paper's Table I).
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +11,7 @@
 
 #include "common.h"
 #include "scanfeat/evaluation/evaluator.h"
+#include "scanfeat/evaluation/segmentation_evaluator.h"
 #include "scanfeat/io/json.h"
 
 namespace fs = std::filesystem;
@@ -22,6 +25,7 @@ struct EvaluateOptions {
   std::string dir;
   std::string detections;
   std::string json_out;
+  std::string segmenters;
   bool misses = false;
   ParamOptions params;
 };
@@ -61,10 +65,24 @@ int runEvaluate(const EvaluateOptions& o) {
     std::cerr << "scanfeat: " << s.message << "\n";
     return 2;
   }
-  PcdExtractor ex;
+  ScanExtractor ex;
   ex.setParams(params);
   eval::Evaluation evaluation;
   evaluation.setLogging(o.misses);
+  // Segmentation study: every listed segmenter on the same scans.
+  std::vector<SegmenterParams::Kind> kinds;
+  if (!o.segmenters.empty()) {
+    s = parseSegmenterList(o.segmenters, kinds);
+    if (!s.ok()) {
+      std::cerr << "scanfeat: " << s.message << "\n";
+      return 2;
+    }
+  }
+  std::vector<eval::SegmentationEvaluation> seg_eval(
+      kinds.size(), eval::SegmentationEvaluation(params.segmenter.breakpoints.min_cluster_points,
+                                                 params.segmenter.breakpoints.max_gap_beams));
+  Scan scan;
+  BreakpointSegmentation seg;
   std::string line;
   int lineno = 0, failures = 0;
   while (std::getline(gt, line)) {
@@ -79,7 +97,24 @@ int runEvaluate(const EvaluateOptions& o) {
     }
     if (j.contains("marginal_edges") && j["marginal_edges"].is_array())
       for (const auto& v : j["marginal_edges"]) truth.marginal_edges.push_back(v.is_number() && v.get<int>() != 0);
+    if (j.contains("segments") && j["segments"].is_array())
+      for (const auto& v : j["segments"])
+        if (v.is_array() && v.size() == 2) truth.segments.emplace_back(v[0].get<int>(), v[1].get<int>());
     const std::string file = j["file"].get<std::string>();
+    if (!kinds.empty()) {
+      failures += forEachScan({(fs::path(o.dir) / file).string()}, [&](const InputScan& in) {
+        if (!scanFromCloud(*in.cloud, scan).ok()) return;
+        for (std::size_t m = 0; m < kinds.size(); ++m) {
+          SegmenterParams sp = params.segmenter;
+          sp.kind = kinds[m];
+          const auto t0 = std::chrono::steady_clock::now();
+          runSegmenter(scan, sp, params.noise, seg);
+          const double t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+          seg_eval[m].add(scan, truth.segments, seg, t);
+        }
+      });
+      continue;
+    }
     Landmarks det;
     if (!o.detections.empty()) {
       auto it = given.find(file);
@@ -90,18 +125,36 @@ int runEvaluate(const EvaluateOptions& o) {
       }
       det = it->second;
     } else {
-      double t_us;
-      int beams;
-      s = ex.process((fs::path(o.dir) / file).string(), det, t_us, beams);
-      if (!s.ok()) {
-        reportError(file, s.message);
-        ++failures;
-        continue;
-      }
+      bool got = false;
+      failures += forEachScan({(fs::path(o.dir) / file).string()}, [&](const InputScan& in) {
+        double t_us;
+        Status st = ex.process(in, det, t_us);
+        if (!st.ok()) {
+          reportError(where(in), st.message);
+          ++failures;
+          return;
+        }
+        got = true;
+      });
+      if (!got) continue;
     }
     evaluation.add(truth, det);
   }
-  for (const auto& l : evaluation.log()) std::cout << l << "\n";
+  if (!kinds.empty()) {
+    std::cout << "| segmenter | GT segments | recovered | over-segmented | under-segmented | breakpoint precision | "
+                 "breakpoint recall | segments / scan | time / scan [us] |\n";
+    std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    char buf[512];
+    for (std::size_t m = 0; m < kinds.size(); ++m) {
+      const auto& e = seg_eval[m];
+      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
+                    segmenterName(kinds[m]), e.truthSegments(), e.recovered(), e.overSegmented(), e.underSegmented(),
+                    e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
+      std::cout << buf;
+    }
+    std::cout << "\nScans: " << (kinds.empty() ? 0 : seg_eval[0].scans()) << "\n";
+    return failures ? 2 : 0;
+  }
   std::cout << evaluation.table();
   if (!o.json_out.empty()) {
     std::ofstream js(o.json_out);
@@ -119,6 +172,8 @@ void setupEvaluate(CLI::App& app) {
   cmd->add_option("--detections", o->detections, "JSON Lines from 'scanfeat extract' (default: extract here)");
   cmd->add_option("--json", o->json_out, "also write the statistics as JSON to this file");
   cmd->add_flag("--misses", o->misses, "list every missed landmark and false positive");
+  cmd->add_option("--segmenters", o->segmenters,
+                  "compare segmenters instead (comma list of abd, dietmayer, santos, lee, kf, segments, ada, or all)");
   o->params.add(*cmd);
   cmd->callback([o]() {
     const int rc = runEvaluate(*o);

@@ -17,12 +17,15 @@ struct ExtractOptions {
   std::vector<std::string> inputs;
   std::string output;
   bool print_config = false;
+  std::string segmenter;
   ParamOptions params;
 };
 
 int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
   Status s = opt.params.build(params);
+  if (s.ok() && !opt.segmenter.empty() && !segmenterFromName(opt.segmenter, params.segmenter.kind))
+    s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (!s.ok()) {
     std::cerr << "scanfeat: " << s.message << "\n";
     return 2;
@@ -33,6 +36,7 @@ int runExtract(const ExtractOptions& opt) {
   }
   std::vector<std::string> files;
   expandInputs(opt.inputs, files);
+  int failures_in_scans = 0;
   std::ofstream file;
   std::ostream* out = &std::cout;
   if (!opt.output.empty()) {
@@ -43,26 +47,27 @@ int runExtract(const ExtractOptions& opt) {
     }
     out = &file;
   }
-  PcdExtractor ex;
+  ScanExtractor ex;
   ex.setParams(params);
   Landmarks lm;
-  int failures = 0;
-  for (const auto& f : files) {
+  int failures = forEachScan(files, [&](const InputScan& in) {
     double t_us = 0;
-    int beams = 0;
-    s = ex.process(f, lm, t_us, beams);
-    if (!s.ok()) {
-      reportError(f, s.message);
-      ++failures;
-      continue;
+    Status st = ex.process(in, lm, t_us);
+    if (!st.ok()) {
+      reportError(where(in), st.message);
+      ++failures_in_scans;
+      return;
     }
     io::ScanRecord rec;
-    rec.source = std::filesystem::path(f).filename().string();
-    rec.scan = 0;  // a PCD file holds one scan
-    rec.beams = beams;
+    rec.source = in.source;
+    rec.scan = in.index;
+    rec.stamp = in.stamp;
+    rec.pose = in.pose;
+    rec.beams = static_cast<int>(in.cloud->size());
     rec.time_us = t_us;
     *out << io::toJsonLine(rec, lm) << '\n';
-  }
+  });
+  failures += failures_in_scans;
   out->flush();
   if (!*out) {
     reportError(opt.output.empty() ? "<stdout>" : opt.output, "write failed");
@@ -76,9 +81,10 @@ int runExtract(const ExtractOptions& opt) {
 void setupExtract(CLI::App& app) {
   auto opt = std::make_shared<ExtractOptions>();
   CLI::App* cmd = app.add_subcommand("extract", "extract landmarks from PCD scans (files or directories) as JSON Lines");
-  cmd->add_option("inputs", opt->inputs, "PCD files or directories of them (taken in name order)");
+  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, or directories of them (taken in name order)");
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("--print-config", opt->print_config, "print the effective configuration as YAML and exit");
+  cmd->add_option("--segmenter", opt->segmenter, "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or the config's)");
   opt->params.add(*cmd);
   cmd->callback([opt]() {
     if (opt->inputs.empty() && !opt->print_config) throw CLI::RequiredError("inputs");

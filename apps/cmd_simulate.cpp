@@ -28,7 +28,7 @@ struct SimulateOptions {
   int scans = 0;
   int beams = 361;
   double fov_deg = 180.0;
-  double max_range = 8.0;
+  double max_range = 0.0;
   double sigma_range = 0.01;
   double sigma_bearing = 0.0;
   double dropout = 0.0;
@@ -73,7 +73,7 @@ int runSimulate(const SimulateOptions& o) {
   sim::SensorModel sensor;
   sensor.beams = o.beams;
   sensor.fov = deg2rad(o.fov_deg);
-  sensor.max_range = o.max_range;
+  sensor.max_range = o.max_range > 0 ? o.max_range : scene.max_range;
   sensor.sigma_range = o.sigma_range;
   sensor.sigma_bearing = o.sigma_bearing;
   sensor.dropout_probability = o.dropout;
@@ -106,6 +106,7 @@ int runSimulate(const SimulateOptions& o) {
     j["visible"] = nlohmann::json::parse(io::landmarksToJson(s.truth.visible));
     j["acceptable"] = nlohmann::json::parse(io::landmarksToJson(s.truth.acceptable));
     j["marginal_edges"] = s.truth.marginal_edges;
+    j["segments"] = s.truth.segments;
     gt << j.dump() << '\n';
   }
   std::cerr << "scanfeat: wrote " << n << " scans of scene '" << scene.name << "' to " << o.out_dir << "\n";
@@ -117,12 +118,12 @@ int runSimulate(const SimulateOptions& o) {
 void setupSimulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
-  cmd->add_option("--scene", o->scene, "laboratory, corridor, wall, circle, corner or virtual-corner")->capture_default_str();
+  cmd->add_option("--scene", o->scene, "laboratory, corridor, hall, street, wall, circle, corner or virtual-corner")->capture_default_str();
   cmd->add_option("-o,--output", o->out_dir, "output directory (scan_NNNN.pcd + ground_truth.jsonl)")->required();
   cmd->add_option("--scans", o->scans, "number of scans (default: one per trajectory pose)");
   cmd->add_option("--beams", o->beams, "beams per scan")->capture_default_str()->check(CLI::Range(3, 1000000));
   cmd->add_option("--fov-deg", o->fov_deg, "field of view [deg]")->capture_default_str()->check(CLI::Range(1.0, 360.0));
-  cmd->add_option("--max-range", o->max_range, "maximum range [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-range", o->max_range, "maximum range [m] (default: the scene's, 8 m indoors, 30 m on the street)")->check(CLI::PositiveNumber);
   cmd->add_option("--sigma-range", o->sigma_range, "range noise [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--sigma-bearing", o->sigma_bearing, "bearing jitter [rad]")->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--dropout", o->dropout, "probability that a return is lost")->capture_default_str()->check(CLI::Range(0.0, 1.0));

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "scanfeat/io/config.h"
+#include "scanfeat/io/carmen.h"
 #include "scanfeat/io/pcd.h"
 
 namespace fs = std::filesystem;
@@ -37,9 +40,11 @@ Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::str
     if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(in, ec))
-        if (e.is_regular_file() && e.path().extension() == ".pcd") found.push_back(e.path().string());
+        if (e.is_regular_file() && (e.path().extension() == ".pcd" || e.path().extension() == ".log" ||
+                                    e.path().extension() == ".clf"))
+          found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
-      if (found.empty()) reportError(in, "directory contains no .pcd files");
+      if (found.empty()) reportError(in, "directory contains no .pcd, .log or .clf files");
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.push_back(in);  // missing files are reported when read, in input order
@@ -48,17 +53,94 @@ Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::str
   return Status::success();
 }
 
-Status PcdExtractor::process(const std::string& path, Landmarks& out, double& time_us, int& beams) {
+namespace {
+bool isCarmen(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".log" || ext == ".clf") return true;
+  if (ext == ".pcd") return false;
+  std::ifstream f(path);
+  std::string word;
+  f >> word;
+  return word == "FLASER" || word == "RLASER" || word == "ROBOTLASER1" || word == "PARAM" || word == "ODOM" ||
+         word == "#";
+}
+}  // namespace
+
+int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn) {
+  int problems = 0;
+  InputScan in;
+  in.cloud.reset(new pcl::PointCloud<PointLaser>);
+  for (const auto& f : files) {
+    in.path = f;
+    in.source = fs::path(f).filename().string();
+    in.index = 0;
+    in.line = 0;
+    in.stamp.reset();
+    in.pose.reset();
+    if (isCarmen(f)) {
+      Status s = io::readCarmenLog(
+          f,
+          [&](const io::LaserScanRecord& rec) {
+            io::recordToCloud(rec, *in.cloud);
+            in.line = rec.line;
+            in.stamp = rec.stamp;
+            in.pose = rec.pose;
+            fn(in);
+            ++in.index;
+          },
+          [&](int line, const std::string& why) {
+            reportError(f + ":" + std::to_string(line), why);
+            ++problems;
+          });
+      if (!s.ok()) {
+        reportError(f, s.message);
+        ++problems;
+      }
+      continue;
+    }
+    Status s = io::readScanPcd(f, *in.cloud);
+    if (!s.ok()) {
+      reportError(f, s.message);
+      ++problems;
+      continue;
+    }
+    fn(in);
+  }
+  return problems;
+}
+
+std::string where(const InputScan& in) {
+  return in.line > 0 ? in.path + ":" + std::to_string(in.line) : in.path;
+}
+
+Status ScanExtractor::process(const InputScan& in, Landmarks& out, double& time_us) {
   out.clear();
-  time_us = 0;
-  Status s = io::readScanPcd(path, *cloud_);
-  beams = static_cast<int>(cloud_->size());
-  if (!s.ok()) return s;
   const auto t0 = std::chrono::steady_clock::now();
-  extractor_.setInputCloud(cloud_);
+  extractor_.setInputCloud(in.cloud);
   const bool ok = extractor_.extract(out);
   time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return ok ? Status::success() : extractor_.lastStatus();
+}
+
+Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds) {
+  kinds.clear();
+  if (text == "all") {
+    kinds = allSegmenters();
+    return Status::success();
+  }
+  std::stringstream ss(text);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    SegmenterParams::Kind k;
+    if (!segmenterFromName(name, k)) {
+      std::string allowed;
+      for (auto a : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(a);
+      return Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + name + "' (known: " + allowed + ", all)");
+    }
+    kinds.push_back(k);
+  }
+  if (kinds.empty()) return Status::error(StatusCode::invalid_parameter, "no segmenter given");
+  return Status::success();
 }
 
 void reportError(const std::string& file, const std::string& message) {

@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the scanfeat subcommands.
+#include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,20 +23,39 @@ struct ParamOptions {
   Status build(LandmarkParams& params) const;
 };
 
-/// Expand files and directories (their .pcd files, in name order).
+/// Expand files and directories (their .pcd, .log and .clf files, in name order).
 Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
 
-/// Reads PCD scans and runs the extractor; buffers are reused across files.
-class PcdExtractor {
+/// One scan of an input file.
+struct InputScan {
+  std::string source;  ///< file name without directory
+  std::string path;
+  int index = 0;       ///< scan index within the file
+  int line = 0;        ///< line of the scan in a log file (0 for PCD)
+  std::optional<double> stamp;
+  std::optional<std::array<double, 3>> pose;
+  pcl::PointCloud<PointLaser>::Ptr cloud;
+};
+
+/// Every scan of every input in order: PCD files (one scan each) and CARMEN logs (.log,
+/// .clf, or content starting with a CARMEN message). Problems are reported on stderr naming
+/// the file (and line); the other inputs are still read. Returns the number of problems.
+int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn);
+
+/// Runs the extractor on input scans; buffers are reused across scans.
+class ScanExtractor {
  public:
   Status setParams(const LandmarkParams& p) { return extractor_.setParams(p); }
-  /// Read and extract; time_us covers the extraction only.
-  Status process(const std::string& path, Landmarks& out, double& time_us, int& beams);
+  /// time_us covers the extraction only (cloud to scan conversion and pipeline).
+  Status process(const InputScan& in, Landmarks& out, double& time_us);
+  const LandmarkExtractor<PointLaser>& extractor() const { return extractor_; }
 
  private:
-  pcl::PointCloud<PointLaser>::Ptr cloud_{new pcl::PointCloud<PointLaser>};
   LandmarkExtractor<PointLaser> extractor_;
 };
+
+/// "file" or "file:line" of a scan, for messages.
+std::string where(const InputScan& in);
 
 /// "scanfeat: <file>: <message>" on stderr.
 void reportError(const std::string& file, const std::string& message);
@@ -42,6 +63,10 @@ void reportError(const std::string& file, const std::string& message);
 void setupExtract(CLI::App& app);
 void setupSimulate(CLI::App& app);
 void setupEvaluate(CLI::App& app);
+void setupSegment(CLI::App& app);
+
+/// Parse "abd", "kf,ada" or "all" into segmenter kinds.
+Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds);
 
 }  // namespace app
 }  // namespace scanfeat

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   scanfeat::app::setupExtract(app);
   scanfeat::app::setupSimulate(app);
   scanfeat::app::setupEvaluate(app);
+  scanfeat::app::setupSegment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

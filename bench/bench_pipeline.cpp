@@ -10,6 +10,7 @@
 #include "scanfeat/landmarks/landmark_pipeline.h"
 #include "scanfeat/math.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
+#include "scanfeat/segmentation/segmenters.h"
 #include "scanfeat/simulation/scenes.h"
 #include "scanfeat/simulation/simulator.h"
 
@@ -103,6 +104,20 @@ void BM_Breakpoints(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Breakpoints)->Unit(benchmark::kMicrosecond);
+
+// Every segmenter on the 361-beam laboratory scan (issue target: <= 5 us each).
+void BM_Segmenter(benchmark::State& state) {
+  const Scan scan = labScan(361);
+  SegmenterParams p;
+  p.kind = allSegmenters()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(segmenterName(p.kind));
+  BreakpointSegmentation seg;
+  for (auto _ : state) {
+    runSegmenter(scan, p, NoiseModel(), seg);
+    benchmark::DoNotOptimize(seg.clusters.data());
+  }
+}
+BENCHMARK(BM_Segmenter)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
 
 void BM_Curvature(benchmark::State& state) {
   const Scan scan = labScan(361);

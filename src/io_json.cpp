@@ -111,6 +111,7 @@ std::string toJsonLine(const ScanRecord& rec, const Landmarks& lm) {
   j["stamp"] = rec.stamp ? json(*rec.stamp) : json(nullptr);
   j["beams"] = rec.beams;
   j["time_us"] = rec.time_us;
+  if (rec.pose) j["pose"] = {(*rec.pose)[0], (*rec.pose)[1], (*rec.pose)[2]};
   putLandmarks(j, lm);
   return j.dump();
 }

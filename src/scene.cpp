@@ -15,6 +15,12 @@ void Scene::addBox(double cx, double cy, double w, double h, double angle) {
   polylines.push_back(p);
 }
 
+void Scene::addPerson(double x, double y, double heading) {
+  const double nx = -std::sin(heading), ny = std::cos(heading);
+  circles.push_back({{x + 0.15 * nx, y + 0.15 * ny}, 0.06});
+  circles.push_back({{x - 0.15 * nx, y - 0.15 * ny}, 0.06});
+}
+
 int circlePrimitiveBase(const Scene& scene) {
   int n = 0;
   for (const auto& p : scene.polylines) n += static_cast<int>(p.segments());

@@ -98,6 +98,60 @@ Scene corridorScene() {
   return s;
 }
 
+Scene hallScene() {
+  Scene s;
+  s.name = "hall";
+  s.polylines.push_back(chain({{0, 0}, {14, 0}, {14, 9}, {0, 9}}, true));
+  s.addBox(4.0, 6.5, 1.2, 0.8);
+  s.circles.push_back({{7.0, 4.5}, 0.3});
+  s.circles.push_back({{10.5, 2.0}, 0.2});
+  s.addPerson(3.0, 2.0, 0.4);
+  s.addPerson(5.5, 3.0, 2.0);
+  s.addPerson(9.0, 6.5, -1.0);
+  s.addPerson(11.5, 4.8, 1.2);
+  s.addPerson(12.0, 7.5, 3.0);
+  s.addPerson(6.5, 7.8, -0.3);
+  for (int k = 0; k < 50; ++k) {
+    const double t = 2 * kPi * k / 50.0;
+    Pose2 p;
+    p.x = 7.0 + 4.5 * std::cos(t);
+    p.y = 4.5 + 2.0 * std::sin(t);
+    p.theta = std::atan2(2.0 * std::cos(t), -4.5 * std::sin(t));
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
+Scene streetScene() {
+  Scene s;
+  s.name = "street";
+  s.max_range = 30.0;
+  // Building fronts 9 m either side of the road, one with an alley and a recessed entrance.
+  s.polylines.push_back(chain({{-10, -9}, {18, -9}, {18, -14}}));
+  s.polylines.push_back(chain({{22, -14}, {22, -9}, {35, -9}, {35, -10.5}, {38, -10.5}, {38, -9}, {70, -9}}));
+  s.polylines.push_back(chain({{-10, 9}, {70, 9}}));
+  // Parked cars (4.5 x 1.8 m) along both kerbs, trees on the pavements, pedestrians.
+  for (double x : {2.0, 8.0, 14.5, 27.0, 33.0, 46.0}) s.addBox(x, -5.0, 4.5, 1.8);
+  for (double x : {5.0, 11.0, 24.0, 30.5, 41.0}) s.addBox(x, 5.0, 4.5, 1.8, deg2rad(2));
+  for (double x : {0.0, 10.0, 20.0, 30.0, 40.0, 50.0}) {
+    s.circles.push_back({{x + 3.0, -7.0}, 0.25});
+    s.circles.push_back({{x + 7.5, 7.0}, 0.3});
+  }
+  s.addPerson(6.0, -7.8, 0.0);
+  s.addPerson(17.0, 7.6, 3.1);
+  s.addPerson(25.5, -7.5, 1.5);
+  s.addPerson(36.5, 7.8, -1.0);
+  s.addPerson(44.0, -7.9, 0.3);
+  for (int k = 0; k < 50; ++k) {
+    Pose2 p;
+    p.x = 40.0 * k / 49.0;
+    p.y = 0.5 * std::sin(0.2 * p.x);
+    p.theta = std::atan(0.1 * std::cos(0.2 * p.x));
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
 Scene wallScene() {
   Scene s;
   s.name = "wall";
@@ -132,12 +186,14 @@ Scene virtualCornerScene() {
 }
 
 std::vector<std::string> sceneNames() {
-  return {"laboratory", "corridor", "wall", "circle", "corner", "virtual-corner"};
+  return {"laboratory", "corridor", "hall", "street", "wall", "circle", "corner", "virtual-corner"};
 }
 
 bool sceneByName(const std::string& name, Scene& out) {
   if (name == "laboratory" || name == "lab") out = laboratoryScene();
   else if (name == "corridor") out = corridorScene();
+  else if (name == "hall") out = hallScene();
+  else if (name == "street") out = streetScene();
   else if (name == "wall") out = wallScene();
   else if (name == "circle") out = circleScene();
   else if (name == "corner") out = cornerScene();

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/Core>
 
 #include "pair_segmentation.h"
 
@@ -81,7 +80,7 @@ void segmentLee(const Scan& s, const LeeParams& p, const BreakpointParams& commo
 // ---- Kalman-based ----
 
 Status KalmanBreakpointParams::validate(double) const {
-  if (!finiteNonNeg(q)) return bad("kf.q must be a finite value >= 0 (m^2/rad^3)");
+  if (!finiteNonNeg(q)) return bad("kf.q must be a finite value >= 0 (1/rad^3, relative to r^2)");
   return checkAlpha("kf", alpha);
 }
 Status SegmentsParams::validate(double) const {
@@ -91,25 +90,47 @@ Status SegmentsParams::validate(double) const {
 }
 Status AdaParams::validate(double) const {
   if (!finiteNonNeg(q_range)) return bad("ada.q_range must be a finite value >= 0 (m^2)");
-  if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 ((m/rad)^2)");
+  if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 (1/rad^2, relative to r^2)");
   return checkAlpha("ada", alpha);
 }
 
 namespace {
 
+// 2x2 Kalman state in scalars: x = (x0, x1), symmetric P = [[p00, p01], [p01, p11]].
 struct FilterState {
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d P = Eigen::Matrix2d::Zero();
+  double x0 = 0, x1 = 0, p00 = 0, p01 = 0, p11 = 0;
+  // P <- F P F^T for F = [[a, b], [c, d]].
+  void propagate(double a, double b, double c, double d) {
+    const double q00 = a * a * p00 + 2 * a * b * p01 + b * b * p11;
+    const double q01 = a * c * p00 + (a * d + b * c) * p01 + b * d * p11;
+    const double q11 = c * c * p00 + 2 * c * d * p01 + d * d * p11;
+    p00 = q00, p01 = q01, p11 = q11;
+  }
+  // Update with a range measurement (H = [1 0]) of innovation nu and inverse innovation
+  // variance inv_S.
+  void update(double nu, double inv_S) {
+    const double k0 = p00 * inv_S, k1 = p01 * inv_S;
+    x0 += k0 * nu;
+    x1 += k1 * nu;
+    p11 -= k1 * p01;
+    p01 -= k0 * p01;
+    p00 -= k0 * p00;
+  }
 };
 
 // Sequential gating shared by the three filters. The filter provides
 //   int initReadings();                       readings that start a segment (1 or 2)
 //   void init(const Scan&, int k, FilterState&);   from readings k .. k + initReadings() - 1
-//   bool predict(FilterState&, double dphi);  one step of dphi; false if the model breaks down
+//   bool predict(FilterState&, double R, double& S, double& inv_S)
+//                                             one beam step, and the innovation variance of a
+//                                             range measurement with variance R and its inverse
+//                                             (computed so that its division does not wait for
+//                                             the prediction's); false if the model breaks down
+//   void updated(FilterState&, double dx1);   told of the update's change of x1
 // and the measurement is the range (H = [1 0]).
 template <typename Filter>
 void segmentSequential(const Scan& s, const BreakpointParams& common, const NoiseModel& noise, double alpha,
-                       const Filter& f, BreakpointSegmentation& out) {
+                       Filter& f, BreakpointSegmentation& out) {
   out.clear();
   const int m = static_cast<int>(s.readings());
   if (m == 0) return;
@@ -140,16 +161,15 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, const Nois
       continue;
     }
     if (!split) {
-      const double step = (s.phi[k] - s.phi[k - 1]) / apart;
-      for (int a = 0; a < apart && !split; ++a) split = !f.predict(st, step);
+      double S = 0, inv_S = 0;
+      for (int a = 0; a < apart && !split; ++a) split = !f.predict(st, R, S, inv_S);
       if (!split) {
-        const double S = st.P(0, 0) + R;
-        const double nu = s.r[k] - st.x[0];
+        const double nu = s.r[k] - st.x0;
         split = nu * nu > gate * S;
-        if (!split) {  // update with H = [1 0]
-          const Eigen::Vector2d K = st.P.col(0) / S;
-          st.x += K * nu;
-          st.P -= K * st.P.row(0);
+        if (!split) {
+          const double before = st.x1;
+          st.update(nu, inv_S);
+          f.updated(st, st.x1 - before);
           ++count;
         }
       }
@@ -173,21 +193,30 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, const Nois
 struct KalmanFilterModel {
   const KalmanBreakpointParams& p;
   const NoiseModel& noise;
+  double d;  // angular step
   int initReadings() const { return 1; }
-  void init(const Scan& s, int k, FilterState& st) const {
+  void init(const Scan& s, int k, FilterState& st) {
     // Range known to sigma_r, slope unknown: |dr/dphi| = r tan(incidence) <= 5.7 r up to 80 deg.
-    st.x << s.r[k], 0.0;
-    st.P << noise.sigma_range * noise.sigma_range, 0, 0, 25.0 * s.r[k] * s.r[k];
+    st.x0 = s.r[k];
+    st.x1 = 0;
+    st.p00 = noise.sigma_range * noise.sigma_range;
+    st.p01 = 0;
+    st.p11 = 25.0 * s.r[k] * s.r[k];
   }
-  bool predict(FilterState& st, double d) const {
-    Eigen::Matrix2d F;
-    F << 1, d, 0, 1;
-    Eigen::Matrix2d Q;
-    Q << d * d * d / 3, d * d / 2, d * d / 2, d;
-    st.x = F * st.x;
-    st.P = F * st.P * F.transpose() + p.q * Q;
+  bool predict(FilterState& st, double R, double& S, double& inv_S) {
+    // F = [[1, d], [0, 1]], Q = q r^2 [[d^3/3, d^2/2], [d^2/2, d]]: the slope dr/dphi of a
+    // surface scales with the range, so does its change at a corner.
+    const double qr = p.q * st.x0 * st.x0;
+    st.x0 += d * st.x1;
+    st.propagate(1, d, 0, 1);
+    st.p00 += qr * d * d * d / 3;
+    st.p01 += qr * d * d / 2;
+    st.p11 += qr * d;
+    S = st.p00 + R;
+    inv_S = 1.0 / S;
     return true;
   }
+  void updated(FilterState&, double) {}
 };
 
 // Angle at the reading between the ray back to the sensor and the line through the next one,
@@ -199,81 +228,115 @@ void startAngle(double r0, double r1, double d, double& phi, double& dphi_dr0, d
   dphi_dr1 = (B * std::sin(d) + A * std::cos(d)) / n2;
 }
 
+// Covariance J diag(v, v) J^T of a state derived from two readings, J = [[0, 1], [a0, a1]].
+void twoReadingCovariance(double v, double a0, double a1, FilterState& st) {
+  st.p00 = v;
+  st.p01 = v * a1;
+  st.p11 = v * (a0 * a0 + a1 * a1);
+}
+
 struct SegmentsModel {
   const SegmentsParams& p;
   const NoiseModel& noise;
+  double sd, cd;  // sine and cosine of the angular step
   int initReadings() const { return 2; }
-  void init(const Scan& s, int k, FilterState& st) const {
-    const double d = s.phi[k + 1] - s.phi[k];
+  // Table 1's state (r, phi), phi the angle between the wall and the ray back to the sensor,
+  // carried as (r, t = cot phi): the law-of-sines step r' = r sin(phi) / sin(phi + d) becomes
+  // r' = r / D, t' = (t cos d - sin d) / D with D = cos d + t sin d, one division and no
+  // trigonometry. (The printed Jacobian has sin(phi) where dr'/dphi has sin(d).)
+  void init(const Scan& s, int k, FilterState& st) {
+    const double dk = s.phi[k + 1] - s.phi[k];
     double phi0, a0, a1;
-    startAngle(s.r[k], s.r[k + 1], d, phi0, a0, a1);
-    // State at reading k+1: (r1, phi0 + d); d(state)/d(r0, r1) = [[0, 1], [a0, a1]].
-    st.x << s.r[k + 1], phi0 + d;
-    Eigen::Matrix2d J;
-    J << 0, 1, a0, a1;
-    st.P = noise.sigma_range * noise.sigma_range * J * J.transpose();
+    startAngle(s.r[k], s.r[k + 1], dk, phi0, a0, a1);
+    const double phi1 = phi0 + dk, sn = std::sin(phi1);
+    const double dt = -1.0 / (sn * sn);  // d(cot)/d(phi)
+    st.x0 = s.r[k + 1];
+    st.x1 = std::cos(phi1) / sn;
+    twoReadingCovariance(noise.sigma_range * noise.sigma_range, dt * a0, dt * a1, st);
   }
-  bool predict(FilterState& st, double d) const {
-    // Table 1: r' = r sin(phi) / sin(phi + d), phi' = phi + d. The printed Jacobian has sin(phi)
-    // where the derivative has sin(d): dr'/dphi = r sin(d) / sin^2(phi + d).
-    const double r = st.x[0], phi = st.x[1], sn = std::sin(phi + d);
-    if (!(sn > 1e-3) || !(std::sin(phi) > 0)) return false;  // the ray no longer meets the line ahead
-    Eigen::Matrix2d F;
-    F << std::sin(phi) / sn, r * std::sin(d) / (sn * sn), 0, 1;
-    st.x << r * std::sin(phi) / sn, phi + d;
-    st.P = F * st.P * F.transpose();
-    st.P(0, 0) += p.q_range;
-    st.P(1, 1) += p.q_angle;
+  bool predict(FilterState& st, double R, double& S, double& inv_S) {
+    const double r = st.x0, t = st.x1;
+    const double D = cd + t * sd;
+    if (!(D > 1e-3)) return false;  // phi + d reaches pi: the ray no longer meets the line ahead
+    const double iD = 1.0 / D;
+    // F = [[1/D, -r sd / D^2], [0, 1/D^2]]; predicted p00 = A / D^4 + q_range with A free of
+    // divisions, so 1 / S = D^4 / (A + (q_range + R) D^4) needs no 1/D.
+    const double D2 = D * D, D4 = D2 * D2, rs = r * sd;
+    const double A = D2 * st.p00 - 2 * D * rs * st.p01 + rs * rs * st.p11;
+    inv_S = D4 / (A + (p.q_range + R) * D4);
+    const double a = iD, b = -rs * iD * iD, dd = iD * iD;
+    const double q01 = a * dd * st.p01 + b * dd * st.p11;
+    st.p11 = dd * dd * st.p11 + p.q_angle;
+    st.p01 = q01;
+    st.p00 = A * dd * dd + p.q_range;
+    S = st.p00 + R;
+    st.x0 = r * iD;
+    st.x1 = (t * cd - sd) * iD;
     return true;
   }
+  void updated(FilterState&, double) {}
 };
 
 struct AdaModel {
   const AdaParams& p;
   const NoiseModel& noise;
+  double c, s;  // cosine and sine of the angular step
   int initReadings() const { return 2; }
-  void init(const Scan& s, int k, FilterState& st) const {
+  void init(const Scan& sc, int k, FilterState& st) {
     // Slope of the plane through the two readings at the second one: dr/dphi = -r cot(phi).
-    const double d = s.phi[k + 1] - s.phi[k], r1 = s.r[k + 1];
+    const double r1 = sc.r[k + 1], dk = sc.phi[k + 1] - sc.phi[k];
     double phi0, a0, a1;
-    startAngle(s.r[k], r1, d, phi0, a0, a1);
-    const double phi1 = phi0 + d, sn = std::sin(phi1), cot = std::cos(phi1) / sn;
+    startAngle(sc.r[k], r1, dk, phi0, a0, a1);
+    const double phi1 = phi0 + dk, sn = std::sin(phi1), cot = std::cos(phi1) / sn;
     const double ds_dphi = r1 / (sn * sn);  // d(-r cot(phi))/d(phi)
-    st.x << r1, -r1 * cot;
-    Eigen::Matrix2d J;  // d(r1, r1') / d(r0, r1)
-    J << 0, 1, ds_dphi * a0, -cot + ds_dphi * a1;
-    st.P = noise.sigma_range * noise.sigma_range * J * J.transpose();
+    st.x0 = r1;
+    st.x1 = -r1 * cot;
+    // d(r1, r1') / d(r0, r1) = [[0, 1], [ds_dphi a0, -cot + ds_dphi a1]].
+    twoReadingCovariance(noise.sigma_range * noise.sigma_range, ds_dphi * a0, -cot + ds_dphi * a1, st);
   }
-  bool predict(FilterState& st, double d) const {
+  bool predict(FilterState& st, double R, double& S, double& inv_S) {
     // Exact step of a plane r = rho / cos(phi - alpha) (notes §4).
-    const double r = st.x[0], rp = st.x[1], c = std::cos(d), s = std::sin(d);
+    const double r = st.x0, rp = st.x1;
     const double g = r * c - rp * s;
     if (!(g > 1e-6 * r)) return false;  // the ray no longer meets the plane
-    const double h = rp * c + r * s, g2 = g * g, g3 = g2 * g;
-    Eigen::Matrix2d F;
-    F << r * (r * c - 2 * rp * s) / g2, r * r * s / g2,
-        (2 * r * h + r * r * s) / g2 - 2 * r * r * h * c / g3, r * r * c / g2 + 2 * r * r * h * s / g3;
-    st.x << r * r / g, r * r * h / g2;
-    st.P = F * st.P * F.transpose();
-    st.P(0, 0) += p.q_range;
-    st.P(1, 1) += p.q_slope;
+    // F00 = u / g^2, F01 = v / g^2: predicted p00 = A / g^4 + q_range, A free of divisions, so
+    // 1 / S = g^4 / (A + (q_range + R) g^4) needs no 1/g.
+    const double rr = r * r, h = rp * c + r * s, u = r * (r * c - 2 * rp * s), v = rr * s;
+    const double g2 = g * g, g4 = g2 * g2;
+    const double A = u * u * st.p00 + 2 * u * v * st.p01 + v * v * st.p11;
+    inv_S = g4 / (A + (p.q_range + R) * g4);
+    const double ig = 1.0 / g, ig2 = ig * ig, ig3 = ig2 * ig;
+    const double f10 = (2 * r * h + rr * s) * ig2 - 2 * rr * h * c * ig3, f11 = rr * c * ig2 + 2 * rr * h * s * ig3;
+    const double f00 = u * ig2, f01 = v * ig2;
+    const double q01 = f00 * f10 * st.p00 + (f00 * f11 + f01 * f10) * st.p01 + f01 * f11 * st.p11;
+    const double q11 = f10 * f10 * st.p00 + 2 * f10 * f11 * st.p01 + f11 * f11 * st.p11;
+    st.p00 = A * ig2 * ig2 + p.q_range;
+    st.p01 = q01;
+    st.p11 = q11 + p.q_slope * rr;  // relative: the slope scales with the range
+    S = st.p00 + R;
+    st.x0 = rr * ig;
+    st.x1 = rr * h * ig2;
     return true;
   }
+  void updated(FilterState&, double) {}
 };
 
 }  // namespace
 
 void segmentKalman(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& common,
                    const NoiseModel& noise, BreakpointSegmentation& out) {
-  segmentSequential(s, common, noise, p.alpha, KalmanFilterModel{p, noise}, out);
+  KalmanFilterModel f{p, noise, s.angle_increment};
+  segmentSequential(s, common, noise, p.alpha, f, out);
 }
 void segmentSegments(const Scan& s, const SegmentsParams& p, const BreakpointParams& common,
                      const NoiseModel& noise, BreakpointSegmentation& out) {
-  segmentSequential(s, common, noise, p.alpha, SegmentsModel{p, noise}, out);
+  SegmentsModel f{p, noise, std::sin(s.angle_increment), std::cos(s.angle_increment)};
+  segmentSequential(s, common, noise, p.alpha, f, out);
 }
 void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common, const NoiseModel& noise,
                 BreakpointSegmentation& out) {
-  segmentSequential(s, common, noise, p.alpha, AdaModel{p, noise}, out);
+  AdaModel f{p, noise, std::cos(s.angle_increment), std::sin(s.angle_increment)};
+  segmentSequential(s, common, noise, p.alpha, f, out);
 }
 
 // ---- registry ----

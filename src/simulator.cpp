@@ -27,7 +27,48 @@ VisibilityRules VisibilityRules::fromParams(const LandmarkParams& p) {
 }
 
 Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned seed)
-    : scene_(scene), sensor_(sensor), rng_(seed) {}
+    : scene_(scene), sensor_(sensor), rng_(seed) {
+  // Which wall segments touch (share a point): a ray moving from one to the other sees a
+  // continuous surface.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segs;
+  for (const auto& pl : scene_.polylines)
+    for (std::size_t k = 0; k < pl.segments(); ++k) segs.emplace_back(pl.a(k), pl.b(k));
+  auto dist = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d ab = b - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (a + t * ab - p).norm();
+  };
+  const std::size_t n = segs.size();
+  touching_.assign(n, std::vector<std::uint8_t>(n, 0));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      touching_[i][j] = i == j || dist(segs[i].first, segs[j].first, segs[j].second) < 1e-9 ||
+                        dist(segs[i].second, segs[j].first, segs[j].second) < 1e-9 ||
+                        dist(segs[j].first, segs[i].first, segs[i].second) < 1e-9 ||
+                        dist(segs[j].second, segs[i].first, segs[i].second) < 1e-9;
+}
+
+void Simulator::groundTruthSegments(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
+                                    std::vector<std::pair<int, int>>& out) const {
+  out.clear();
+  const int n = static_cast<int>(hits.size());
+  const int cbase = circlePrimitiveBase(scene_);
+  int last = -1, prim = -1;
+  for (int i = 0; i < n; ++i) {
+    if (!hits[i].hit) continue;  // a no-return: bridged if short
+    if (!on_surface[i]) {        // a mixed pixel: always a discontinuity
+      last = -1;
+      continue;
+    }
+    const int p = hits[i].primitive;
+    bool goes_on = last >= 0 && i - last - 1 <= rules_.max_gap_beams;
+    if (goes_on) goes_on = p == prim || (p < cbase && prim < cbase && touching_[p][prim]);
+    if (goes_on) out.back().second = i;
+    else out.emplace_back(i, i);
+    last = i;
+    prim = p;
+  }
+}
 
 namespace {
 
@@ -306,6 +347,7 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
   groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
               rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
   groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr);
+  groundTruthSegments(returned, on_surface, out.truth.segments);
   return out;
 }
 

@@ -53,5 +53,28 @@ check "evaluate --detections gives the same table" "diff -q '$work/eval.md' '$wo
 "$bin" simulate --scene nowhere -o "$work/x" 2> "$work/scene.err"; rc=$?
 check "unknown scene rejected" "[ $rc -eq 2 ] && grep -q 'unknown scene' '$work/scene.err'"
 
+# Segmenters: alone, in the pipeline, compared on simulated ground truth; CARMEN input.
+log="$src/test/data/intel_excerpt.log"
+nlog=$(grep -c '^FLASER' "$log")
+"$bin" segment --segmenter kf "$log" -o "$work/seg.jsonl"; rc=$?
+check "segment on a CARMEN log exits 0" "[ $rc -eq 0 ]"
+check "segment: one line per FLASER scan" "[ \$(wc -l < '$work/seg.jsonl') -eq $nlog ]"
+check "segment: keys" "grep -q '\"segments\":\[\[' '$work/seg.jsonl' && grep -q '\"time_us\"' '$work/seg.jsonl' && grep -q '\"source\":\"intel_excerpt.log\"' '$work/seg.jsonl'"
+"$bin" segment --segmenter all --summary "$log" > "$work/summary.md"
+for m in abd dietmayer santos lee kf segments ada; do check "summary row $m" "grep -q '^| $m |' '$work/summary.md'"; done
+"$bin" segment --segmenter magic "$log" 2> "$work/magic.err"; rc=$?
+check "unknown segmenter rejected" "[ $rc -eq 2 ] && grep -q \"unknown segmenter 'magic'\" '$work/magic.err'"
+"$bin" extract --segmenter ada "$log" -o "$work/ada.jsonl"; rc=$?
+check "extract --segmenter on a CARMEN log: stamps and poses" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/ada.jsonl') -eq $nlog ] && grep -q '\"pose\":\[' '$work/ada.jsonl' && ! grep -q '\"stamp\":null' '$work/ada.jsonl'"
+printf 'segmenter: lee\nlee:\n  threshold: 3\n' > "$work/lee.yaml"
+"$bin" extract --config "$work/lee.yaml" "$log" > /dev/null 2> "$work/lee.err"; rc=$?
+check "bad segmenter parameter names the key" "[ $rc -eq 2 ] && grep -q 'lee.threshold' '$work/lee.err'"
+"$bin" simulate --scene hall --scans 4 -o "$work/hall" 2>/dev/null
+"$bin" evaluate "$work/hall" --segmenters abd,kf > "$work/segeval.md"
+check "evaluate --segmenters has a row per method" "grep -q '^| abd | ' '$work/segeval.md' && grep -q '^| kf | ' '$work/segeval.md'"
+printf 'FLASER 3 1 1\nFLASER x\n' > "$work/broken.log"
+"$bin" segment "$work/broken.log" "$log" > "$work/broken.jsonl" 2> "$work/broken.err"; rc=$?
+check "malformed log lines: named with line numbers, other input processed" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -1,6 +1,7 @@
 #pragma once
 /// \file json.h
 /// Landmarks as JSON Lines (schema in docs/schema.md).
+#include <array>
 #include <optional>
 #include <string>
 
@@ -15,6 +16,7 @@ struct ScanRecord {
   std::string source;           ///< input file name
   int scan = 0;                 ///< index within the source, from 0
   std::optional<double> stamp;  ///< [s] or null
+  std::optional<std::array<double, 3>> pose;  ///< (x, y, theta) of the sensor, when the input has one
   int beams = 0;
   double time_us = 0.0;         ///< extraction time of this scan
 };

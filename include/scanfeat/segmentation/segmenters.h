@@ -45,7 +45,7 @@ double leeRatio(double ri, double rj);
 /// constant-velocity model in angle, chi-square validation gate.
 struct KalmanBreakpointParams {
   static constexpr const char* name = "kf";
-  double q = 5.0;              ///< [m^2 / rad^3] white-noise acceleration density of r(phi)
+  double q = 300.0;            ///< [1/rad^3] white-noise acceleration density of r(phi), relative to r^2
   double alpha = 1e-4;         ///< gate false-alarm probability
   Status validate(double angle_increment) const;
 };
@@ -55,7 +55,7 @@ struct KalmanBreakpointParams {
 struct SegmentsParams {
   static constexpr const char* name = "segments";
   double q_range = 1e-6;          ///< [m^2] process noise of r per step (surface roughness)
-  double q_angle = 1e-4;          ///< [rad^2] process noise of phi per step (curvature)
+  double q_angle = 3.0;           ///< process noise of cot(phi) per step (corners, curvature)
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
 };
@@ -65,7 +65,7 @@ struct SegmentsParams {
 struct AdaParams {
   static constexpr const char* name = "ada";
   double q_range = 1e-6;          ///< [m^2] per step
-  double q_slope = 1e-3;          ///< [(m/rad)^2] per step
+  double q_slope = 3.0;           ///< process noise of dr/dphi per step, relative to r^2
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
 };

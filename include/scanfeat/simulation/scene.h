@@ -32,9 +32,12 @@ struct Scene {
   std::vector<Polyline> polylines;
   std::vector<CircleObject> circles;
   std::vector<Pose2> trajectory;  ///< sensor poses of the scans
+  double max_range = 8.0;         ///< [m] the sensor range the scene is meant for
 
   /// Axis-aligned rectangle as a closed polyline, optionally rotated about its centre.
   void addBox(double cx, double cy, double w, double h, double angle = 0.0);
+  /// A standing person: two legs (circles of radius 0.06 m) 0.3 m apart across the heading.
+  void addPerson(double x, double y, double heading);
 };
 
 /// What a ray hits: primitive id (polyline segments are numbered first, circles after).

@@ -14,13 +14,19 @@ namespace sim {
 Scene laboratoryScene();
 /// Corridor with door recesses on both sides, open doors into rooms, a column and bins.
 Scene corridorScene();
+/// Hall for the segmentation study: walls, pillars and six standing people (legs).
+Scene hallScene();
+/// Street for the segmentation study (30 m range): building fronts with a gap, parked cars,
+/// trees and pedestrians along a 40 m drive.
+Scene streetScene();
 /// A single wall, circle, real corner or virtual corner seen from a fixed pose (Monte Carlo).
 Scene wallScene();
 Scene circleScene();
 Scene cornerScene();
 Scene virtualCornerScene();
 
-/// Names accepted by sceneByName: laboratory, corridor, wall, circle, corner, virtual-corner.
+/// Names accepted by sceneByName: laboratory, corridor, hall, street, wall, circle, corner,
+/// virtual-corner.
 std::vector<std::string> sceneNames();
 bool sceneByName(const std::string& name, Scene& out);
 

@@ -35,6 +35,10 @@ struct GroundTruth {
   /// threshold (between any two of the line's last min_points readings, or the jump to the
   /// other side), so that noise decides whether the edge exists at that reading.
   std::vector<std::uint8_t> marginal_edges;
+  /// Segments: runs of readings on one object with no real discontinuity (beam indices,
+  /// inclusive): the same wall segment, walls that touch, or one circle; a single dropout is
+  /// bridged; a mixed pixel belongs to no segment. Grazing incidence does not split a segment.
+  std::vector<std::pair<int, int>> segments;
 };
 
 struct SimulatedScan {
@@ -65,10 +69,13 @@ class Simulator {
   SimulatedScan scan(const Pose2& pose);
 
  private:
+  void groundTruthSegments(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
+                           std::vector<std::pair<int, int>>& out) const;
   void groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
                    const Pose2& pose, double angle_min, double inc, int min_line, double min_len,
                    int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal) const;
   Scene scene_;
+  std::vector<std::vector<std::uint8_t>> touching_;  ///< segment primitives that touch
   SensorModel sensor_;
   VisibilityRules rules_;
   std::mt19937_64 rng_;

@@ -1,0 +1,130 @@
+// scanfeat segment: a scan segmenter alone, as JSON Lines or as a summary table.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "common.h"
+
+namespace scanfeat {
+namespace app {
+
+namespace {
+
+struct SegmentOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  std::string segmenter = "abd";
+  bool summary = false;
+  ParamOptions params;
+};
+
+struct MethodSummary {
+  long scans = 0, segments = 0;
+  std::vector<int> lengths;  // readings per segment
+  std::vector<double> times;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+int runSegment(const SegmentOptions& o) {
+  LandmarkParams params;
+  Status s = o.params.build(params);
+  std::vector<SegmenterParams::Kind> kinds;
+  if (s.ok()) s = parseSegmenterList(o.segmenter, kinds);
+  if (!s.ok()) {
+    std::cerr << "scanfeat: " << s.message << "\n";
+    return 2;
+  }
+  std::vector<std::string> files;
+  expandInputs(o.inputs, files);
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (!o.output.empty()) {
+    file.open(o.output);
+    if (!file) {
+      reportError(o.output, "cannot open for writing");
+      return 2;
+    }
+    out = &file;
+  }
+  std::vector<MethodSummary> sum(kinds.size());
+  Scan scan;
+  BreakpointSegmentation seg;
+  int failures = 0;
+  failures += forEachScan(files, [&](const InputScan& in) {
+    Status st = scanFromCloud(*in.cloud, scan);
+    for (std::size_t m = 0; m < kinds.size() && st.ok(); ++m) {
+      SegmenterParams sp = params.segmenter;
+      sp.kind = kinds[m];
+      st = sp.validate(scan.angle_increment);
+      if (!st.ok()) break;
+      const auto t0 = std::chrono::steady_clock::now();
+      runSegmenter(scan, sp, params.noise, seg);
+      const double t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      MethodSummary& ms = sum[m];
+      ++ms.scans;
+      ms.segments += static_cast<long>(seg.clusters.size());
+      ms.times.push_back(t);
+      for (const auto& c : seg.clusters) ms.lengths.push_back(c.size());
+      if (o.summary) continue;
+      nlohmann::json j;
+      j["source"] = in.source;
+      j["scan"] = in.index;
+      if (kinds.size() > 1) j["segmenter"] = segmenterName(kinds[m]);
+      j["time_us"] = t;
+      nlohmann::json segs = nlohmann::json::array();
+      for (const auto& c : seg.clusters) segs.push_back({scan.beam[c.first], scan.beam[c.last]});
+      j["segments"] = std::move(segs);
+      *out << j.dump() << '\n';
+    }
+    if (!st.ok()) {
+      reportError(where(in), st.message);
+      ++failures;
+    }
+  });
+  if (o.summary) {
+    *out << "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n";
+    *out << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    char buf[512];
+    for (std::size_t m = 0; m < kinds.size(); ++m) {
+      const MethodSummary& ms = sum[m];
+      std::vector<double> len(ms.lengths.begin(), ms.lengths.end());
+      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", segmenterName(kinds[m]),
+                    ms.scans, ms.scans ? double(ms.segments) / ms.scans : 0.0, percentile(len, 0.5),
+                    percentile(len, 0.1), percentile(len, 0.9), percentile(ms.times, 0.5), percentile(ms.times, 0.99));
+      *out << buf;
+    }
+  }
+  out->flush();
+  return failures ? 2 : 0;
+}
+
+}  // namespace
+
+void setupSegment(CLI::App& app) {
+  auto o = std::make_shared<SegmentOptions>();
+  CLI::App* cmd = app.add_subcommand("segment", "run a scan segmenter alone; JSON Lines {source, scan, time_us, segments}");
+  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, or directories of them")->required();
+  cmd->add_option("-o,--output", o->output, "output file; stdout if omitted");
+  cmd->add_option("--segmenter", o->segmenter, "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
+      ->capture_default_str();
+  cmd->add_flag("--summary", o->summary, "print a table per segmenter (segments per scan, lengths, time) instead");
+  o->params.add(*cmd);
+  cmd->callback([o]() {
+    const int rc = runSegment(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace app
+}  // namespace scanfeat

@@ -1,0 +1,47 @@
+#pragma once
+/// \file segmentation_evaluator.h
+/// Scan segmenters against ground-truth segments: share recovered exactly, over- and
+/// under-segmentation, breakpoint precision and recall, time per scan.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scanfeat/scan.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+
+namespace scanfeat {
+namespace eval {
+
+class SegmentationEvaluation {
+ public:
+  /// min_points: ground-truth segments with fewer readings are not scored (the segmenters
+  /// reject such clusters as isolated readings); max_gap_beams: breakpoints across longer
+  /// no-return gaps are not scored (every method splits there).
+  explicit SegmentationEvaluation(int min_points = 3, int max_gap_beams = 1)
+      : min_points_(min_points), max_gap_(max_gap_beams) {}
+
+  /// One scan: ground-truth segments as inclusive beam ranges, the segmenter's result on
+  /// `scan` (compact reading indices) and its time.
+  void add(const Scan& scan, const std::vector<std::pair<int, int>>& truth, const BreakpointSegmentation& det,
+           double time_us);
+
+  long scans() const { return scans_; }
+  long truthSegments() const { return gt_; }
+  double recovered() const { return gt_ ? double(recovered_) / gt_ : 0.0; }
+  double overSegmented() const { return gt_ ? double(over_) / gt_ : 0.0; }
+  double underSegmented() const { return gt_ ? double(under_) / gt_ : 0.0; }
+  double breakpointPrecision() const { return det_bp_ ? double(hit_det_bp_) / det_bp_ : 1.0; }
+  double breakpointRecall() const { return gt_bp_ ? double(hit_gt_bp_) / gt_bp_ : 1.0; }
+  double segmentsPerScan() const { return scans_ ? double(detected_) / scans_ : 0.0; }
+  double medianTimeUs() const;
+
+ private:
+  int min_points_, max_gap_;
+  long scans_ = 0, gt_ = 0, recovered_ = 0, over_ = 0, under_ = 0, detected_ = 0;
+  long gt_bp_ = 0, det_bp_ = 0, hit_gt_bp_ = 0, hit_det_bp_ = 0;
+  std::vector<double> times_;
+  std::vector<int> gt_label_, det_label_;
+};
+
+}  // namespace eval
+}  // namespace scanfeat

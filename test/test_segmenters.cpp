@@ -1,0 +1,208 @@
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <pcl/point_types.h>
+
+#include "scanfeat/evaluation/segmentation_evaluator.h"
+#include "scanfeat/math.h"
+#include "scanfeat/segmentation/method_segmentation.h"
+#include "scanfeat/segmentation/segmenters.h"
+#include "test_helpers.h"
+
+using namespace scanfeat;
+using K = SegmenterParams::Kind;
+
+namespace {
+BreakpointSegmentation run(K kind, const Scan& s, double sigma = 0.01) {
+  SegmenterParams p;
+  p.kind = kind;
+  NoiseModel n;
+  n.sigma_range = sigma;
+  EXPECT_TRUE(p.validate(s.angle_increment).ok()) << segmenterName(kind);
+  BreakpointSegmentation out;
+  runSegmenter(s, p, n, out);
+  return out;
+}
+Scan fromRanges(const std::vector<double>& r, double amin, double inc) {
+  Scan s;
+  EXPECT_TRUE(scanFromRanges(r, amin, inc, s).ok());
+  return s;
+}
+// Ranges of a scene from the origin, 0.5 deg beams from -90 deg, noise sigma.
+Scan sceneScan(const sim::Scene& scene, double sigma, unsigned seed) {
+  sim::SensorModel sensor;
+  sensor.sigma_range = sigma;
+  sim::Simulator simulator(scene, sensor, seed);
+  const auto sc = simulator.scan({});
+  return fromRanges(sc.ranges, sc.angle_min, sc.angle_increment);
+}
+}  // namespace
+
+TEST(Segmenters, ThresholdsMatchTheirFormulas) {
+  const double d = deg2rad(0.5);
+  DietmayerParams dp;
+  dp.c0 = 0.05;
+  EXPECT_NEAR(std::sqrt(2 * (1 - std::cos(d))), 0.00873, 1e-5);  // C1 at 0.5 deg
+  EXPECT_NEAR(dietmayerThreshold(2.0, 3.0, d, dp), 0.05 + std::sqrt(2 * (1 - std::cos(d))) * 2.0, 1e-15);
+  SantosParams sp;
+  sp.c0 = 0.05;
+  sp.beta = deg2rad(30);
+  const double c1 = std::sqrt(2 * (1 - std::cos(d)));
+  EXPECT_NEAR(santosThreshold(4.0, 5.0, d, sp),
+              0.05 + c1 * 4.0 / ((1 / std::tan(deg2rad(30))) * (std::cos(d / 2) - std::sin(d / 2))), 1e-15);
+  EXPECT_NEAR(leeRatio(2.0, 3.0), 0.2, 1e-15);  // |2 - 3| / (2 + 3): dimensionless
+  EXPECT_NEAR(leeRatio(3.0, 2.0), 0.2, 1e-15);
+}
+
+TEST(Segmenters, NamesRoundTrip) {
+  for (K k : allSegmenters()) {
+    K back;
+    ASSERT_TRUE(segmenterFromName(segmenterName(k), back));
+    EXPECT_EQ(back, k);
+  }
+  K k;
+  EXPECT_FALSE(segmenterFromName("magic", k));
+}
+
+TEST(Segmenters, EveryMethodSplitsTwoWallsAtDifferentDepths) {
+  std::vector<double> r(200, 2.0);
+  for (int i = 100; i < 200; ++i) r[i] = 3.0;
+  const Scan s = fromRanges(r, deg2rad(-50), deg2rad(0.5));
+  for (K k : allSegmenters()) {
+    const auto out = run(k, s);
+    ASSERT_EQ(out.clusters.size(), 2u) << segmenterName(k);
+    EXPECT_EQ(s.beam[out.clusters[0].last], 99) << segmenterName(k);
+    EXPECT_EQ(out.breakpoints.at(0).nearer, Breakpoint::Nearer::left);
+  }
+}
+
+TEST(Segmenters, WallAtSixtyDegreesIsNotSplitByTheAdaptiveAndKalmanMethods) {
+  const auto r = scanfeat::testing::wallRanges(0.0, 2.0, 41, deg2rad(50), deg2rad(70), 0.01, 3);
+  const Scan s = fromRanges(r, deg2rad(50), deg2rad(0.5));
+  for (K k : {K::abd, K::kf, K::segments, K::ada}) EXPECT_EQ(run(k, s).clusters.size(), 1u) << segmenterName(k);
+}
+
+TEST(Segmenters, ExactPlanarPredictionFollowsAWallAtGrazingIncidence) {
+  // A noise-free wall seen from 75 to 85 deg incidence: ranges grow fast, the plane model is exact.
+  const auto r = scanfeat::testing::wallRanges(0.0, 1.0, 21, deg2rad(75), deg2rad(85));
+  const Scan s = fromRanges(r, deg2rad(75), deg2rad(0.5));
+  for (K k : {K::segments, K::ada}) {
+    const auto out = run(k, s, 0.001);
+    EXPECT_EQ(out.clusters.size(), 1u) << segmenterName(k);
+    EXPECT_TRUE(out.breakpoints.empty()) << segmenterName(k);
+  }
+}
+
+TEST(Segmenters, APersonsTwoLegsAreTwoSegments) {
+  sim::Scene scene;
+  scene.polylines.push_back({{Eigen::Vector2d(6, -4), Eigen::Vector2d(6, 4)}, false});
+  scene.addPerson(2.0, 0.0, kPi);  // facing the sensor: legs side by side at y = -0.15 and 0.15
+  scene.trajectory.push_back({});
+  const Scan s = sceneScan(scene, 0.01, 5);
+  for (K k : allSegmenters()) {
+    const auto out = run(k, s);
+    int legs = 0;
+    for (const auto& c : out.clusters)
+      if (s.r[c.first] < 3.0 && s.r[c.last] < 3.0) ++legs;
+    EXPECT_EQ(legs, 2) << segmenterName(k);
+  }
+}
+
+TEST(Segmenters, ASingleDropoutDoesNotSplitAWall) {
+  auto r = scanfeat::testing::wallRanges(0.0, 2.0, 181, deg2rad(-45), deg2rad(45), 0.01, 7);
+  r[90] = std::numeric_limits<double>::quiet_NaN();
+  const Scan s = fromRanges(r, deg2rad(-45), deg2rad(0.5));
+  for (K k : allSegmenters()) EXPECT_EQ(run(k, s).clusters.size(), 1u) << segmenterName(k);
+}
+
+TEST(Segmenters, KalmanGateFalseAlarmRateIsCloseToAlpha) {
+  // A long straight wall at 3 m, 2001 beams over 60 deg, sigma 1 cm, alpha = 0.01.
+  SegmenterParams p;
+  p.kind = K::kf;
+  p.kf.alpha = 0.01;
+  p.breakpoints.min_cluster_points = 1;
+  NoiseModel n;
+  long alarms = 0, tests = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const auto r = scanfeat::testing::wallRanges(0.0, 3.0, 2001, deg2rad(-30), deg2rad(30), 0.01, seed);
+    const Scan s = fromRanges(r, deg2rad(-30), deg2rad(60) / 2000);
+    BreakpointSegmentation out;
+    runSegmenter(s, p, n, out);
+    alarms += static_cast<long>(out.breakpoints.size());
+    tests += 2000;
+  }
+  const double rate = double(alarms) / tests;
+  std::cout << "KF false-alarm rate " << rate << " at alpha 0.01\n";
+  EXPECT_GT(rate, 0.006);
+  EXPECT_LT(rate, 0.014);
+}
+
+TEST(Segmenters, InvalidParametersAreRejectedByName) {
+  const double inc = deg2rad(0.5);
+  SegmenterParams p;
+  p.kind = K::santos;
+  p.santos.beta = deg2rad(95);
+  EXPECT_NE(p.validate(inc).message.find("santos.beta_deg"), std::string::npos);
+  p.kind = K::lee;
+  p.lee.threshold = 1.5;
+  EXPECT_NE(p.validate(inc).message.find("lee.threshold"), std::string::npos);
+  p.kind = K::dietmayer;
+  p.dietmayer.c0 = -1;
+  EXPECT_NE(p.validate(inc).message.find("dietmayer.c0"), std::string::npos);
+  p.kind = K::kf;
+  p.kf.alpha = 0;
+  EXPECT_NE(p.validate(inc).message.find("kf.alpha"), std::string::npos);
+  p.kind = K::segments;
+  p.segments.q_angle = -1;
+  EXPECT_NE(p.validate(inc).message.find("segments.q_angle"), std::string::npos);
+  p.kind = K::ada;
+  p.ada.q_slope = std::numeric_limits<double>::infinity();
+  EXPECT_NE(p.validate(inc).message.find("ada.q_slope"), std::string::npos);
+  p.kind = K::abd;
+  p.breakpoints.lambda = deg2rad(0.4);  // lambda <= the angular step
+  EXPECT_NE(p.validate(inc).message.find("breakpoints.lambda"), std::string::npos);
+}
+
+TEST(MethodSegmentation, PclInterface) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 120; ++i) {
+    const double ph = deg2rad(-30 + 0.5 * i), r = i < 60 ? 2.0 : 3.0;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+  }
+  KalmanBreakpointSegmentation<pcl::PointXYZ> kf;
+  kf.setInputCloud(cloud);
+  std::vector<pcl::PointIndices> clusters;
+  ASSERT_TRUE(kf.segment(clusters)) << kf.lastStatus().message;
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[1].indices.front(), 60);
+  LeeParams bad;
+  bad.threshold = 2;
+  LeeSegmentation<pcl::PointXYZ> lee(bad);
+  lee.setInputCloud(cloud);
+  EXPECT_FALSE(lee.segment(clusters));
+  EXPECT_NE(lee.lastStatus().message.find("lee.threshold"), std::string::npos);
+}
+
+TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
+  // Laboratory and hall (walls, furniture, pillars, people), sigma_r = 1 cm: the adaptive
+  // detector and the Kalman methods recover >= 95 % of the ground-truth segments with
+  // under-segmentation <= 2 %.
+  for (const sim::Scene& scene : {sim::laboratoryScene(), sim::hallScene()}) {
+    sim::SensorModel sensor;
+    sim::Simulator simulator(scene, sensor, 3);
+    std::vector<eval::SegmentationEvaluation> ev(allSegmenters().size());
+    for (const auto& pose : scene.trajectory) {
+      const auto sc = simulator.scan(pose);
+      const Scan s = fromRanges(sc.ranges, sc.angle_min, sc.angle_increment);
+      for (std::size_t m = 0; m < ev.size(); ++m) ev[m].add(s, sc.truth.segments, run(allSegmenters()[m], s), 0.0);
+    }
+    for (std::size_t m = 0; m < ev.size(); ++m) {
+      const K k = allSegmenters()[m];
+      if (k != K::abd && k != K::kf && k != K::segments && k != K::ada) continue;
+      EXPECT_GE(ev[m].recovered(), 0.95) << scene.name << " " << segmenterName(k);
+      EXPECT_LE(ev[m].underSegmented(), 0.02) << scene.name << " " << segmenterName(k);
+    }
+  }
+}
