@@ -90,7 +90,7 @@ Status SegmentsParams::validate(double) const {
 }
 Status AdaParams::validate(double) const {
   if (!finiteNonNeg(q_range)) return bad("ada.q_range must be a finite value >= 0 (m^2)");
-  if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 (1/rad^2, relative to r^2)");
+  if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 (relative to u^2)");
   return checkAlpha("ada", alpha);
 }
 
@@ -127,7 +127,8 @@ struct FilterState {
 //                                             (computed so that its division does not wait for
 //                                             the prediction's); false if the model breaks down
 //   void updated(FilterState&, double dx1);   told of the update's change of x1
-// and the measurement is the range (H = [1 0]).
+//   double measure(const Scan&, int k, double& R);  reading k as the measured first state
+//                                             component (H = [1 0]) and its variance R
 template <typename Filter>
 void segmentSequential(const Scan& s, const BreakpointParams& common, const NoiseModel& noise, double alpha,
                        Filter& f, BreakpointSegmentation& out) {
@@ -135,7 +136,7 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, const Nois
   const int m = static_cast<int>(s.readings());
   if (m == 0) return;
   const double gate = chiSquareQuantile(1, alpha);
-  const double R = noise.sigma_range * noise.sigma_range;
+  (void)noise;
   const int need = f.initReadings();
   FilterState st;
   int start = 0, count = 1;
@@ -161,10 +162,11 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, const Nois
       continue;
     }
     if (!split) {
-      double S = 0, inv_S = 0;
+      double S = 0, inv_S = 0, R = 0;
+      const double z = f.measure(s, k, R);
       for (int a = 0; a < apart && !split; ++a) split = !f.predict(st, R, S, inv_S);
       if (!split) {
-        const double nu = s.r[k] - st.x0;
+        const double nu = z - st.x0;
         split = nu * nu > gate * S;
         if (!split) {
           const double before = st.x1;
@@ -205,8 +207,9 @@ struct KalmanFilterModel {
   }
   bool predict(FilterState& st, double R, double& S, double& inv_S) {
     // F = [[1, d], [0, 1]], Q = q r^2 [[d^3/3, d^2/2], [d^2/2, d]]: the slope dr/dphi of a
-    // surface scales with the range, so does its change at a corner.
-    const double qr = p.q * st.x0 * st.x0;
+    // surface scales with the range, so does its change at a corner. r is the reading's
+    // measured range (from measure()), which keeps the scaling off the filter's dependency chain.
+    const double qr = p.q * r2_;
     st.x0 += d * st.x1;
     st.propagate(1, d, 0, 1);
     st.p00 += qr * d * d * d / 3;
@@ -217,6 +220,12 @@ struct KalmanFilterModel {
     return true;
   }
   void updated(FilterState&, double) {}
+  double measure(const Scan& s, int k, double& R) {
+    R = noise.sigma_range * noise.sigma_range;
+    r2_ = s.r[k] * s.r[k];
+    return s.r[k];
+  }
+  double r2_ = 0;
 };
 
 // Angle at the reading between the ray back to the sensor and the line through the next one,
@@ -275,50 +284,47 @@ struct SegmentsModel {
     return true;
   }
   void updated(FilterState&, double) {}
+  double measure(const Scan& s, int k, double& R) const {
+    R = noise.sigma_range * noise.sigma_range;
+    return s.r[k];
+  }
 };
 
 struct AdaModel {
   const AdaParams& p;
   const NoiseModel& noise;
-  double c, s;  // cosine and sine of the angular step
+  double c;  // cosine of the angular step
   int initReadings() const { return 2; }
-  void init(const Scan& sc, int k, FilterState& st) {
-    // Slope of the plane through the two readings at the second one: dr/dphi = -r cot(phi).
-    const double r1 = sc.r[k + 1], dk = sc.phi[k + 1] - sc.phi[k];
-    double phi0, a0, a1;
-    startAngle(sc.r[k], r1, dk, phi0, a0, a1);
-    const double phi1 = phi0 + dk, sn = std::sin(phi1), cot = std::cos(phi1) / sn;
-    const double ds_dphi = r1 / (sn * sn);  // d(-r cot(phi))/d(phi)
-    st.x0 = r1;
-    st.x1 = -r1 * cot;
-    // d(r1, r1') / d(r0, r1) = [[0, 1], [ds_dphi a0, -cot + ds_dphi a1]].
-    twoReadingCovariance(noise.sigma_range * noise.sigma_range, ds_dphi * a0, -cot + ds_dphi * a1, st);
+  // Eq. 13's planar prediction r_{k+2} = r_k r_{k+1} / (2 r_k cos da - r_{k+1}) is linear in
+  // the inverse range u = 1/r: u_{k+2} = 2 cos(da) u_{k+1} - u_k. The filter runs on
+  // (u_k, u_{k-1}) with F = [[2 cos da, -1], [1, 0]]; a range reading is the measurement
+  // u = 1/r with variance sigma_r^2 / r^4 (first order).
+  void init(const Scan& s, int k, FilterState& st) {
+    const double u0 = 1.0 / s.r[k], u1 = 1.0 / s.r[k + 1];
+    st.x0 = u1;
+    st.x1 = u0;
+    const double v = noise.sigma_range * noise.sigma_range;
+    st.p00 = v * u1 * u1 * u1 * u1;
+    st.p01 = 0;
+    st.p11 = v * u0 * u0 * u0 * u0;
   }
   bool predict(FilterState& st, double R, double& S, double& inv_S) {
-    // Exact step of a plane r = rho / cos(phi - alpha) (notes §4).
-    const double r = st.x0, rp = st.x1;
-    const double g = r * c - rp * s;
-    if (!(g > 1e-6 * r)) return false;  // the ray no longer meets the plane
-    // F00 = u / g^2, F01 = v / g^2: predicted p00 = A / g^4 + q_range, A free of divisions, so
-    // 1 / S = g^4 / (A + (q_range + R) g^4) needs no 1/g.
-    const double rr = r * r, h = rp * c + r * s, u = r * (r * c - 2 * rp * s), v = rr * s;
-    const double g2 = g * g, g4 = g2 * g2;
-    const double A = u * u * st.p00 + 2 * u * v * st.p01 + v * v * st.p11;
-    inv_S = g4 / (A + (p.q_range + R) * g4);
-    const double ig = 1.0 / g, ig2 = ig * ig, ig3 = ig2 * ig;
-    const double f10 = (2 * r * h + rr * s) * ig2 - 2 * rr * h * c * ig3, f11 = rr * c * ig2 + 2 * rr * h * s * ig3;
-    const double f00 = u * ig2, f01 = v * ig2;
-    const double q01 = f00 * f10 * st.p00 + (f00 * f11 + f01 * f10) * st.p01 + f01 * f11 * st.p11;
-    const double q11 = f10 * f10 * st.p00 + 2 * f10 * f11 * st.p01 + f11 * f11 * st.p11;
-    st.p00 = A * ig2 * ig2 + p.q_range;
-    st.p01 = q01;
-    st.p11 = q11 + p.q_slope * rr;  // relative: the slope scales with the range
+    const double u = 2 * c * st.x0 - st.x1;
+    if (!(u > 0)) return false;  // the predicted range is at infinity or behind: no plane ahead
+    st.propagate(2 * c, -1, 1, 0);
+    st.p00 += p.q_slope * u * u;  // relative: curvature and corners change u by a share of itself
+    st.x1 = st.x0;
+    st.x0 = u;
     S = st.p00 + R;
-    st.x0 = rr * ig;
-    st.x1 = rr * h * ig2;
+    inv_S = 1.0 / S;
     return true;
   }
   void updated(FilterState&, double) {}
+  double measure(const Scan& s, int k, double& R) const {
+    const double u = 1.0 / s.r[k];
+    R = noise.sigma_range * noise.sigma_range * u * u * u * u;
+    return u;
+  }
 };
 
 }  // namespace
@@ -335,7 +341,7 @@ void segmentSegments(const Scan& s, const SegmentsParams& p, const BreakpointPar
 }
 void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common, const NoiseModel& noise,
                 BreakpointSegmentation& out) {
-  AdaModel f{p, noise, std::cos(s.angle_increment), std::sin(s.angle_increment)};
+  AdaModel f{p, noise, std::cos(s.angle_increment)};
   segmentSequential(s, common, noise, p.alpha, f, out);
 }
 

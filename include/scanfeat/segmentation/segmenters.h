@@ -60,12 +60,14 @@ struct SegmentsParams {
   Status validate(double angle_increment) const;
 };
 
-/// ADA (Adams 2001, eq. 13-15 in the exact planar form of the notes §4): EKF with state
-/// [r, dr/dphi] and the exact prediction of a plane.
+/// ADA (Adams 2001, eq. 13): the exact planar prediction r_{k+2} = r_k r_{k+1} /
+/// (2 r_k cos da - r_{k+1}), run as a Kalman filter on the inverse range u = 1/r, where it is
+/// linear (u_{k+2} = 2 cos(da) u_{k+1} - u_k); eq. 13's garbled correction terms are replaced
+/// by the Kalman update.
 struct AdaParams {
   static constexpr const char* name = "ada";
-  double q_range = 1e-6;          ///< [m^2] per step
-  double q_slope = 3.0;           ///< process noise of dr/dphi per step, relative to r^2
+  double q_range = 1e-6;          ///< unused by the inverse-range form (kept for configuration files)
+  double q_slope = 3e-4;          ///< process noise of u per step, relative to u^2
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
 };
