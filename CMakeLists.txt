@@ -35,6 +35,7 @@ add_library(scanfeat
   src/instantiations.cpp
   src/io_pcd.cpp
   src/io_carmen.cpp
+  src/io_rosbag.cpp
   src/io_json.cpp
   src/io_config.cpp
   src/scene.cpp

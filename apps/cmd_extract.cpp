@@ -18,6 +18,7 @@ struct ExtractOptions {
   std::string output;
   bool print_config = false;
   std::string segmenter;
+  std::string topic;
   ParamOptions params;
 };
 
@@ -66,7 +67,7 @@ int runExtract(const ExtractOptions& opt) {
     rec.beams = static_cast<int>(in.cloud->size());
     rec.time_us = t_us;
     *out << io::toJsonLine(rec, lm) << '\n';
-  });
+  }, opt.topic);
   failures += failures_in_scans;
   out->flush();
   if (!*out) {
@@ -81,10 +82,11 @@ int runExtract(const ExtractOptions& opt) {
 void setupExtract(CLI::App& app) {
   auto opt = std::make_shared<ExtractOptions>();
   CLI::App* cmd = app.add_subcommand("extract", "extract landmarks from PCD scans (files or directories) as JSON Lines");
-  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, or directories of them (taken in name order)");
+  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, ROS bags, or directories of them (taken in name order)");
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("--print-config", opt->print_config, "print the effective configuration as YAML and exit");
   cmd->add_option("--segmenter", opt->segmenter, "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or the config's)");
+  cmd->add_option("--topic", opt->topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   opt->params.add(*cmd);
   cmd->callback([opt]() {
     if (opt->inputs.empty() && !opt->print_config) throw CLI::RequiredError("inputs");

@@ -20,6 +20,7 @@ struct SegmentOptions {
   std::string output;
   std::string segmenter = "abd";
   bool summary = false;
+  std::string topic;
   ParamOptions params;
 };
 
@@ -91,7 +92,7 @@ int runSegment(const SegmentOptions& o) {
       reportError(where(in), st.message);
       ++failures;
     }
-  });
+  }, o.topic);
   if (o.summary) {
     *out << "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n";
     *out << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -114,11 +115,12 @@ int runSegment(const SegmentOptions& o) {
 void setupSegment(CLI::App& app) {
   auto o = std::make_shared<SegmentOptions>();
   CLI::App* cmd = app.add_subcommand("segment", "run a scan segmenter alone; JSON Lines {source, scan, time_us, segments}");
-  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, or directories of them")->required();
+  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, or directories of them")->required();
   cmd->add_option("-o,--output", o->output, "output file; stdout if omitted");
   cmd->add_option("--segmenter", o->segmenter, "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
       ->capture_default_str();
   cmd->add_flag("--summary", o->summary, "print a table per segmenter (segments per scan, lengths, time) instead");
+  cmd->add_option("--topic", o->topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   o->params.add(*cmd);
   cmd->callback([o]() {
     const int rc = runSegment(*o);

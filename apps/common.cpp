@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "scanfeat/io/config.h"
 #include "scanfeat/io/carmen.h"
 #include "scanfeat/io/pcd.h"
+#include "scanfeat/io/rosbag.h"
 
 namespace fs = std::filesystem;
 
@@ -41,10 +43,10 @@ Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::str
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(in, ec))
         if (e.is_regular_file() && (e.path().extension() == ".pcd" || e.path().extension() == ".log" ||
-                                    e.path().extension() == ".clf"))
+                                    e.path().extension() == ".clf" || e.path().extension() == ".bag"))
           found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
-      if (found.empty()) reportError(in, "directory contains no .pcd, .log or .clf files");
+      if (found.empty()) reportError(in, "directory contains no .pcd, .log, .clf or .bag files");
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.push_back(in);  // missing files are reported when read, in input order
@@ -66,7 +68,16 @@ bool isCarmen(const std::string& path) {
 }
 }  // namespace
 
-int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn) {
+bool isRosbag(const std::string& path) {
+  if (fs::path(path).extension() == ".bag") return true;
+  std::ifstream f(path, std::ios::binary);
+  char head[13] = {0};
+  f.read(head, 13);
+  return f.gcount() == 13 && std::string(head, 13) == "#ROSBAG V2.0\n";
+}
+
+int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn,
+                const std::string& topic) {
   int problems = 0;
   InputScan in;
   in.cloud.reset(new pcl::PointCloud<PointLaser>);
@@ -77,6 +88,29 @@ int forEachScan(const std::vector<std::string>& files, const std::function<void(
     in.line = 0;
     in.stamp.reset();
     in.pose.reset();
+    if (isRosbag(f)) {
+      std::map<std::string, int> per_topic;
+      const std::string file = in.source;
+      Status s = io::readRosbag(
+          f, topic,
+          [&](const io::LaserScanRecord& rec) {
+            io::recordToCloud(rec, *in.cloud);
+            in.source = file + ":" + rec.type;
+            in.index = per_topic[rec.type]++;
+            in.stamp = rec.stamp;
+            in.pose.reset();
+            fn(in);
+          },
+          [&](long offset, const std::string& why) {
+            reportError(f + " (byte " + std::to_string(offset) + ")", why);
+            ++problems;
+          });
+      if (!s.ok()) {
+        reportError(f, s.message);
+        ++problems;
+      }
+      continue;
+    }
     if (isCarmen(f)) {
       Status s = io::readCarmenLog(
           f,

@@ -37,10 +37,13 @@ struct InputScan {
   pcl::PointCloud<PointLaser>::Ptr cloud;
 };
 
-/// Every scan of every input in order: PCD files (one scan each) and CARMEN logs (.log,
-/// .clf, or content starting with a CARMEN message). Problems are reported on stderr naming
-/// the file (and line); the other inputs are still read. Returns the number of problems.
-int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn);
+/// Every scan of every input in order: PCD files (one scan each), CARMEN logs (.log, .clf,
+/// or content starting with a CARMEN message) and ROS bags (.bag; sensor_msgs/LaserScan on
+/// `topic`, or on every LaserScan topic if empty, each topic a source "file:topic").
+/// Problems are reported on stderr naming the file (and line or byte offset); the other
+/// inputs are still read. Returns the number of problems.
+int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn,
+                const std::string& topic = "");
 
 /// Runs the extractor on input scans; buffers are reused across scans.
 class ScanExtractor {

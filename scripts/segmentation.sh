@@ -20,4 +20,6 @@ for log in "$data"/carmen/*.log; do
   [ -f "$log" ] || continue
   $bin segment --segmenter all --summary --sigma-range 0.01 "$log" > "$out/real-$(basename "$log" .log).md"
 done
+bag="$data/rosbag/scans_demo.bag"
+[ -f "$bag" ] && $bin segment --segmenter all --summary --sigma-range 0.03 "$bag" > "$out/real-rosbag-scans_demo.md"
 for f in "$out"/*.md; do echo "== $(basename "$f" .md)"; cat "$f"; done

@@ -76,5 +76,16 @@ printf 'FLASER 3 1 1\nFLASER x\n' > "$work/broken.log"
 "$bin" segment "$work/broken.log" "$log" > "$work/broken.jsonl" 2> "$work/broken.err"; rc=$?
 check "malformed log lines: named with line numbers, other input processed" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
 
+# ROS bag input (the shared real data lies beside the repository).
+bag="$src/../shared/data/rosbag/scans_demo.bag"
+check "the shared ROS bag is there" "[ -f '$bag' ]"
+"$bin" extract "$bag" --topic /front_scan -o "$work/bag.jsonl"; rc=$?
+check "extract on a ROS bag topic" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/bag.jsonl') -eq 331 ] && grep -q '\"source\":\"scans_demo.bag:/front_scan\"' '$work/bag.jsonl' && grep -q '\"beams\":726' '$work/bag.jsonl'"
+"$bin" segment "$bag" --topic /nowhere > /dev/null 2> "$work/topic.err"; rc=$?
+check "unknown bag topic named" "[ $rc -eq 2 ] && grep -q 'no sensor_msgs/LaserScan messages on topic /nowhere' '$work/topic.err'"
+head -c 300000 "$bag" > "$work/cut.bag"
+"$bin" segment "$work/cut.bag" "$log" > "$work/cut.jsonl" 2> "$work/cut.err"; rc=$?
+check "truncated bag: reported with its offset, other input processed" "[ $rc -eq 2 ] && grep -q 'cut.bag (byte' '$work/cut.err' && [ \$(grep -c intel_excerpt '$work/cut.jsonl') -eq $nlog ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -1,0 +1,198 @@
+#include "scanfeat/io/rosbag.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <vector>
+
+namespace scanfeat {
+namespace io {
+
+namespace {
+
+// A record: header fields (name -> bytes) and the data's place in the buffer.
+struct Record {
+  std::map<std::string, std::string> fields;
+  std::size_t data = 0, size = 0;
+};
+
+template <typename T>
+bool get(const std::string& bytes, T& v) {
+  if (bytes.size() != sizeof(T)) return false;
+  std::memcpy(&v, bytes.data(), sizeof(T));
+  return true;
+}
+
+// Parse the record at `pos` in buf[0, end); false (with a reason) if it does not fit.
+bool readRecord(const std::vector<char>& buf, std::size_t pos, std::size_t end, Record& r, std::string& why) {
+  auto u32 = [&](std::size_t at, std::uint32_t& v) {
+    if (at + 4 > end) return false;
+    std::memcpy(&v, buf.data() + at, 4);
+    return true;
+  };
+  std::uint32_t hlen, dlen;
+  if (!u32(pos, hlen) || pos + 4 + std::size_t(hlen) + 4 > end) {
+    why = "record header runs past the end";
+    return false;
+  }
+  r.fields.clear();
+  std::size_t p = pos + 4, hend = pos + 4 + hlen;
+  while (p < hend) {
+    std::uint32_t flen;
+    if (!u32(p, flen) || p + 4 + flen > hend) {
+      why = "header field runs past the record header";
+      return false;
+    }
+    const char* f = buf.data() + p + 4;
+    const char* eq = static_cast<const char*>(std::memchr(f, '=', flen));
+    if (!eq) {
+      why = "header field without '='";
+      return false;
+    }
+    r.fields.emplace(std::string(f, eq), std::string(eq + 1, f + flen));
+    p += 4 + flen;
+  }
+  if (!u32(hend, dlen) || hend + 4 + std::size_t(dlen) > end) {
+    why = "record data runs past the end";
+    return false;
+  }
+  r.data = hend + 4;
+  r.size = dlen;
+  return true;
+}
+
+// sensor_msgs/LaserScan: Header(seq, stamp, frame_id), 7 float32, ranges[], intensities[].
+bool parseLaserScan(const char* d, std::size_t n, LaserScanRecord& rec, std::string& why) {
+  std::size_t p = 0;
+  auto take = [&](void* out, std::size_t len) {
+    if (p + len > n) return false;
+    std::memcpy(out, d + p, len);
+    p += len;
+    return true;
+  };
+  std::uint32_t seq, sec, nsec, flen;
+  if (!take(&seq, 4) || !take(&sec, 4) || !take(&nsec, 4) || !take(&flen, 4) || p + flen > n) {
+    why = "truncated LaserScan header";
+    return false;
+  }
+  p += flen;
+  float f[7];
+  if (!take(f, sizeof(f))) {
+    why = "truncated LaserScan angles";
+    return false;
+  }
+  std::uint32_t count;
+  if (!take(&count, 4) || p + std::size_t(count) * 4 > n) {
+    why = "LaserScan ranges run past the message";
+    return false;
+  }
+  const float angle_min = f[0], angle_inc = f[2], range_min = f[5], range_max = f[6];
+  if (!std::isfinite(angle_min) || !(angle_inc > 0) || !std::isfinite(angle_inc)) {
+    why = "LaserScan angle_min / angle_increment unusable";
+    return false;
+  }
+  rec.ranges.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    float r;
+    std::memcpy(&r, d + p + 4 * i, 4);
+    rec.ranges[i] = (std::isfinite(r) && r >= range_min && r <= range_max && r > 0)
+                        ? r
+                        : std::numeric_limits<double>::quiet_NaN();
+  }
+  rec.angle_min = angle_min;
+  rec.angle_increment = angle_inc;
+  rec.stamp = sec + 1e-9 * nsec;
+  rec.pose.reset();
+  return true;
+}
+
+}  // namespace
+
+Status readRosbag(const std::string& path, const std::string& topic,
+                  const std::function<void(const LaserScanRecord&)>& on_scan,
+                  const std::function<void(long, const std::string&)>& on_error) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+  const std::streamoff size = f.tellg();
+  if (size < 13) return Status::error(StatusCode::io_error, "not a ROS bag (file too short)");
+  // The whole file is read once; the bags this reads are scan logs of a few MB to a few GB.
+  std::vector<char> buf(static_cast<std::size_t>(size));
+  f.seekg(0);
+  if (!f.read(buf.data(), size)) return Status::error(StatusCode::io_error, "read error");
+  if (std::memcmp(buf.data(), "#ROSBAG V2.0\n", 13) != 0)
+    return Status::error(StatusCode::io_error, "not a ROS bag 2.0 (no '#ROSBAG V2.0' line)");
+  std::map<std::uint32_t, std::pair<std::string, bool>> conns;  // id -> (topic, is LaserScan)
+  int scans = 0;
+  LaserScanRecord rec;
+  std::string why;
+  bool compressed = false;
+  // Records of one level: the file, or the inside of a chunk.
+  std::function<bool(std::size_t, std::size_t)> walk = [&](std::size_t pos, std::size_t end) {
+    Record r;
+    while (pos < end) {
+      if (!readRecord(buf, pos, end, r, why)) {
+        on_error(static_cast<long>(pos), why);
+        return false;
+      }
+      std::uint8_t op = 0;
+      if (!get(r.fields["op"], op)) {
+        on_error(static_cast<long>(pos), "record without an op code");
+        return false;
+      }
+      if (op == 0x05) {  // chunk
+        const std::string comp = r.fields["compression"];
+        if (comp != "none") {
+          compressed = true;
+          on_error(static_cast<long>(pos), "chunk compressed with '" + comp + "' (only uncompressed bags are read)");
+        } else {
+          walk(r.data, r.data + r.size);
+        }
+      } else if (op == 0x07) {  // connection: data is the connection header
+        std::uint32_t id;
+        Record c;
+        if (!get(r.fields["conn"], id)) {
+          on_error(static_cast<long>(pos), "connection record without an id");
+        } else {
+          // Re-read the data as header fields (type, md5sum, ...).
+          std::vector<char> tmp(4 + r.size + 4, 0);
+          const std::uint32_t len = static_cast<std::uint32_t>(r.size);
+          std::memcpy(tmp.data(), &len, 4);
+          std::memcpy(tmp.data() + 4, buf.data() + r.data, r.size);
+          std::string w;
+          const bool ok = readRecord(tmp, 0, tmp.size(), c, w);
+          const bool laser = ok && c.fields["type"] == "sensor_msgs/LaserScan";
+          conns[id] = {r.fields["topic"], laser};
+        }
+      } else if (op == 0x02) {  // message data
+        std::uint32_t id;
+        if (get(r.fields["conn"], id)) {
+          auto it = conns.find(id);
+          if (it != conns.end() && it->second.second && (topic.empty() || topic == it->second.first)) {
+            if (parseLaserScan(buf.data() + r.data, r.size, rec, why)) {
+              rec.type = it->second.first;
+              rec.line = 0;
+              on_scan(rec);
+              ++scans;
+            } else {
+              on_error(static_cast<long>(pos), it->second.first + ": " + why);
+            }
+          }
+        }
+      }
+      pos = r.data + r.size;
+    }
+    return true;
+  };
+  walk(13, buf.size());
+  if (scans == 0) {
+    if (compressed) return Status::error(StatusCode::io_error, "compressed bag: no uncompressed LaserScan message");
+    return Status::error(StatusCode::io_error, topic.empty() ? "no sensor_msgs/LaserScan messages in the bag"
+                                                            : "no sensor_msgs/LaserScan messages on topic " + topic);
+  }
+  return Status::success();
+}
+
+}  // namespace io
+}  // namespace scanfeat
