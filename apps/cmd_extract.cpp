@@ -39,15 +39,8 @@ int runExtract(const ExtractOptions& opt) {
   expandInputs(opt.inputs, files);
   int failures_in_scans = 0;
   std::ofstream file;
-  std::ostream* out = &std::cout;
-  if (!opt.output.empty()) {
-    file.open(opt.output);
-    if (!file) {
-      reportError(opt.output, "cannot open for writing");
-      return 2;
-    }
-    out = &file;
-  }
+  std::ostream* out = nullptr;
+  if (!openOutput(opt.output, file, out)) return 2;
   ScanExtractor ex;
   ex.setParams(params);
   Landmarks lm;

@@ -49,15 +49,8 @@ int runSegment(const SegmentOptions& o) {
   std::vector<std::string> files;
   expandInputs(o.inputs, files);
   std::ofstream file;
-  std::ostream* out = &std::cout;
-  if (!o.output.empty()) {
-    file.open(o.output);
-    if (!file) {
-      reportError(o.output, "cannot open for writing");
-      return 2;
-    }
-    out = &file;
-  }
+  std::ostream* out = nullptr;
+  if (!openOutput(o.output, file, out)) return 2;
   std::vector<MethodSummary> sum(kinds.size());
   Scan scan;
   BreakpointSegmentation seg;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "scanfeat/io/carmen.h"
 #include "scanfeat/io/json.h"
 #include "scanfeat/io/pcd.h"
 #include "scanfeat/simulation/scenes.h"
@@ -35,31 +36,6 @@ struct SimulateOptions {
   double mixed = 0.0;
   unsigned seed = 1;
 };
-
-pcl::PointCloud<PointLaser> toCloud(const sim::SimulatedScan& s) {
-  pcl::PointCloud<PointLaser> c;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  c.resize(s.ranges.size());
-  c.width = static_cast<std::uint32_t>(s.ranges.size());
-  c.height = 1;
-  c.is_dense = false;
-  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
-    PointLaser& p = c[i];
-    const double ph = s.angle_min + s.angle_increment * static_cast<double>(i);
-    const double r = s.ranges[i];
-    p.bearing = static_cast<float>(ph);
-    p.intensity = 0.f;
-    if (std::isfinite(r)) {
-      p.x = static_cast<float>(r * std::cos(ph));
-      p.y = static_cast<float>(r * std::sin(ph));
-      p.z = 0.f;
-      p.range = static_cast<float>(r);
-    } else {
-      p.x = p.y = p.z = p.range = nan;
-    }
-  }
-  return c;
-}
 
 int runSimulate(const SimulateOptions& o) {
   sim::Scene scene;
@@ -93,7 +69,13 @@ int runSimulate(const SimulateOptions& o) {
     std::ostringstream name;
     name << "scan_" << std::setw(4) << std::setfill('0') << k << ".pcd";
     const std::string path = (fs::path(o.out_dir) / name.str()).string();
-    Status st = io::writeScanPcd(path, toCloud(s));
+    io::LaserScanRecord rec;
+    rec.ranges = s.ranges;
+    rec.angle_min = s.angle_min;
+    rec.angle_increment = s.angle_increment;
+    pcl::PointCloud<PointLaser> cloud;
+    io::recordToCloud(rec, cloud);
+    Status st = io::writeScanPcd(path, cloud);
     if (!st.ok()) {
       reportError(path, st.message);
       return 2;

@@ -143,6 +143,18 @@ int forEachScan(const std::vector<std::string>& files, const std::function<void(
   return problems;
 }
 
+bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out) {
+  out = &std::cout;
+  if (path.empty()) return true;
+  file.open(path);
+  if (!file) {
+    reportError(path, "cannot open for writing");
+    return false;
+  }
+  out = &file;
+  return true;
+}
+
 std::string where(const InputScan& in) {
   return in.line > 0 ? in.path + ":" + std::to_string(in.line) : in.path;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the scanfeat subcommands.
 #include <array>
+#include <fstream>
 #include <functional>
 #include <optional>
 #include <string>
@@ -56,6 +57,10 @@ class ScanExtractor {
  private:
   LandmarkExtractor<PointLaser> extractor_;
 };
+
+/// The output stream: stdout for an empty path, else the opened file (false if it cannot be
+/// opened; the error is reported).
+bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out);
 
 /// "file" or "file:line" of a scan, for messages.
 std::string where(const InputScan& in);

@@ -14,6 +14,13 @@ Polyline chain(std::initializer_list<std::pair<double, double>> pts, bool closed
   for (const auto& [x, y] : pts) p.points.emplace_back(x, y);
   return p;
 }
+// n poses on an ellipse, heading along the (counter-clockwise) motion.
+void ellipseTrajectory(Scene& s, double cx, double cy, double a, double b, int n) {
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * kPi * k / n;
+    s.trajectory.push_back({cx + a * std::cos(t), cy + b * std::sin(t), std::atan2(b * std::cos(t), -a * std::sin(t))});
+  }
+}
 }  // namespace
 
 Scene laboratoryScene() {
@@ -37,14 +44,7 @@ Scene laboratoryScene() {
   s.circles.push_back({{1.6, 3.4}, 0.2});
   s.circles.push_back({{5.6, 5.4}, 0.3});
   // 50 poses on an elliptic loop through the room, heading along the motion.
-  for (int k = 0; k < 50; ++k) {
-    const double t = 2 * kPi * k / 50.0;
-    Pose2 p;
-    p.x = 5.0 + 2.8 * std::cos(t);
-    p.y = 3.5 + 0.8 * std::sin(t);
-    p.theta = std::atan2(0.8 * std::cos(t), -2.8 * std::sin(t));
-    s.trajectory.push_back(p);
-  }
+  ellipseTrajectory(s, 5.0, 3.5, 2.8, 0.8, 50);
   return s;
 }
 
@@ -111,14 +111,7 @@ Scene hallScene() {
   s.addPerson(11.5, 4.8, 1.2);
   s.addPerson(12.0, 7.5, 3.0);
   s.addPerson(6.5, 7.8, -0.3);
-  for (int k = 0; k < 50; ++k) {
-    const double t = 2 * kPi * k / 50.0;
-    Pose2 p;
-    p.x = 7.0 + 4.5 * std::cos(t);
-    p.y = 4.5 + 2.0 * std::sin(t);
-    p.theta = std::atan2(2.0 * std::cos(t), -4.5 * std::sin(t));
-    s.trajectory.push_back(p);
-  }
+  ellipseTrajectory(s, 7.0, 4.5, 4.5, 2.0, 50);
   return s;
 }
 
