@@ -28,7 +28,9 @@ add_library(scanfeat
   src/adaptive_curvature.cpp
   src/segmenters.cpp
   src/line_fit.cpp
+  src/line_fitters.cpp
   src/circle_fit.cpp
+  src/circle_fitters.cpp
   src/corners.cpp
   src/landmark_params.cpp
   src/landmark_pipeline.cpp

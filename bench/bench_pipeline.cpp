@@ -5,6 +5,8 @@
 
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
@@ -149,6 +151,36 @@ void BM_CircleFit50(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 50, NoiseModel()));
 }
 BENCHMARK(BM_CircleFit50)->Unit(benchmark::kNanosecond);
+
+// Every fitter on 50 points (issue target: <= 2 us each).
+struct Fifty {
+  std::vector<double> x, y, r, phi;
+  explicit Fifty(bool arc) {
+    for (int i = 0; i < 50; ++i) {
+      const double t = deg2rad(-60 + 2.4 * i), wobble = 0.003 * std::sin(7.0 * i);
+      const double px = arc ? 2.5 - (0.3 + wobble) * std::cos(t) : 2.0 + wobble;
+      const double py = arc ? 0.4 + (0.3 + wobble) * std::sin(t) : -1.0 + 0.04 * i;
+      x.push_back(px);
+      y.push_back(py);
+      r.push_back(std::hypot(px, py));
+      phi.push_back(std::atan2(py, px));
+    }
+  }
+};
+template <typename F>
+void fitterBench(benchmark::State& state, bool arc, F fn) {
+  const Fifty p(arc);
+  for (auto _ : state) benchmark::DoNotOptimize(fn(p));
+}
+BENCHMARK_CAPTURE(fitterBench, line_tls, false, [](const Fifty& p) { return fitLineTLS(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_lrm, false, [](const Fifty& p) { return fitLineLRM(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_siadat, false, [](const Fifty& p) { return fitLineSiadat(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_svd, false, [](const Fifty& p) { return fitLineSVD(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_qr, false, [](const Fifty& p) { return fitLineQR(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_vandorpe, true, [](const Fifty& p) { return fitCircleVandorpe(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_gander_algebraic, true, [](const Fifty& p) { return fitCircleGanderAlgebraic(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p) { return fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_guivant, true, [](const Fifty& p) { return fitCircleGuivant(p.r.data(), p.phi.data(), 50, GuivantCentre::nearest); })->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

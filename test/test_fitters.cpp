@@ -1,0 +1,194 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/line_fitters.h"
+#include "scanfeat/math.h"
+
+using namespace scanfeat;
+
+namespace {
+struct Pts {
+  std::vector<double> x, y, r, phi;
+  void add(double px, double py) {
+    x.push_back(px);
+    y.push_back(py);
+    r.push_back(std::hypot(px, py));
+    phi.push_back(std::atan2(py, px));
+  }
+  int n() const { return static_cast<int>(x.size()); }
+};
+// Points of the line (theta, d) around its foot, spanning `half` on either side.
+Pts linePoints(double theta, double d, int n, double half = 1.0) {
+  Pts p;
+  const double fx = d * std::cos(theta), fy = d * std::sin(theta), tx = -std::sin(theta), ty = std::cos(theta);
+  for (int i = 0; i < n; ++i) {
+    const double t = -half + 2 * half * i / (n - 1);
+    p.add(fx + t * tx, fy + t * ty);
+  }
+  return p;
+}
+Pts arcPoints(double xc, double yc, double rho, double from_deg, double span_deg, int n, double sigma = 0,
+              std::mt19937* rng = nullptr) {
+  Pts p;
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = deg2rad(from_deg + span_deg * i / (span_deg >= 360 ? n : n - 1));
+    const double e = rng ? sigma * g(*rng) : 0.0;
+    p.add(xc + (rho + e) * std::cos(t), yc + (rho + e) * std::sin(t));
+  }
+  return p;
+}
+}  // namespace
+
+TEST(LineFitters, ExactRecoveryIncludingVerticalAndHorizontalLines) {
+  using Fn = LineFit (*)(const double*, const double*, int);
+  const std::pair<const char*, Fn> fitters[] = {
+      {"lrm", fitLineLRM}, {"siadat", fitLineSiadat}, {"svd", fitLineSVD}, {"qr", fitLineQR}};
+  for (const auto& [name, fn] : fitters)
+    for (double th_deg : {0.0, 90.0, 180.0, -90.0, 30.0, 135.0, -60.0, 89.0}) {
+      const double th = deg2rad(th_deg);
+      const Pts p = linePoints(th, 2.0, 30);
+      const LineFit f = fn(p.x.data(), p.y.data(), p.n());
+      ASSERT_TRUE(f.status.ok()) << name << " " << th_deg;
+      EXPECT_NEAR(wrapAngle(f.theta - th), 0.0, 1e-9) << name << " " << th_deg;
+      EXPECT_NEAR(f.d, 2.0, 1e-9) << name << " " << th_deg;
+      EXPECT_NEAR(f.rms, 0.0, 1e-9) << name;
+    }
+}
+
+TEST(LineFitters, DegenerateInputGivesAStatus) {
+  const double x[3] = {1, 1, 1}, y[3] = {2, 2, 2};
+  for (auto fn : {fitLineLRM, fitLineSiadat, fitLineSVD, fitLineQR}) {
+    EXPECT_EQ(fn(x, y, 1).status.code, StatusCode::too_few_points);
+    const LineFit f = fn(x, y, 3);
+    EXPECT_FALSE(f.status.ok() && !std::isfinite(f.theta));
+  }
+  // Siadat's closed form vanishes for a line through the origin (the sensor).
+  const Pts p = linePoints(deg2rad(30), 0.0, 10);
+  EXPECT_EQ(fitLineSiadat(p.x.data(), p.y.data(), p.n()).status.code, StatusCode::degenerate);
+  EXPECT_TRUE(fitLineLRM(p.x.data(), p.y.data(), p.n()).status.ok());
+}
+
+TEST(LineFitters, SplitAndMergeFindsTheTwoWallsOfACorner) {
+  Pts p;
+  for (int i = 0; i <= 40; ++i) p.add(3.0, -2.0 + 3.0 * i / 40);                 // x = 3
+  for (int i = 1; i <= 40; ++i) p.add(3.0 - 2.5 * i / 40, 1.0 + 1.5 * i / 40);   // to (0.5, 2.5)
+  std::vector<std::pair<int, int>> seg;
+  std::vector<LineFit> lines;
+  splitAndMerge(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel(), SplitMergeParams(), seg, lines);
+  ASSERT_EQ(seg.size(), 2u);
+  EXPECT_EQ(seg[0].second, 40);
+  EXPECT_NEAR(lines[0].theta, 0.0, 1e-9);
+  EXPECT_NEAR(lines[0].d, 3.0, 1e-9);
+  // A noisy straight wall: IEPF may split it, the chi-square merge joins it again.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 0.01);
+  Pts w;
+  for (int i = 0; i < 200; ++i) {
+    const double ph = deg2rad(-40 + 0.4 * i), rr = 2.0 / std::cos(ph) + g(rng);
+    w.add(rr * std::cos(ph), rr * std::sin(ph));
+  }
+  SplitMergeParams sp;
+  sp.split_distance = 0.02;
+  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg, lines);
+  ASSERT_EQ(seg.size(), 1u);
+  EXPECT_NEAR(lines[0].d, 2.0, 0.01);
+  sp.merge = false;
+  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg, lines);
+  EXPECT_GT(seg.size(), 1u);  // without the merge the noise splits it
+}
+
+TEST(CircleFitters, GanderSixPointExample) {
+  // Gander, Golub & Strebel (1994): algebraic centre (5.3794, 7.2532), radius 3.0370;
+  // geometric centre (4.7398, 2.9835), radius 4.7142.
+  Pts p;
+  const double x[6] = {1, 2, 5, 7, 9, 3}, y[6] = {7, 6, 8, 7, 5, 7};
+  for (int i = 0; i < 6; ++i) p.add(x[i], y[i]);
+  const CircleFit a = fitCircleGanderAlgebraic(p.x.data(), p.y.data(), 6);
+  ASSERT_TRUE(a.status.ok());
+  EXPECT_NEAR(a.xc, 5.3794, 1e-4);
+  EXPECT_NEAR(a.yc, 7.2532, 1e-4);
+  EXPECT_NEAR(a.rho, 3.0370, 1e-4);
+  const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 6, NoiseModel());
+  ASSERT_TRUE(g.status.ok());
+  EXPECT_NEAR(g.xc, 4.7398, 1e-4);
+  EXPECT_NEAR(g.yc, 2.9835, 1e-4);
+  EXPECT_NEAR(g.rho, 4.7142, 1e-4);
+}
+
+TEST(CircleFitters, ExactRecoveryOnShortArcsAndFullCircles) {
+  for (double span : {30.0, 90.0, 360.0}) {
+    const Pts p = arcPoints(2.0, -1.0, 0.4, 100, span, 40);
+    const CircleFit a = fitCircleGanderAlgebraic(p.x.data(), p.y.data(), p.n());
+    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    for (const CircleFit* f : {&a, &g}) {
+      ASSERT_TRUE(f->status.ok()) << span;
+      EXPECT_NEAR(f->xc, 2.0, 1e-6) << span;
+      EXPECT_NEAR(f->yc, -1.0, 1e-6) << span;
+      EXPECT_NEAR(f->rho, 0.4, 1e-6) << span;
+    }
+  }
+  // Vandorpe: exact centre on an evenly sampled full circle, radius sqrt(n / (n - 1)) too large.
+  const Pts full = arcPoints(1.0, 2.0, 0.5, 0, 360, 40);
+  const CircleFit v = fitCircleVandorpe(full.x.data(), full.y.data(), full.n());
+  EXPECT_NEAR(v.xc, 1.0, 1e-12);
+  EXPECT_NEAR(v.yc, 2.0, 1e-12);
+  EXPECT_NEAR(v.rho, 0.5 * std::sqrt(40.0 / 39.0), 1e-12);
+  // ... and on an arc its centre moves towards the arc (the known weakness).
+  const Pts arc = arcPoints(1.0, 2.0, 0.5, 180, 90, 40);
+  EXPECT_GT(std::hypot(fitCircleVandorpe(arc.x.data(), arc.y.data(), arc.n()).xc - 1.0, 0.0), 0.1);
+}
+
+TEST(CircleFitters, GuivantFollowsEquations31To33) {
+  // Readings of a post of radius 0.2 m at 3 m seen from the origin.
+  Pts p;
+  for (double ph = -3.6; ph <= 3.6; ph += 0.5) {
+    const double t = deg2rad(ph), b = -3.0 * std::cos(t), c = 9.0 - 0.04;
+    const double rr = -b - std::sqrt(b * b - c);
+    p.add(rr * std::cos(t), rr * std::sin(t));
+  }
+  const int n = p.n();
+  double rmean = 0;
+  for (double rr : p.r) rmean += rr / n;
+  const double rho = 0.5 * (p.phi.back() - p.phi.front()) * rmean;
+  const CircleFit a = fitCircleGuivant(p.r.data(), p.phi.data(), n, GuivantCentre::nearest);
+  const CircleFit b = fitCircleGuivant(p.r.data(), p.phi.data(), n, GuivantCentre::mean);
+  ASSERT_TRUE(a.status.ok());
+  EXPECT_NEAR(a.rho, rho, 1e-12);
+  EXPECT_NEAR(std::hypot(a.xc, a.yc), *std::min_element(p.r.begin(), p.r.end()) + rho, 1e-12);
+  EXPECT_NEAR(std::hypot(b.xc, b.yc), rmean + rho / 2, 1e-12);
+  // Both are approximations: the radius from the angular width is within 15 % here, and the
+  // nearest-point centre is the better one (the paper's conclusion).
+  EXPECT_NEAR(a.rho, 0.2, 0.03);
+  EXPECT_LT(std::hypot(a.xc - 3.0, a.yc), std::hypot(b.xc - 3.0, b.yc));
+}
+
+TEST(CircleFitters, DegenerateInputGivesAStatus) {
+  const Pts line = linePoints(0.3, 2.0, 10);
+  EXPECT_EQ(fitCircleGanderAlgebraic(line.x.data(), line.y.data(), line.n()).status.code, StatusCode::degenerate);
+  EXPECT_EQ(fitCircleVandorpe(line.x.data(), line.y.data(), 2).status.code, StatusCode::too_few_points);
+  EXPECT_EQ(fitCircleGuivant(line.r.data(), line.phi.data(), 1, GuivantCentre::mean).status.code,
+            StatusCode::too_few_points);
+}
+
+TEST(CircleFitters, GeometricFitIsUnbiasedWhereAlgebraicFitsShrink) {
+  // 60 deg arc of radius 0.3 m, 40 points, sigma 5 mm: the geometric radius bias is below 2 mm.
+  std::mt19937 rng(11);
+  double bias_geo = 0, bias_alg = 0;
+  const int trials = 500;
+  for (int t = 0; t < trials; ++t) {
+    const Pts p = arcPoints(2.0, 0.0, 0.3, 150, 60, 40, 0.005, &rng);
+    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    const CircleFit a = fitCircleGanderAlgebraic(p.x.data(), p.y.data(), p.n());
+    ASSERT_TRUE(g.status.ok());
+    ASSERT_TRUE(a.status.ok());
+    bias_geo += (g.rho - 0.3) / trials;
+    bias_alg += (a.rho - 0.3) / trials;
+  }
+  std::cout << "60 deg arc, sigma 5 mm: radius bias geometric " << bias_geo << " m, algebraic " << bias_alg << " m\n";
+  EXPECT_LT(std::fabs(bias_geo), 0.002);
+  EXPECT_LT(bias_alg, -0.002);  // the algebraic fit's known shrinking
+}
