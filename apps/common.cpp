@@ -22,6 +22,9 @@ void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--config", config, "YAML configuration file (keys in docs/configuration.md)");
   cmd.add_option("--sigma-range", sigma_range, "range noise standard deviation [m] (default 0.01)");
   cmd.add_option("--sigma-bearing", sigma_bearing, "bearing noise standard deviation [rad] (default 0)");
+  cmd.add_option("--line-fit", line_fit, "line fitter: tls (default), lrm, siadat, svd, qr");
+  cmd.add_option("--circle-fit", circle_fit,
+                 "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, guivant, guivant-mean");
 }
 
 Status ParamOptions::build(LandmarkParams& params) const {
@@ -32,6 +35,15 @@ Status ParamOptions::build(LandmarkParams& params) const {
   }
   if (sigma_range) params.noise.sigma_range = *sigma_range;
   if (sigma_bearing) params.noise.sigma_bearing = *sigma_bearing;
+  // The fitter names are the configuration's (one mapping, one set of messages).
+  if (!line_fit.empty()) {
+    Status s = io::parseParamsYaml("lines:\n  method: \"" + line_fit + "\"\n", params);
+    if (!s.ok()) return Status::error(s.code, "--line-fit: " + s.message);
+  }
+  if (!circle_fit.empty()) {
+    Status s = io::parseParamsYaml("circles:\n  method: \"" + circle_fit + "\"\n", params);
+    if (!s.ok()) return Status::error(s.code, "--circle-fit: " + s.message);
+  }
   return params.validate();
 }
 

@@ -15,10 +15,12 @@
 namespace scanfeat {
 namespace app {
 
-/// Options that set up the landmark parameters (--config, --sigma-range, --sigma-bearing).
+/// Options that set up the landmark parameters (--config, --sigma-range, --sigma-bearing,
+/// --line-fit, --circle-fit).
 struct ParamOptions {
   std::string config;
   std::optional<double> sigma_range, sigma_bearing;
+  std::string line_fit, circle_fit;
   void add(CLI::App& cmd);
   /// Defaults, overlaid by the config file, overlaid by the command-line values.
   Status build(LandmarkParams& params) const;

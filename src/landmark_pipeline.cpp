@@ -5,7 +5,10 @@
 #include <limits>
 #include <sstream>
 
+#include "scanfeat/fitting/circle_fitters.h"
 #include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/fitting/line_fitters.h"
+#include "scanfeat/fitting/propagation.h"
 #include "scanfeat/landmarks/corners.h"
 #include "scanfeat/math.h"
 #include "scanfeat/segmentation/curvature_segmentation.h"
@@ -205,6 +208,36 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   pieces_.push_back(p);
 }
 
+namespace {
+
+// The chosen line fitter on points, as (theta, d); normal form with d >= 0.
+LineFit fitLineWith(LineRules::Method m, const double* x, const double* y, const double* r, const double* phi,
+                    int n, const NoiseModel& noise) {
+  switch (m) {
+    case LineRules::Method::tls: return fitLineTLS(x, y, r, phi, n, noise);
+    case LineRules::Method::lrm: return fitLineLRM(x, y, n);
+    case LineRules::Method::siadat: return fitLineSiadat(x, y, n);
+    case LineRules::Method::svd: return fitLineSVD(x, y, n);
+    case LineRules::Method::qr: return fitLineQR(x, y, n);
+  }
+  return {};
+}
+
+CircleFit fitCircleWith(CircleRules::Method m, const double* x, const double* y, const double* r,
+                        const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
+  switch (m) {
+    case CircleRules::Method::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
+    case CircleRules::Method::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
+    case CircleRules::Method::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
+    case CircleRules::Method::vandorpe: return fitCircleVandorpe(x, y, n);
+    case CircleRules::Method::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
+    case CircleRules::Method::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
+  }
+  return {};
+}
+
+}  // namespace
+
 // Join adjacent line pieces whose union is still a line: splitting a piece that held a few
 // readings of its neighbour leaves a sliver that belongs to the neighbour.
 void LandmarkPipeline::mergeAdjacentLines(std::size_t begin) {
@@ -266,15 +299,37 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       auto accept = [&](const LineFit& f) {
         return f.status.ok() && f.n >= params_.lines.min_points && f.length() >= params_.lines.min_length;
       };
+      const auto method = params_.lines.method;
+      auto lineFit = [&](int a, int b) {
+        return fitLineWith(method, s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a, b - a + 1,
+                           params_.noise);
+      };
       LineFit f;
-      if (last - first + 1 >= 2) f = fitLineTLS(s, first, last, params_.noise);
+      if (last - first + 1 >= 2) f = lineFit(first, last);
       if (!accept(f) && (first != p.first || last != p.last)) {
         // ... unless only the margin makes the line too short: then fit the whole piece.
         first = p.first;
         last = p.last;
-        f = fitLineTLS(s, first, last, params_.noise);
+        f = lineFit(first, last);
       }
       if (!accept(f)) continue;
+      if (method != LineRules::Method::tls) {
+        // First-order covariance through the chosen fitter itself (theta differenced about the
+        // fit, so that it does not wrap).
+        const double theta0 = f.theta;
+        Eigen::Matrix2d C;
+        const bool ok = propagateCovariance<2>(
+            s.x.data() + first, s.y.data() + first, s.r.data() + first, s.phi.data() + first, last - first + 1,
+            params_.noise,
+            [&](const double* x, const double* y, const double* r, const double* phi, int n, Eigen::Vector2d& out) {
+              const LineFit g = fitLineWith(method, x, y, r, phi, n, params_.noise);
+              out << theta0 + wrapAngle(g.theta - theta0), g.d;
+              return g.status.ok();
+            },
+            C);
+        if (!ok) continue;
+        f.cov = C;
+      }
       const int n = last - first + 1;
       LineSegment l;
       l.theta = f.theta;
@@ -292,7 +347,25 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
     } else if (p.type == Piece::Type::curve) {
       const int n = p.last - p.first + 1;
       if (n < params_.circles.min_points || p.fit < 0) continue;
-      const CircleFit& f = circle_fits_[p.fit];
+      CircleFit f = circle_fits_[p.fit];
+      const auto cm = params_.circles.method;
+      if (cm != CircleRules::Method::lm) {
+        const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
+        const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
+        f = fitCircleWith(cm, x, y, r, ph, n, params_.noise, params_.circles.fit);
+        if (!f.status.ok()) continue;
+        Eigen::Matrix3d C;
+        const bool ok = propagateCovariance<3>(
+            x, y, r, ph, n, params_.noise,
+            [&](const double* a, const double* b, const double* c, const double* d, int m, Eigen::Vector3d& out) {
+              const CircleFit g = fitCircleWith(cm, a, b, c, d, m, params_.noise, params_.circles.fit);
+              out << g.xc, g.yc, g.rho;
+              return g.status.ok();
+            },
+            C);
+        if (!ok) continue;
+        f.cov = C;
+      }
       CircleSegment c;
       c.xc = f.xc;
       c.yc = f.yc;

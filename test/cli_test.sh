@@ -87,5 +87,11 @@ head -c 300000 "$bag" > "$work/cut.bag"
 "$bin" segment "$work/cut.bag" "$log" > "$work/cut.jsonl" 2> "$work/cut.err"; rc=$?
 check "truncated bag: reported with its offset, other input processed" "[ $rc -eq 2 ] && grep -q 'cut.bag (byte' '$work/cut.err' && [ \$(grep -c intel_excerpt '$work/cut.jsonl') -eq $nlog ]"
 
+# Fitter choice.
+"$bin" extract "$src/data/laboratory" --line-fit svd --circle-fit gander-algebraic -o "$work/fit.jsonl"; rc=$?
+check "extract --line-fit --circle-fit" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/fit.jsonl') -eq 10 ]"
+"$bin" extract "$src/data/real" --circle-fit magic > /dev/null 2> "$work/fit.err"; rc=$?
+check "unknown fitter names the option and the choices" "[ $rc -eq 2 ] && grep -q -- '--circle-fit: .*circles.method.*must be one of' '$work/fit.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

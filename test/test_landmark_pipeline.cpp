@@ -252,3 +252,36 @@ TYPED_TEST(ExtractorTypes, SameLandmarksFromEveryPointType) {
   ASSERT_TRUE(ex.extract(lm));
   EXPECT_TRUE(lm.corners.empty());
 }
+
+TEST(LandmarkPipeline, OtherFittersCarryPropagatedCovariances) {
+  // A line fitter without a closed-form covariance (LRM) and Gander's geometric circle fit:
+  // the covariance propagated through the fitter is calibrated in a Monte Carlo run.
+  for (int which = 0; which < 2; ++which) {
+    const sim::Scene scene = which == 0 ? sim::wallScene() : sim::circleScene();
+    sim::SensorModel sensor;
+    sim::Simulator simulator(scene, sensor, 77);
+    LandmarkParams params;
+    params.lines.method = LineRules::Method::lrm;
+    params.circles.method = CircleRules::Method::gander_geometric;
+    LandmarkPipeline p(params);
+    double nees = 0;
+    const int trials = 300;
+    for (int t = 0; t < trials; ++t) {
+      const auto s = simulator.scan(scene.trajectory.front());
+      const Landmarks lm = extract(s, p);
+      if (which == 0) {
+        ASSERT_EQ(lm.lines.size(), 1u);
+        const auto& g = s.truth.visible.lines.at(0);
+        const Eigen::Vector2d e(wrapAngle(lm.lines[0].theta - g.theta), lm.lines[0].d - g.d);
+        nees += e.dot(lm.lines[0].cov.inverse() * e) / 2 / trials;
+      } else {
+        ASSERT_EQ(lm.circles.size(), 1u);
+        const auto& g = s.truth.visible.circles.at(0);
+        const Eigen::Vector3d e(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc, lm.circles[0].rho - g.rho);
+        nees += e.dot(lm.circles[0].cov.inverse() * e) / 3 / trials;
+      }
+    }
+    EXPECT_GE(nees, 0.8) << (which == 0 ? "lrm" : "gander-geometric");
+    EXPECT_LE(nees, 1.25) << (which == 0 ? "lrm" : "gander-geometric");
+  }
+}

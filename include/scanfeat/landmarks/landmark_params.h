@@ -12,6 +12,10 @@
 namespace scanfeat {
 
 struct LineRules {
+  /// The line fitter: total least squares in polar form (default, closed-form covariance) or
+  /// one of line_fitters.h (covariance by first-order propagation through that fitter).
+  enum class Method { tls, lrm, siadat, svd, qr };
+  Method method = Method::tls;
   int min_points = 6;          ///< readings a line needs
   double min_length = 0.25;    ///< [m] length a line needs
   /// [m] model error added to the sensor noise in the acceptance tests only (surface
@@ -25,6 +29,10 @@ struct LineRules {
 };
 
 struct CircleRules {
+  /// The circle fitter of reported curve segments: the Levenberg-Marquardt fit (default) or one
+  /// of circle_fitters.h (covariance by first-order propagation through that fitter).
+  enum class Method { lm, gander_algebraic, gander_geometric, vandorpe, guivant, guivant_mean };
+  Method method = Method::lm;
   int min_points = 5;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]
