@@ -18,10 +18,7 @@ LineEstimate lineFromMoments(double n, double sx, double sy, double sxx, double 
   if (!(cxx + cyy > 0.0)) return e;
   double theta = 0.5 * std::atan2(N, D);
   double d = mx * std::cos(theta) + my * std::sin(theta);
-  if (d < 0) {
-    d = -d;
-    theta = wrapAngle(theta + kPi);
-  }
+  toNormalForm(theta, d);
   e.theta = theta;
   e.d = d;
   e.rss = std::max(0.0, 0.5 * (cxx + cyy - M));  // smallest eigenvalue of the scatter matrix
@@ -95,10 +92,7 @@ LineFit fitLineTLS(const double* x, const double* y, const double* r, [[maybe_un
   }
   double theta = 0.5 * std::atan2(N, D);
   double d = mx * std::cos(theta) + my * std::sin(theta);
-  if (d < 0) {
-    d = -d;
-    theta = wrapAngle(theta + kPi);
-  }
+  toNormalForm(theta, d);
   f.theta = theta;
   f.d = d;
   // First-order covariance: C = sum_i J_i Sigma_p,i J_i^T with J_i = d(theta, d)/d(x_i, y_i).

@@ -22,10 +22,7 @@ LineFit fromGeneral(double a, double b, double c, const double* x, const double*
     return f;
   }
   double theta = std::atan2(b, a), d = -c / norm;
-  if (d < 0) {
-    d = -d;
-    theta = wrapAngle(theta + kPi);
-  }
+  toNormalForm(theta, d);
   f.theta = theta;
   f.d = d;
   const double ct = std::cos(theta), st = std::sin(theta);

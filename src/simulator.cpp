@@ -92,10 +92,7 @@ void normalForm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double& thet
   const Eigen::Vector2d t = (b - a).normalized();
   theta = std::atan2(-t.x(), t.y());  // normal = t rotated by -90 deg; the sign is fixed below
   d = a.x() * std::cos(theta) + a.y() * std::sin(theta);
-  if (d < 0) {
-    d = -d;
-    theta = wrapAngle(theta + kPi);
-  }
+  toNormalForm(theta, d);
 }
 
 }  // namespace

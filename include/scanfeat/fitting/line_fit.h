@@ -4,6 +4,7 @@
 /// with the first-order covariance of (theta, d) from range and bearing noise.
 #include <Eigen/Core>
 
+#include "scanfeat/math.h"
 #include "scanfeat/scan.h"
 #include "scanfeat/status.h"
 
@@ -51,6 +52,15 @@ LineFit fitLineTLS(const double* x, const double* y, const double* r, const doub
                    const NoiseModel& noise);
 /// Same over the Scan's readings [first, last].
 LineFit fitLineTLS(const Scan& scan, int first, int last, const NoiseModel& noise);
+
+/// Bring (theta, d) to the normal form with d >= 0 (flipping the normal if needed); returns
+/// whether it flipped.
+inline bool toNormalForm(double& theta, double& d) {
+  if (d >= 0) return false;
+  d = -d;
+  theta = wrapAngle(theta + kPi);
+  return true;
+}
 
 /// Orthogonal projection of (px, py) onto the line.
 Eigen::Vector2d projectOntoLine(double theta, double d, double px, double py);
