@@ -18,10 +18,11 @@ target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main)
 target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(write_test_bag write_test_bag.cpp)
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME cli_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:scanfeat_app>
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli)
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>)
 endif()
 add_test(NAME install_and_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}

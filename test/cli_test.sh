@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of the scanfeat command on data/ and on bad input.
 set -uo pipefail
-bin=$1 src=$2 work=$3
+bin=$1 src=$2 work=$3 write_bag=$4
 rm -rf "$work" && mkdir -p "$work"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1"; fail=1; fi; }
@@ -76,16 +76,23 @@ printf 'FLASER 3 1 1\nFLASER x\n' > "$work/broken.log"
 "$bin" segment "$work/broken.log" "$log" > "$work/broken.jsonl" 2> "$work/broken.err"; rc=$?
 check "malformed log lines: named with line numbers, other input processed" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
 
-# ROS bag input (the shared real data lies beside the repository).
-bag="$src/../shared/data/rosbag/scans_demo.bag"
-check "the shared ROS bag is there" "[ -f '$bag' ]"
-"$bin" extract "$bag" --topic /front_scan -o "$work/bag.jsonl"; rc=$?
-check "extract on a ROS bag topic" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/bag.jsonl') -eq 331 ] && grep -q '\"source\":\"scans_demo.bag:/front_scan\"' '$work/bag.jsonl' && grep -q '\"beams\":726' '$work/bag.jsonl'"
-"$bin" segment "$bag" --topic /nowhere > /dev/null 2> "$work/topic.err"; rc=$?
+# ROS bag input: a small bag written by the test helper, and the real one of the shared data.
+"$write_bag" "$work/test.bag"
+"$bin" extract "$work/test.bag" -o "$work/tbag.jsonl"; rc=$?
+check "extract on a ROS bag: LaserScan messages only" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/tbag.jsonl') -eq 5 ] && grep -q '\"source\":\"test.bag:/front_scan\"' '$work/tbag.jsonl' && grep -q '\"beams\":181' '$work/tbag.jsonl' && grep -q '\"stamp\":1000.5' '$work/tbag.jsonl'"
+check "bag scan: the wall at 2 m is one line" "grep -q '\"d\":2.0' '$work/tbag.jsonl' || grep -q '\"d\":1.99' '$work/tbag.jsonl'"
+"$bin" segment "$work/test.bag" --topic /nowhere > /dev/null 2> "$work/topic.err"; rc=$?
 check "unknown bag topic named" "[ $rc -eq 2 ] && grep -q 'no sensor_msgs/LaserScan messages on topic /nowhere' '$work/topic.err'"
-head -c 300000 "$bag" > "$work/cut.bag"
+head -c 1500 "$work/test.bag" > "$work/cut.bag"
 "$bin" segment "$work/cut.bag" "$log" > "$work/cut.jsonl" 2> "$work/cut.err"; rc=$?
 check "truncated bag: reported with its offset, other input processed" "[ $rc -eq 2 ] && grep -q 'cut.bag (byte' '$work/cut.err' && [ \$(grep -c intel_excerpt '$work/cut.jsonl') -eq $nlog ]"
+bag="$src/../shared/data/rosbag/scans_demo.bag"
+if [ -f "$bag" ]; then
+  "$bin" extract "$bag" --topic /front_scan -o "$work/bag.jsonl"; rc=$?
+  check "the shared ROS bag: every /front_scan scan" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/bag.jsonl') -eq 331 ] && grep -q '\"beams\":726' '$work/bag.jsonl'"
+else
+  echo "note: $bag not found, the check on the shared real bag did not run"
+fi
 
 # Fitter choice.
 "$bin" extract "$src/data/laboratory" --line-fit svd --circle-fit gander-algebraic -o "$work/fit.jsonl"; rc=$?
