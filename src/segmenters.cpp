@@ -89,7 +89,6 @@ Status SegmentsParams::validate(double) const {
   return checkAlpha("segments", alpha);
 }
 Status AdaParams::validate(double) const {
-  if (!finiteNonNeg(q_range)) return bad("ada.q_range must be a finite value >= 0 (m^2)");
   if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 (relative to u^2)");
   return checkAlpha("ada", alpha);
 }

@@ -66,7 +66,6 @@ struct SegmentsParams {
 /// by the Kalman update.
 struct AdaParams {
   static constexpr const char* name = "ada";
-  double q_range = 1e-6;          ///< unused by the inverse-range form (kept for configuration files)
   double q_slope = 3e-4;          ///< process noise of u per step, relative to u^2
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
