@@ -31,6 +31,8 @@ add_library(scanfeat
   src/line_fitters.cpp
   src/circle_fit.cpp
   src/circle_fitters.cpp
+  src/ellipse_fit.cpp
+  src/inscribed_angle.cpp
   src/corners.cpp
   src/landmark_params.cpp
   src/landmark_pipeline.cpp

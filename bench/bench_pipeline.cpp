@@ -6,6 +6,8 @@
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/ellipse_fit.h"
+#include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
@@ -180,6 +182,8 @@ BENCHMARK_CAPTURE(fitterBench, line_qr, false, [](const Fifty& p) { return fitLi
 BENCHMARK_CAPTURE(fitterBench, circle_vandorpe, true, [](const Fifty& p) { return fitCircleVandorpe(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, circle_gander_algebraic, true, [](const Fifty& p) { return fitCircleGanderAlgebraic(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p) { return fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, ellipse_halir_flusser, true, [](const Fifty& p) { return fitEllipseHalirFlusser(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, inscribed_angle, true, [](const Fifty& p) { return inscribedAngleVariance(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, circle_guivant, true, [](const Fifty& p) { return fitCircleGuivant(p.r.data(), p.phi.data(), 50, GuivantCentre::nearest); })->Unit(benchmark::kNanosecond);
 
 }  // namespace

@@ -192,3 +192,117 @@ TEST(CircleFitters, GeometricFitIsUnbiasedWhereAlgebraicFitsShrink) {
   EXPECT_LT(std::fabs(bias_geo), 0.002);
   EXPECT_LT(bias_alg, -0.002);  // the algebraic fit's known shrinking
 }
+
+#include "scanfeat/fitting/ellipse_fit.h"
+#include "scanfeat/fitting/inscribed_angle.h"
+
+namespace {
+Pts ellipsePoints(double xc, double yc, double a, double b, double phi, double from_deg, double span_deg, int n,
+                  double sigma = 0, std::mt19937* rng = nullptr) {
+  Pts p;
+  std::normal_distribution<double> g(0, 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = deg2rad(from_deg + span_deg * i / (n - 1));
+    const double ex = a * std::cos(t), ey = b * std::sin(t);
+    double px = xc + ex * std::cos(phi) - ey * std::sin(phi), py = yc + ex * std::sin(phi) + ey * std::cos(phi);
+    if (rng) {
+      px += sigma * g(*rng);
+      py += sigma * g(*rng);
+    }
+    p.add(px, py);
+  }
+  return p;
+}
+}  // namespace
+
+TEST(EllipseFit, ExactRecoveryAndConicSign) {
+  const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 40);
+  const EllipseFit f = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.n());
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  EXPECT_NEAR(f.xc, 3.0, 1e-8);
+  EXPECT_NEAR(f.yc, 1.0, 1e-8);
+  EXPECT_NEAR(f.a, 1.0, 1e-8);
+  EXPECT_NEAR(f.b, 0.6, 1e-8);
+  EXPECT_NEAR(f.phi, 0.4, 1e-8);
+  EXPECT_NEAR(f.rms, 0.0, 1e-8);
+  // The conic of a unit circle scaled by -1 gives the same ellipse; a major axis at 100 deg wraps.
+  Eigen::Matrix<double, 6, 1> c;
+  c << -1, 0, -1, 0, 0, 1;  // -(x^2 + y^2 - 1)
+  const EllipseFit u = ellipseFromConic(c);
+  ASSERT_TRUE(u.status.ok());
+  EXPECT_NEAR(u.a, 1.0, 1e-12);
+  const Pts q = ellipsePoints(0.0, 0.0, 2.0, 1.0, deg2rad(100), 0, 360, 30);
+  const EllipseFit w = fitEllipseHalirFlusser(q.x.data(), q.y.data(), q.n());
+  ASSERT_TRUE(w.status.ok());
+  EXPECT_NEAR(w.phi, deg2rad(100) - kPi, 1e-8);
+}
+
+TEST(EllipseFit, WithinOnePercentOnSixtyNoisyPointsOver216Degrees) {
+  std::mt19937 rng(21);
+  const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 60, 0.005, &rng);
+  const EllipseFit f = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.n());
+  ASSERT_TRUE(f.status.ok());
+  EXPECT_LT(std::hypot(f.xc - 3.0, f.yc - 1.0), 0.01);  // 1 % of the major axis
+  EXPECT_LT(std::fabs(f.a - 1.0), 0.01);
+  EXPECT_LT(std::fabs(f.b - 0.6), 0.006);
+}
+
+TEST(EllipseFit, DegenerateInputGivesAStatus) {
+  const Pts line = linePoints(0.3, 2.0, 10);
+  EXPECT_FALSE(fitEllipseHalirFlusser(line.x.data(), line.y.data(), line.n()).status.ok());
+  EXPECT_EQ(fitEllipseHalirFlusser(line.x.data(), line.y.data(), 5).status.code, StatusCode::too_few_points);
+  // The direct fit is ellipse-specific: points of a hyperbola (x y = 1) still give the best
+  // ellipse, and its residual is what tells that it is not one.
+  Pts hyp;
+  for (int i = 1; i <= 12; ++i) hyp.add(0.3 * i, 1.0 / (0.3 * i));
+  const EllipseFit h = fitEllipseHalirFlusser(hyp.x.data(), hyp.y.data(), hyp.n());
+  std::cout << "hyperbola: ellipse rms " << h.rms << " m\n";
+  EXPECT_TRUE(!h.status.ok() || h.rms > 0.02);
+  Eigen::Matrix<double, 6, 1> c;
+  c << 1, 0, -1, 0, 0, -1;  // x^2 - y^2 = 1
+  EXPECT_FALSE(ellipseFromConic(c).status.ok());
+}
+
+TEST(EllipseFit, PropagatedCovarianceIsCalibrated) {
+  std::mt19937 rng(5);
+  NoiseModel noise;
+  noise.sigma_range = 0.005;
+  double nees = 0;
+  const int trials = 300;
+  std::normal_distribution<double> g(0, 1);
+  for (int t = 0; t < trials; ++t) {
+    // Noise along the ray, as the sensor makes it.
+    Pts clean = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 60), p;
+    for (int i = 0; i < clean.n(); ++i) {
+      const double rr = clean.r[i] + noise.sigma_range * g(rng);
+      p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
+    }
+    const EllipseFit f = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+    ASSERT_TRUE(f.status.ok());
+    Eigen::Matrix<double, 5, 1> e;
+    e << f.xc - 3.0, f.yc - 1.0, f.a - 1.0, f.b - 0.6, f.phi - 0.4;
+    nees += e.dot(f.cov.ldlt().solve(e)) / 5 / trials;
+  }
+  std::cout << "Halir-Flusser mean NEES/dof " << nees << "\n";
+  EXPECT_GE(nees, 0.8);
+  EXPECT_LE(nees, 1.25);
+}
+
+TEST(InscribedAngle, ArcsAndLines) {
+  const Pts half = arcPoints(0, 0, 1.0, 0, 180, 30);
+  InscribedAngleResult r = inscribedAngleVariance(half.x.data(), half.y.data(), half.n());
+  ASSERT_TRUE(r.status.ok());
+  EXPECT_NEAR(r.mean, deg2rad(90), 1e-9);  // pi - 180 deg / 2
+  EXPECT_NEAR(r.std, 0.0, 1e-9);
+  EXPECT_EQ(r.shape, InscribedAngleResult::Shape::arc);
+  EXPECT_NEAR(r.radius, 1.0, 1e-9);
+  const Pts quarter = arcPoints(0, 0, 0.5, 10, 90, 20);
+  r = inscribedAngleVariance(quarter.x.data(), quarter.y.data(), quarter.n());
+  EXPECT_NEAR(r.mean, deg2rad(135), 1e-9);
+  EXPECT_EQ(r.shape, InscribedAngleResult::Shape::arc);
+  const Pts line = linePoints(0.2, 2.0, 20);
+  r = inscribedAngleVariance(line.x.data(), line.y.data(), line.n());
+  EXPECT_NEAR(r.mean, kPi, 1e-9);
+  EXPECT_EQ(r.shape, InscribedAngleResult::Shape::line);
+  EXPECT_EQ(inscribedAngleVariance(line.x.data(), line.y.data(), 3).status.code, StatusCode::too_few_points);
+}

@@ -1,0 +1,35 @@
+#pragma once
+/// \file ellipse_fit.h
+/// Direct least-squares ellipse fit (Fitzgibbon et al.) in the numerically stable form of
+/// Halir & Flusser, and the conversion of a conic to centre, semi-axes and orientation.
+#include <Eigen/Core>
+
+#include "scanfeat/scan.h"
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+
+struct EllipseFit {
+  Status status;
+  double xc = 0.0, yc = 0.0;  ///< [m] centre
+  double a = 0.0, b = 0.0;    ///< [m] semi-axes, a >= b
+  double phi = 0.0;           ///< [rad] orientation of the major axis, (-pi/2, pi/2]
+  Eigen::Matrix<double, 5, 5> cov = Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
+  double rms = 0.0;           ///< [m] RMS Sampson (first-order geometric) distance
+  int n = 0;
+};
+
+/// Conic A x^2 + B x y + C y^2 + D x + E y + F = 0 to an ellipse; works for either overall sign
+/// of the conic. Fails (status) if the conic is not a real ellipse.
+EllipseFit ellipseFromConic(const Eigen::Matrix<double, 6, 1>& conic);
+
+/// Halir-Flusser fit of n >= 6 points (data centred and scaled for conditioning). Fails with
+/// "not an ellipse" if no eigenvector satisfies the ellipse constraint 4AC - B^2 > 0.
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
+
+/// The same fit plus the first-order covariance of (xc, yc, a, b, phi) from the readings' polar
+/// noise (propagated through the fit).
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
+                                  const NoiseModel& noise);
+
+}  // namespace scanfeat
