@@ -14,7 +14,7 @@ option(SCANFEAT_BUILD_APPS "Build the scanfeat command" ON)
 option(SCANFEAT_BUILD_TESTS "Build the tests" ON)
 option(SCANFEAT_BUILD_BENCH "Build the benchmarks" ON)
 
-find_package(PCL 1.10 REQUIRED COMPONENTS common io)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -54,7 +54,7 @@ target_include_directories(scanfeat PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(scanfeat SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(scanfeat
-  PUBLIC Eigen3::Eigen ${PCL_COMMON_LIBRARIES}
+  PUBLIC Eigen3::Eigen ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES}
   PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(scanfeat PRIVATE -Wall -Wextra)
 

@@ -2,7 +2,11 @@
 #include <pcl/impl/pcl_base.hpp>
 #include <pcl/point_types.h>
 
+#include <pcl/sample_consensus/impl/lmeds.hpp>
+#include <pcl/sample_consensus/impl/ransac.hpp>
+
 #include "scanfeat/features/impl/adaptive_curvature.hpp"
+#include "scanfeat/fitting/impl/sac_models.hpp"
 #include "scanfeat/impl/scan.hpp"
 #include "scanfeat/landmarks/impl/landmark_extractor.hpp"
 #include "scanfeat/point_types.h"
@@ -20,10 +24,15 @@
   template class scanfeat::MethodSegmentation<T, scanfeat::SegmentsParams>;                  \
   template class scanfeat::MethodSegmentation<T, scanfeat::AdaParams>;                       \
   template class scanfeat::AdaptiveCurvatureEstimation<T>;                                   \
-  template class scanfeat::LandmarkExtractor<T>;
+  template class scanfeat::LandmarkExtractor<T>;                                              \
+  template class scanfeat::SampleConsensusModelLine2D<T>;                                     \
+  template class scanfeat::SampleConsensusModelCircleLM<T>;
 
 // PCL ships PCLBase compiled for its own point types only.
 template class pcl::PCLBase<scanfeat::PointLaser>;
+// ... and its sample consensus estimators only for its own point types.
+template class pcl::RandomSampleConsensus<scanfeat::PointLaser>;
+template class pcl::LeastMedianSquares<scanfeat::PointLaser>;
 
 SCANFEAT_INSTANTIATE(pcl::PointXYZ)
 SCANFEAT_INSTANTIATE(pcl::PointXYZI)

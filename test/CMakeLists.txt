@@ -13,6 +13,7 @@ add_executable(scanfeat_tests
   test_simulator.cpp
   test_segmenters.cpp
   test_fitters.cpp
+  test_sac_models.cpp
 )
 target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main)
 target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

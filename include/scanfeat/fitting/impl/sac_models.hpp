@@ -1,0 +1,194 @@
+#pragma once
+#include <cmath>
+
+#include "scanfeat/fitting/sac_models.h"
+
+namespace scanfeat {
+
+namespace detail {
+// Compact arrays of the inliers (x, y, and polar form for the covariance).
+template <typename PointT>
+void gather(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& idx, std::vector<double>& x,
+            std::vector<double>& y, std::vector<double>& r, std::vector<double>& phi) {
+  x.clear(), y.clear(), r.clear(), phi.clear();
+  for (auto i : idx) {
+    const auto& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    x.push_back(p.x);
+    y.push_back(p.y);
+    r.push_back(std::hypot(x.back(), y.back()));
+    phi.push_back(std::atan2(y.back(), x.back()));
+  }
+}
+}  // namespace detail
+
+// Point-to-model distances shared by the models' selection, counting and verification.
+#define SCANFEAT_SAC_COMMON(Model)                                                                          \
+  template <typename PointT>                                                                                \
+  void Model<PointT>::getDistancesToModel(const Eigen::VectorXf& c, std::vector<double>& d) const {        \
+    d.resize(indices_->size());                                                                             \
+    for (std::size_t k = 0; k < indices_->size(); ++k) d[k] = distance((*input_)[(*indices_)[k]], c);       \
+  }                                                                                                         \
+  template <typename PointT>                                                                                \
+  void Model<PointT>::selectWithinDistance(const Eigen::VectorXf& c, double t, pcl::Indices& in) {         \
+    in.clear();                                                                                             \
+    for (auto i : *indices_)                                                                                \
+      if (distance((*input_)[i], c) < t) in.push_back(i);                                                   \
+  }                                                                                                         \
+  template <typename PointT>                                                                                \
+  std::size_t Model<PointT>::countWithinDistance(const Eigen::VectorXf& c, double t) const {               \
+    std::size_t n = 0;                                                                                      \
+    for (auto i : *indices_) n += distance((*input_)[i], c) < t;                                            \
+    return n;                                                                                               \
+  }                                                                                                         \
+  template <typename PointT>                                                                                \
+  bool Model<PointT>::doSamplesVerifyModel(const std::set<pcl::index_t>& idx, const Eigen::VectorXf& c,    \
+                                           double t) const {                                                \
+    for (auto i : idx)                                                                                      \
+      if (distance((*input_)[i], c) > t) return false;                                                      \
+    return true;                                                                                            \
+  }
+
+// ---- line ----
+
+template <typename PointT>
+SampleConsensusModelLine2D<PointT>::SampleConsensusModelLine2D(const typename Base::PointCloudConstPtr& cloud,
+                                                               bool random)
+    : Base(random) {
+  this->model_name_ = "SampleConsensusModelLine2D";
+  this->sample_size_ = 2;
+  this->model_size_ = 2;
+  this->setInputCloud(cloud);
+}
+
+template <typename PointT>
+bool SampleConsensusModelLine2D<PointT>::isSampleGood(const pcl::Indices& s) const {
+  const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]];
+  return std::hypot(a.x - b.x, a.y - b.y) > 1e-6f;
+}
+
+template <typename PointT>
+bool SampleConsensusModelLine2D<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+  if (s.size() != 2 || !isSampleGood(s)) return false;
+  const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]];
+  double theta = std::atan2(-(b.x - a.x), b.y - a.y);  // normal of the chord
+  double d = a.x * std::cos(theta) + a.y * std::sin(theta);
+  toNormalForm(theta, d);
+  c.resize(2);
+  c << static_cast<float>(theta), static_cast<float>(d);
+  return true;
+}
+
+template <typename PointT>
+double SampleConsensusModelLine2D<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+  return std::fabs(p.x * std::cos(c[0]) + p.y * std::sin(c[0]) - c[1]);
+}
+
+template <typename PointT>
+LineFit SampleConsensusModelLine2D<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  return fitLineTLS(x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
+}
+
+template <typename PointT>
+void SampleConsensusModelLine2D<PointT>::optimizeModelCoefficients(const pcl::Indices& inliers,
+                                                                   const Eigen::VectorXf& c,
+                                                                   Eigen::VectorXf& out) const {
+  out = c;
+  const LineFit f = fitInliers(inliers, NoiseModel());
+  if (f.status.ok()) out << static_cast<float>(f.theta), static_cast<float>(f.d);
+}
+
+template <typename PointT>
+void SampleConsensusModelLine2D<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
+                                                       pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
+  if (copy_data_fields) out = *input_;
+  else out.resize(inliers.size());
+  for (std::size_t k = 0; k < inliers.size(); ++k) {
+    const PointT& p = (*input_)[inliers[k]];
+    const Eigen::Vector2d q = projectOntoLine(c[0], c[1], p.x, p.y);
+    PointT& o = copy_data_fields ? out[inliers[k]] : out[k];
+    if (!copy_data_fields) o = p;
+    o.x = static_cast<float>(q.x());
+    o.y = static_cast<float>(q.y());
+  }
+}
+
+SCANFEAT_SAC_COMMON(SampleConsensusModelLine2D)
+
+// ---- circle ----
+
+template <typename PointT>
+SampleConsensusModelCircleLM<PointT>::SampleConsensusModelCircleLM(const typename Base::PointCloudConstPtr& cloud,
+                                                                   bool random)
+    : Base(random) {
+  this->model_name_ = "SampleConsensusModelCircleLM";
+  this->sample_size_ = 3;
+  this->model_size_ = 3;
+  this->setInputCloud(cloud);
+}
+
+template <typename PointT>
+bool SampleConsensusModelCircleLM<PointT>::isSampleGood(const pcl::Indices& s) const {
+  double xc, yc, rho;
+  const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]], &c = (*input_)[s[2]];
+  return circleThroughThreePoints({a.x, a.y}, {b.x, b.y}, {c.x, c.y}, xc, yc, rho);
+}
+
+template <typename PointT>
+bool SampleConsensusModelCircleLM<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+  if (s.size() != 3) return false;
+  double xc, yc, rho;
+  const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]], &d = (*input_)[s[2]];
+  if (!circleThroughThreePoints({a.x, a.y}, {b.x, b.y}, {d.x, d.y}, xc, yc, rho)) return false;
+  c.resize(3);
+  c << static_cast<float>(xc), static_cast<float>(yc), static_cast<float>(rho);
+  return true;
+}
+
+template <typename PointT>
+double SampleConsensusModelCircleLM<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+  return std::fabs(std::hypot(p.x - c[0], p.y - c[1]) - c[2]);
+}
+
+template <typename PointT>
+CircleFit SampleConsensusModelCircleLM<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  CircleFitOptions o;
+  o.initial = CircleFitOptions::Initial::algebraic;
+  return fitCircleLM(x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise, o);
+}
+
+template <typename PointT>
+void SampleConsensusModelCircleLM<PointT>::optimizeModelCoefficients(const pcl::Indices& inliers,
+                                                                     const Eigen::VectorXf& c,
+                                                                     Eigen::VectorXf& out) const {
+  out = c;
+  const CircleFit f = fitInliers(inliers, NoiseModel());
+  if (f.status.ok()) out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.rho);
+}
+
+template <typename PointT>
+void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
+                                                         pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
+  if (copy_data_fields) out = *input_;
+  else out.resize(inliers.size());
+  for (std::size_t k = 0; k < inliers.size(); ++k) {
+    const PointT& p = (*input_)[inliers[k]];
+    const double dx = p.x - c[0], dy = p.y - c[1], dist = std::hypot(dx, dy);
+    PointT& o = copy_data_fields ? out[inliers[k]] : out[k];
+    if (!copy_data_fields) o = p;
+    if (dist > 0) {
+      o.x = static_cast<float>(c[0] + dx * c[2] / dist);
+      o.y = static_cast<float>(c[1] + dy * c[2] / dist);
+    }
+  }
+}
+
+SCANFEAT_SAC_COMMON(SampleConsensusModelCircleLM)
+
+#undef SCANFEAT_SAC_COMMON
+
+}  // namespace scanfeat

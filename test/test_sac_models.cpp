@@ -1,0 +1,107 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/lmeds.h>
+#include <pcl/sample_consensus/ransac.h>
+
+#include "scanfeat/fitting/sac_models.h"
+#include "scanfeat/math.h"
+
+using namespace scanfeat;
+
+namespace {
+// 70 readings of the wall x cos(0.3) + y sin(0.3) = 2 (sigma 5 mm) and 30 random outliers; or
+// the same for a circle (2.5, 0.4), rho 0.3.
+template <typename PointT>
+typename pcl::PointCloud<PointT>::Ptr withOutliers(bool circle, unsigned seed) {
+  typename pcl::PointCloud<PointT>::Ptr c(new pcl::PointCloud<PointT>);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 0.005);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < 70; ++i) {
+    PointT p;
+    if (circle) {
+      const double t = deg2rad(100 + 160.0 * i / 69), rr = 0.3 + g(rng);
+      p.x = static_cast<float>(2.5 + rr * std::cos(t));
+      p.y = static_cast<float>(0.4 + rr * std::sin(t));
+    } else {
+      const double t = -1.5 + 3.0 * i / 69, e = g(rng);
+      p.x = static_cast<float>((2 + e) * std::cos(0.3) - t * std::sin(0.3));
+      p.y = static_cast<float>((2 + e) * std::sin(0.3) + t * std::cos(0.3));
+    }
+    p.z = 0;
+    c->push_back(p);
+  }
+  for (int i = 0; i < 30; ++i) {
+    PointT p;
+    p.x = static_cast<float>(3 + u(rng));
+    p.y = static_cast<float>(u(rng));
+    p.z = 0;
+    c->push_back(p);
+  }
+  return c;
+}
+}  // namespace
+
+template <typename PointT>
+class SacModels : public ::testing::Test {};
+using SacTypes = ::testing::Types<pcl::PointXYZ, scanfeat::PointLaser>;
+TYPED_TEST_SUITE(SacModels, SacTypes);
+
+TYPED_TEST(SacModels, RansacAndLmedsRecoverALineAmongOutliers) {
+  const auto cloud = withOutliers<TypeParam>(false, 1);
+  auto model = std::make_shared<SampleConsensusModelLine2D<TypeParam>>(cloud);
+  pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.02);
+  ASSERT_TRUE(ransac.computeModel());
+  Eigen::VectorXf sample, c;
+  ransac.getModelCoefficients(sample);  // the best 2-point line
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  model->optimizeModelCoefficients(inliers, sample, c);  // TLS on the inliers
+  EXPECT_NEAR(wrapAngle(c[0] - 0.3), 0.0, 0.005);
+  EXPECT_NEAR(c[1], 2.0, 0.005);
+  EXPECT_GE(inliers.size(), 68u);
+  EXPECT_LE(inliers.size(), 75u);
+  const LineFit f = model->fitInliers(inliers, NoiseModel{0.005, 0.0});
+  ASSERT_TRUE(f.status.ok());
+  EXPECT_GT(f.cov(0, 0), 0.0);
+  pcl::LeastMedianSquares<TypeParam> lmeds(model, 0.02);
+  ASSERT_TRUE(lmeds.computeModel());
+  lmeds.getModelCoefficients(c);
+  EXPECT_NEAR(wrapAngle(c[0] - 0.3), 0.0, 0.02);
+  EXPECT_NEAR(c[1], 2.0, 0.02);
+}
+
+TYPED_TEST(SacModels, RansacAndLmedsRecoverACircleAmongOutliers) {
+  const auto cloud = withOutliers<TypeParam>(true, 2);
+  auto model = std::make_shared<SampleConsensusModelCircleLM<TypeParam>>(cloud);
+  pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.02);
+  ASSERT_TRUE(ransac.computeModel());
+  Eigen::VectorXf sample, c;
+  ransac.getModelCoefficients(sample);  // the best 3-point circle
+  pcl::Indices inliers;
+  ransac.getInliers(inliers);
+  EXPECT_GE(inliers.size(), 60u);
+  model->optimizeModelCoefficients(inliers, sample, c);  // Levenberg-Marquardt on the inliers
+  pcl::Indices refined;
+  model->selectWithinDistance(c, 0.02, refined);
+  EXPECT_GE(refined.size(), 68u);  // the refined circle takes (nearly) all 70 true readings
+  EXPECT_LE(refined.size(), 75u);
+  EXPECT_NEAR(c[0], 2.5, 0.005);
+  EXPECT_NEAR(c[1], 0.4, 0.005);
+  EXPECT_NEAR(c[2], 0.3, 0.005);
+  pcl::LeastMedianSquares<TypeParam> lmeds(model, 0.02);
+  ASSERT_TRUE(lmeds.computeModel());
+  lmeds.getModelCoefficients(sample);
+  pcl::Indices lm_inliers;
+  lmeds.getInliers(lm_inliers);
+  Eigen::VectorXf c2;
+  model->optimizeModelCoefficients(lm_inliers, sample, c2);
+  EXPECT_NEAR(c2[2], 0.3, 0.005);
+  // Projection puts the inliers on the circle.
+  pcl::PointCloud<TypeParam> proj;
+  model->projectPoints(inliers, c, proj, false);
+  for (const auto& p : proj) EXPECT_NEAR(std::hypot(p.x - c[0], p.y - c[1]), c[2], 1e-4);
+}
