@@ -23,6 +23,7 @@ void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--sigma-range", sigma_range, "range noise standard deviation [m] (default 0.01)");
   cmd.add_option("--sigma-bearing", sigma_bearing, "bearing noise standard deviation [rad] (default 0)");
   cmd.add_option("--line-fit", line_fit, "line fitter: tls (default), lrm, siadat, svd, qr");
+  cmd.add_option("--classifier", classifier, "line/curve classifier: fit (default), curvature, iav");
   cmd.add_option("--circle-fit", circle_fit,
                  "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, guivant, guivant-mean");
 }
@@ -39,6 +40,10 @@ Status ParamOptions::build(LandmarkParams& params) const {
   if (!line_fit.empty()) {
     Status s = io::parseParamsYaml("lines:\n  method: \"" + line_fit + "\"\n", params);
     if (!s.ok()) return Status::error(s.code, "--line-fit: " + s.message);
+  }
+  if (!classifier.empty()) {
+    Status s = io::parseParamsYaml("segmentation:\n  classifier: \"" + classifier + "\"\n", params);
+    if (!s.ok()) return Status::error(s.code, "--classifier: " + s.message);
   }
   if (!circle_fit.empty()) {
     Status s = io::parseParamsYaml("circles:\n  method: \"" + circle_fit + "\"\n", params);

@@ -20,7 +20,7 @@ namespace app {
 struct ParamOptions {
   std::string config;
   std::optional<double> sigma_range, sigma_bearing;
-  std::string line_fit, circle_fit;
+  std::string line_fit, circle_fit, classifier;
   void add(CLI::App& cmd);
   /// Defaults, overlaid by the config file, overlaid by the command-line values.
   Status build(LandmarkParams& params) const;

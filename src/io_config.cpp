@@ -92,7 +92,12 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"u_k", plain<double>([](P& p) -> double& { return p.curvature.u_k; })},
         {"smoothing_sigma", plain<double>([](P& p) -> double& { return p.curvature.smoothing_sigma; })}}},
       {"segmentation",
-       {{"corner_threshold", plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
+       {{"classifier", choice<CurvatureSegmentationParams::Classifier>(
+                           [](P& p) -> CurvatureSegmentationParams::Classifier& { return p.segmentation.classifier; },
+                           {{"fit", CurvatureSegmentationParams::Classifier::fit},
+                            {"curvature", CurvatureSegmentationParams::Classifier::curvature},
+                            {"iav", CurvatureSegmentationParams::Classifier::iav}})},
+        {"corner_threshold", plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
         {"nms_radius", plain<int>([](P& p) -> int& { return p.segmentation.nms_radius; })},
         {"curve_mean_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_mean_min; })},
         {"curve_ss_max", plain<double>([](P& p) -> double& { return p.segmentation.curve_ss_max; })},

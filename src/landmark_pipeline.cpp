@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/fitting/propagation.h"
@@ -120,6 +121,23 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   return ok;
 }
 
+// Is [first, last] a curve by the chosen classifier (before the circle fit's own test)?
+bool LandmarkPipeline::curveCandidate(int first, int last) const {
+  using C = CurvatureSegmentationParams::Classifier;
+  switch (params_.segmentation.classifier) {
+    case C::fit: return circleBeatsTwoLines(first, last);
+    case C::curvature:
+      return last - first + 1 >= params_.circles.min_points && isCurvePiece(profile_, first, last, params_.segmentation);
+    case C::iav: {
+      if (last - first + 1 < std::max(4, params_.circles.min_points)) return false;
+      const Scan& s = *scan_;
+      const InscribedAngleResult r = inscribedAngleVariance(s.x.data() + first, s.y.data() + first, last - first + 1);
+      return r.status.ok() && r.shape == InscribedAngleResult::Shape::arc;
+    }
+  }
+  return false;
+}
+
 // A stray reading at a cluster's end (a mixed pixel at a depth jump) breaks the line test:
 // leave out up to max_end_outliers readings there if the rest is a line. Left-out readings
 // belong to no piece. Ends inside a cluster are corners, handled by the junction refinement.
@@ -174,7 +192,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
       return;
     }
     p.type = Piece::Type::line;
-  } else if (circleBeatsTwoLines(first, last) && circleConsistent(first, last, &circle_fit_)) {
+  } else if (curveCandidate(first, last) && circleConsistent(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);

@@ -100,5 +100,10 @@ check "extract --line-fit --circle-fit" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/fi
 "$bin" extract "$src/data/real" --circle-fit magic > /dev/null 2> "$work/fit.err"; rc=$?
 check "unknown fitter names the option and the choices" "[ $rc -eq 2 ] && grep -q -- '--circle-fit: .*circles.method.*must be one of' '$work/fit.err'"
 
+"$bin" extract "$src/data/laboratory" --classifier iav -o "$work/iav.jsonl"; rc=$?
+check "extract --classifier iav" "[ $rc -eq 0 ] && grep -q '\"circles\":\[{' '$work/iav.jsonl'"
+"$bin" extract "$src/data/real" --classifier magic > /dev/null 2> "$work/cls.err"; rc=$?
+check "unknown classifier rejected" "[ $rc -eq 2 ] && grep -q -- '--classifier: .*segmentation.classifier.*must be one of: fit, curvature, iav' '$work/cls.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

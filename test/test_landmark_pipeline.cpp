@@ -285,3 +285,20 @@ TEST(LandmarkPipeline, OtherFittersCarryPropagatedCovariances) {
     EXPECT_LE(nees, 1.25) << (which == 0 ? "lrm" : "gander-geometric");
   }
 }
+
+TEST(LandmarkPipeline, EveryClassifierFindsANoiseFreeCircle) {
+  using C = CurvatureSegmentationParams::Classifier;
+  for (C c : {C::fit, C::curvature, C::iav}) {
+    LandmarkParams params;
+    params.segmentation.classifier = c;
+    LandmarkPipeline p(params);
+    const auto s = simulate(sim::circleScene(), 0.0, 1);
+    const Landmarks lm = extract(s, p);
+    ASSERT_EQ(lm.circles.size(), 1u) << int(c);
+    EXPECT_NEAR(lm.circles[0].rho, 0.3, 1e-6) << int(c);
+    const auto w = simulate(sim::wallScene(), 0.0, 1);
+    const Landmarks lw = extract(w, p);
+    EXPECT_EQ(lw.lines.size(), 1u) << int(c);
+    EXPECT_TRUE(lw.circles.empty()) << int(c);
+  }
+}

@@ -44,6 +44,7 @@ class LandmarkPipeline {
   bool lineConsistent(int first, int last) const;
   bool circleConsistent(int first, int last, CircleFit* fit) const;
   bool circleBeatsTwoLines(int first, int last) const;
+  bool curveCandidate(int first, int last) const;
   double bestTwoLineSplit(int first, int last, int& split) const;
   double meanLineVariance(int first, int last, double cc, double cs, double ss) const;
   void classify(int first, int last, int cluster, int depth);

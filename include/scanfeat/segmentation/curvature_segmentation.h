@@ -9,6 +9,13 @@
 namespace scanfeat {
 
 struct CurvatureSegmentationParams {
+  /// What decides that a piece is a curve (a circle) rather than a line: `fit` (default) a
+  /// circle must explain the readings better than two lines (BIC) and pass its chi-square test;
+  /// `curvature` the paper's curve test on the curvature samples (isCurvePiece); `iav` the
+  /// inscribed angle variance (inscribed_angle.h) says arc. The circle fit must pass its
+  /// chi-square test in every case.
+  enum class Classifier { fit, curvature, iav };
+  Classifier classifier = Classifier::fit;
   /// |kappa| above which a local maximum is a corner candidate. |kappa| = sin^2(psi / 2) for a
   /// turn psi: 0.06 is about 28 deg, below the 30 deg that a real corner needs.
   double corner_threshold = 0.06;
