@@ -19,12 +19,14 @@ struct ExtractOptions {
   bool print_config = false;
   std::string segmenter;
   std::string topic;
+  bool ellipses = false;
   ParamOptions params;
 };
 
 int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
   Status s = opt.params.build(params);
+  if (opt.ellipses) params.circles.ellipses = true;
   if (s.ok() && !opt.segmenter.empty() && !segmenterFromName(opt.segmenter, params.segmenter.kind))
     s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (!s.ok()) {
@@ -79,6 +81,7 @@ void setupExtract(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("--print-config", opt->print_config, "print the effective configuration as YAML and exit");
   cmd->add_option("--segmenter", opt->segmenter, "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or the config's)");
+  cmd->add_flag("--ellipses", opt->ellipses, "report a curve segment as an ellipse when an ellipse explains it better");
   cmd->add_option("--topic", opt->topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   opt->params.add(*cmd);
   cmd->callback([opt]() {

@@ -124,6 +124,7 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
                                                  {"guivant", CircleRules::Method::guivant},
                                                  {"guivant-mean", CircleRules::Method::guivant_mean}})},
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
+        {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
         {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},

@@ -34,7 +34,8 @@ bool readMatrix(const json& a, Eigen::Matrix<double, R, C>& m) {
 }
 
 void putLandmarks(json& j, const Landmarks& lm) {
-  json lines = json::array(), circles = json::array(), corners = json::array(), edges = json::array();
+  json lines = json::array(), circles = json::array(), ellipses = json::array(), corners = json::array(),
+       edges = json::array();
   for (const auto& l : lm.lines)
     lines.push_back({{"theta", l.theta}, {"d", l.d}, {"cov", matrix(l.cov)},
                      {"p0", {l.p0.x(), l.p0.y()}}, {"p1", {l.p1.x(), l.p1.y()}},
@@ -42,6 +43,9 @@ void putLandmarks(json& j, const Landmarks& lm) {
   for (const auto& c : lm.circles)
     circles.push_back({{"xc", c.xc}, {"yc", c.yc}, {"rho", c.rho}, {"cov", matrix(c.cov)},
                        {"first", c.first}, {"last", c.last}});
+  for (const auto& e : lm.ellipses)
+    ellipses.push_back({{"xc", e.xc}, {"yc", e.yc}, {"a", e.a}, {"b", e.b}, {"phi", e.phi}, {"cov", matrix(e.cov)},
+                        {"first", e.first}, {"last", e.last}});
   for (const auto& c : lm.corners)
     corners.push_back({{"type", c.type == CornerType::real ? "real" : "virtual"}, {"x", c.x}, {"y", c.y},
                        {"alpha", c.alpha}, {"cov", matrix(c.cov)}});
@@ -49,6 +53,7 @@ void putLandmarks(json& j, const Landmarks& lm) {
     edges.push_back({{"x", e.x}, {"y", e.y}, {"alpha", e.alpha}, {"cov", matrix(e.cov)}, {"index", e.index}});
   j["lines"] = std::move(lines);
   j["circles"] = std::move(circles);
+  j["ellipses"] = std::move(ellipses);
   j["corners"] = std::move(corners);
   j["edges"] = std::move(edges);
 }
@@ -77,6 +82,18 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       c.first = o.value("first", 0);
       c.last = o.value("last", 0);
       lm.circles.push_back(c);
+    }
+    for (const auto& o : j.value("ellipses", json::array())) {
+      EllipseSegment e;
+      e.xc = o.at("xc").get<double>();
+      e.yc = o.at("yc").get<double>();
+      e.a = o.at("a").get<double>();
+      e.b = o.at("b").get<double>();
+      e.phi = o.at("phi").get<double>();
+      if (!readMatrix(o.at("cov"), e.cov)) return err("ellipse cov");
+      e.first = o.value("first", 0);
+      e.last = o.value("last", 0);
+      lm.ellipses.push_back(e);
     }
     for (const auto& o : j.value("corners", json::array())) {
       Corner c;

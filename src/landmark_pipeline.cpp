@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/fitting/line_fitters.h"
@@ -121,6 +122,20 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   return ok;
 }
 
+// An ellipse explains [first, last]: the chi-square test of its (Sampson) residuals, and
+// no worse than the best two lines, which have as many parameters.
+bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
+  const int n = last - first + 1;
+  if (n < std::max(6, params_.circles.min_points)) return false;
+  const Scan& s = *scan_;
+  const EllipseFit e = fitEllipseHalirFlusser(s.x.data() + first, s.y.data() + first, n);
+  if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius) return false;
+  const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
+  const double rss = e.rms * e.rms * n;
+  int split;
+  return rss <= (sr * sr + ms * ms) * chi2(n - 5) && rss <= bestTwoLineSplit(first, last, split);
+}
+
 // Is [first, last] a curve by the chosen classifier (before the circle fit's own test)?
 bool LandmarkPipeline::curveCandidate(int first, int last) const {
   using C = CurvatureSegmentationParams::Classifier;
@@ -196,6 +211,8 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     p.type = Piece::Type::curve;
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);
+  } else if (params_.circles.ellipses && ellipseConsistent(first, last)) {
+    p.type = Piece::Type::curve;  // no circle fit: reported as an ellipse
   } else if (trimEnds(first, last, cluster, depth)) {
     return;
   } else if (depth < params_.lines.max_split_depth && n >= 4) {
@@ -364,10 +381,14 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       fit_range_.emplace_back(first, last);
     } else if (p.type == Piece::Type::curve) {
       const int n = p.last - p.first + 1;
-      if (n < params_.circles.min_points || p.fit < 0) continue;
-      CircleFit f = circle_fits_[p.fit];
+      if (n < params_.circles.min_points) continue;
+      CircleFit f;  // no circle fit: the piece is an ellipse (the BIC test below then takes it)
+      f.status = Status::error(StatusCode::rejected, "no circle");
+      f.rms = std::numeric_limits<double>::infinity();
+      if (p.fit >= 0) f = circle_fits_[p.fit];
+      else if (!params_.circles.ellipses) continue;
       const auto cm = params_.circles.method;
-      if (cm != CircleRules::Method::lm) {
+      if (cm != CircleRules::Method::lm && p.fit >= 0) {
         const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
         const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
         f = fitCircleWith(cm, x, y, r, ph, n, params_.noise, params_.circles.fit);
@@ -384,6 +405,31 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         if (!ok) continue;
         f.cov = C;
       }
+      if (params_.circles.ellipses && n >= 6) {
+        // An ellipse has two more parameters: it must lower the residual sum of squares by more
+        // than the BIC penalty 2 ln(n) sigma^2.
+        const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
+        const EllipseFit e = fitEllipseHalirFlusser(x, y, s.r.data() + p.first, s.phi.data() + p.first, n, params_.noise);
+        const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
+        const double var = sr * sr + ms * ms;
+        if (e.status.ok() && e.cov.allFinite() &&
+            e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n) {
+          EllipseSegment es;
+          es.xc = e.xc;
+          es.yc = e.yc;
+          es.a = e.a;
+          es.b = e.b;
+          es.phi = e.phi;
+          es.cov = e.cov;
+          es.first = s.beam[p.first];
+          es.last = s.beam[p.last];
+          es.n = n;
+          es.rms = e.rms;
+          out.ellipses.push_back(es);
+          continue;
+        }
+      }
+      if (!f.status.ok()) continue;
       CircleSegment c;
       c.xc = f.xc;
       c.yc = f.yc;
@@ -545,7 +591,11 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
       // A curved surface is split by many candidates, and a short union does not yet tell a
       // circle from two lines: try the longest union first.
       std::size_t e = raw_.size();
-      while (--e >= j && !circleBeatsTwoLines(cur.first, raw_[e].last)) {
+      auto curved = [&](std::size_t end) {
+        return circleBeatsTwoLines(cur.first, raw_[end].last) ||
+               (params_.circles.ellipses && ellipseConsistent(cur.first, raw_[end].last));
+      };
+      while (--e >= j && !curved(e)) {
       }
       if (e >= j && e < raw_.size()) {
         cur.last = raw_[e].last;

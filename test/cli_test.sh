@@ -105,5 +105,8 @@ check "extract --classifier iav" "[ $rc -eq 0 ] && grep -q '\"circles\":\[{' '$w
 "$bin" extract "$src/data/real" --classifier magic > /dev/null 2> "$work/cls.err"; rc=$?
 check "unknown classifier rejected" "[ $rc -eq 2 ] && grep -q -- '--classifier: .*segmentation.classifier.*must be one of: fit, curvature, iav' '$work/cls.err'"
 
+"$bin" extract "$src/data/laboratory" --ellipses -o "$work/ell.jsonl"; rc=$?
+check "extract --ellipses: the key is there" "[ $rc -eq 0 ] && grep -q '\"ellipses\":\[' '$work/ell.jsonl'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

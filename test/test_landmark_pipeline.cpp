@@ -1,4 +1,6 @@
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <pcl/point_types.h>
@@ -301,4 +303,54 @@ TEST(LandmarkPipeline, EveryClassifierFindsANoiseFreeCircle) {
     EXPECT_EQ(lw.lines.size(), 1u) << int(c);
     EXPECT_TRUE(lw.circles.empty()) << int(c);
   }
+}
+
+TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
+  // An elliptic column (semi-axes 0.5 and 0.25 m, axis at 20 deg) centred 2.5 m ahead,
+  // ray-cast analytically, sigma 2 mm.
+  const double xc = 2.5, yc = 0.2, a = 0.5, b = 0.25, ph = deg2rad(20);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0, 0.002);
+  std::vector<double> ranges(361, std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < 361; ++i) {
+    const double t = deg2rad(-90 + 0.5 * i), ux = std::cos(t), uy = std::sin(t);
+    // Ray o + s u in the ellipse's frame: ((s ux' - cx')/a)^2 + ((s uy' - cy')/b)^2 = 1.
+    const double c = std::cos(ph), sn = std::sin(ph);
+    const double dx = c * ux + sn * uy, dy = -sn * ux + c * uy, ox = -(c * xc + sn * yc), oy = -(-sn * xc + c * yc);
+    const double A = dx * dx / (a * a) + dy * dy / (b * b), B = 2 * (ox * dx / (a * a) + oy * dy / (b * b));
+    const double C = ox * ox / (a * a) + oy * oy / (b * b) - 1, disc = B * B - 4 * A * C;
+    if (disc > 0) ranges[i] = (-B - std::sqrt(disc)) / (2 * A) + g(rng);
+  }
+  Scan scan;
+  ASSERT_TRUE(scanFromRanges(ranges, deg2rad(-90), deg2rad(0.5), scan).ok());
+  LandmarkParams params;
+  params.noise.sigma_range = 0.002;
+  params.circles.max_radius = 2.0;
+  params.circles.ellipses = true;
+  LandmarkPipeline p(params);
+  Landmarks lm;
+  ASSERT_TRUE(p.run(scan, lm).ok());
+  ASSERT_EQ(lm.ellipses.size(), 1u);
+  EXPECT_TRUE(lm.circles.empty());
+  const EllipseSegment& e = lm.ellipses[0];
+  EXPECT_NEAR(e.xc, xc, 0.02);
+  EXPECT_NEAR(e.yc, yc, 0.02);
+  EXPECT_NEAR(e.a, a, 0.03);
+  EXPECT_NEAR(e.b, b, 0.02);
+  EXPECT_NEAR(e.phi, ph, deg2rad(3));
+  EXPECT_GT(e.cov(0, 0), 0.0);
+  // A circle stays a circle (the BIC does not pay for two more parameters) in nearly every scan
+  // (sigma_r = 1 cm, the pipeline told so).
+  sim::SensorModel sensor;
+  sim::Simulator simulator(sim::circleScene(), sensor, 9);
+  params.noise.sigma_range = sensor.sigma_range;
+  LandmarkPipeline pc(params);
+  int circles = 0, ellipses = 0;
+  for (int t = 0; t < 100; ++t) {
+    const Landmarks l = extract(simulator.scan({}), pc);
+    circles += static_cast<int>(l.circles.size());
+    ellipses += static_cast<int>(l.ellipses.size());
+  }
+  EXPECT_GE(circles, 95);
+  EXPECT_LE(ellipses, 5);
 }

@@ -34,6 +34,9 @@ struct CircleRules {
   enum class Method { lm, gander_algebraic, gander_geometric, vandorpe, guivant, guivant_mean };
   Method method = Method::lm;
   int min_points = 5;
+  /// Report a curve segment as an ellipse when an ellipse (Halir-Flusser) explains its readings
+  /// better than the circle by the BIC (two more parameters); needs >= 6 readings.
+  bool ellipses = false;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]
   /// The pipeline starts its fits from the algebraic circle (same minimum, fewer iterations).

@@ -19,7 +19,7 @@ struct Piece {
   int cluster = 0;
   Type type = Type::rejected;
   int landmark = -1;        ///< index into Landmarks::lines or ::circles, or -1
-  int fit = -1;             ///< curve pieces: index of the circle fit made when classifying
+  int fit = -1;             ///< curve pieces: index of the circle fit made when classifying (-1: an ellipse)
 };
 
 class LandmarkPipeline {
@@ -45,6 +45,7 @@ class LandmarkPipeline {
   bool circleConsistent(int first, int last, CircleFit* fit) const;
   bool circleBeatsTwoLines(int first, int last) const;
   bool curveCandidate(int first, int last) const;
+  bool ellipseConsistent(int first, int last) const;
   double bestTwoLineSplit(int first, int last, int& split) const;
   double meanLineVariance(int first, int last, double cc, double cs, double ss) const;
   void classify(int first, int last, int cluster, int depth);

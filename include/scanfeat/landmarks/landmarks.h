@@ -27,6 +27,16 @@ struct CircleSegment {
   double rms = 0.0;
 };
 
+/// Curve segment reported as an ellipse (with --ellipses): centre, semi-axes a >= b, major
+/// axis orientation phi in (-pi/2, pi/2].
+struct EllipseSegment {
+  double xc = 0.0, yc = 0.0, a = 0.0, b = 0.0, phi = 0.0;
+  Eigen::Matrix<double, 5, 5> cov = Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
+  int first = 0, last = 0;
+  int n = 0;
+  double rms = 0.0;
+};
+
 enum class CornerType { real, virtual_corner };
 
 /// Corner at the intersection of two lines. alpha is the direction of the bisector
@@ -50,15 +60,19 @@ struct Edge {
 struct Landmarks {
   std::vector<LineSegment> lines;
   std::vector<CircleSegment> circles;
+  std::vector<EllipseSegment> ellipses;
   std::vector<Corner> corners;
   std::vector<Edge> edges;
   void clear() {
     lines.clear();
     circles.clear();
+    ellipses.clear();
     corners.clear();
     edges.clear();
   }
-  std::size_t size() const { return lines.size() + circles.size() + corners.size() + edges.size(); }
+  std::size_t size() const {
+    return lines.size() + circles.size() + ellipses.size() + corners.size() + edges.size();
+  }
 };
 
 }  // namespace scanfeat
