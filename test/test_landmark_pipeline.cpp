@@ -167,7 +167,8 @@ INSTANTIATE_TEST_SUITE_P(Landmarks, PipelineMonteCarlo,
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(LandmarkPipeline, SimulatedScenesMeetTheRobustnessTargets) {
-  // sigma_r = 1 cm, fixed seed, the targets on the landmarks observable within tolerance.
+  // sigma_r = 1 cm, fixed seed, the project's robustness targets on the landmarks observable within
+  // tolerance.
   for (const sim::Scene& scene : {sim::laboratoryScene(), sim::corridorScene()}) {
     sim::SensorModel sensor;
     sim::Simulator simulator(scene, sensor, 1);
