@@ -109,7 +109,7 @@ void BM_Breakpoints(benchmark::State& state) {
 }
 BENCHMARK(BM_Breakpoints)->Unit(benchmark::kMicrosecond);
 
-// Every segmenter on the 361-beam laboratory scan (issue target: <= 5 us each).
+// Every segmenter on the 361-beam laboratory scan (target: <= 5 us each).
 void BM_Segmenter(benchmark::State& state) {
   const Scan scan = labScan(361);
   SegmenterParams p;
@@ -154,7 +154,7 @@ void BM_CircleFit50(benchmark::State& state) {
 }
 BENCHMARK(BM_CircleFit50)->Unit(benchmark::kNanosecond);
 
-// Every fitter on 50 points (issue target: <= 2 us each).
+// Every fitter on 50 points (target: <= 2 us each).
 struct Fifty {
   std::vector<double> x, y, r, phi;
   explicit Fifty(bool arc) {
