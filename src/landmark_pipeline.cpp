@@ -61,6 +61,12 @@ double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double
   return var / (b - a) + ms * ms;
 }
 
+// Range variance plus model variance: the residual variance of the circle and ellipse tests.
+double LandmarkPipeline::rangeVariance() const {
+  const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
+  return sr * sr + ms * ms;
+}
+
 // Chi-square test of the line hypothesis on readings [first, last], in O(1): the residual
 // sum of squares against the mean variance along the normal times the chi-square quantile.
 bool LandmarkPipeline::lineConsistent(int first, int last) const {
@@ -94,11 +100,10 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
   double xc, yc, rho, rss;
   if (!circleFromScan(*scan_, first, last, xc, yc, rho, rss)) return false;
   if (rho < params_.circles.min_radius || rho > params_.circles.max_radius) return false;
-  const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
-  if (rss > (sr * sr + ms * ms) * chi2(n - 3)) return false;
+  const double var = rangeVariance();
+  if (rss > var * chi2(n - 3)) return false;
   // Two lines have two more parameters (BIC penalty ln(n) each, in units of the variance).
   int split;
-  const double var = sr * sr + ms * ms;
   return rss <= bestTwoLineSplit(first, last, split) + 2.0 * std::log(static_cast<double>(n)) * var;
 }
 
@@ -130,10 +135,9 @@ bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
   const Scan& s = *scan_;
   const EllipseFit e = fitEllipseHalirFlusser(s.x.data() + first, s.y.data() + first, n);
   if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius) return false;
-  const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
   const double rss = e.rms * e.rms * n;
   int split;
-  return rss <= (sr * sr + ms * ms) * chi2(n - 5) && rss <= bestTwoLineSplit(first, last, split);
+  return rss <= rangeVariance() * chi2(n - 5) && rss <= bestTwoLineSplit(first, last, split);
 }
 
 // Is [first, last] a curve by the chosen classifier (before the circle fit's own test)?
@@ -410,8 +414,7 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         // than the BIC penalty 2 ln(n) sigma^2.
         const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
         const EllipseFit e = fitEllipseHalirFlusser(x, y, s.r.data() + p.first, s.phi.data() + p.first, n, params_.noise);
-        const double sr = params_.noise.sigma_range, ms = params_.lines.model_sigma;
-        const double var = sr * sr + ms * ms;
+        const double var = rangeVariance();
         if (e.status.ok() && e.cov.allFinite() &&
             e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n) {
           EllipseSegment es;

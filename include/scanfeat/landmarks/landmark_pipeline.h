@@ -58,6 +58,7 @@ class LandmarkPipeline {
   void findVirtualCorners(Landmarks& out);
   void findEdges(Landmarks& out);
   double chi2(int dof) const;
+  double rangeVariance() const;
 
   LandmarkParams params_;
   const Scan* scan_ = nullptr;
