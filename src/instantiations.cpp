@@ -25,6 +25,8 @@
   template class scanfeat::MethodSegmentation<T, scanfeat::AdaParams>;                       \
   template class scanfeat::AdaptiveCurvatureEstimation<T>;                                   \
   template class scanfeat::LandmarkExtractor<T>;                                              \
+  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelLine2D<T>>;   \
+  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelCircleLM<T>>; \
   template class scanfeat::SampleConsensusModelLine2D<T>;                                     \
   template class scanfeat::SampleConsensusModelCircleLM<T>;
 

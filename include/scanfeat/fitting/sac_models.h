@@ -19,65 +19,74 @@
 
 namespace scanfeat {
 
+/// Shared part of the scan models: selection, counting and verification from the derived
+/// model's point distance (`double distance(const PointT&, const Eigen::VectorXf&) const`).
+template <typename PointT, typename Derived>
+class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
+ public:
+  using Base = pcl::SampleConsensusModel<PointT>;
+  void getDistancesToModel(const Eigen::VectorXf& coefficients, std::vector<double>& distances) const override;
+  void selectWithinDistance(const Eigen::VectorXf& coefficients, double threshold, pcl::Indices& inliers) override;
+  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, double threshold) const override;
+  bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& coefficients,
+                            double threshold) const override;
+
+ protected:
+  SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud, bool random, const char* name,
+                             unsigned size);
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+  using Base::indices_;
+  using Base::input_;
+};
+
 /// Line x cos(theta) + y sin(theta) = d: coefficients (theta, d), 2-point samples, refined by
 /// the total-least-squares fit of line_fit.h.
 template <typename PointT>
-class SampleConsensusModelLine2D : public pcl::SampleConsensusModel<PointT> {
+class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>> {
  public:
-  using Base = pcl::SampleConsensusModel<PointT>;
+  using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>>;
   using Ptr = std::shared_ptr<SampleConsensusModelLine2D<PointT>>;
-  explicit SampleConsensusModelLine2D(const typename Base::PointCloudConstPtr& cloud, bool random = false);
+  explicit SampleConsensusModelLine2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+      : Base(cloud, random, "SampleConsensusModelLine2D", 2) {}
 
   bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
                                  Eigen::VectorXf& optimized) const override;
-  void getDistancesToModel(const Eigen::VectorXf& coefficients, std::vector<double>& distances) const override;
-  void selectWithinDistance(const Eigen::VectorXf& coefficients, double threshold, pcl::Indices& inliers) override;
-  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, double threshold) const override;
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
-  bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& coefficients,
-                            double threshold) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_LINE; }
-
   /// The TLS fit of the inliers with its covariance under `noise`.
   LineFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
+  double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
-  double distance(const PointT& p, const Eigen::VectorXf& c) const;
-  using Base::indices_;
   using Base::input_;
 };
 
 /// Circle (xc, yc, rho): 3-point samples (eq. 11), refined by the Levenberg-Marquardt fit of
 /// circle_fit.h.
 template <typename PointT>
-class SampleConsensusModelCircleLM : public pcl::SampleConsensusModel<PointT> {
+class SampleConsensusModelCircleLM
+    : public SampleConsensusModelScan2D<PointT, SampleConsensusModelCircleLM<PointT>> {
  public:
-  using Base = pcl::SampleConsensusModel<PointT>;
+  using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelCircleLM<PointT>>;
   using Ptr = std::shared_ptr<SampleConsensusModelCircleLM<PointT>>;
-  explicit SampleConsensusModelCircleLM(const typename Base::PointCloudConstPtr& cloud, bool random = false);
+  explicit SampleConsensusModelCircleLM(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+      : Base(cloud, random, "SampleConsensusModelCircleLM", 3) {}
 
   bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
                                  Eigen::VectorXf& optimized) const override;
-  void getDistancesToModel(const Eigen::VectorXf& coefficients, std::vector<double>& distances) const override;
-  void selectWithinDistance(const Eigen::VectorXf& coefficients, double threshold, pcl::Indices& inliers) override;
-  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, double threshold) const override;
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
-  bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& coefficients,
-                            double threshold) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_CIRCLE2D; }
-
   /// The Levenberg-Marquardt fit of the inliers with its covariance under `noise`.
   CircleFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
+  double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
-  double distance(const PointT& p, const Eigen::VectorXf& c) const;
-  using Base::indices_;
   using Base::input_;
 };
 

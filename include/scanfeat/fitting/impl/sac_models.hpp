@@ -22,44 +22,49 @@ void gather(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& idx, std::
 }
 }  // namespace detail
 
-// Point-to-model distances shared by the models' selection, counting and verification.
-#define SCANFEAT_SAC_COMMON(Model)                                                                          \
-  template <typename PointT>                                                                                \
-  void Model<PointT>::getDistancesToModel(const Eigen::VectorXf& c, std::vector<double>& d) const {        \
-    d.resize(indices_->size());                                                                             \
-    for (std::size_t k = 0; k < indices_->size(); ++k) d[k] = distance((*input_)[(*indices_)[k]], c);       \
-  }                                                                                                         \
-  template <typename PointT>                                                                                \
-  void Model<PointT>::selectWithinDistance(const Eigen::VectorXf& c, double t, pcl::Indices& in) {         \
-    in.clear();                                                                                             \
-    for (auto i : *indices_)                                                                                \
-      if (distance((*input_)[i], c) < t) in.push_back(i);                                                   \
-  }                                                                                                         \
-  template <typename PointT>                                                                                \
-  std::size_t Model<PointT>::countWithinDistance(const Eigen::VectorXf& c, double t) const {               \
-    std::size_t n = 0;                                                                                      \
-    for (auto i : *indices_) n += distance((*input_)[i], c) < t;                                            \
-    return n;                                                                                               \
-  }                                                                                                         \
-  template <typename PointT>                                                                                \
-  bool Model<PointT>::doSamplesVerifyModel(const std::set<pcl::index_t>& idx, const Eigen::VectorXf& c,    \
-                                           double t) const {                                                \
-    for (auto i : idx)                                                                                      \
-      if (distance((*input_)[i], c) > t) return false;                                                      \
-    return true;                                                                                            \
-  }
+// ---- shared ----
 
-// ---- line ----
-
-template <typename PointT>
-SampleConsensusModelLine2D<PointT>::SampleConsensusModelLine2D(const typename Base::PointCloudConstPtr& cloud,
-                                                               bool random)
+template <typename PointT, typename Derived>
+SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud,
+                                                                        bool random, const char* name, unsigned size)
     : Base(random) {
-  this->model_name_ = "SampleConsensusModelLine2D";
-  this->sample_size_ = 2;
-  this->model_size_ = 2;
+  this->model_name_ = name;
+  this->sample_size_ = size;
+  this->model_size_ = size;
   this->setInputCloud(cloud);
 }
+
+template <typename PointT, typename Derived>
+void SampleConsensusModelScan2D<PointT, Derived>::getDistancesToModel(const Eigen::VectorXf& c,
+                                                                      std::vector<double>& d) const {
+  d.resize(indices_->size());
+  for (std::size_t k = 0; k < indices_->size(); ++k) d[k] = self().distance((*input_)[(*indices_)[k]], c);
+}
+
+template <typename PointT, typename Derived>
+void SampleConsensusModelScan2D<PointT, Derived>::selectWithinDistance(const Eigen::VectorXf& c, double t,
+                                                                       pcl::Indices& in) {
+  in.clear();
+  for (auto i : *indices_)
+    if (self().distance((*input_)[i], c) < t) in.push_back(i);
+}
+
+template <typename PointT, typename Derived>
+std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(const Eigen::VectorXf& c, double t) const {
+  std::size_t n = 0;
+  for (auto i : *indices_) n += self().distance((*input_)[i], c) < t;
+  return n;
+}
+
+template <typename PointT, typename Derived>
+bool SampleConsensusModelScan2D<PointT, Derived>::doSamplesVerifyModel(const std::set<pcl::index_t>& idx,
+                                                                       const Eigen::VectorXf& c, double t) const {
+  for (auto i : idx)
+    if (self().distance((*input_)[i], c) > t) return false;
+  return true;
+}
+
+// ---- line ----
 
 template <typename PointT>
 bool SampleConsensusModelLine2D<PointT>::isSampleGood(const pcl::Indices& s) const {
@@ -115,19 +120,7 @@ void SampleConsensusModelLine2D<PointT>::projectPoints(const pcl::Indices& inlie
   }
 }
 
-SCANFEAT_SAC_COMMON(SampleConsensusModelLine2D)
-
 // ---- circle ----
-
-template <typename PointT>
-SampleConsensusModelCircleLM<PointT>::SampleConsensusModelCircleLM(const typename Base::PointCloudConstPtr& cloud,
-                                                                   bool random)
-    : Base(random) {
-  this->model_name_ = "SampleConsensusModelCircleLM";
-  this->sample_size_ = 3;
-  this->model_size_ = 3;
-  this->setInputCloud(cloud);
-}
 
 template <typename PointT>
 bool SampleConsensusModelCircleLM<PointT>::isSampleGood(const pcl::Indices& s) const {
@@ -186,9 +179,5 @@ void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inl
     }
   }
 }
-
-SCANFEAT_SAC_COMMON(SampleConsensusModelCircleLM)
-
-#undef SCANFEAT_SAC_COMMON
 
 }  // namespace scanfeat
