@@ -17,6 +17,10 @@ Status BreakpointParams::validate(double angle_increment) const {
        << rad2deg(lambda) << " deg";
     return Status::error(StatusCode::invalid_parameter, os.str());
   }
+  return validateShared();
+}
+
+Status BreakpointParams::validateShared() const {
   if (min_cluster_points < 1)
     return Status::error(StatusCode::invalid_parameter, "breakpoints.min_cluster_points must be >= 1");
   if (max_gap_beams < 0 || max_gap_beams > 10)

@@ -18,9 +18,7 @@ Status LandmarkParams::validate() const {
   // The remaining checks of the segmenter need the scan's angular step (validate(step) on run);
   // those that do not are made here with a step of 0.
   if (segmenter.kind != SegmenterParams::Kind::abd && !(s = segmenter.validate(0.0)).ok()) return s;
-  if (breakpoints.min_cluster_points < 1) return bad("breakpoints.min_cluster_points must be >= 1");
-  if (breakpoints.max_gap_beams < 0 || breakpoints.max_gap_beams > 10)
-    return bad("breakpoints.max_gap_beams must lie in [0, 10]");
+  if (!(s = breakpoints.validateShared()).ok()) return s;
   if (!(s = curvature.validate()).ok()) return s;
   if (!(s = segmentation.validate()).ok()) return s;
   if (lines.min_points < 2) return bad("lines.min_points must be >= 2");

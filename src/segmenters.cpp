@@ -125,17 +125,15 @@ struct FilterState {
 //                                             range measurement with variance R and its inverse
 //                                             (computed so that its division does not wait for
 //                                             the prediction's); false if the model breaks down
-//   void updated(FilterState&, double dx1);   told of the update's change of x1
 //   double measure(const Scan&, int k, double& R);  reading k as the measured first state
 //                                             component (H = [1 0]) and its variance R
 template <typename Filter>
-void segmentSequential(const Scan& s, const BreakpointParams& common, const NoiseModel& noise, double alpha,
-                       Filter& f, BreakpointSegmentation& out) {
+void segmentSequential(const Scan& s, const BreakpointParams& common, double alpha, Filter& f,
+                       BreakpointSegmentation& out) {
   out.clear();
   const int m = static_cast<int>(s.readings());
   if (m == 0) return;
   const double gate = chiSquareQuantile(1, alpha);
-  (void)noise;
   const int need = f.initReadings();
   FilterState st;
   int start = 0, count = 1;
@@ -168,9 +166,7 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, const Nois
         const double nu = z - st.x0;
         split = nu * nu > gate * S;
         if (!split) {
-          const double before = st.x1;
           st.update(nu, inv_S);
-          f.updated(st, st.x1 - before);
           ++count;
         }
       }
@@ -218,7 +214,6 @@ struct KalmanFilterModel {
     inv_S = 1.0 / S;
     return true;
   }
-  void updated(FilterState&, double) {}
   double measure(const Scan& s, int k, double& R) {
     R = noise.sigma_range * noise.sigma_range;
     r2_ = s.r[k] * s.r[k];
@@ -282,7 +277,6 @@ struct SegmentsModel {
     st.x1 = (t * cd - sd) * iD;
     return true;
   }
-  void updated(FilterState&, double) {}
   double measure(const Scan& s, int k, double& R) const {
     R = noise.sigma_range * noise.sigma_range;
     return s.r[k];
@@ -318,7 +312,6 @@ struct AdaModel {
     inv_S = 1.0 / S;
     return true;
   }
-  void updated(FilterState&, double) {}
   double measure(const Scan& s, int k, double& R) const {
     const double u = 1.0 / s.r[k];
     R = noise.sigma_range * noise.sigma_range * u * u * u * u;
@@ -331,17 +324,17 @@ struct AdaModel {
 void segmentKalman(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& common,
                    const NoiseModel& noise, BreakpointSegmentation& out) {
   KalmanFilterModel f{p, noise, s.angle_increment};
-  segmentSequential(s, common, noise, p.alpha, f, out);
+  segmentSequential(s, common, p.alpha, f, out);
 }
 void segmentSegments(const Scan& s, const SegmentsParams& p, const BreakpointParams& common,
                      const NoiseModel& noise, BreakpointSegmentation& out) {
   SegmentsModel f{p, noise, std::sin(s.angle_increment), std::cos(s.angle_increment)};
-  segmentSequential(s, common, noise, p.alpha, f, out);
+  segmentSequential(s, common, p.alpha, f, out);
 }
 void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common, const NoiseModel& noise,
                 BreakpointSegmentation& out) {
   AdaModel f{p, noise, std::cos(s.angle_increment)};
-  segmentSequential(s, common, noise, p.alpha, f, out);
+  segmentSequential(s, common, p.alpha, f, out);
 }
 
 // ---- registry ----
@@ -375,9 +368,7 @@ bool segmenterFromName(const std::string& name, SegmenterParams::Kind& kind) {
 
 Status SegmenterParams::validate(double inc) const {
   using K = Kind;
-  if (breakpoints.min_cluster_points < 1) return bad("breakpoints.min_cluster_points must be >= 1");
-  if (breakpoints.max_gap_beams < 0 || breakpoints.max_gap_beams > 10)
-    return bad("breakpoints.max_gap_beams must lie in [0, 10]");
+  if (Status s = breakpoints.validateShared(); !s.ok()) return s;
   switch (kind) {
     case K::abd: return breakpoints.validate(inc);
     case K::dietmayer: return dietmayer.validate(inc);

@@ -12,6 +12,8 @@ struct BreakpointParams {
   int min_cluster_points = 3;           ///< clusters with fewer readings are rejected (isolated readings)
   int max_gap_beams = 1;                ///< no-return beams a cluster may bridge (the test uses the true angle)
   Status validate(double angle_increment) const;
+  /// The checks every segmenter needs (min_cluster_points, max_gap_beams), without lambda.
+  Status validateShared() const;
 };
 
 /// A run of consecutive valid readings [first, last] (indices into Scan's compact arrays).

@@ -55,8 +55,7 @@ template <typename PointT, typename Params>
 Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan, std::vector<std::pair<int, int>>& ranges) {
   Status s = noise_.validate();
   if (s.ok()) s = params_.validate(scan.angle_increment);
-  if (s.ok() && (common_.min_cluster_points < 1 || common_.max_gap_beams < 0 || common_.max_gap_beams > 10))
-    s = Status::error(StatusCode::invalid_parameter, "breakpoints.min_cluster_points / max_gap_beams out of range");
+  if (s.ok()) s = common_.validateShared();
   if (!s.ok()) return s;
   detail::runMethod(scan, params_, common_, noise_, result_);
   ranges.clear();
