@@ -1,5 +1,10 @@
 #include "scanfeat/io/json.h"
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 namespace scanfeat {
@@ -8,17 +13,6 @@ namespace io {
 using nlohmann::json;
 
 namespace {
-
-template <int R, int C>
-json matrix(const Eigen::Matrix<double, R, C>& m) {
-  json a = json::array();
-  for (int i = 0; i < R; ++i) {
-    json row = json::array();
-    for (int j = 0; j < C; ++j) row.push_back(m(i, j));
-    a.push_back(std::move(row));
-  }
-  return a;
-}
 
 template <int R, int C>
 bool readMatrix(const json& a, Eigen::Matrix<double, R, C>& m) {
@@ -33,29 +27,165 @@ bool readMatrix(const json& a, Eigen::Matrix<double, R, C>& m) {
   return true;
 }
 
-void putLandmarks(json& j, const Landmarks& lm) {
-  json lines = json::array(), circles = json::array(), ellipses = json::array(), corners = json::array(),
-       edges = json::array();
-  for (const auto& l : lm.lines)
-    lines.push_back({{"theta", l.theta}, {"d", l.d}, {"cov", matrix(l.cov)},
-                     {"p0", {l.p0.x(), l.p0.y()}}, {"p1", {l.p1.x(), l.p1.y()}},
-                     {"first", l.first}, {"last", l.last}});
-  for (const auto& c : lm.circles)
-    circles.push_back({{"xc", c.xc}, {"yc", c.yc}, {"rho", c.rho}, {"cov", matrix(c.cov)},
-                       {"first", c.first}, {"last", c.last}});
-  for (const auto& e : lm.ellipses)
-    ellipses.push_back({{"xc", e.xc}, {"yc", e.yc}, {"a", e.a}, {"b", e.b}, {"phi", e.phi}, {"cov", matrix(e.cov)},
-                        {"first", e.first}, {"last", e.last}});
-  for (const auto& c : lm.corners)
-    corners.push_back({{"type", c.type == CornerType::real ? "real" : "virtual"}, {"x", c.x}, {"y", c.y},
-                       {"alpha", c.alpha}, {"cov", matrix(c.cov)}});
-  for (const auto& e : lm.edges)
-    edges.push_back({{"x", e.x}, {"y", e.y}, {"alpha", e.alpha}, {"cov", matrix(e.cov)}, {"index", e.index}});
-  j["lines"] = std::move(lines);
-  j["circles"] = std::move(circles);
-  j["ellipses"] = std::move(ellipses);
-  j["corners"] = std::move(corners);
-  j["edges"] = std::move(edges);
+// JSON text is written directly (keys in alphabetical order, as a std::map-backed JSON
+// library would print them): serialising through a DOM cost more than the extraction.
+class Writer {
+ public:
+  explicit Writer(std::string& out) : out_(out) {}
+  void literal(const char* s) {  // a value written as it is
+    sep();
+    out_ += s;
+  }
+  void key(const char* k) {
+    sep();
+    out_ += '"';
+    out_ += k;
+    out_ += "\":";
+    first_ = true;  // the value that follows needs no comma
+  }
+  void number(double v) {
+    sep();
+    if (!std::isfinite(v)) {
+      out_ += "null";
+      return;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+    // Keep integral doubles recognisable as floating point ("2.0", not "2").
+    if (std::find_if(buf, r.ptr, [](char c) { return c == '.' || c == 'e'; }) == r.ptr) out_ += ".0";
+  }
+  void integer(long v) {
+    sep();
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out_.append(buf, r.ptr);
+  }
+  void string(const std::string& v) {
+    sep();
+    out_ += '"';
+    for (const char c : v) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out_ += '\\';
+        out_ += c;
+      } else if (u < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", u);
+        out_ += buf;
+      } else {
+        out_ += c;
+      }
+    }
+    out_ += '"';
+  }
+  void null() {
+    sep();
+    out_ += "null";
+  }
+  void open(char c) {
+    sep();
+    out_ += c;
+    first_ = true;
+  }
+  void close(char c) {
+    out_ += c;
+    first_ = false;
+  }
+  template <int R, int C>
+  void matrix(const Eigen::Matrix<double, R, C>& m) {
+    open('[');
+    for (int i = 0; i < R; ++i) {
+      open('[');
+      for (int j = 0; j < C; ++j) number(m(i, j));
+      close(']');
+    }
+    close(']');
+  }
+  void point(double x, double y) {
+    open('[');
+    number(x);
+    number(y);
+    close(']');
+  }
+
+ private:
+  void sep() {
+    if (!first_) out_ += ',';
+    first_ = false;
+  }
+  std::string& out_;
+  bool first_ = true;
+};
+
+// The five landmark arrays as members of the object being written (keys sorted).
+void putLandmarks(Writer& w, const Landmarks& lm) {
+  w.key("circles");
+  w.open('[');
+  for (const auto& c : lm.circles) {
+    w.open('{');
+    w.key("cov"), w.matrix(c.cov);
+    w.key("first"), w.integer(c.first);
+    w.key("last"), w.integer(c.last);
+    w.key("rho"), w.number(c.rho);
+    w.key("xc"), w.number(c.xc);
+    w.key("yc"), w.number(c.yc);
+    w.close('}');
+  }
+  w.close(']');
+  w.key("corners");
+  w.open('[');
+  for (const auto& c : lm.corners) {
+    w.open('{');
+    w.key("alpha"), w.number(c.alpha);
+    w.key("cov"), w.matrix(c.cov);
+    w.key("type"), w.literal(c.type == CornerType::real ? "\"real\"" : "\"virtual\"");
+    w.key("x"), w.number(c.x);
+    w.key("y"), w.number(c.y);
+    w.close('}');
+  }
+  w.close(']');
+  w.key("edges");
+  w.open('[');
+  for (const auto& e : lm.edges) {
+    w.open('{');
+    w.key("alpha"), w.number(e.alpha);
+    w.key("cov"), w.matrix(e.cov);
+    w.key("index"), w.integer(e.index);
+    w.key("x"), w.number(e.x);
+    w.key("y"), w.number(e.y);
+    w.close('}');
+  }
+  w.close(']');
+  w.key("ellipses");
+  w.open('[');
+  for (const auto& e : lm.ellipses) {
+    w.open('{');
+    w.key("a"), w.number(e.a);
+    w.key("b"), w.number(e.b);
+    w.key("cov"), w.matrix(e.cov);
+    w.key("first"), w.integer(e.first);
+    w.key("last"), w.integer(e.last);
+    w.key("phi"), w.number(e.phi);
+    w.key("xc"), w.number(e.xc);
+    w.key("yc"), w.number(e.yc);
+    w.close('}');
+  }
+  w.close(']');
+  w.key("lines");
+  w.open('[');
+  for (const auto& l : lm.lines) {
+    w.open('{');
+    w.key("cov"), w.matrix(l.cov);
+    w.key("d"), w.number(l.d);
+    w.key("first"), w.integer(l.first);
+    w.key("last"), w.integer(l.last);
+    w.key("p0"), w.point(l.p0.x(), l.p0.y());
+    w.key("p1"), w.point(l.p1.x(), l.p1.y());
+    w.key("theta"), w.number(l.theta);
+    w.close('}');
+  }
+  w.close(']');
 }
 
 Status getLandmarks(const json& j, Landmarks& lm) {
@@ -121,22 +251,39 @@ Status getLandmarks(const json& j, Landmarks& lm) {
 
 }  // namespace
 
+void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out) {
+  Writer w(out);
+  w.open('{');
+  w.key("beams"), w.integer(rec.beams);
+  putLandmarks(w, lm);
+  if (rec.pose) {
+    w.key("pose");
+    w.open('[');
+    for (double v : *rec.pose) w.number(v);
+    w.close(']');
+  }
+  w.key("scan"), w.integer(rec.scan);
+  w.key("source"), w.string(rec.source);
+  w.key("stamp");
+  if (rec.stamp) w.number(*rec.stamp);
+  else w.null();
+  w.key("time_us"), w.number(rec.time_us);
+  w.close('}');
+}
+
 std::string toJsonLine(const ScanRecord& rec, const Landmarks& lm) {
-  json j;
-  j["source"] = rec.source;
-  j["scan"] = rec.scan;
-  j["stamp"] = rec.stamp ? json(*rec.stamp) : json(nullptr);
-  j["beams"] = rec.beams;
-  j["time_us"] = rec.time_us;
-  if (rec.pose) j["pose"] = {(*rec.pose)[0], (*rec.pose)[1], (*rec.pose)[2]};
-  putLandmarks(j, lm);
-  return j.dump();
+  std::string out;
+  appendJsonLine(rec, lm, out);
+  return out;
 }
 
 std::string landmarksToJson(const Landmarks& lm) {
-  json j = json::object();
-  putLandmarks(j, lm);
-  return j.dump();
+  std::string out;
+  Writer w(out);
+  w.open('{');
+  putLandmarks(w, lm);
+  w.close('}');
+  return out;
 }
 
 Status fromJsonLine(const std::string& line, ScanRecord& rec, Landmarks& lm) {
@@ -149,6 +296,13 @@ Status fromJsonLine(const std::string& line, ScanRecord& rec, Landmarks& lm) {
     rec.time_us = j.value("time_us", 0.0);
     if (j.contains("stamp") && j["stamp"].is_number()) rec.stamp = j["stamp"].get<double>();
     else rec.stamp.reset();
+    rec.pose.reset();
+    if (j.contains("pose")) {
+      const json& p = j["pose"];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+        return Status::error(StatusCode::io_error, "bad pose (expected [x, y, theta])");
+      rec.pose = std::array<double, 3>{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+    }
   } catch (const json::exception& e) {
     return Status::error(StatusCode::io_error, std::string("malformed record header: ") + e.what());
   }

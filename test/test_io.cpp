@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "scanfeat/io/config.h"
 #include "scanfeat/io/json.h"
@@ -113,6 +114,39 @@ TEST(Json, RoundTrip) {
   EXPECT_EQ(l2.edges[0].index, 17);
   EXPECT_FALSE(io::fromJsonLine("{\"lines\": [{\"theta\": 1}]}", r2, l2).ok());
   EXPECT_FALSE(io::fromJsonLine("not json", r2, l2).ok());
+}
+
+// The direct writer must produce valid JSON whose numbers read back bit for bit, escape
+// awkward source names, and keep the pose.
+TEST(Json, WriterRoundTripsExactlyAndEscapes) {
+  Landmarks lm;
+  LineSegment l;
+  l.theta = 0.1 + 1e-17;
+  l.d = 1.0 / 3.0;
+  l.cov << 1e-300, -2.5e-7, -2.5e-7, 4.0;
+  lm.lines.push_back(l);
+  Edge e;
+  e.x = std::numeric_limits<double>::quiet_NaN();  // never produced; written as null, not garbage
+  lm.edges.push_back(e);
+  io::ScanRecord rec;
+  rec.source = "odd \"name\"\\\t.log";
+  rec.stamp = 1234567890.123456;
+  rec.pose = std::array<double, 3>{1.5, -2.0, 3.0};
+  const std::string line = io::toJsonLine(rec, lm);
+  const auto j = nlohmann::json::parse(line);  // throws on invalid JSON
+  EXPECT_EQ(j["source"].get<std::string>(), rec.source);
+  EXPECT_EQ(j["stamp"].get<double>(), *rec.stamp);
+  EXPECT_TRUE(j["edges"][0]["x"].is_null());
+  EXPECT_TRUE(j["pose"][1].is_number_float());
+  io::ScanRecord r2;
+  Landmarks l2;
+  lm.edges.clear();
+  ASSERT_TRUE(io::fromJsonLine(io::toJsonLine(rec, lm), r2, l2).ok());
+  EXPECT_EQ(l2.lines[0].theta, l.theta);
+  EXPECT_EQ(l2.lines[0].d, l.d);
+  EXPECT_EQ(l2.lines[0].cov(0, 0), 1e-300);
+  ASSERT_TRUE(r2.pose.has_value());
+  EXPECT_EQ((*r2.pose)[1], -2.0);
 }
 
 TEST(Config, YamlOverlaysAndValidatesByKey) {

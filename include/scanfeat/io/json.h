@@ -21,6 +21,8 @@ struct ScanRecord {
   double time_us = 0.0;         ///< extraction time of this scan
 };
 
+/// One JSON object on one line (no trailing newline), appended to `out`.
+void appendJsonLine(const ScanRecord& record, const Landmarks& landmarks, std::string& out);
 /// One JSON object on one line (no trailing newline).
 std::string toJsonLine(const ScanRecord& record, const Landmarks& landmarks);
 
