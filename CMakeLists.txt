@@ -42,6 +42,10 @@ add_library(scanfeat
   src/io_rosbag.cpp
   src/io_json.cpp
   src/io_config.cpp
+  src/io_csv.cpp
+  src/io_scan_reader.cpp
+  src/preprocess.cpp
+  src/scan_view.cpp
   src/scene.cpp
   src/simulator.cpp
   src/scenes.cpp
@@ -58,12 +62,26 @@ target_link_libraries(scanfeat
   PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_options(scanfeat PRIVATE -Wall -Wextra)
 
+# Off-screen rendering and charts (VTK through an X display; Xvfb is started when needed).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
+  RenderingFreeType RenderingAnnotation RenderingContext2D RenderingContextOpenGL2 ChartsCore
+  ViewsContext2D IOImage InteractionStyle)
+find_package(X11 REQUIRED)
+add_library(scanfeat_visualization src/landmark_renderer.cpp src/charts.cpp src/display.cpp)
+add_library(scanfeat::visualization ALIAS scanfeat_visualization)
+target_link_libraries(scanfeat_visualization PUBLIC scanfeat PRIVATE ${VTK_LIBRARIES} X11::X11)
+target_compile_options(scanfeat_visualization PRIVATE -Wall -Wextra)
+vtk_module_autoinit(TARGETS scanfeat_visualization MODULES ${VTK_LIBRARIES})
+
 if(SCANFEAT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(scanfeat_app
-    apps/main.cpp apps/common.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp apps/cmd_segment.cpp)
+    apps/main.cpp apps/common.cpp apps/batch.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp
+    apps/cmd_segment.cpp apps/cmd_render.cpp apps/cmd_report.cpp)
   set_target_properties(scanfeat_app PROPERTIES OUTPUT_NAME scanfeat)
-  target_link_libraries(scanfeat_app PRIVATE scanfeat CLI11::CLI11 nlohmann_json::nlohmann_json)
+  find_package(Threads REQUIRED)
+  target_link_libraries(scanfeat_app PRIVATE scanfeat scanfeat_visualization CLI11::CLI11 nlohmann_json::nlohmann_json
+    Threads::Threads)
   target_compile_options(scanfeat_app PRIVATE -Wall -Wextra)
   install(TARGETS scanfeat_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
@@ -85,7 +103,7 @@ endif()
 
 # Package config so that find_package(scanfeat) works after cmake --install.
 include(CMakePackageConfigHelpers)
-install(TARGETS scanfeat EXPORT scanfeatTargets
+install(TARGETS scanfeat scanfeat_visualization EXPORT scanfeatTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

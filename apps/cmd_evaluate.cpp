@@ -102,8 +102,8 @@ int runEvaluate(const EvaluateOptions& o) {
         if (v.is_array() && v.size() == 2) truth.segments.emplace_back(v[0].get<int>(), v[1].get<int>());
     const std::string file = j["file"].get<std::string>();
     if (!kinds.empty()) {
-      failures += forEachScan({(fs::path(o.dir) / file).string()}, [&](const InputScan& in) {
-        if (!scanFromCloud(*in.cloud, scan).ok()) return;
+      failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
+        if (!in.cloud || !scanFromCloud(*in.cloud, scan).ok()) return;
         for (std::size_t m = 0; m < kinds.size(); ++m) {
           SegmenterParams sp = params.segmenter;
           sp.kind = kinds[m];
@@ -126,11 +126,11 @@ int runEvaluate(const EvaluateOptions& o) {
       det = it->second;
     } else {
       bool got = false;
-      failures += forEachScan({(fs::path(o.dir) / file).string()}, [&](const InputScan& in) {
+      failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
         double t_us;
-        Status st = ex.process(in, det, t_us);
+        Status st = ex.process(in, std::nullopt, det, t_us);
         if (!st.ok()) {
-          reportError(where(in), st.message);
+          reportError(in.position(), st.message);
           ++failures;
           return;
         }

@@ -1,12 +1,16 @@
-// scanfeat extract: landmarks of PCD scans as JSON Lines.
+// scanfeat extract: landmarks of scans as JSON Lines, optionally with a picture of each scan.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "batch.h"
 #include "common.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/io/json.h"
+#include "scanfeat/visualization/landmark_renderer.h"
+
+namespace fs = std::filesystem;
 
 namespace scanfeat {
 namespace app {
@@ -18,17 +22,34 @@ struct ExtractOptions {
   std::string output;
   bool print_config = false;
   std::string segmenter;
-  std::string topic;
   bool ellipses = false;
+  int threads = 1;
+  std::string render_dir;
+  int render_every = 1;
+  double covariance_scale = 1.0;
   ParamOptions params;
+  InputOptions input;
 };
+
+// A file name for the picture of a scan: "<source>-<scan>.png" with path-unsafe characters replaced.
+std::string pictureName(const io::ScanInput& in) {
+  std::string s = in.source + "-" + std::to_string(in.index);
+  for (char& c : s)
+    if (c == '/' || c == ':' || c == ' ' || c == '\\') c = '_';
+  return s + ".png";
+}
 
 int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
+  io::ReadOptions read;
   Status s = opt.params.build(params);
+  if (s.ok()) s = opt.input.build(read);
   if (opt.ellipses) params.circles.ellipses = true;
   if (s.ok() && !opt.segmenter.empty() && !segmenterFromName(opt.segmenter, params.segmenter.kind))
     s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
+  if (s.ok() && (opt.threads < 1 || opt.threads > 256))
+    s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
+  if (s.ok() && opt.render_every < 1) s = Status::error(StatusCode::invalid_parameter, "--render-every must be >= 1");
   if (!s.ok()) {
     std::cerr << "scanfeat: " << s.message << "\n";
     return 2;
@@ -37,33 +58,71 @@ int runExtract(const ExtractOptions& opt) {
     std::cout << io::paramsToYaml(params);
     return 0;
   }
+  const bool render = !opt.render_dir.empty();
+  if (render) {
+    std::error_code ec;
+    fs::create_directories(opt.render_dir, ec);
+    if (ec) {
+      reportError(opt.render_dir, "cannot create directory: " + ec.message());
+      return 2;
+    }
+  }
   std::vector<std::string> files;
   expandInputs(opt.inputs, files);
-  int failures_in_scans = 0;
   std::ofstream file;
   std::ostream* out = nullptr;
   if (!openOutput(opt.output, file, out)) return 2;
-  ScanExtractor ex;
-  ex.setParams(params);
-  Landmarks lm;
-  int failures = forEachScan(files, [&](const InputScan& in) {
-    double t_us = 0;
-    Status st = ex.process(in, lm, t_us);
-    if (!st.ok()) {
-      reportError(where(in), st.message);
-      ++failures_in_scans;
+
+  std::vector<ScanExtractor> ex(static_cast<std::size_t>(opt.threads));
+  for (auto& e : ex) e.setParams(params);
+  RenderOptions ro;
+  ro.covariance_scale = opt.covariance_scale;
+  LandmarkRenderer renderer(ro);
+  bool render_failed = false;
+  int failures = 0;
+  BatchOptions bo;
+  bo.threads = opt.threads;
+  bo.keep_going = opt.input.keep_going;
+  bo.preprocess = &params.preprocess;
+  Progress progress(files);
+  long emitted = 0;
+  auto work = [&](int t, BatchItem& it) {
+    ScanExtractor& e = ex[static_cast<std::size_t>(t)];
+    it.status = e.process(it.in, it.twist, it.landmarks, it.time_us);
+    if (!it.status.ok()) return;
+    io::ScanRecord rec;
+    rec.source = it.in.source;
+    rec.scan = it.in.index;
+    rec.stamp = it.in.record.stamp;
+    rec.pose = it.in.record.pose;
+    rec.beams = static_cast<int>(e.scan().beams());
+    rec.time_us = it.time_us;
+    io::appendJsonLine(rec, it.landmarks, it.text);
+    it.text += '\n';
+    if (render && it.in.index % opt.render_every == 0) {
+      makeScanView(e.scan(), e.pipeline().segmentation(), it.landmarks, it.view);
+      it.view.title = it.in.source + "  scan " + std::to_string(it.in.index);
+    }
+  };
+  auto emit = [&](BatchItem& it) {
+    ++emitted;
+    if (!it.status.ok()) {
+      reportError(it.in.position(), it.status.message);
+      ++failures;
       return;
     }
-    io::ScanRecord rec;
-    rec.source = in.source;
-    rec.scan = in.index;
-    rec.stamp = in.stamp;
-    rec.pose = in.pose;
-    rec.beams = static_cast<int>(in.cloud->size());
-    rec.time_us = t_us;
-    *out << io::toJsonLine(rec, lm) << '\n';
-  }, opt.topic);
-  failures += failures_in_scans;
+    out->write(it.text.data(), static_cast<std::streamsize>(it.text.size()));
+    if (render && !render_failed && it.in.index % opt.render_every == 0) {
+      const std::string png = (fs::path(opt.render_dir) / pictureName(it.in)).string();
+      Status r = renderer.render(it.view, png);
+      if (!r.ok()) {
+        reportError(png, r.message);
+        render_failed = true;  // the same reason would repeat for every scan
+        ++failures;
+      }
+    }
+  };
+  failures += runBatch(files, read, bo, work, emit, &progress);
   out->flush();
   if (!*out) {
     reportError(opt.output.empty() ? "<stdout>" : opt.output, "write failed");
@@ -76,14 +135,19 @@ int runExtract(const ExtractOptions& opt) {
 
 void setupExtract(CLI::App& app) {
   auto opt = std::make_shared<ExtractOptions>();
-  CLI::App* cmd = app.add_subcommand("extract", "extract landmarks from PCD scans (files or directories) as JSON Lines");
-  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, ROS bags, or directories of them (taken in name order)");
+  CLI::App* cmd = app.add_subcommand("extract", "extract landmarks from scans (files or directories) as JSON Lines");
+  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, ROS bags, range files, or directories of them");
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("--print-config", opt->print_config, "print the effective configuration as YAML and exit");
   cmd->add_option("--segmenter", opt->segmenter, "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or the config's)");
   cmd->add_flag("--ellipses", opt->ellipses, "report a curve segment as an ellipse when an ellipse explains it better");
-  cmd->add_option("--topic", opt->topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
+  cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")->capture_default_str();
+  cmd->add_option("--render", opt->render_dir, "also write a picture of every scan into this directory (<source>-<scan>.png)");
+  cmd->add_option("--render-every", opt->render_every, "with --render: only every n-th scan of each source")->capture_default_str();
+  cmd->add_option("--covariance-scale", opt->covariance_scale, "with --render: draw covariance ellipses this many times larger")
+      ->capture_default_str();
   opt->params.add(*cmd);
+  opt->input.add(*cmd);
   cmd->callback([opt]() {
     if (opt->inputs.empty() && !opt->print_config) throw CLI::RequiredError("inputs");
     const int rc = runExtract(*opt);

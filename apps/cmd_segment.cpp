@@ -20,8 +20,8 @@ struct SegmentOptions {
   std::string output;
   std::string segmenter = "abd";
   bool summary = false;
-  std::string topic;
   ParamOptions params;
+  InputOptions input;
 };
 
 struct MethodSummary {
@@ -41,7 +41,9 @@ int runSegment(const SegmentOptions& o) {
   LandmarkParams params;
   Status s = o.params.build(params);
   std::vector<SegmenterParams::Kind> kinds;
+  io::ReadOptions read;
   if (s.ok()) s = parseSegmenterList(o.segmenter, kinds);
+  if (s.ok()) s = o.input.build(read);
   if (!s.ok()) {
     std::cerr << "scanfeat: " << s.message << "\n";
     return 2;
@@ -52,11 +54,14 @@ int runSegment(const SegmentOptions& o) {
   std::ostream* out = nullptr;
   if (!openOutput(o.output, file, out)) return 2;
   std::vector<MethodSummary> sum(kinds.size());
-  Scan scan;
+  ScanExtractor builder;
+  builder.setParams(params);
+  MotionTracker motion;
   BreakpointSegmentation seg;
   int failures = 0;
-  failures += forEachScan(files, [&](const InputScan& in) {
-    Status st = scanFromCloud(*in.cloud, scan);
+  failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
+    Status st = builder.buildScan(in, motion.update(in, params.preprocess));
+    const Scan& scan = builder.scan();
     for (std::size_t m = 0; m < kinds.size() && st.ok(); ++m) {
       SegmenterParams sp = params.segmenter;
       sp.kind = kinds[m];
@@ -82,10 +87,10 @@ int runSegment(const SegmentOptions& o) {
       *out << j.dump() << '\n';
     }
     if (!st.ok()) {
-      reportError(where(in), st.message);
+      reportError(in.position(), st.message);
       ++failures;
     }
-  }, o.topic);
+  });
   if (o.summary) {
     *out << "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n";
     *out << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -113,8 +118,8 @@ void setupSegment(CLI::App& app) {
   cmd->add_option("--segmenter", o->segmenter, "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
       ->capture_default_str();
   cmd->add_flag("--summary", o->summary, "print a table per segmenter (segments per scan, lengths, time) instead");
-  cmd->add_option("--topic", o->topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   o->params.add(*cmd);
+  o->input.add(*cmd);
   cmd->callback([o]() {
     const int rc = runSegment(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -1,17 +1,18 @@
 #include "common.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
 
 #include "scanfeat/io/config.h"
-#include "scanfeat/io/carmen.h"
-#include "scanfeat/io/pcd.h"
-#include "scanfeat/io/rosbag.h"
+#include "scanfeat/math.h"
 
 namespace fs = std::filesystem;
 
@@ -26,6 +27,8 @@ void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--classifier", classifier, "line/curve classifier: fit (default), curvature, iav");
   cmd.add_option("--circle-fit", circle_fit,
                  "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, guivant, guivant-mean");
+  cmd.add_option("--median", median, "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
+  cmd.add_flag("--deskew", deskew, "correct the robot's motion during each scan (log velocities or odometry)");
 }
 
 Status ParamOptions::build(LandmarkParams& params) const {
@@ -49,120 +52,135 @@ Status ParamOptions::build(LandmarkParams& params) const {
     Status s = io::parseParamsYaml("circles:\n  method: \"" + circle_fit + "\"\n", params);
     if (!s.ok()) return Status::error(s.code, "--circle-fit: " + s.message);
   }
-  return params.validate();
+  if (median) params.preprocess.median_window = *median;
+  if (deskew) params.preprocess.deskew = true;
+  Status s = params.validate();
+  if (!s.ok() && median && s.message.find("median_window") != std::string::npos)
+    return Status::error(s.code, "--median: " + s.message);
+  return s;
 }
 
-Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files) {
+void InputOptions::add(CLI::App& cmd) {
+  cmd.add_option("--format", format, "input format: auto (default: from extension and content), pcd, carmen, bag, csv");
+  cmd.add_option("--topic", topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
+  cmd.add_flag("--keep-going", keep_going, "skip bad scans and read on (default: a bad scan ends its file)");
+}
+
+Status InputOptions::build(io::ReadOptions& o) const {
+  o.topic = topic;
+  if (!io::formatFromName(format, o.format))
+    return Status::error(StatusCode::invalid_parameter,
+                         "--format: unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
+  return Status::success();
+}
+
+void expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files) {
   files.clear();
   for (const auto& in : inputs) {
     std::error_code ec;
     if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
-      for (const auto& e : fs::directory_iterator(in, ec))
-        if (e.is_regular_file() && (e.path().extension() == ".pcd" || e.path().extension() == ".log" ||
-                                    e.path().extension() == ".clf" || e.path().extension() == ".bag"))
+      for (const auto& e : fs::directory_iterator(in, ec)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".pcd" || ext == ".log" || ext == ".clf" || ext == ".bag" || ext == ".csv"))
           found.push_back(e.path().string());
+      }
       std::sort(found.begin(), found.end());
-      if (found.empty()) reportError(in, "directory contains no .pcd, .log, .clf or .bag files");
+      if (found.empty()) reportError(in, "directory contains no .pcd, .log, .clf, .bag or .csv files");
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.push_back(in);  // missing files are reported when read, in input order
     }
   }
-  return Status::success();
 }
 
-namespace {
-bool isCarmen(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  if (ext == ".log" || ext == ".clf") return true;
-  if (ext == ".pcd") return false;
-  std::ifstream f(path);
-  std::string word;
-  f >> word;
-  return word == "FLASER" || word == "RLASER" || word == "ROBOTLASER1" || word == "PARAM" || word == "ODOM" ||
-         word == "#";
-}
-}  // namespace
-
-bool isRosbag(const std::string& path) {
-  if (fs::path(path).extension() == ".bag") return true;
-  std::ifstream f(path, std::ios::binary);
-  char head[13] = {0};
-  f.read(head, 13);
-  return f.gcount() == 13 && std::string(head, 13) == "#ROSBAG V2.0\n";
-}
-
-int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn,
-                const std::string& topic) {
+int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,
+                const std::function<void(io::ScanInput&)>& fn) {
   int problems = 0;
-  InputScan in;
-  in.cloud.reset(new pcl::PointCloud<PointLaser>);
+  io::ReadOptions o = read;
+  o.defer_parsing = false;
   for (const auto& f : files) {
-    in.path = f;
-    in.source = fs::path(f).filename().string();
-    in.index = 0;
-    in.line = 0;
-    in.stamp.reset();
-    in.pose.reset();
-    if (isRosbag(f)) {
-      std::map<std::string, int> per_topic;
-      const std::string file = in.source;
-      Status s = io::readRosbag(
-          f, topic,
-          [&](const io::LaserScanRecord& rec) {
-            io::recordToCloud(rec, *in.cloud);
-            in.source = file + ":" + rec.type;
-            in.index = per_topic[rec.type]++;
-            in.stamp = rec.stamp;
-            in.pose.reset();
-            fn(in);
-          },
-          [&](long offset, const std::string& why) {
-            reportError(f + " (byte " + std::to_string(offset) + ")", why);
-            ++problems;
-          });
-      if (!s.ok()) {
-        reportError(f, s.message);
-        ++problems;
+    bool stopped = false;
+    Status s = io::readScans(f, o, fn, [&](const std::string& pos, const std::string& why) {
+      reportError(pos, why);
+      ++problems;
+      if (!keep_going) {
+        reportError(f, "stopped at the first bad scan (--keep-going reads on)");
+        stopped = true;
       }
-      continue;
-    }
-    if (isCarmen(f)) {
-      Status s = io::readCarmenLog(
-          f,
-          [&](const io::LaserScanRecord& rec) {
-            io::recordToCloud(rec, *in.cloud);
-            in.line = rec.line;
-            in.stamp = rec.stamp;
-            in.pose = rec.pose;
-            fn(in);
-            ++in.index;
-          },
-          [&](int line, const std::string& why) {
-            reportError(f + ":" + std::to_string(line), why);
-            ++problems;
-          });
-      if (!s.ok()) {
-        reportError(f, s.message);
-        ++problems;
-      }
-      continue;
-    }
-    Status s = io::readScanPcd(f, *in.cloud);
-    if (!s.ok()) {
+      return keep_going;
+    });
+    if (!s.ok() && !stopped) {
       reportError(f, s.message);
       ++problems;
-      continue;
     }
-    fn(in);
   }
   return problems;
+}
+
+std::optional<Twist> velocityTwist(const io::LaserScanRecord& rec) {
+  if (!rec.velocity) return std::nullopt;
+  std::array<double, 3> mount{0.0, 0.0, 0.0};
+  // ROBOTLASER logs give the laser and robot poses in one frame: their difference is the mount.
+  if (rec.pose && rec.odometry && rec.type.rfind("ROBOTLASER", 0) == 0) {
+    const auto& l = *rec.pose;
+    const auto& r = *rec.odometry;
+    const double c = std::cos(r[2]), s = std::sin(r[2]);
+    mount = {c * (l[0] - r[0]) + s * (l[1] - r[1]), -s * (l[0] - r[0]) + c * (l[1] - r[1]), wrapAngle(l[2] - r[2])};
+  }
+  return sensorTwist((*rec.velocity)[0], (*rec.velocity)[1], mount);
+}
+
+std::optional<Twist> MotionTracker::update(const io::ScanInput& in, const PreprocessParams& p) {
+  if (!p.deskew) return std::nullopt;
+  const io::LaserScanRecord& rec = in.record;
+  std::optional<Twist> t;
+  if (p.motion != PreprocessParams::Motion::odometry) t = velocityTwist(rec);
+  if (!t && p.motion != PreprocessParams::Motion::velocity && rec.odometry && rec.stamp && odom_ &&
+      source_ == in.source)
+    t = twistFromOdometry(*odom_, *rec.odometry, *rec.stamp - stamp_);
+  source_ = in.source;
+  odom_ = rec.odometry;
+  stamp_ = rec.stamp.value_or(0.0);
+  return t;
+}
+
+Status ScanExtractor::setParams(const LandmarkParams& p) {
+  Status s = pipeline_.setParams(p);
+  if (s.ok()) params_ = p;
+  return s;
+}
+
+Status ScanExtractor::buildScan(const io::ScanInput& in, const std::optional<Twist>& twist) {
+  Status s = in.polar() ? scanFromRanges(in.record.ranges, in.record.angle_min, in.record.angle_increment, raw_)
+                        : scanFromCloud(*in.cloud, raw_);
+  current_ = &raw_;
+  if (!s.ok() || !params_.preprocess.enabled()) return s;
+  const PreprocessParams& p = params_.preprocess;
+  double beam_time = p.beam_time;
+  if (!(beam_time > 0) && in.polar()) beam_time = in.record.time_increment;
+  if (!(beam_time > 0)) beam_time = p.rotation_period * raw_.angle_increment / (2.0 * kPi);
+  s = preprocessScan(p, raw_, twist, beam_time, pre_);
+  if (s.ok()) current_ = &pre_;
+  return s;
+}
+
+Status ScanExtractor::process(const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out,
+                              double& time_us) {
+  out.clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  Status s = buildScan(in, twist);
+  if (s.ok()) s = pipeline_.run(*current_, out);
+  time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return s;
 }
 
 bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out) {
   out = &std::cout;
   if (path.empty()) return true;
+  // A large buffer: JSON Lines output runs at tens of MB/s and small writes cost system time.
+  static thread_local std::vector<char> buffer(1 << 20);
+  file.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
   file.open(path);
   if (!file) {
     reportError(path, "cannot open for writing");
@@ -172,17 +190,47 @@ bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out
   return true;
 }
 
-std::string where(const InputScan& in) {
-  return in.line > 0 ? in.path + ":" + std::to_string(in.line) : in.path;
+namespace {
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+Progress::Progress(const std::vector<std::string>& files) {
+  enabled_ = isatty(STDERR_FILENO) != 0;
+  for (const auto& f : files) {
+    std::error_code ec;
+    const auto sz = fs::file_size(f, ec);
+    sizes_.push_back(ec ? 0.0 : static_cast<double>(sz));
+    total_ += sizes_.back();
+  }
+  t0_ = nowSeconds();
 }
 
-Status ScanExtractor::process(const InputScan& in, Landmarks& out, double& time_us) {
-  out.clear();
-  const auto t0 = std::chrono::steady_clock::now();
-  extractor_.setInputCloud(in.cloud);
-  const bool ok = extractor_.extract(out);
-  time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  return ok ? Status::success() : extractor_.lastStatus();
+void Progress::fileStarted(std::size_t i) {
+  done_before_ = 0.0;
+  for (std::size_t k = 0; k < i && k < sizes_.size(); ++k) done_before_ += sizes_[k];
+}
+
+void Progress::update(long scans, long offset) {
+  scans_ = scans;
+  if (!enabled_) return;
+  const double t = nowSeconds();
+  if (last_ >= 0 && t - last_ < 0.1) return;
+  last_ = t;
+  const double el = t - t0_, frac = total_ > 0 ? std::min(1.0, (done_before_ + offset) / total_) : 0.0;
+  const double rate = el > 0 ? scans / el : 0.0;
+  if (frac > 0.01)
+    std::fprintf(stderr, "\r%ld scans  %.0f scans/s  %3.0f %%  ETA %.0f s   ", scans, rate, 100 * frac,
+                 el * (1 - frac) / frac);
+  else
+    std::fprintf(stderr, "\r%ld scans  %.0f scans/s   ", scans, rate);
+}
+
+void Progress::finish() {
+  if (!enabled_ || last_ < 0) return;
+  const double el = nowSeconds() - t0_;
+  std::fprintf(stderr, "\r%ld scans in %.1f s (%.0f scans/s)            \n", scans_, el, el > 0 ? scans_ / el : 0.0);
 }
 
 Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds) {

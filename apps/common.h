@@ -1,6 +1,5 @@
 #pragma once
 // Helpers shared by the scanfeat subcommands.
-#include <array>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -9,71 +8,110 @@
 
 #include <CLI/CLI.hpp>
 
-#include "scanfeat/landmarks/landmark_extractor.h"
-#include "scanfeat/point_types.h"
+#include "scanfeat/io/scan_reader.h"
+#include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/preprocessing/preprocess.h"
+#include "scanfeat/visualization/scan_view.h"
 
 namespace scanfeat {
 namespace app {
 
 /// Options that set up the landmark parameters (--config, --sigma-range, --sigma-bearing,
-/// --line-fit, --circle-fit).
+/// --line-fit, --circle-fit, --classifier, --median, --deskew).
 struct ParamOptions {
   std::string config;
   std::optional<double> sigma_range, sigma_bearing;
   std::string line_fit, circle_fit, classifier;
+  std::optional<int> median;
+  bool deskew = false;
   void add(CLI::App& cmd);
   /// Defaults, overlaid by the config file, overlaid by the command-line values.
   Status build(LandmarkParams& params) const;
 };
 
-/// Expand files and directories (their .pcd, .log and .clf files, in name order).
-Status expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
-
-/// One scan of an input file.
-struct InputScan {
-  std::string source;  ///< file name without directory
-  std::string path;
-  int index = 0;       ///< scan index within the file
-  int line = 0;        ///< line of the scan in a log file (0 for PCD)
-  std::optional<double> stamp;
-  std::optional<std::array<double, 3>> pose;
-  pcl::PointCloud<PointLaser>::Ptr cloud;
+/// Options that say how inputs are read (--format, --topic, --keep-going).
+struct InputOptions {
+  std::string format = "auto";
+  std::string topic;
+  bool keep_going = false;
+  void add(CLI::App& cmd);
+  Status build(io::ReadOptions& options) const;
 };
 
-/// Every scan of every input in order: PCD files (one scan each), CARMEN logs (.log, .clf,
-/// or content starting with a CARMEN message) and ROS bags (.bag; sensor_msgs/LaserScan on
-/// `topic`, or on every LaserScan topic if empty, each topic a source "file:topic").
-/// Problems are reported on stderr naming the file (and line or byte offset); the other
-/// inputs are still read. Returns the number of problems.
-int forEachScan(const std::vector<std::string>& files, const std::function<void(const InputScan&)>& fn,
-                const std::string& topic = "");
+/// Expand files and directories (their scan files in name order).
+void expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
 
-/// Runs the extractor on input scans; buffers are reused across scans.
-class ScanExtractor {
+/// Every scan of every file in order. A problem is reported on stderr naming the file and
+/// position; a bad scan ends its file unless keep_going (the other files are still read).
+/// Returns the number of problems.
+int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,
+                const std::function<void(io::ScanInput&)>& fn);
+
+/// The sensor twist for de-skew, from a record's velocities or from consecutive odometry poses
+/// (per source), as the parameters ask.
+class MotionTracker {
  public:
-  Status setParams(const LandmarkParams& p) { return extractor_.setParams(p); }
-  /// time_us covers the extraction only (cloud to scan conversion and pipeline).
-  Status process(const InputScan& in, Landmarks& out, double& time_us);
-  const LandmarkExtractor<PointLaser>& extractor() const { return extractor_; }
+  std::optional<Twist> update(const io::ScanInput& in, const PreprocessParams& p);
 
  private:
-  LandmarkExtractor<PointLaser> extractor_;
+  std::string source_;
+  std::optional<std::array<double, 3>> odom_;
+  double stamp_ = 0.0;
+};
+
+/// The twist given by a record's own velocities (ROBOTLASER tv, rv), if it has them.
+std::optional<Twist> velocityTwist(const io::LaserScanRecord& rec);
+
+/// Builds the scan of an input (with pre-processing) and runs the pipeline; buffers are reused.
+class ScanExtractor {
+ public:
+  Status setParams(const LandmarkParams& p);
+  /// time_us covers building the scan and the pipeline, not reading.
+  Status process(const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out, double& time_us);
+  /// Only build the scan (with pre-processing), for the segmenters alone.
+  Status buildScan(const io::ScanInput& in, const std::optional<Twist>& twist);
+  /// The scan of the last process() or buildScan() call (after pre-processing).
+  const Scan& scan() const { return *current_; }
+  const LandmarkPipeline& pipeline() const { return pipeline_; }
+  const LandmarkParams& params() const { return params_; }
+
+ private:
+  LandmarkParams params_;
+  LandmarkPipeline pipeline_;
+  Scan raw_, pre_;
+  const Scan* current_ = &raw_;
 };
 
 /// The output stream: stdout for an empty path, else the opened file (false if it cannot be
 /// opened; the error is reported).
 bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out);
 
-/// "file" or "file:line" of a scan, for messages.
-std::string where(const InputScan& in);
-
 /// "scanfeat: <file>: <message>" on stderr.
 void reportError(const std::string& file, const std::string& message);
+
+/// A progress line on stderr (scans, rate, ETA from the bytes read), drawn only when stderr
+/// is a terminal and at most ten times a second.
+class Progress {
+ public:
+  explicit Progress(const std::vector<std::string>& files);
+  void fileStarted(std::size_t file_index);
+  void update(long scans, long offset_in_file);
+  void finish();
+
+ private:
+  bool enabled_ = false;
+  std::vector<double> sizes_;
+  double done_before_ = 0.0, total_ = 0.0;
+  double t0_ = 0.0, last_ = -1.0;
+  long scans_ = 0;
+};
 
 void setupExtract(CLI::App& app);
 void setupSimulate(CLI::App& app);
 void setupEvaluate(CLI::App& app);
 void setupSegment(CLI::App& app);
+void setupRender(CLI::App& app);
+void setupReport(CLI::App& app);
 
 /// Parse "abd", "kf,ada" or "all" into segmenter kinds.
 Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds);

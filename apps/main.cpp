@@ -8,12 +8,15 @@
 int main(int argc, char** argv) {
   // The app reports problems itself, naming the file; PCL's own console messages would repeat them.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  std::ios::sync_with_stdio(false);  // output goes through std::cout only
   CLI::App app{"scanfeat: natural landmarks (lines, circles, corners, edges) with covariances from 2D laser scans"};
   app.require_subcommand(1);
   scanfeat::app::setupExtract(app);
   scanfeat::app::setupSimulate(app);
   scanfeat::app::setupEvaluate(app);
   scanfeat::app::setupSegment(app);
+  scanfeat::app::setupRender(app);
+  scanfeat::app::setupReport(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,9 @@
 #include "scanfeat/io/carmen.h"
 
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "scanfeat/math.h"
 
@@ -15,156 +14,257 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Whitespace tokens of a line, as views into it.
-void tokenize(const std::string& line, std::vector<const char*>& tok, std::string& buf) {
-  buf = line;
+// Whitespace tokens of a line, as views into it (no copy: parsing is the reader's hot path).
+void tokenize(std::string_view line, std::vector<std::string_view>& tok) {
   tok.clear();
-  char* p = buf.data();
-  while (*p) {
-    while (*p == ' ' || *p == '\t' || *p == '\r') *p++ = '\0';
-    if (!*p) break;
-    tok.push_back(p);
-    while (*p && *p != ' ' && *p != '\t' && *p != '\r') ++p;
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (i < n) {
+    while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i == n) break;
+    const std::size_t b = i;
+    while (i < n && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    tok.push_back(line.substr(b, i - b));
   }
 }
 
-bool number(const char* s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s, &end);
-  return end != s && *end == '\0' && std::isfinite(v);
+bool number(std::string_view s, double& v) {
+  // std::from_chars rejects a leading '+', which some loggers write.
+  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v);
 }
 
-// FLASER / RLASER: n r_1..r_n x y theta odom_x odom_y odom_theta timestamp host logger_ts.
-// Bearings start at -90 deg; step 180/n deg, or 180/(n-1) for 181 and 361 beams.
-bool parseFlaser(const std::vector<const char*>& t, const CarmenOptions& o, LaserScanRecord& r, std::string& why) {
+bool count(std::string_view s, std::size_t& n) {
   double v;
-  if (t.size() < 2 || !number(t[1], v) || v < 1 || v > 100000 || v != std::floor(v)) {
-    why = "bad beam count";
-    return false;
-  }
-  const std::size_t n = static_cast<std::size_t>(v);
-  if (t.size() < 2 + n + 7) {
-    why = "line ends before its " + std::to_string(n) + " ranges, pose and time stamp";
-    return false;
-  }
+  if (!number(s, v) || v < 0 || v > 1e6 || v != std::floor(v)) return false;
+  n = static_cast<std::size_t>(v);
+  return true;
+}
+
+bool triple(const std::vector<std::string_view>& t, std::size_t at, std::array<double, 3>& out) {
+  for (int k = 0; k < 3; ++k)
+    if (!number(t[at + k], out[k])) return false;
+  return true;
+}
+
+// Ranges t[at .. at+n) into r.ranges; at or beyond max_range, or <= 0, is a no-return.
+bool ranges(const std::vector<std::string_view>& t, std::size_t at, std::size_t n, double max_range,
+            LaserScanRecord& r, std::string& why) {
   r.ranges.resize(n);
+  double v;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!number(t[2 + i], v)) {
+    if (!number(t[at + i], v)) {
       why = "range " + std::to_string(i) + " is not a number";
       return false;
     }
-    r.ranges[i] = (v > 0 && v < o.max_range) ? v : kNaN;
+    r.ranges[i] = (v > 0 && v < max_range) ? v : kNaN;
   }
-  double pose[3], ts;
-  for (int k = 0; k < 3; ++k)
-    if (!number(t[2 + n + k], pose[k])) {
-      why = "bad laser pose";
-      return false;
-    }
+  return true;
+}
+
+// FLASER / RLASER: n r_1..r_n x y theta odom_x odom_y odom_theta timestamp [host logger_ts].
+// Bearings start at -90 deg; step 180/n deg, or 180/(n-1) for 181 and 361 beams.
+bool parseFlaser(const std::vector<std::string_view>& t, const CarmenOptions& o, LaserScanRecord& r,
+                 std::string& why) {
+  std::size_t n;
+  if (t.size() < 2 || !count(t[1], n) || n == 0) {
+    why = "bad beam count";
+    return false;
+  }
+  if (t.size() < 2 + n + 7) {
+    why = "line ends before its " + std::to_string(n) + " ranges, poses and time stamp";
+    return false;
+  }
+  if (!ranges(t, 2, n, o.max_range, r, why)) return false;
+  std::array<double, 3> pose, odom;
+  double ts;
+  if (!triple(t, 2 + n, pose)) {
+    why = "bad laser pose";
+    return false;
+  }
+  if (!triple(t, 2 + n + 3, odom)) {
+    why = "bad odometry pose";
+    return false;
+  }
   if (!number(t[2 + n + 6], ts)) {
     why = "bad time stamp";
     return false;
   }
-  r.pose = std::array<double, 3>{pose[0], pose[1], pose[2]};
+  r.pose = pose;
+  r.odometry = odom;
+  r.velocity.reset();
   r.stamp = ts;
   r.angle_min = -kPi / 2;
   r.angle_increment = (n == 181 || n == 361) ? kPi / (n - 1) : kPi / n;
+  r.time_increment = 0.0;
   return true;
 }
 
-// ROBOTLASER1 type start_angle fov resolution max_range accuracy remission_mode n r_1..r_n m
-// rem_1..rem_m laser_pose(3) robot_pose(3) tv rv fs ss ta timestamp host logger_ts.
-bool parseRobotLaser(const std::vector<const char*>& t, LaserScanRecord& r, std::string& why) {
-  double v[8];
+// The header shared by RAWLASERn and ROBOTLASERn: laser_type start_angle fov resolution
+// max_range accuracy remission_mode n r_1..r_n m rem_1..rem_m. Returns the index after the
+// remissions.
+bool parseLaserHeader(const std::vector<std::string_view>& t, LaserScanRecord& r, std::size_t& next,
+                      std::string& why) {
+  double v[7];
   if (t.size() < 9) {
     why = "line too short";
     return false;
   }
-  for (int k = 1; k <= 8; ++k)
+  for (int k = 1; k <= 7; ++k)
     if (!number(t[k], v[k - 1])) {
       why = "bad header field " + std::to_string(k);
       return false;
     }
   const double start = v[1], fov = v[2], res = v[3], max_range = v[4];
-  if (v[7] < 1 || v[7] > 100000 || v[7] != std::floor(v[7])) {
+  std::size_t n, m;
+  if (!count(t[8], n) || n == 0) {
     why = "bad beam count";
     return false;
   }
-  const std::size_t n = static_cast<std::size_t>(v[7]);
   if (t.size() < 9 + n + 1) {
     why = "line ends before its " + std::to_string(n) + " ranges";
     return false;
   }
-  r.ranges.resize(n);
-  double x;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!number(t[9 + i], x)) {
-      why = "range " + std::to_string(i) + " is not a number";
-      return false;
-    }
-    r.ranges[i] = (x > 0 && x < max_range) ? x : kNaN;
+  if (!(max_range > 0)) {
+    why = "maximum range must be > 0";
+    return false;
   }
-  double m;
-  if (!number(t[9 + n], m) || m < 0 || m > 100000) {
+  if (!ranges(t, 9, n, max_range, r, why)) return false;
+  if (!count(t[9 + n], m)) {
     why = "bad remission count";
     return false;
   }
-  const std::size_t base = 9 + n + 1 + static_cast<std::size_t>(m);
-  if (t.size() < base + 14) {
+  next = 9 + n + 1 + m;
+  r.angle_min = start;
+  r.angle_increment = n > 1 ? (std::fabs(res) > 0 ? res : fov / (n - 1)) : res;
+  if (!(r.angle_increment > 0) || r.angle_increment > 2 * kPi) {
+    why = "angular resolution must be in (0, 2 pi]";
+    return false;
+  }
+  r.time_increment = 0.0;
+  r.pose.reset();
+  r.odometry.reset();
+  r.velocity.reset();
+  return true;
+}
+
+// RAWLASERn <header> timestamp host logger_ts.
+bool parseRawLaser(const std::vector<std::string_view>& t, LaserScanRecord& r, std::string& why) {
+  std::size_t next;
+  if (!parseLaserHeader(t, r, next, why)) return false;
+  double ts;
+  if (t.size() < next + 1 || !number(t[next], ts)) {
+    why = "bad or missing time stamp";
+    return false;
+  }
+  r.stamp = ts;
+  return true;
+}
+
+// ROBOTLASERn <header> laser_pose(3) robot_pose(3) tv rv forward_safety side_safety turn_axis
+// timestamp host logger_ts.
+bool parseRobotLaser(const std::vector<std::string_view>& t, LaserScanRecord& r, std::string& why) {
+  std::size_t base;
+  if (!parseLaserHeader(t, r, base, why)) return false;
+  if (t.size() < base + 12) {
     why = "line ends before its poses and time stamp";
     return false;
   }
-  double pose[3], ts;
-  for (int k = 0; k < 3; ++k)
-    if (!number(t[base + k], pose[k])) {
-      why = "bad laser pose";
-      return false;
-    }
+  std::array<double, 3> pose, robot;
+  double tv, rv, ts;
+  if (!triple(t, base, pose)) {
+    why = "bad laser pose";
+    return false;
+  }
+  if (!triple(t, base + 3, robot)) {
+    why = "bad robot pose";
+    return false;
+  }
+  if (!number(t[base + 6], tv) || !number(t[base + 7], rv)) {
+    why = "bad velocities";
+    return false;
+  }
   if (!number(t[base + 11], ts)) {
     why = "bad time stamp";
     return false;
   }
-  r.pose = std::array<double, 3>{pose[0], pose[1], pose[2]};
+  r.pose = pose;
+  r.odometry = robot;
+  r.velocity = std::array<double, 2>{tv, rv};
   r.stamp = ts;
-  r.angle_min = start;
-  r.angle_increment = n > 1 ? (std::fabs(res) > 0 ? res : fov / (n - 1)) : res;
-  if (!(r.angle_increment > 0)) {
-    why = "angular resolution must be > 0";
-    return false;
-  }
   return true;
+}
+
+enum class Kind { none, flaser, rawlaser, robotlaser };
+
+Kind kindOf(std::string_view w) {
+  if (w == "FLASER" || w == "RLASER") return Kind::flaser;
+  if (w.size() == 9 && w.substr(0, 8) == "RAWLASER" && w[8] >= '1' && w[8] <= '4') return Kind::rawlaser;
+  if (w.size() == 11 && w.substr(0, 10) == "ROBOTLASER" && (w[10] == '1' || w[10] == '2')) return Kind::robotlaser;
+  return Kind::none;
 }
 
 }  // namespace
 
+bool isCarmenLaserLine(std::string_view line) {
+  std::size_t i = 0;
+  while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  std::size_t e = i;
+  while (e < line.size() && line[e] != ' ' && line[e] != '\t' && line[e] != '\r') ++e;
+  return kindOf(line.substr(i, e - i)) != Kind::none;
+}
+
+CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, LaserScanRecord& rec,
+                           std::string& why) {
+  thread_local std::vector<std::string_view> tok;
+  if (line.empty() || line[0] == '#') return CarmenLine::other;
+  tokenize(line, tok);
+  if (tok.empty()) return CarmenLine::other;
+  const Kind kind = kindOf(tok[0]);
+  bool ok = false;
+  switch (kind) {
+    case Kind::none: return CarmenLine::other;
+    case Kind::flaser: ok = parseFlaser(tok, options, rec, why); break;
+    case Kind::rawlaser: ok = parseRawLaser(tok, rec, why); break;
+    case Kind::robotlaser: ok = parseRobotLaser(tok, rec, why); break;
+  }
+  if (!ok) {
+    why = std::string(tok[0]) + ": " + why;
+    return CarmenLine::bad;
+  }
+  rec.type = std::string(tok[0]);
+  return CarmenLine::laser;
+}
+
 Status readCarmenLog(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
-                     const std::function<void(int, const std::string&)>& on_error, const CarmenOptions& options) {
+                     const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
   std::ifstream f(path);
   if (!f) return Status::error(StatusCode::io_error, "cannot open file");
-  std::string line, buf, why;
-  std::vector<const char*> tok;
-  int lineno = 0, scans = 0;
+  std::string line, why;
+  int lineno = 0, scans = 0, bad = 0;
+  long offset = 0, next = 0;
   LaserScanRecord rec;
   while (std::getline(f, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    tokenize(line, tok, buf);
-    if (tok.empty()) continue;
-    const std::string type = tok[0];
-    bool ok = false;
-    if (type == "FLASER" || type == "RLASER") ok = parseFlaser(tok, options, rec, why);
-    else if (type == "ROBOTLASER1") ok = parseRobotLaser(tok, rec, why);
-    else continue;
-    if (!ok) {
-      on_error(lineno, type + ": " + why);
+    offset = next;
+    next += static_cast<long>(line.size()) + 1;
+    const CarmenLine kind = parseCarmenLine(line, options, rec, why);
+    if (kind == CarmenLine::other) continue;
+    if (kind == CarmenLine::bad) {
+      ++bad;
+      if (!on_error(lineno, why)) return Status::success();
       continue;
     }
     rec.line = lineno;
-    rec.type = type;
+    rec.offset = offset;
     on_scan(rec);
     ++scans;
   }
-  if (scans == 0) return Status::error(StatusCode::io_error, "no laser messages (FLASER, RLASER, ROBOTLASER1) in the log");
+  if (f.bad()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
+  if (scans == 0 && bad == 0)
+    return Status::error(StatusCode::io_error,
+                         "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
   return Status::success();
 }
 

@@ -61,12 +61,43 @@ Key choice(Ref ref, std::vector<std::pair<std::string, E>> names) {
           }};
 }
 
+// A list of numbers (YAML sequence), printed in flow style.
+template <typename Ref>
+Key numbers(Ref ref) {
+  return {[ref](const YAML::Node& n, LandmarkParams& p) {
+            if (!n.IsSequence()) throw std::invalid_argument("must be a list of numbers, e.g. [0.01, -0.002]");
+            ref(p) = n.as<std::vector<double>>();
+          },
+          [ref](const LandmarkParams& p) {
+            std::ostringstream os;
+            os << "[";
+            const auto& v = ref(const_cast<LandmarkParams&>(p));
+            for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+            os << "]";
+            return os.str();
+          }};
+}
+
 const std::map<std::string, std::map<std::string, Key>>& keys() {
   using P = LandmarkParams;
   static const std::map<std::string, std::map<std::string, Key>> k = {
       {"noise",
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
+      {"preprocess",
+       {{"median_window", plain<int>([](P& p) -> int& { return p.preprocess.median_window; })},
+        {"range_bias", numbers([](P& p) -> std::vector<double>& { return p.preprocess.range_bias; })},
+        {"deskew", plain<bool>([](P& p) -> bool& { return p.preprocess.deskew; })},
+        {"motion", choice<PreprocessParams::Motion>([](P& p) -> PreprocessParams::Motion& { return p.preprocess.motion; },
+                                                    {{"auto", PreprocessParams::Motion::automatic},
+                                                     {"velocity", PreprocessParams::Motion::velocity},
+                                                     {"odometry", PreprocessParams::Motion::odometry}})},
+        {"beam_time", plain<double>([](P& p) -> double& { return p.preprocess.beam_time; })},
+        {"rotation_period", plain<double>([](P& p) -> double& { return p.preprocess.rotation_period; })},
+        {"reference", choice<PreprocessParams::Reference>([](P& p) -> PreprocessParams::Reference& { return p.preprocess.reference; },
+                                                          {{"first", PreprocessParams::Reference::first},
+                                                           {"middle", PreprocessParams::Reference::middle},
+                                                           {"last", PreprocessParams::Reference::last}})}}},
       {"breakpoints",
        {{"lambda_deg", degrees([](P& p) -> double& { return p.segmenter.breakpoints.lambda; })},
         {"min_cluster_points", plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.min_cluster_points; })},

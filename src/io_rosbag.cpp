@@ -103,8 +103,11 @@ bool parseLaserScan(const char* d, std::size_t n, LaserScanRecord& rec, std::str
   }
   rec.angle_min = angle_min;
   rec.angle_increment = angle_inc;
+  rec.time_increment = std::isfinite(f[3]) && f[3] > 0 ? f[3] : 0.0;
   rec.stamp = sec + 1e-9 * nsec;
   rec.pose.reset();
+  rec.odometry.reset();
+  rec.velocity.reset();
   return true;
 }
 
@@ -112,7 +115,7 @@ bool parseLaserScan(const char* d, std::size_t n, LaserScanRecord& rec, std::str
 
 Status readRosbag(const std::string& path, const std::string& topic,
                   const std::function<void(const LaserScanRecord&)>& on_scan,
-                  const std::function<void(long, const std::string&)>& on_error) {
+                  const std::function<bool(long, const std::string&)>& on_error) {
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return Status::error(StatusCode::io_error, "cannot open file");
   const std::streamoff size = f.tellg();
@@ -127,25 +130,28 @@ Status readRosbag(const std::string& path, const std::string& topic,
   int scans = 0;
   LaserScanRecord rec;
   std::string why;
-  bool compressed = false;
+  bool compressed = false, stopped = false;
+  auto report = [&](std::size_t pos, const std::string& reason) {
+    if (!on_error(static_cast<long>(pos), reason)) stopped = true;
+  };
   // Records of one level: the file, or the inside of a chunk.
   std::function<bool(std::size_t, std::size_t)> walk = [&](std::size_t pos, std::size_t end) {
     Record r;
-    while (pos < end) {
+    while (pos < end && !stopped) {
       if (!readRecord(buf, pos, end, r, why)) {
-        on_error(static_cast<long>(pos), why);
+        report(pos, why);
         return false;
       }
       std::uint8_t op = 0;
       if (!get(r.fields["op"], op)) {
-        on_error(static_cast<long>(pos), "record without an op code");
+        report(pos, "record without an op code");
         return false;
       }
       if (op == 0x05) {  // chunk
         const std::string comp = r.fields["compression"];
         if (comp != "none") {
           compressed = true;
-          on_error(static_cast<long>(pos), "chunk compressed with '" + comp + "' (only uncompressed bags are read)");
+          report(pos, "chunk compressed with '" + comp + "' (only uncompressed bags are read)");
         } else {
           walk(r.data, r.data + r.size);
         }
@@ -153,7 +159,7 @@ Status readRosbag(const std::string& path, const std::string& topic,
         std::uint32_t id;
         Record c;
         if (!get(r.fields["conn"], id)) {
-          on_error(static_cast<long>(pos), "connection record without an id");
+          report(pos, "connection record without an id");
         } else {
           // Re-read the data as header fields (type, md5sum, ...).
           std::vector<char> tmp(4 + r.size + 4, 0);
@@ -173,10 +179,11 @@ Status readRosbag(const std::string& path, const std::string& topic,
             if (parseLaserScan(buf.data() + r.data, r.size, rec, why)) {
               rec.type = it->second.first;
               rec.line = 0;
+              rec.offset = static_cast<long>(pos);
               on_scan(rec);
               ++scans;
             } else {
-              on_error(static_cast<long>(pos), it->second.first + ": " + why);
+              report(pos, it->second.first + ": " + why);
             }
           }
         }
@@ -186,7 +193,7 @@ Status readRosbag(const std::string& path, const std::string& topic,
     return true;
   };
   walk(13, buf.size());
-  if (scans == 0) {
+  if (scans == 0 && !stopped) {
     if (compressed) return Status::error(StatusCode::io_error, "compressed bag: no uncompressed LaserScan message");
     return Status::error(StatusCode::io_error, topic.empty() ? "no sensor_msgs/LaserScan messages in the bag"
                                                             : "no sensor_msgs/LaserScan messages on topic " + topic);

@@ -14,10 +14,18 @@ add_executable(scanfeat_tests
   test_segmenters.cpp
   test_fitters.cpp
   test_sac_models.cpp
+  test_preprocess.cpp
+  test_readers.cpp
 )
-target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main)
+target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
+
+# Pictures need VTK and an X display (started by the renderer when there is none).
+add_executable(scanfeat_render_tests test_render.cpp)
+target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization ${VTK_LIBRARIES} GTest::gtest_main)
+vtk_module_autoinit(TARGETS scanfeat_render_tests MODULES ${VTK_LIBRARIES})
+gtest_discover_tests(scanfeat_render_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(write_test_bag write_test_bag.cpp)
 if(SCANFEAT_BUILD_APPS)

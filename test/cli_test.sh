@@ -36,7 +36,7 @@ for f in empty allnan fewpoints duplicate nonmonotonic garbage truncated; do
 done
 check "missing file" "! \"$bin\" extract \"$bad/nope.pcd\" 2>&1 | grep -q 'nope.pcd' && false || true"
 "$bin" extract "$bad/nope.pcd" 2> "$work/nope.err"; rc=$?
-check "missing file: exit 2 and named" "[ $rc -eq 2 ] && grep -q 'nope.pcd.*cannot open' '$work/nope.err'"
+check "missing file: exit 2 and named" "[ $rc -eq 2 ] && grep -q 'nope.pcd: no such file' '$work/nope.err'"
 printf 'lines:\n  min_points: 1\n' > "$work/bad.yaml"
 "$bin" extract "$src/data/real" --config "$work/bad.yaml" > /dev/null 2> "$work/cfg.err"; rc=$?
 check "bad config value names the key" "[ $rc -eq 2 ] && grep -q 'lines.min_points' '$work/cfg.err'"
@@ -74,7 +74,9 @@ check "bad segmenter parameter names the key" "[ $rc -eq 2 ] && grep -q 'lee.thr
 check "evaluate --segmenters has a row per method" "grep -q '^| abd | ' '$work/segeval.md' && grep -q '^| kf | ' '$work/segeval.md'"
 printf 'FLASER 3 1 1\nFLASER x\n' > "$work/broken.log"
 "$bin" segment "$work/broken.log" "$log" > "$work/broken.jsonl" 2> "$work/broken.err"; rc=$?
-check "malformed log lines: named with line numbers, other input processed" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
+check "malformed log line: named with its line number, the file stopped there, other input processed" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'stopped at the first bad scan' '$work/broken.err' && ! grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
+"$bin" segment --keep-going "$work/broken.log" "$log" > "$work/broken.jsonl" 2> "$work/broken.err"; rc=$?
+check "--keep-going: every malformed line reported" "[ $rc -eq 2 ] && grep -q 'broken.log:1' '$work/broken.err' && grep -q 'broken.log:2' '$work/broken.err' && [ \$(wc -l < '$work/broken.jsonl') -eq $nlog ]"
 
 # ROS bag input: a small bag written by the test helper, and the real one of the shared data.
 "$write_bag" "$work/test.bag"

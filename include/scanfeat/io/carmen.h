@@ -1,10 +1,11 @@
 #pragma once
 /// \file carmen.h
-/// CARMEN log reader (FLASER, RLASER, ROBOTLASER1).
+/// CARMEN log reader: FLASER, RLASER (old format), RAWLASER1-4, ROBOTLASER1-2 (new format).
 #include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <pcl/point_cloud.h>
@@ -15,26 +16,43 @@
 namespace scanfeat {
 namespace io {
 
+/// One polar laser scan as a log stores it.
 struct LaserScanRecord {
-  std::vector<double> ranges;  ///< NaN = no return
+  std::vector<double> ranges;  ///< NaN = no return (max-range and no-return codes included)
   double angle_min = 0.0, angle_increment = 0.0;
+  double time_increment = 0.0;                 ///< [s] between beams; 0 = unknown
   std::optional<double> stamp;                 ///< [s]
   std::optional<std::array<double, 3>> pose;   ///< laser pose (x, y, theta) if the log has one
-  int line = 0;                                ///< line number in the file
-  std::string type;                            ///< message type (FLASER, ROBOTLASER1, ...)
+  std::optional<std::array<double, 3>> odometry;  ///< raw odometry pose of the robot, if logged
+  std::optional<std::array<double, 2>> velocity;  ///< (tv [m/s], rv [rad/s]) of the robot, if logged
+  int line = 0;                                ///< line number in the file (0 for binary formats)
+  long offset = 0;                             ///< byte offset of the message in the file
+  std::string type;                            ///< message type (FLASER, ROBOTLASER1, ...) or bag topic
 };
 
 struct CarmenOptions {
   /// FLASER / RLASER readings at or beyond this are no-returns (the logs use 81.83 and 81.91);
-  /// ROBOTLASER1 messages carry their own maximum range.
+  /// RAWLASER and ROBOTLASER messages carry their own maximum range.
   double max_range = 50.0;
 };
 
-/// Read every laser message of a CARMEN log in order. Malformed laser lines are reported to
-/// `on_error` (line number and reason) and skipped; other message types are ignored.
-/// Returns an error only if the file cannot be read or holds no laser message.
+/// What a log line holds.
+enum class CarmenLine { laser, other, bad };
+
+/// True if the line starts with a laser message keyword (a cheap test, no parsing).
+bool isCarmenLaserLine(std::string_view line);
+
+/// Parse one log line. Laser lines fill `rec` (except `line`); malformed laser lines give
+/// `bad` with the reason in `why`; comments and other messages give `other`.
+CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, LaserScanRecord& rec,
+                           std::string& why);
+
+/// Read every laser message of a CARMEN log in order. A malformed laser line is reported to
+/// `on_error` (line number and reason); reading goes on if `on_error` returns true and stops
+/// otherwise. Other message types are ignored. Returns an error only if the file cannot be
+/// read or holds no laser message.
 Status readCarmenLog(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
-                     const std::function<void(int line, const std::string& reason)>& on_error,
+                     const std::function<bool(int line, const std::string& reason)>& on_error,
                      const CarmenOptions& options = {});
 
 /// A laser record as an organised PointLaser cloud (bearing kept for no-return beams).

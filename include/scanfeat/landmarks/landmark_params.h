@@ -4,6 +4,7 @@
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/math.h"
+#include "scanfeat/preprocessing/preprocess.h"
 #include "scanfeat/scan.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
 #include "scanfeat/segmentation/curvature_segmentation.h"
@@ -63,6 +64,9 @@ struct EdgeRules {
 
 struct LandmarkParams {
   NoiseModel noise;
+  /// Stages before segmentation (median filter, range bias, de-skew), applied by the
+  /// command-line tools and by whoever builds the Scan; off by default.
+  PreprocessParams preprocess;
   /// The first stage: which segmenter (default the adaptive breakpoint detector) and every
   /// segmenter's parameters; segmenter.breakpoints holds the ABD's and the shared ones.
   SegmenterParams segmenter;

@@ -1,0 +1,223 @@
+#include "batch.h"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace scanfeat {
+namespace app {
+
+namespace {
+
+// A fixed pool that runs one chunk at a time; items are taken with an atomic counter so that
+// slow scans do not hold a thread's share back.
+class Pool {
+ public:
+  Pool(int threads, const std::function<void(int, BatchItem&)>& fn) : fn_(fn) {
+    for (int t = 0; t < threads; ++t) threads_.emplace_back([this, t] { loop(t); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  void start(std::vector<BatchItem>* items, std::size_t n) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      items_ = items;
+      n_ = n;
+      next_ = 0;
+      finished_ = 0;
+      ++generation_;
+    }
+    cv_.notify_all();
+  }
+  /// Process items of the current chunk on the calling thread (as worker `t`) until none is
+  /// left, then wait for the pool: the reader thread works too instead of idling.
+  void helpAndWait(int t) {
+    std::vector<BatchItem>* items;
+    std::size_t n;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      items = items_;
+      n = n_;
+    }
+    if (items)
+      for (std::size_t i; (i = next_.fetch_add(1)) < n;) fn_(t, (*items)[i]);
+    wait();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> l(m_);
+    // Every worker must have left the chunk, not just finished its items: a late worker
+    // would otherwise take items of the next chunk with this chunk's size.
+    done_cv_.wait(l, [this] { return finished_ == threads_.size(); });
+    items_ = nullptr;
+  }
+
+ private:
+  void loop(int t) {
+    unsigned seen = 0;
+    for (;;) {
+      std::vector<BatchItem>* items;
+      std::size_t n;
+      {
+        std::unique_lock<std::mutex> l(m_);
+        cv_.wait(l, [&] { return quit_ || generation_ != seen; });
+        if (quit_) return;
+        seen = generation_;
+        items = items_;
+        n = n_;
+      }
+      for (std::size_t i; (i = next_.fetch_add(1)) < n;) fn_(t, (*items)[i]);
+      std::lock_guard<std::mutex> l(m_);
+      if (++finished_ == threads_.size()) done_cv_.notify_all();
+    }
+  }
+  std::function<void(int, BatchItem&)> fn_;
+  std::vector<std::thread> threads_;
+  std::mutex m_;
+  std::condition_variable cv_, done_cv_;
+  std::vector<BatchItem>* items_ = nullptr;
+  std::size_t n_ = 0, finished_ = 0;
+  std::atomic<std::size_t> next_{0};
+  unsigned generation_ = 0;
+  bool quit_ = false;
+};
+
+}  // namespace
+
+int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read, const BatchOptions& o,
+             const std::function<void(int, BatchItem&)>& work, const std::function<void(BatchItem&)>& emit,
+             Progress* progress) {
+  const PreprocessParams* pre = o.preprocess;
+  const bool deskew = pre && pre->deskew;
+  // Deferred parsing moves the text parsing onto the pool; odometry-based de-skew needs the
+  // previous scan's pose, so it keeps parsing in order here.
+  io::ReadOptions ro = read;
+  ro.defer_parsing = !(deskew && pre->motion != PreprocessParams::Motion::velocity);
+  const int threads = std::max(1, o.threads);
+  const std::size_t chunk = std::max<std::size_t>(1, o.chunk);
+
+  // Parse (if deferred) and work; a parse failure is kept in the item for the in-order report.
+  auto run = [&](int t, BatchItem& it) {
+    if (!it.in.raw.empty()) {
+      const int line = it.in.line;
+      it.status = io::completeScan(it.in, ro);
+      if (!it.status.ok()) {
+        it.in.line = line;
+        it.read_error = true;
+        return;
+      }
+      if (deskew) it.twist = velocityTwist(it.in.record);
+    }
+    work(t, it);
+  };
+  // threads - 1 pool threads; the calling thread, between reading chunks, is the last worker.
+  std::unique_ptr<Pool> pool;
+  if (threads > 1) pool = std::make_unique<Pool>(threads - 1, run);
+
+  int problems = 0;
+  long scans = 0;
+  std::vector<bool> stopped(files.size(), false);
+  std::vector<BatchItem> filling(chunk), busy(chunk);
+  std::size_t n_fill = 0, n_busy = 0;
+  bool busy_running = false;
+  MotionTracker motion;
+
+  auto flush = [&](std::vector<BatchItem>& items, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      BatchItem& it = items[i];
+      if (stopped[it.file]) continue;
+      if (it.read_error) {
+        reportError(it.in.position(), it.status.message);
+        ++problems;
+        if (!o.keep_going) {
+          reportError(it.in.path, "stopped at the first bad scan (--keep-going reads on)");
+          stopped[it.file] = true;
+        }
+        continue;
+      }
+      emit(it);
+      ++scans;
+    }
+  };
+  // Hand the filled chunk to the pool (or run it here). The finished chunk is written after
+  // the next one has started, so that the pool never waits for the output.
+  std::vector<BatchItem> finished(pool ? chunk : 0);
+  auto dispatch = [&]() {
+    if (!pool) {
+      for (std::size_t i = 0; i < n_fill; ++i) run(0, filling[i]);
+      flush(filling, n_fill);
+      n_fill = 0;
+      return;
+    }
+    std::size_t n_finished = 0;
+    if (busy_running) {
+      pool->helpAndWait(threads - 1);
+      std::swap(busy, finished);
+      n_finished = n_busy;
+    }
+    std::swap(filling, busy);
+    n_busy = n_fill;
+    n_fill = 0;
+    pool->start(&busy, n_busy);
+    busy_running = true;
+    flush(finished, n_finished);
+  };
+
+  for (std::size_t fi = 0; fi < files.size(); ++fi) {
+    const std::string& f = files[fi];
+    if (progress) progress->fileStarted(fi);
+    bool read_stopped = false;
+    Status s = io::readScans(
+        f, ro,
+        [&](io::ScanInput& in) {
+          BatchItem& it = filling[n_fill];
+          // Swap rather than copy the big buffers; the reader refills its own.
+          std::swap(it.in, in);
+          in.path = it.in.path;
+          in.source = it.in.source;
+          in.index = it.in.index;
+          it.file = fi;
+          it.status = Status::success();
+          it.read_error = false;
+          it.text.clear();
+          it.twist.reset();
+          if (deskew && it.in.raw.empty()) it.twist = motion.update(it.in, *pre);
+          if (++n_fill == chunk) dispatch();
+          if (progress) progress->update(scans, it.in.record.offset);
+        },
+        [&](const std::string& pos, const std::string& why) {
+          reportError(pos, why);
+          ++problems;
+          if (!o.keep_going) {
+            reportError(f, "stopped at the first bad scan (--keep-going reads on)");
+            read_stopped = true;
+          }
+          return o.keep_going;
+        });
+    if (!s.ok() && !read_stopped) {
+      reportError(f, s.message);
+      ++problems;
+    }
+  }
+  dispatch();
+  if (pool && busy_running) {
+    pool->helpAndWait(threads - 1);
+    flush(busy, n_busy);
+  }
+  if (progress) {
+    progress->update(scans, 0);
+    progress->finish();
+  }
+  return problems;
+}
+
+}  // namespace app
+}  // namespace scanfeat

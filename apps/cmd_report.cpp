@@ -1,0 +1,304 @@
+// scanfeat report: a static HTML report (parameters, counts, timing, charts, pictures).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+
+#include "batch.h"
+#include "common.h"
+#include "scanfeat/io/config.h"
+#include "scanfeat/visualization/charts.h"
+#include "scanfeat/visualization/landmark_renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace scanfeat {
+namespace app {
+
+namespace {
+
+struct ReportOptions {
+  std::vector<std::string> inputs;
+  std::string dir;
+  int images = 24;
+  int threads = 1;
+  double covariance_scale = 1.0;
+  ParamOptions params;
+  InputOptions input;
+};
+
+struct ScanSummary {
+  std::string source;
+  int index = 0;
+  std::string position;
+  bool ok = true;
+  std::string error;
+  std::size_t lines = 0, circles = 0, ellipses = 0, real = 0, virt = 0, edges = 0;
+  double time_us = 0.0;
+  std::string image;  // relative path, or empty
+};
+
+std::string html(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(pos);
+  return k + 1 < v.size() ? v[k] + (pos - k) * (v[k + 1] - v[k]) : v.back();
+}
+
+std::string imageName(const std::string& source, int index) {
+  std::string s = source + "-" + std::to_string(index);
+  for (char& c : s)
+    if (c == '/' || c == ':' || c == ' ' || c == '\\' || c == '#' || c == '?' || c == '%') c = '_';
+  return "scans/" + s + ".png";
+}
+
+int runReport(const ReportOptions& o) {
+  LandmarkParams params;
+  io::ReadOptions read;
+  Status s = o.params.build(params);
+  if (s.ok()) s = o.input.build(read);
+  if (s.ok() && (o.threads < 1 || o.threads > 256)) s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
+  if (s.ok() && o.images < 0) s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
+  if (!s.ok()) {
+    std::cerr << "scanfeat: " << s.message << "\n";
+    return 2;
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(o.dir) / "scans", ec);
+  if (!ec) fs::create_directories(fs::path(o.dir) / "charts", ec);
+  if (ec) {
+    reportError(o.dir, "cannot create directory: " + ec.message());
+    return 2;
+  }
+  std::vector<std::string> files;
+  expandInputs(o.inputs, files);
+
+  // Pass 1: every scan's landmark counts and time.
+  std::vector<ScanSummary> scans;
+  std::vector<ScanExtractor> ex(static_cast<std::size_t>(o.threads));
+  for (auto& e : ex) e.setParams(params);
+  BatchOptions bo;
+  bo.threads = o.threads;
+  bo.keep_going = o.input.keep_going;
+  bo.preprocess = &params.preprocess;
+  Progress progress(files);
+  int failures = runBatch(
+      files, read, bo,
+      [&](int t, BatchItem& it) {
+        it.status = ex[static_cast<std::size_t>(t)].process(it.in, it.twist, it.landmarks, it.time_us);
+      },
+      [&](BatchItem& it) {
+        ScanSummary sm;
+        sm.source = it.in.source;
+        sm.index = it.in.index;
+        sm.position = it.in.position();
+        sm.ok = it.status.ok();
+        sm.error = it.status.message;
+        const Landmarks& lm = it.landmarks;
+        sm.lines = lm.lines.size();
+        sm.circles = lm.circles.size();
+        sm.ellipses = lm.ellipses.size();
+        for (const auto& c : lm.corners) (c.type == CornerType::real ? sm.real : sm.virt)++;
+        sm.edges = lm.edges.size();
+        sm.time_us = it.time_us;
+        if (!sm.ok) {
+          reportError(sm.position, sm.error);
+          ++failures;
+        }
+        scans.push_back(sm);
+      },
+      &progress);
+  if (scans.empty()) {
+    reportError(o.dir, "no scan could be read; no report written");
+    return 2;
+  }
+
+  // Pass 2: pictures of evenly spaced scans.
+  std::set<std::size_t> chosen;
+  const std::size_t n = scans.size(), k = std::min<std::size_t>(static_cast<std::size_t>(o.images), n);
+  for (std::size_t i = 0; i < k; ++i) chosen.insert(k == 1 ? 0 : i * (n - 1) / (k - 1));
+  RenderOptions ro;
+  ro.covariance_scale = o.covariance_scale;
+  LandmarkRenderer renderer(ro);
+  ScanExtractor one;
+  one.setParams(params);
+  MotionTracker motion;
+  std::size_t at = 0;
+  bool render_failed = false;
+  io::ReadOptions again = read;
+  forEachScan(files, again, true, [&](io::ScanInput& in) {
+    const auto twist = motion.update(in, params.preprocess);
+    // Scans are matched by source and index, as pass 1 may have skipped bad ones.
+    while (at < n && scans[at].source == in.source && scans[at].index < in.index) ++at;
+    if (at >= n || scans[at].source != in.source || scans[at].index != in.index) return;
+    const std::size_t idx = at++;
+    if (render_failed || !chosen.count(idx) || !scans[idx].ok) return;
+    Landmarks lm;
+    double t_us;
+    if (!one.process(in, twist, lm, t_us).ok()) return;
+    ScanView view;
+    makeScanView(one.scan(), one.pipeline().segmentation(), lm, view);
+    view.title = in.source + "  scan " + std::to_string(in.index);
+    const std::string rel = imageName(in.source, in.index);
+    Status r = renderer.render(view, (fs::path(o.dir) / rel).string());
+    if (!r.ok()) {
+      reportError((fs::path(o.dir) / rel).string(), r.message);
+      render_failed = true;
+      ++failures;
+      return;
+    }
+    scans[idx].image = rel;
+  });
+
+  // Charts.
+  std::vector<double> times, x;
+  ChartSeries sl{"lines", {}, {}}, sc{"circles", {}, {}}, sr{"real corners", {}, {}}, sv{"virtual corners", {}, {}},
+      se{"edges", {}, {}};
+  double tot[6] = {0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    const ScanSummary& m = scans[i];
+    if (!m.ok) continue;
+    times.push_back(m.time_us);
+    const double xi = static_cast<double>(i);
+    sl.x.push_back(xi), sl.y.push_back(m.lines);
+    sc.x.push_back(xi), sc.y.push_back(m.circles + m.ellipses);
+    sr.x.push_back(xi), sr.y.push_back(m.real);
+    sv.x.push_back(xi), sv.y.push_back(m.virt);
+    se.x.push_back(xi), se.y.push_back(m.edges);
+    tot[0] += m.lines, tot[1] += m.circles, tot[2] += m.ellipses, tot[3] += m.real, tot[4] += m.virt, tot[5] += m.edges;
+  }
+  const std::size_t good = times.size();
+  std::vector<std::string> chart_errors;
+  auto chart = [&](Status st, const std::string& name) {
+    if (!st.ok()) {
+      reportError((fs::path(o.dir) / name).string(), st.message);
+      chart_errors.push_back(name);
+      ++failures;
+    }
+  };
+  ChartOptions co;
+  co.title = "Landmarks per scan";
+  co.x_label = "scan (in input order)";
+  co.y_label = "count";
+  co.width = 1000;
+  chart(lineChart({sl, sc, sr, sv, se}, co, (fs::path(o.dir) / "charts/counts.png").string()), "charts/counts.png");
+  co = ChartOptions();
+  co.title = "Extraction time per scan";
+  co.x_label = "time [us]";
+  co.y_label = "scans";
+  chart(histogramChart(times, 40, co, (fs::path(o.dir) / "charts/time.png").string()), "charts/time.png");
+  co.title = "Landmarks in all scans";
+  co.x_label = "";
+  co.y_label = "count";
+  chart(barChart({"lines", "circles", "ellipses", "real corners", "virtual corners", "edges"},
+                 {tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]}, co, (fs::path(o.dir) / "charts/totals.png").string()),
+        "charts/totals.png");
+
+  // The page.
+  std::ofstream f(fs::path(o.dir) / "index.html");
+  if (!f) {
+    reportError((fs::path(o.dir) / "index.html").string(), "cannot open for writing");
+    return 2;
+  }
+  char buf[512];
+  f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>scanfeat report</title>\n"
+       "<style>body{font-family:sans-serif;margin:2em;color:#222;max-width:1300px}"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
+       "th{background:#f0f0f0}td.l,th.l{text-align:left}img{border:1px solid #ddd}"
+       ".gallery a{display:inline-block;margin:4px}pre{background:#f7f7f7;padding:1em;columns:3}"
+       "tr.bad td{background:#fdd}</style></head><body>\n";
+  f << "<h1>scanfeat report</h1>\n<p>Inputs:";
+  for (const auto& in : files) f << " <code>" << html(in) << "</code>";
+  std::snprintf(buf, sizeof buf, "</p>\n<p>%zu scans read, %zu processed, %zu failed.</p>\n", n, good, n - good);
+  f << buf;
+  f << "<h2>Landmarks</h2>\n<table><tr><th class=l>type</th><th>total</th><th>per scan</th></tr>\n";
+  const char* names[6] = {"lines", "circles", "ellipses", "real corners", "virtual corners", "edges"};
+  for (int t = 0; t < 6; ++t) {
+    std::snprintf(buf, sizeof buf, "<tr><td class=l>%s</td><td>%.0f</td><td>%.2f</td></tr>\n", names[t], tot[t],
+                  good ? tot[t] / good : 0.0);
+    f << buf;
+  }
+  f << "</table>\n<h2>Time per scan</h2>\n";
+  double mean = 0;
+  for (double t : times) mean += t;
+  mean = good ? mean / good : 0.0;
+  std::snprintf(buf, sizeof buf,
+                "<table><tr><th>median [us]</th><th>p99 [us]</th><th>mean [us]</th><th>max [us]</th></tr>"
+                "<tr><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr></table>\n"
+                "<p>Building the scan (with any pre-processing) and the pipeline; reading excluded.</p>\n",
+                quantile(times, 0.5), quantile(times, 0.99), mean, quantile(times, 1.0));
+  f << buf;
+  f << "<h2>Charts</h2>\n";
+  for (const char* c : {"charts/counts.png", "charts/time.png", "charts/totals.png"})
+    if (std::find(chart_errors.begin(), chart_errors.end(), c) == chart_errors.end())
+      f << "<p><img src=\"" << c << "\" alt=\"" << c << "\"></p>\n";
+  f << "<h2>Pictures</h2>\n<div class=gallery>\n";
+  for (const auto& m : scans)
+    if (!m.image.empty())
+      f << "<a href=\"" << html(m.image) << "\"><img src=\"" << html(m.image) << "\" width=\"400\" alt=\""
+        << html(m.source) << " scan " << m.index << "\"></a>\n";
+  f << "</div>\n<h2>Parameters</h2>\n<pre>" << html(io::paramsToYaml(params)) << "</pre>\n";
+  f << "<h2>All scans</h2>\n<table><tr><th class=l>source</th><th>scan</th><th>lines</th><th>circles</th>"
+       "<th>ellipses</th><th>real corners</th><th>virtual corners</th><th>edges</th><th>time [us]</th>"
+       "<th class=l>picture</th></tr>\n";
+  for (const auto& m : scans) {
+    if (!m.ok) {
+      f << "<tr class=bad><td class=l>" << html(m.source) << "</td><td>" << m.index << "</td><td class=l colspan=8>"
+        << html(m.error) << "</td></tr>\n";
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, "<td>%d</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%.1f</td>",
+                  m.index, m.lines, m.circles, m.ellipses, m.real, m.virt, m.edges, m.time_us);
+    f << "<tr><td class=l>" << html(m.source) << "</td>" << buf << "<td class=l>";
+    if (!m.image.empty()) f << "<a href=\"" << html(m.image) << "\">picture</a>";
+    f << "</td></tr>\n";
+  }
+  f << "</table>\n</body></html>\n";
+  f.close();
+  if (!f) {
+    reportError((fs::path(o.dir) / "index.html").string(), "write failed");
+    return 2;
+  }
+  std::cerr << "scanfeat: report of " << n << " scans in " << (fs::path(o.dir) / "index.html").string() << "\n";
+  return failures ? 2 : 0;
+}
+
+}  // namespace
+
+void setupReport(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand("report", "write a static HTML report (DIR/index.html with its pictures and charts)");
+  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, range files, or directories")->required();
+  cmd->add_option("-o,--output", o->dir, "report directory")->required();
+  cmd->add_option("--images", o->images, "pictures of this many evenly spaced scans")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "scans processed in parallel")->capture_default_str();
+  cmd->add_option("--covariance-scale", o->covariance_scale, "draw covariance ellipses this many times larger")
+      ->capture_default_str();
+  o->params.add(*cmd);
+  o->input.add(*cmd);
+  cmd->callback([o]() {
+    const int rc = runReport(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace app
+}  // namespace scanfeat

@@ -1,0 +1,64 @@
+#pragma once
+/// \file scan_reader.h
+/// One entry point for every scan file format: PCD, CARMEN logs, ROS 1 bags and plain range
+/// files, recognised from the extension and the content.
+#include <functional>
+#include <string>
+
+#include <pcl/point_cloud.h>
+
+#include "scanfeat/io/carmen.h"
+#include "scanfeat/point_types.h"
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+namespace io {
+
+enum class InputFormat { automatic, pcd, carmen, rosbag, ranges };
+
+/// "auto", "pcd", "carmen", "bag", "csv" (also "ranges", "txt").
+bool formatFromName(const std::string& name, InputFormat& format);
+const char* formatName(InputFormat format);
+
+/// The format of a file: by extension (.pcd; .log, .clf; .bag; .csv, .txt), else by its first
+/// bytes (a PCD header, '#ROSBAG V2.0', a CARMEN message keyword, a line of numbers).
+Status detectFormat(const std::string& path, InputFormat& format);
+
+/// One scan of an input file.
+struct ScanInput {
+  std::string path;    ///< as given
+  std::string source;  ///< file name without directory; "file:topic" for bags
+  int index = 0;       ///< scan index within the source, from 0
+  int line = 0;        ///< text formats: line of the scan (0 otherwise)
+  /// The scan in polar form (every format but PCD), with stamp, poses and velocities.
+  LaserScanRecord record;
+  /// PCD input: the cloud as read (null for the polar formats).
+  pcl::PointCloud<PointLaser>::Ptr cloud;
+  /// With ReadOptions::defer_parsing: the unparsed CARMEN line (empty once parsed).
+  std::string raw;
+  bool polar() const { return !cloud; }
+  /// "file:line", "file (byte N)" or "file", for messages.
+  std::string position() const;
+};
+
+struct ReadOptions {
+  InputFormat format = InputFormat::automatic;
+  std::string topic;      ///< bags: one sensor_msgs/LaserScan topic (empty: every one)
+  CarmenOptions carmen;
+  /// CARMEN logs: hand laser lines over unparsed (ScanInput::raw), so that parsing can run on
+  /// worker threads (completeScan). Other formats are parsed as they are read.
+  bool defer_parsing = false;
+};
+
+/// Every scan of one file, in order. Problems go to `on_error` as (position, reason):
+/// reading goes on if it returns true and stops otherwise. Returns an error when the file
+/// cannot be read at all (missing, unknown format, no scan).
+Status readScans(const std::string& path, const ReadOptions& options,
+                 const std::function<void(ScanInput&)>& on_scan,
+                 const std::function<bool(const std::string& position, const std::string& reason)>& on_error);
+
+/// Parse a deferred scan (no-op if `raw` is empty).
+Status completeScan(ScanInput& scan, const ReadOptions& options);
+
+}  // namespace io
+}  // namespace scanfeat

@@ -1,0 +1,32 @@
+#pragma once
+/// \file charts.h
+/// Simple charts for reports, drawn off-screen with VTK's chart classes to PNG.
+#include <string>
+#include <vector>
+
+#include "scanfeat/status.h"
+
+namespace scanfeat {
+
+struct ChartSeries {
+  std::string name;
+  std::vector<double> x, y;
+};
+
+struct ChartOptions {
+  std::string title, x_label, y_label;
+  int width = 800, height = 400;
+};
+
+/// Lines through (x, y) of each series, with a legend when there are several.
+Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& options, const std::string& png_path);
+
+/// A histogram of `values` in `bins` equal bins between their minimum and maximum.
+Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& options,
+                      const std::string& png_path);
+
+/// One bar per label.
+Status barChart(const std::vector<std::string>& labels, const std::vector<double>& values,
+                const ChartOptions& options, const std::string& png_path);
+
+}  // namespace scanfeat

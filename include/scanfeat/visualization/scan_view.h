@@ -1,0 +1,28 @@
+#pragma once
+/// \file scan_view.h
+/// What a picture of one scan shows: its readings coloured by segment and its landmarks.
+/// Plain data, so that it can be filled on any thread and drawn later.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/scan.h"
+#include "scanfeat/segmentation/adaptive_breakpoint.h"
+
+namespace scanfeat {
+
+struct ScanView {
+  std::vector<Eigen::Vector2d> points;  ///< valid readings in beam order, sensor frame [m]
+  std::vector<int> segment;             ///< per point: its segment (cluster) index, or -1
+  Landmarks landmarks;
+  std::string title;                    ///< e.g. "intel.log scan 12"
+};
+
+/// Fill `view` from a scan, its segmentation (clusters in compact reading indices) and the
+/// landmarks extracted from it.
+void makeScanView(const Scan& scan, const BreakpointSegmentation& segmentation, const Landmarks& landmarks,
+                  ScanView& view);
+
+}  // namespace scanfeat

@@ -1,0 +1,211 @@
+#include "scanfeat/io/scan_reader.h"
+
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "scanfeat/io/csv.h"
+#include "scanfeat/io/pcd.h"
+#include "scanfeat/io/rosbag.h"
+
+namespace fs = std::filesystem;
+
+namespace scanfeat {
+namespace io {
+
+bool formatFromName(const std::string& name, InputFormat& f) {
+  if (name == "auto") f = InputFormat::automatic;
+  else if (name == "pcd") f = InputFormat::pcd;
+  else if (name == "carmen" || name == "log" || name == "clf") f = InputFormat::carmen;
+  else if (name == "bag" || name == "rosbag") f = InputFormat::rosbag;
+  else if (name == "csv" || name == "ranges" || name == "txt") f = InputFormat::ranges;
+  else return false;
+  return true;
+}
+
+const char* formatName(InputFormat f) {
+  switch (f) {
+    case InputFormat::automatic: return "auto";
+    case InputFormat::pcd: return "pcd";
+    case InputFormat::carmen: return "carmen";
+    case InputFormat::rosbag: return "bag";
+    case InputFormat::ranges: return "csv";
+  }
+  return "?";
+}
+
+Status detectFormat(const std::string& path, InputFormat& format) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status::error(StatusCode::io_error, "no such file");
+  if (fs::is_directory(path, ec)) return Status::error(StatusCode::io_error, "is a directory");
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pcd") format = InputFormat::pcd;
+  else if (ext == ".log" || ext == ".clf") format = InputFormat::carmen;
+  else if (ext == ".bag") format = InputFormat::rosbag;
+  else if (ext == ".csv" || ext == ".txt") format = InputFormat::ranges;
+  else format = InputFormat::automatic;
+  if (format != InputFormat::automatic) return Status::success();
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+  char head[512] = {0};
+  f.read(head, sizeof(head) - 1);
+  const std::string h(head, static_cast<std::size_t>(f.gcount()));
+  if (h.compare(0, 13, "#ROSBAG V2.0\n") == 0) format = InputFormat::rosbag;
+  else if (h.find("\nVERSION") != std::string::npos || h.compare(0, 7, "VERSION") == 0 ||
+           h.compare(0, 5, "# .PC") == 0)
+    format = InputFormat::pcd;
+  else {
+    // The first line that is not a comment decides: a CARMEN keyword or numbers.
+    std::size_t p = 0;
+    while (p < h.size()) {
+      std::size_t e = h.find('\n', p);
+      if (e == std::string::npos) e = h.size();
+      const std::string line = h.substr(p, e - p);
+      p = e + 1;
+      std::size_t b = line.find_first_not_of(" \t\r");
+      if (b == std::string::npos || line[b] == '#') continue;
+      if (std::isupper(static_cast<unsigned char>(line[b]))) format = InputFormat::carmen;
+      else if (std::isdigit(static_cast<unsigned char>(line[b])) || line[b] == '.' || line[b] == '-' || line[b] == '+' ||
+               line[b] == 'n' || line[b] == 'i')
+        format = InputFormat::ranges;
+      break;
+    }
+    if (format == InputFormat::automatic && h.find_first_not_of(" \t\r\n") == std::string::npos)
+      return Status::error(StatusCode::io_error, "empty file");
+  }
+  if (format == InputFormat::automatic)
+    return Status::error(StatusCode::io_error,
+                         "unrecognised format (expected PCD, a CARMEN log, a ROS bag or a range file; see --format)");
+  return Status::success();
+}
+
+std::string ScanInput::position() const {
+  if (line > 0) return path + ":" + std::to_string(line);
+  return path;
+}
+
+Status completeScan(ScanInput& in, const ReadOptions& o) {
+  if (in.raw.empty()) return Status::success();
+  std::string why;
+  const CarmenLine k = parseCarmenLine(in.raw, o.carmen, in.record, why);
+  in.raw.clear();
+  if (k != CarmenLine::laser) return Status::error(StatusCode::io_error, k == CarmenLine::bad ? why : "not a laser message");
+  in.record.line = in.line;
+  return Status::success();
+}
+
+namespace {
+
+// CARMEN logs read in large blocks and split at newlines; with deferral only the keyword is
+// looked at here, so the reading thread stays far ahead of the parsing ones.
+Status readCarmenDeferred(const std::string& path, ScanInput& in, const std::function<void(ScanInput&)>& on_scan) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+  std::vector<char> buf(1 << 20);
+  std::string carry;  // a line split across blocks
+  int lineno = 0, scans = 0;
+  long offset = 0;    // of the line start
+  auto line = [&](const char* b, std::size_t n) {
+    ++lineno;
+    const long here = offset;
+    offset += static_cast<long>(n) + 1;
+    if (!isCarmenLaserLine(std::string_view(b, n))) return;
+    in.raw.assign(b, n);
+    in.line = lineno;
+    in.record.offset = here;
+    on_scan(in);
+    ++in.index;
+    ++scans;
+  };
+  std::size_t got;
+  while ((got = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
+    const char* p = buf.data();
+    const char* end = p + got;
+    while (p < end) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      if (!nl) {
+        carry.append(p, end);
+        break;
+      }
+      if (!carry.empty()) {
+        carry.append(p, nl);
+        line(carry.data(), carry.size());
+        carry.clear();
+      } else {
+        line(p, static_cast<std::size_t>(nl - p));
+      }
+      p = nl + 1;
+    }
+  }
+  const bool error = std::ferror(f) != 0;
+  std::fclose(f);
+  if (!carry.empty()) line(carry.data(), carry.size());
+  in.raw.clear();
+  if (error) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
+  if (scans == 0)
+    return Status::error(StatusCode::io_error,
+                         "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
+  return Status::success();
+}
+
+}  // namespace
+
+Status readScans(const std::string& path, const ReadOptions& o, const std::function<void(ScanInput&)>& on_scan,
+                 const std::function<bool(const std::string&, const std::string&)>& on_error) {
+  InputFormat format = o.format;
+  if (format == InputFormat::automatic) {
+    Status s = detectFormat(path, format);
+    if (!s.ok()) return s;
+  } else {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return Status::error(StatusCode::io_error, "no such file");
+  }
+  ScanInput in;
+  in.path = path;
+  in.source = fs::path(path).filename().string();
+  auto line_error = [&](int line, const std::string& why) { return on_error(path + ":" + std::to_string(line), why); };
+  auto polar = [&](const LaserScanRecord& rec) {
+    in.record = rec;
+    in.line = rec.line;
+    on_scan(in);
+    ++in.index;
+  };
+  switch (format) {
+    case InputFormat::pcd: {
+      in.cloud.reset(new pcl::PointCloud<PointLaser>);
+      Status s = readScanPcd(path, *in.cloud);
+      if (!s.ok()) return s;
+      on_scan(in);
+      return Status::success();
+    }
+    case InputFormat::carmen:
+      if (o.defer_parsing) return readCarmenDeferred(path, in, on_scan);
+      return readCarmenLog(path, polar, line_error, o.carmen);
+    case InputFormat::ranges: return readRangeFile(path, polar, line_error);
+    case InputFormat::rosbag: {
+      std::map<std::string, int> per_topic;
+      const std::string file = in.source;
+      return readRosbag(
+          path, o.topic,
+          [&](const LaserScanRecord& rec) {
+            in.record = rec;
+            in.source = file + ":" + rec.type;
+            in.index = per_topic[rec.type]++;
+            in.line = 0;
+            on_scan(in);
+          },
+          [&](long offset, const std::string& why) {
+            return on_error(path + " (byte " + std::to_string(offset) + ")", why);
+          });
+    }
+    case InputFormat::automatic: break;
+  }
+  return Status::error(StatusCode::io_error, "unrecognised format");
+}
+
+}  // namespace io
+}  // namespace scanfeat
