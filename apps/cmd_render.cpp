@@ -44,7 +44,8 @@ int runRender(const RenderCmdOptions& o) {
   MotionTracker motion;
   long seen = 0;
   bool done = false;
-  int failures = forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
+  int failures = 0;
+  failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
     const auto twist = motion.update(in, params.preprocess);
     if (done || seen++ != o.scan) return;
     done = true;

@@ -100,7 +100,8 @@ int runReport(const ReportOptions& o) {
   bo.keep_going = o.input.keep_going;
   bo.preprocess = &params.preprocess;
   Progress progress(files);
-  int failures = runBatch(
+  int failures = 0;
+  failures += runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {
         it.status = ex[static_cast<std::size_t>(t)].process(it.in, it.twist, it.landmarks, it.time_us);
@@ -195,7 +196,19 @@ int runReport(const ReportOptions& o) {
     }
   };
   ChartOptions co;
-  co.title = "Landmarks per scan";
+  // A running mean keeps the chart readable over thousands of scans.
+  const int w = n > 200 ? 10 : 1;
+  for (ChartSeries* c : {&sl, &sc, &sr, &sv, &se}) {
+    std::vector<double> m(c->y.size());
+    double acc = 0;
+    for (std::size_t i = 0; i < c->y.size(); ++i) {
+      acc += c->y[i];
+      if (i >= static_cast<std::size_t>(w)) acc -= c->y[i - w];
+      m[i] = acc / std::min<std::size_t>(i + 1, w);
+    }
+    c->y = m;
+  }
+  co.title = w > 1 ? "Landmarks per scan (running mean over 10 scans)" : "Landmarks per scan";
   co.x_label = "scan (in input order)";
   co.y_label = "count";
   co.width = 1000;

@@ -5,7 +5,8 @@ pkgs=(build-essential cmake pkg-config
       libpcl-dev libeigen3-dev libflann-dev libvtk9-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
-      xvfb xauth)
+      xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core
+      chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
@@ -44,6 +46,79 @@ int typeSize(std::uint8_t t) {
   }
 }
 
+// PCL's reader trusts the header (a missing FIELDS line or a huge POINTS count makes it crash
+// or allocate without bound), so the header is checked here first.
+Status checkHeader(std::istream& f) {
+  auto bad = [](int line, const std::string& why) {
+    return Status::error(StatusCode::io_error, "PCD header line " + std::to_string(line) + ": " + why);
+  };
+  std::string line;
+  int lineno = 0;
+  std::size_t nfields = 0, nsize = 0, ntype = 0, ncount = 0;
+  bool has_width = false, has_height = false, has_points = false;
+  std::uint64_t width = 0, height = 0, points = 0;
+  std::vector<std::string> types, sizes;
+  auto integer = [](const std::string& v, std::uint64_t& out) {
+    if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos) return false;
+    out = std::stoull(v);
+    return true;
+  };
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (lineno > 200 || line.size() > 65536) return bad(lineno, "header too long (no DATA line)");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    std::string key, v;
+    is >> key;
+    std::vector<std::string> vals;
+    while (is >> v) vals.push_back(v);
+    if (key == "VERSION" || key == "VIEWPOINT") continue;
+    if (key == "FIELDS") nfields = vals.size();
+    else if (key == "SIZE") nsize = vals.size(), sizes = vals;
+    else if (key == "TYPE") ntype = vals.size(), types = vals;
+    else if (key == "COUNT") ncount = vals.size();
+    else if (key == "WIDTH") {
+      if (vals.size() != 1 || !integer(vals[0], width)) return bad(lineno, "WIDTH must be one non-negative integer");
+      has_width = true;
+    } else if (key == "HEIGHT") {
+      if (vals.size() != 1 || !integer(vals[0], height)) return bad(lineno, "HEIGHT must be one non-negative integer");
+      has_height = true;
+    } else if (key == "POINTS") {
+      if (vals.size() != 1 || !integer(vals[0], points)) return bad(lineno, "POINTS must be one non-negative integer");
+      has_points = true;
+    } else if (key == "DATA") {
+      if (vals.size() != 1 || (vals[0] != "ascii" && vals[0] != "binary" && vals[0] != "binary_compressed"))
+        return bad(lineno, "DATA must be ascii, binary or binary_compressed");
+      if (nfields == 0) return bad(lineno, "no FIELDS line before DATA");
+      if (nsize != nfields || ntype != nfields || (ncount != 0 && ncount != nfields))
+        return bad(lineno, "FIELDS, SIZE, TYPE and COUNT do not list the same number of fields");
+      for (std::size_t i = 0; i < nfields; ++i) {
+        const std::string& t = types[i];
+        const std::string& z = sizes[i];
+        const bool ok = (t == "F" && (z == "4" || z == "8")) ||
+                        ((t == "I" || t == "U") && (z == "1" || z == "2" || z == "4" || z == "8"));
+        if (!ok) return bad(lineno, "field " + std::to_string(i + 1) + " has TYPE " + t + " with SIZE " + z);
+      }
+      if (!has_width || !has_height) return bad(lineno, "no WIDTH or HEIGHT line before DATA");
+      if (!has_points) points = width * height;
+      if (height != 0 && width > kMaxScanPoints / height)
+        return bad(lineno, "claims " + std::to_string(width) + " x " + std::to_string(height) +
+                               " points, more than a scan may have (" + std::to_string(kMaxScanPoints) + ")");
+      if (width * height != points)
+        return bad(lineno, "POINTS (" + std::to_string(points) + ") is not WIDTH x HEIGHT (" +
+                               std::to_string(width * height) + ")");
+      if (points > kMaxScanPoints)
+        return bad(lineno, "claims " + std::to_string(points) + " points, more than a scan may have (" +
+                               std::to_string(kMaxScanPoints) + ")");
+      return Status::success();
+    } else {
+      return bad(lineno, "unexpected '" + key.substr(0, 40) + "' (not a PCD header keyword)");
+    }
+  }
+  return Status::error(StatusCode::io_error, "not a PCD file (its header has no DATA line)");
+}
+
 }  // namespace
 
 Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) {
@@ -57,6 +132,10 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
     // A PCD starts with comments or a VERSION/FIELDS header line.
     if (head.rfind("#", 0) != 0 && head.rfind("VERSION", 0) != 0 && head.rfind("FIELDS", 0) != 0)
       return Status::error(StatusCode::io_error, "not a PCD file (no PCD header)");
+    f.clear();
+    f.seekg(0);
+    Status s = checkHeader(f);
+    if (!s.ok()) return s;
   }
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;

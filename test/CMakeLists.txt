@@ -27,11 +27,20 @@ target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization ${VTK
 vtk_module_autoinit(TARGETS scanfeat_render_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(scanfeat_render_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(png_check png_check.cpp)
+target_link_libraries(png_check PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS png_check MODULES ${VTK_LIBRARIES})
+
 add_executable(write_test_bag write_test_bag.cpp)
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME cli_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>)
+endif()
+if(SCANFEAT_BUILD_APPS)
+  add_test(NAME pictures_and_report
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:scanfeat_app>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)
 endif()
 add_test(NAME install_and_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}

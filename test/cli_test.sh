@@ -110,5 +110,51 @@ check "unknown classifier rejected" "[ $rc -eq 2 ] && grep -q -- '--classifier: 
 "$bin" extract "$src/data/laboratory" --ellipses -o "$work/ell.jsonl"; rc=$?
 check "extract --ellipses: the key is there" "[ $rc -eq 0 ] && grep -q '\"ellipses\":\[' '$work/ell.jsonl'"
 
+# Batch processing: --threads keeps the output order and content (time_us aside).
+strip() { sed 's/,"time_us":[^}]*}$/}/' "$1"; }
+"$bin" extract "$src/data/carmen" "$src/data/laboratory" --threads 1 -o "$work/t1.jsonl"; rc1=$?
+"$bin" extract "$src/data/carmen" "$src/data/laboratory" --threads 2 -o "$work/t2.jsonl"; rc2=$?
+"$bin" extract "$src/data/carmen" "$src/data/laboratory" --threads 7 -o "$work/t7.jsonl"; rc7=$?
+check "--threads 1, 2, 7: same lines in the same order" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc7 -eq 0 ] && [ \$(wc -l < '$work/t1.jsonl') -eq 160 ] && cmp -s <(strip '$work/t1.jsonl') <(strip '$work/t2.jsonl') && cmp -s <(strip '$work/t1.jsonl') <(strip '$work/t7.jsonl')"
+check "CARMEN poses kept" "grep -q '\"source\":\"mit-csail-robotlaser1-excerpt.log\".*' '$work/t1.jsonl' && [ \$(grep -c '\"pose\":\[' '$work/t1.jsonl') -eq 150 ]"
+"$bin" extract "$src/data/real" --threads 0 > /dev/null 2> "$work/th.err"; rc=$?
+check "--threads 0 rejected" "[ $rc -eq 2 ] && grep -q -- '--threads must lie in' '$work/th.err'"
+printf 'FLASER 3 1 1\n' > "$work/bad1.log"
+cat "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/bad1.log"
+"$bin" extract --threads 2 "$work/bad1.log" "$src/data/real" -o "$work/bad1.jsonl" 2> "$work/bad1.err"; rc=$?
+check "--threads 2: a bad first line stops its file, other input processed" "[ $rc -eq 2 ] && grep -q 'bad1.log:1: FLASER: line ends before' '$work/bad1.err' && [ \$(wc -l < '$work/bad1.jsonl') -eq 5 ]"
+"$bin" extract --threads 2 --keep-going "$work/bad1.log" -o "$work/bad1k.jsonl" 2> /dev/null; rc=$?
+check "--threads 2 --keep-going: every good scan after the bad one" "[ $rc -eq 2 ] && [ \$(wc -l < '$work/bad1k.jsonl') -eq 30 ]"
+
+# Range files, forced formats, other CARMEN messages.
+printf '# angle_min_deg = -90\n# angle_increment_deg = 1\n' > "$work/scan.csv"
+awk '/^FLASER/{n++; if (n<=3) {line=""; for (i=3;i<=182;i++) line=line (i>3?",":"") $i; print line}}' "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/scan.csv"
+"$bin" extract "$work/scan.csv" -o "$work/csv.jsonl"; rc=$?
+check "extract on a range file (CSV)" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/csv.jsonl') -eq 3 ] && grep -q '\"beams\":180' '$work/csv.jsonl'"
+check "the CSV scans give the log's landmarks" "cmp -s <(grep intel-corrected '$work/t1.jsonl' | head -3 | grep -o '\"lines\":.*' | sed 's/\"pose\".*//') <(grep -o '\"lines\":.*' '$work/csv.jsonl' | sed 's/\"pose\".*//; s/\"scan\".*//')"
+cp "$work/scan.csv" "$work/scan.dat"
+"$bin" extract "$work/scan.dat" -o /dev/null; rc=$?
+check "range file recognised by content" "[ $rc -eq 0 ]"
+"$bin" extract --format pcd "$work/scan.csv" -o /dev/null 2> "$work/fmt.err"; rc=$?
+check "--format pcd on a CSV fails with the PCD reader's reason" "[ $rc -eq 2 ] && grep -q \"scan.csv: PCD header line 3: unexpected '.*(not a PCD header keyword)\" '$work/fmt.err'"
+"$bin" extract --format xml "$work/scan.csv" -o /dev/null 2> "$work/fmt2.err"; rc=$?
+check "--format unknown rejected" "[ $rc -eq 2 ] && grep -q -- \"--format: unknown format 'xml'\" '$work/fmt2.err'"
+printf 'RAWLASER1 0 -1.5707963 3.1415927 0.0174533 30 0.01 0 181' > "$work/raw.log"
+awk '/^FLASER/{n++; if (n==1) {line=""; for (i=3;i<=182;i++) line=line " " $i; print line " 1.0 0 55.5 host 55.5"}}' "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/raw.log"
+"$bin" extract "$work/raw.log" -o "$work/raw.jsonl" 2> "$work/raw.err"; rc=$?
+check "RAWLASER1 messages read (stamp kept)" "[ $rc -eq 0 ] && grep -q '\"stamp\":55.5' '$work/raw.jsonl' && grep -q '\"beams\":181' '$work/raw.jsonl'"
+
+# Pre-processing from the command line and the configuration.
+"$bin" extract "$src/data/carmen/mit-csail-robotlaser1-excerpt.log" --median 3 --deskew -o "$work/pre.jsonl"; rc=$?
+check "--median 3 --deskew on ROBOTLASER1 (velocities)" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/pre.jsonl') -eq 30 ] && ! cmp -s <(strip '$work/pre.jsonl') <(grep robotlaser1 '$work/t1.jsonl' | sed 's/,\"time_us\":[^}]*}\$/}/')"
+"$bin" extract "$src/data/real" --median 4 > /dev/null 2> "$work/med.err"; rc=$?
+check "--median 4 rejected by name" "[ $rc -eq 2 ] && grep -q -- '--median: preprocess.median_window must be 0 (off) or odd' '$work/med.err'"
+printf 'preprocess:\n  range_bias: [0.01, 0.001]\n  deskew: true\n  motion: odometry\n' > "$work/pre.yaml"
+"$bin" extract "$src/data/carmen/intel-corrected-excerpt.log" --config "$work/pre.yaml" -o "$work/pre2.jsonl"; rc=$?
+check "range bias and odometry de-skew from the config" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/pre2.jsonl') -eq 30 ]"
+printf 'preprocess:\n  range_bias: 0.01\n' > "$work/pre3.yaml"
+"$bin" extract "$src/data/real" --config "$work/pre3.yaml" > /dev/null 2> "$work/pre3.err"; rc=$?
+check "range_bias must be a list" "[ $rc -eq 2 ] && grep -q \"preprocess.range_bias' must be a list\" '$work/pre3.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -69,7 +69,28 @@ TEST(Pcd, BadFilesGiveReasons) {
   EXPECT_NE(io::readScanPcd(c, d).message.find("truncated"), std::string::npos);
   const std::string h = tmp("huge.pcd");
   write(h, "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000000000000\nHEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2\n");
-  EXPECT_FALSE(io::readScanPcd(h, d).ok());
+  EXPECT_NE(io::readScanPcd(h, d).message.find("claims 1000000000000 x 1 points, more than a scan may have"),
+            std::string::npos);
+  const auto reason = [&](const std::string& text) {
+    const std::string f = tmp("header.pcd");
+    write(f, text);
+    return io::readScanPcd(f, d).message;
+  };
+  // Headers PCL's own reader would crash on or misread.
+  EXPECT_NE(reason("# only a comment\n1 2 3\n").find("line 2: unexpected '1'"), std::string::npos);
+  EXPECT_NE(reason("# c\nVERSION 0.7\n").find("no DATA line"), std::string::npos);
+  EXPECT_NE(reason("VERSION 0.7\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("no FIELDS line"), std::string::npos);
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("same number of fields"),
+            std::string::npos);
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 3\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("TYPE F with SIZE 3"),
+            std::string::npos);
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2\n").find(
+                "POINTS (3) is not WIDTH x HEIGHT (2)"),
+            std::string::npos);
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH -2\nHEIGHT 1\nDATA ascii\n").find("WIDTH must be"),
+            std::string::npos);
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA lzma\n").find("DATA must be"),
+            std::string::npos);
 }
 
 TEST(Json, RoundTrip) {

@@ -1,6 +1,7 @@
 #pragma once
 /// \file pcd.h
 /// Reading and writing scan clouds as PCD files.
+#include <cstdint>
 #include <string>
 
 #include <pcl/point_cloud.h>
@@ -10,6 +11,10 @@
 
 namespace scanfeat {
 namespace io {
+
+/// The most points a scan file may hold (a 0.01 degree scanner over 360 degrees has 36 000;
+/// the bound keeps a corrupt header from asking for gigabytes).
+constexpr std::uint64_t kMaxScanPoints = 10000000;
 
 /// Read any PCD with at least x and y fields (float or double) in beam order, NaN = no
 /// return. range, bearing and intensity are taken when present (bearing NaN otherwise).

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Pictures and reports end to end: scanfeat render / extract --render / report on bundled real
+# and simulated scans (and on ../shared/data when it is beside the project), the report opened
+# in headless Chromium and its screenshot checked.
+# Usage: report_test.sh SCANFEAT SOURCE_DIR WORK_DIR PNG_CHECK
+set -u
+bin="$1"; src="$2"; work="$3"; png="$4"
+rm -rf "$work"; mkdir -p "$work"
+fails=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1"; fails=$((fails + 1)); fi; }
+unset DISPLAY  # the commands must start their own X server
+
+"$bin" render "$src/data/laboratory" --scan 2 -o "$work/lab.png" --width 900 --height 700 2> "$work/render.err"; rc=$?
+check "render exits 0" "[ $rc -eq 0 ]"
+check "render: picture of the asked size, not blank" "'$png' '$work/lab.png' 900 700 0.01 > /dev/null"
+"$bin" render "$src/data/carmen/mit-csail-robotlaser1-excerpt.log" --scan 5 -o "$work/robot.png" 2>/dev/null; rc=$?
+check "render a ROBOTLASER1 scan" "[ $rc -eq 0 ] && '$png' '$work/robot.png' 1200 900 0.005 > /dev/null"
+"$bin" render "$src/data/laboratory" --scan 999 -o "$work/none.png" 2> "$work/none.err"; rc=$?
+check "render: a scan that does not exist is named" "[ $rc -eq 2 ] && grep -q 'there is no scan 999 (the inputs hold 10)' '$work/none.err'"
+"$bin" render "$src/data/laboratory" -o "$work/missing-dir/x.png" 2> "$work/dir.err"; rc=$?
+check "render: missing output directory named" "[ $rc -eq 2 ] && grep -q 'does not exist' '$work/dir.err'"
+PATH=/nonexistent "$bin" render "$src/data/laboratory" -o "$work/noX.png" 2> "$work/nox.err"; rc=$?
+check "render without X and without Xvfb says what to install" "[ $rc -eq 2 ] && grep -q 'apt-get install xvfb' '$work/nox.err'"
+
+"$bin" extract "$src/data/real" "$src/data/carmen/intel-corrected-excerpt.log" --render "$work/pics" --render-every 10 \
+  -o "$work/x.jsonl" 2> "$work/extract.err"; rc=$?
+check "extract --render exits 0" "[ $rc -eq 0 ]"
+check "extract --render: one picture per PCD scan and every 10th log scan" "[ \$(ls '$work/pics' | wc -l) -eq 8 ]"
+check "extract --render: pictures named by source and scan" "[ -f '$work/pics/intel-corrected-excerpt.log-20.png' ]"
+for f in "$work"/pics/*.png; do
+  check "picture $(basename "$f") not blank" "'$png' '$f' 1200 900 0.005 > /dev/null"
+done
+
+"$bin" report "$src/data/laboratory" "$src/data/carmen" -o "$work/report" --images 6 2> "$work/report.err"; rc=$?
+check "report exits 0" "[ $rc -eq 0 ]"
+check "report: index.html" "[ -f '$work/report/index.html' ]"
+check "report: six pictures" "[ \$(ls '$work/report/scans' | wc -l) -eq 6 ]"
+check "report: every image it references exists (offline)" \
+  "grep -o 'src=\"[^\"]*\"' '$work/report/index.html' | sed 's/src=\"//; s/\"\$//' | while read -r f; do [ -f '$work/report/'\"\$f\" ] || exit 1; done"
+check "report: no remote resources" "! grep -q 'http' '$work/report/index.html'"
+check "report: counts, timing, parameters and the table of all scans" \
+  "grep -q '<h2>Landmarks</h2>' '$work/report/index.html' && grep -q 'p99' '$work/report/index.html' && grep -q 'sigma_range' '$work/report/index.html' && [ \$(grep -c '<tr><td class=l>' '$work/report/index.html') -ge 160 ]"
+for c in counts time totals; do
+  check "chart $c not blank" "'$png' '$work/report/charts/$c.png' 0 0 0.005 > /dev/null"
+done
+browser=$(command -v chromium || command -v chromium-browser || true)
+check "chromium is installed" "[ -n '$browser' ]"
+if [ -n "$browser" ]; then
+  timeout 120 "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbars --window-size=1300,2000 \
+    --screenshot="$work/shot.png" "file://$work/report/index.html" > "$work/chromium.log" 2>&1
+  check "chromium renders the report" "[ -f '$work/shot.png' ]"
+  # The page's charts and pictures make it far from blank; a page whose images failed is mostly white.
+  check "report screenshot shows its charts and pictures" "'$png' '$work/shot.png' 1300 2000 0.05"
+fi
+
+if [ -d "$src/../shared/data" ]; then
+  for f in "$src"/../shared/data/carmen/*.log "$src"/../shared/data/rosbag/*.bag; do
+    "$bin" render "$f" --scan 10 -o "$work/shared-$(basename "$f").png" 2>/dev/null; rc=$?
+    check "render scan 10 of $(basename "$f")" "[ $rc -eq 0 ] && '$png' '$work/shared-$(basename "$f").png' 1200 900 0.003 > /dev/null"
+  done
+fi
+echo "$fails failed"
+[ $fails -eq 0 ]
