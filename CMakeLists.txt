@@ -50,6 +50,7 @@ add_library(scanfeat
   src/simulator.cpp
   src/scenes.cpp
   src/evaluator.cpp
+  src/repeatability.cpp
   src/segmentation_evaluator.cpp
 )
 add_library(scanfeat::scanfeat ALIAS scanfeat)
@@ -76,8 +77,8 @@ vtk_module_autoinit(TARGETS scanfeat_visualization MODULES ${VTK_LIBRARIES})
 if(SCANFEAT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(scanfeat_app
-    apps/main.cpp apps/common.cpp apps/batch.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp
-    apps/cmd_segment.cpp apps/cmd_render.cpp apps/cmd_report.cpp)
+    apps/main.cpp apps/common.cpp apps/batch.cpp apps/output.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp
+    apps/cmd_segment.cpp apps/cmd_render.cpp apps/cmd_report.cpp apps/cmd_repeatability.cpp)
   set_target_properties(scanfeat_app PROPERTIES OUTPUT_NAME scanfeat)
   find_package(Threads REQUIRED)
   target_link_libraries(scanfeat_app PRIVATE scanfeat scanfeat_visualization CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -172,6 +172,7 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
   };
 
   for (std::size_t fi = 0; fi < files.size(); ++fi) {
+    if (o.stop && o.stop()) break;
     const std::string& f = files[fi];
     if (progress) progress->fileStarted(fi);
     bool read_stopped = false;

@@ -29,6 +29,8 @@ struct BatchOptions {
   bool keep_going = false;
   std::size_t chunk = 256;     ///< scans per hand-over between the reader and the pool
   const PreprocessParams* preprocess = nullptr;  ///< for the de-skew twist, if any
+  /// Asked between chunks: true ends the run early (e.g. the output's reader went away).
+  std::function<bool()> stop;
 };
 
 /// Read every scan of `files`, run `work(worker, item)` on each (worker in [0, threads)), and

@@ -6,6 +6,7 @@
 
 #include "batch.h"
 #include "common.h"
+#include "output.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/io/json.h"
 #include "scanfeat/visualization/landmark_renderer.h"
@@ -69,9 +70,8 @@ int runExtract(const ExtractOptions& opt) {
   }
   std::vector<std::string> files;
   expandInputs(opt.inputs, files);
-  std::ofstream file;
-  std::ostream* out = nullptr;
-  if (!openOutput(opt.output, file, out)) return 2;
+  OutputFile out;
+  if (!out.open(opt.output)) return 2;
 
   std::vector<ScanExtractor> ex(static_cast<std::size_t>(opt.threads));
   for (auto& e : ex) e.setParams(params);
@@ -111,7 +111,7 @@ int runExtract(const ExtractOptions& opt) {
       ++failures;
       return;
     }
-    out->write(it.text.data(), static_cast<std::streamsize>(it.text.size()));
+    out.write(it.text);
     if (render && !render_failed && it.in.index % opt.render_every == 0) {
       const std::string png = (fs::path(opt.render_dir) / pictureName(it.in)).string();
       Status r = renderer.render(it.view, png);
@@ -122,12 +122,9 @@ int runExtract(const ExtractOptions& opt) {
       }
     }
   };
+  bo.stop = [&out] { return out.failed(); };
   failures += runBatch(files, read, bo, work, emit, &progress);
-  out->flush();
-  if (!*out) {
-    reportError(opt.output.empty() ? "<stdout>" : opt.output, "write failed");
-    return 2;
-  }
+  if (!out.close()) return 2;
   return failures ? 2 : 0;
 }
 

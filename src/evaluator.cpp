@@ -83,6 +83,25 @@ Match matchPoint(double gx, double gy, double ga, double dx, double dy, double d
   return m;
 }
 
+}  // namespace
+
+bool withinTolerance(const LineSegment& a, const LineSegment& b, const Tolerances& t) {
+  return matchLine(a, b, t).score < kInf;
+}
+bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Tolerances& t) {
+  return matchCircle(a, b, t).score < kInf;
+}
+bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t) {
+  return a.type == b.type &&
+         matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, a.type == CornerType::real ? t.real_corner : t.virtual_corner)
+                 .score < kInf;
+}
+bool withinTolerance(const Edge& a, const Edge& b, const Tolerances& t) {
+  return matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, t.edge).score < kInf;
+}
+
+namespace {
+
 // NEES of error e under covariance C on the support of C (a reading covariance without
 // bearing noise has rank one in x, y). Returns false if C has no support.
 bool neesOnSupport(const Eigen::VectorXd& e, const Eigen::MatrixXd& C, double& nees, int& dof) {

@@ -323,6 +323,18 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.renderer->AddActor(cov_r.actor(LandmarkColors::realCorner(), 1.2));
   im.renderer->AddActor(real.actor(LandmarkColors::realCorner(), 1.0));
 
+  // Ghosts: thin black outlines above everything else.
+  {
+    const Landmarks& g = view.ghosts;
+    Shape gh;
+    for (const auto& l : g.lines) gh.polyline({l.p0, l.p1}, 0.4);
+    for (const auto& c : g.circles) gh.polyline(circlePoints({c.xc, c.yc}, c.rho, c.rho, 0.0), 0.4, true);
+    for (const auto& e : g.ellipses) gh.polyline(circlePoints({e.xc, e.yc}, e.a, e.b, e.phi), 0.4, true);
+    for (const auto& c : g.corners) gh.polyline(circlePoints({c.x, c.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
+    for (const auto& e : g.edges) gh.polyline(circlePoints({e.x, e.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
+    im.renderer->AddActor(gh.actor({0, 0, 0}, 1.5));
+  }
+
   // The sensor at the origin, looking along +x.
   Shape sensor;
   sensor.polygon({{2.2 * marker, 0}, {-marker, 1.2 * marker}, {-marker, -1.2 * marker}}, 0.1);
@@ -375,6 +387,7 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
                                   {"virtual corner", LandmarkColors::virtualCorner(), 3},
                                   {"edge", LandmarkColors::edge(), 4},
                                   {"readings (by segment)", kPalette[0], 5}};
+    if (view.ghosts.size() > 0) entries.push_back({view.ghost_label, {0, 0, 0}, 1});
     if (o.covariances) {
       char buf[64];
       if (o.covariance_scale != 1.0)
@@ -410,9 +423,10 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
       legend->SetEntry(static_cast<int>(i), sym, entries[i].text.c_str(), rgb);
     }
     legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPositionCoordinate()->SetValue(0.78, 0.70);
+    const double height = 0.035 * entries.size();
+    legend->GetPositionCoordinate()->SetValue(0.78, 0.98 - height);
     legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPosition2Coordinate()->SetValue(0.21, 0.28);
+    legend->GetPosition2Coordinate()->SetValue(0.21, height);
     legend->UseBackgroundOn();
     legend->SetBackgroundColor(1, 1, 1);
     legend->SetBackgroundOpacity(0.9);

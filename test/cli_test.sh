@@ -125,6 +125,8 @@ cat "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/bad1.log"
 check "--threads 2: a bad first line stops its file, other input processed" "[ $rc -eq 2 ] && grep -q 'bad1.log:1: FLASER: line ends before' '$work/bad1.err' && [ \$(wc -l < '$work/bad1.jsonl') -eq 5 ]"
 "$bin" extract --threads 2 --keep-going "$work/bad1.log" -o "$work/bad1k.jsonl" 2> /dev/null; rc=$?
 check "--threads 2 --keep-going: every good scan after the bad one" "[ $rc -eq 2 ] && [ \$(wc -l < '$work/bad1k.jsonl') -eq 30 ]"
+"$bin" extract "$src/data/carmen" --threads 2 2> "$work/pipe.err" | head -c 100 > /dev/null; rc=${PIPESTATUS[0]}
+check "a closed output pipe is reported, exit 2" "[ $rc -eq 2 ] && grep -q '<stdout>: output closed by its reader (broken pipe)' '$work/pipe.err'"
 
 # Range files, forced formats, other CARMEN messages.
 printf '# angle_min_deg = -90\n# angle_increment_deg = 1\n' > "$work/scan.csv"

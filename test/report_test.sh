@@ -53,6 +53,11 @@ if [ -n "$browser" ]; then
   check "report screenshot shows its charts and pictures" "'$png' '$work/shot.png' 1300 2000 0.05"
 fi
 
+"$bin" repeatability "$src/data/carmen" "$src/data/laboratory/scan_0000.pcd" --failures "$work/fail" --max-failures 2 \
+  > "$work/rep.md" 2> "$work/rep.err"; rc=$?
+check "repeatability: a row per log, the PCD without poses said so" "[ $rc -eq 0 ] && grep -q '^| intel-corrected-excerpt.log | 29 | 0\.' '$work/rep.md' && grep -q 'scan_0000.pcd | - | (no poses' '$work/rep.md'"
+check "repeatability: pictures of failures" "[ -f '$work/fail/failure-1.png' ] && [ -f '$work/fail/failure-2.png' ] && '$png' '$work/fail/failure-1.png' 1200 900 0.003 > /dev/null"
+
 if [ -d "$src/../shared/data" ]; then
   for f in "$src"/../shared/data/carmen/*.log "$src"/../shared/data/rosbag/*.bag; do
     "$bin" render "$f" --scan 10 -o "$work/shared-$(basename "$f").png" 2>/dev/null; rc=$?

@@ -31,6 +31,14 @@ struct Tolerances {
   double false_positive_sigmas = 4.0;
 };
 
+/// The matching rule of the evaluation: do two landmarks of one type agree within the
+/// tolerances (lines: angle, distance and overlap; circles: centre and radius; corners and
+/// edges: position)? Corners must also be of one kind.
+bool withinTolerance(const LineSegment& a, const LineSegment& b, const Tolerances& t);
+bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Tolerances& t);
+bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t);
+bool withinTolerance(const Edge& a, const Edge& b, const Tolerances& t);
+
 enum Type { kLine = 0, kCircle, kRealCorner, kVirtualCorner, kEdge, kTypes };
 const char* typeName(int type);
 

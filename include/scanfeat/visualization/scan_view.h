@@ -17,6 +17,10 @@ struct ScanView {
   std::vector<Eigen::Vector2d> points;  ///< valid readings in beam order, sensor frame [m]
   std::vector<int> segment;             ///< per point: its segment (cluster) index, or -1
   Landmarks landmarks;
+  /// Landmarks drawn as thin black outlines only, e.g. those of the previous scan that were
+  /// not found again (repeatability failures).
+  Landmarks ghosts;
+  std::string ghost_label = "not found again";
   std::string title;                    ///< e.g. "intel.log scan 12"
 };
 

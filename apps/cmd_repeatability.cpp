@@ -1,0 +1,198 @@
+// scanfeat repeatability: how often landmarks are found again in the next scan of a log with
+// corrected poses.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "common.h"
+#include "scanfeat/evaluation/repeatability.h"
+#include "scanfeat/visualization/landmark_renderer.h"
+
+namespace fs = std::filesystem;
+
+namespace scanfeat {
+namespace app {
+
+namespace {
+
+struct RepeatOptions {
+  std::vector<std::string> inputs;
+  std::string failures_dir;
+  int max_failures = 4;
+  double tol_line_distance = -1, tol_point = -1;
+  ParamOptions params;
+  InputOptions input;
+};
+
+struct Failure {
+  double misses = 0;  // missed lines and real corners: the types with a target
+  ScanView view;
+};
+
+int runRepeat(const RepeatOptions& o) {
+  LandmarkParams params;
+  io::ReadOptions read;
+  Status s = o.params.build(params);
+  if (s.ok()) s = o.input.build(read);
+  if (s.ok() && o.max_failures < 0) s = Status::error(StatusCode::invalid_parameter, "--max-failures must be >= 0");
+  if (!s.ok()) {
+    std::cerr << "scanfeat: " << s.message << "\n";
+    return 2;
+  }
+  eval::Tolerances tol = eval::repeatabilityTolerances();
+  if (o.tol_line_distance > 0) tol.line_distance = o.tol_line_distance;
+  if (o.tol_point > 0) tol.real_corner = tol.edge = o.tol_point;
+  std::vector<std::string> files;
+  expandInputs(o.inputs, files);
+  ScanExtractor ex;
+  ex.setParams(params);
+  MotionTracker motion;
+  std::vector<std::string> order;
+  std::map<std::string, eval::RepeatabilityStats> per_source;
+  std::map<std::string, long> without_pose;
+  std::string prev_source;
+  Landmarks prev;
+  eval::Pose prev_pose{};
+  bool have_prev = false;
+  std::vector<Failure> worst;
+  int failures = 0;
+  failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
+    const auto twist = motion.update(in, params.preprocess);
+    if (!per_source.count(in.source)) {
+      order.push_back(in.source);
+      per_source[in.source];
+    }
+    if (in.source != prev_source) have_prev = false;
+    prev_source = in.source;
+    Landmarks lm;
+    double t_us;
+    Status st = ex.process(in, twist, lm, t_us);
+    if (!st.ok()) {
+      reportError(in.position(), st.message);
+      ++failures;
+      have_prev = false;
+      return;
+    }
+    if (!in.record.pose) {
+      ++without_pose[in.source];
+      have_prev = false;
+      return;
+    }
+    const eval::Pose pose = *in.record.pose;
+    if (have_prev) {
+      const Landmarks moved = eval::transformLandmarks(prev, prev_pose, pose);
+      Landmarks missed;
+      const Scan& sc = ex.scan();
+      std::vector<Eigen::Vector2d> pts(sc.readings());
+      for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = Eigen::Vector2d(sc.x[k], sc.y[k]);
+      eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
+      std::size_t missed_real = 0;
+      for (const auto& c : missed.corners) missed_real += c.type == CornerType::real;
+      const double score = static_cast<double>(missed.lines.size() + missed_real);
+      if (!o.failures_dir.empty() && o.max_failures > 0 && score > 0 &&
+          (worst.size() < static_cast<std::size_t>(o.max_failures) || score > worst.back().misses)) {
+        Failure f;
+        f.misses = score;
+        makeScanView(ex.scan(), ex.pipeline().segmentation(), lm, f.view);
+        f.view.ghosts = missed;
+        f.view.ghost_label = "previous scan: sampled, not found";
+        f.view.title = in.source + "  scan " + std::to_string(in.index) + " (black: landmarks of scan " +
+                       std::to_string(in.index - 1) + " that this scan samples but did not find)";
+        worst.push_back(std::move(f));
+        std::sort(worst.begin(), worst.end(), [](const Failure& a, const Failure& b) { return a.misses > b.misses; });
+        if (worst.size() > static_cast<std::size_t>(o.max_failures)) worst.pop_back();
+      }
+    }
+    prev = lm;
+    prev_pose = pose;
+    have_prev = true;
+  });
+  const char* names[eval::kTypes] = {"lines", "circles", "real corners", "virtual corners", "edges"};
+  std::cout << "Found again in the next scan: among the landmarks the next scan samples (and among all).\n\n";
+  std::cout << "| source | scan pairs | ";
+  for (const char* n : names) std::cout << n << " | ";
+  std::cout << "\n|---|---:|";
+  for (int t = 0; t < eval::kTypes; ++t) std::cout << "---:|";
+  std::cout << "\n";
+  char buf[160];
+  eval::RepeatabilityStats all;
+  auto row = [&](const std::string& name, const eval::RepeatabilityStats& st) {
+    std::cout << "| " << name << " | " << st.pairs << " | ";
+    for (int t = 0; t < eval::kTypes; ++t) {
+      if (st.seen[t])
+        std::snprintf(buf, sizeof buf, "%.3f of %ld (all: %.3f of %ld) | ", st.sampledShare(t), st.sampled[t],
+                      st.share(t), st.seen[t]);
+      else
+        std::snprintf(buf, sizeof buf, "- | ");
+      std::cout << buf;
+    }
+    std::cout << "\n";
+  };
+  for (const auto& src : order) {
+    const auto& st = per_source[src];
+    if (without_pose.count(src)) {
+      std::cout << "| " << src << " | - | (no poses in the input: " << without_pose[src] << " scans) |\n";
+      continue;
+    }
+    row(src, st);
+    all.pairs += st.pairs;
+    for (int t = 0; t < eval::kTypes; ++t) {
+      all.seen[t] += st.seen[t], all.again[t] += st.again[t];
+      all.sampled[t] += st.sampled[t], all.sampled_again[t] += st.sampled_again[t];
+    }
+    all.corner_walls_missed += st.corner_walls_missed;
+    all.corner_called_virtual += st.corner_called_virtual;
+    all.corner_other += st.corner_other;
+  }
+  if (order.size() > 1) row("all", all);
+  std::cout << "\nSampled real corners not found again, by reason:\n\n"
+               "| source | a wall not found again | both walls found, corner called virtual | other |\n|---|---:|---:|---:|\n";
+  for (const auto& src : order) {
+    const auto& st = per_source[src];
+    if (!without_pose.count(src))
+      std::cout << "| " << src << " | " << st.corner_walls_missed << " | " << st.corner_called_virtual << " | "
+                << st.corner_other << " |\n";
+  }
+  if (!o.failures_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.failures_dir, ec);
+    LandmarkRenderer renderer;
+    int k = 0;
+    for (const auto& f : worst) {
+      const std::string png = (fs::path(o.failures_dir) / ("failure-" + std::to_string(++k) + ".png")).string();
+      Status r = renderer.render(f.view, png);
+      if (!r.ok()) {
+        reportError(png, r.message);
+        ++failures;
+        break;
+      }
+      std::cerr << "scanfeat: " << png << ": " << f.view.title << "\n";
+    }
+  }
+  return failures ? 2 : 0;
+}
+
+}  // namespace
+
+void setupRepeatability(CLI::App& app) {
+  auto o = std::make_shared<RepeatOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "repeatability", "share of landmarks found again in the next scan (logs with corrected poses), as a table");
+  cmd->add_option("inputs", o->inputs, "CARMEN logs (or other inputs with poses), or directories")->required();
+  cmd->add_option("--failures", o->failures_dir, "write pictures of the scans with the most landmarks not found again");
+  cmd->add_option("--max-failures", o->max_failures, "how many such pictures")->capture_default_str();
+  cmd->add_option("--line-distance", o->tol_line_distance, "line tolerance on d [m] (default 0.10)");
+  cmd->add_option("--point-distance", o->tol_point, "real corner and edge tolerance [m] (default 0.15)");
+  o->params.add(*cmd);
+  o->input.add(*cmd);
+  cmd->callback([o]() {
+    const int rc = runRepeat(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace app
+}  // namespace scanfeat

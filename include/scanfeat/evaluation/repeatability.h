@@ -1,0 +1,63 @@
+#pragma once
+/// \file repeatability.h
+/// Repeatability on real logs with corrected poses: how often a landmark of a scan is found
+/// again in the next scan after moving it by the two sensor poses.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "scanfeat/evaluation/evaluator.h"
+#include "scanfeat/landmarks/landmarks.h"
+
+namespace scanfeat {
+namespace eval {
+
+using Pose = std::array<double, 3>;  ///< (x, y, theta) of the sensor in the world
+
+/// The landmarks of a scan taken at pose `from`, expressed in the frame of pose `to`
+/// (parameters, end-points and orientations; covariances rotated).
+Landmarks transformLandmarks(const Landmarks& in, const Pose& from, const Pose& to);
+
+/// Tolerances for consecutive real scans: the evaluation's, widened for the corrected poses'
+/// own error (a few centimetres) and for lines seen over different extents.
+Tolerances repeatabilityTolerances();
+
+struct RepeatabilityStats {
+  std::array<long, kTypes> seen{};   ///< landmarks of scan k (that had a next scan)
+  std::array<long, kTypes> again{};  ///< of those, found in scan k+1
+  /// Landmarks of scan k that scan k+1 samples at all (see countRepeated), and how many of
+  /// those were found again: repeatability of the extractor rather than of the view.
+  std::array<long, kTypes> sampled{};
+  std::array<long, kTypes> sampled_again{};
+  /// Why sampled real corners were not found again: a wall of the corner was not found again
+  /// (walls_missed), both were but the corner was called virtual (their ends stop short of
+  /// it), or neither of these (other).
+  long corner_walls_missed = 0, corner_called_virtual = 0, corner_other = 0;
+  long pairs = 0;
+  double share(int type) const { return seen[type] ? static_cast<double>(again[type]) / seen[type] : 0.0; }
+  double sampledShare(int type) const {
+    return sampled[type] ? static_cast<double>(sampled_again[type]) / sampled[type] : 0.0;
+  }
+};
+
+/// What "scan k+1 samples a landmark" means, so that the extractor could find it again by its
+/// own rules: lines and circles have at least `min_points` readings of scan k+1 within
+/// `distance` of them (lines: within their extent); corners have line_min_points readings on
+/// each of their two walls within `line_reach` of the corner (a real corner also a reading at
+/// it); edges a reading at them and line_min_points on their wall within `line_reach`.
+struct SamplingRule {
+  int line_min_points = 6;
+  int circle_min_points = 5;
+  double distance = 0.05;    ///< [m]
+  double line_reach = 1.0;   ///< [m]
+};
+
+/// Count the landmarks of `previous` (already in the frame of `next`) found again in `next`,
+/// whose readings are `next_points`; the ones that are not found again although scan k+1
+/// samples them are appended to `missed` if it is non-null.
+void countRepeated(const Landmarks& previous, const Landmarks& next, const std::vector<Eigen::Vector2d>& next_points,
+                   const Tolerances& tol, RepeatabilityStats& stats, Landmarks* missed = nullptr,
+                   const SamplingRule& rule = {});
+
+}  // namespace eval
+}  // namespace scanfeat
