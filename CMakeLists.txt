@@ -70,6 +70,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore Re
 find_package(X11 REQUIRED)
 add_library(scanfeat_visualization src/landmark_renderer.cpp src/charts.cpp src/display.cpp)
 add_library(scanfeat::visualization ALIAS scanfeat_visualization)
+set_target_properties(scanfeat_visualization PROPERTIES EXPORT_NAME visualization)
 target_link_libraries(scanfeat_visualization PUBLIC scanfeat PRIVATE ${VTK_LIBRARIES} X11::X11)
 target_compile_options(scanfeat_visualization PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS scanfeat_visualization MODULES ${VTK_LIBRARIES})

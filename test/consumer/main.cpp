@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include <scanfeat/landmarks/landmark_extractor.h>
+#include <scanfeat/visualization/landmark_renderer.h>
 
 int main() {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
@@ -26,7 +27,9 @@ int main() {
   for (const auto& c : lm.corners)
     if (c.type == scanfeat::CornerType::real && std::hypot(c.x - 3, c.y - 1) < 1e-3) {
       std::cout << "corner at " << c.x << " " << c.y << "\n";
-      return 0;
+      // The visualization library links from outside too (no picture: no display needed).
+      scanfeat::LandmarkRenderer renderer;
+      return renderer.options().width > 0 ? 0 : 1;
     }
   std::cerr << "corner not found\n";
   return 1;

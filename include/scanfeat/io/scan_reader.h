@@ -21,7 +21,7 @@ bool formatFromName(const std::string& name, InputFormat& format);
 const char* formatName(InputFormat format);
 
 /// The format of a file: by extension (.pcd; .log, .clf; .bag; .csv, .txt), else by its first
-/// bytes (a PCD header, '#ROSBAG V2.0', a CARMEN message keyword, a line of numbers).
+/// bytes (a PCD header, the ROS bag magic line, a CARMEN message keyword, a line of numbers).
 Status detectFormat(const std::string& path, InputFormat& format);
 
 /// One scan of an input file.
