@@ -69,7 +69,7 @@ int runExtract(const ExtractOptions& opt) {
     }
   }
   std::vector<std::string> files;
-  expandInputs(opt.inputs, files);
+  const int empty_dirs = expandInputs(opt.inputs, files);
   OutputFile out;
   if (!out.open(opt.output)) return 2;
 
@@ -79,7 +79,7 @@ int runExtract(const ExtractOptions& opt) {
   ro.covariance_scale = opt.covariance_scale;
   LandmarkRenderer renderer(ro);
   bool render_failed = false;
-  int failures = 0;
+  int failures = empty_dirs;
   BatchOptions bo;
   bo.threads = opt.threads;
   bo.keep_going = opt.input.keep_going;

@@ -32,7 +32,7 @@ int runRender(const RenderCmdOptions& o) {
     return 2;
   }
   std::vector<std::string> files;
-  expandInputs(o.inputs, files);
+  const int empty_dirs = expandInputs(o.inputs, files);
   ScanExtractor ex;
   ex.setParams(params);
   RenderOptions ro;
@@ -44,7 +44,7 @@ int runRender(const RenderCmdOptions& o) {
   MotionTracker motion;
   long seen = 0;
   bool done = false;
-  int failures = 0;
+  int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
     const auto twist = motion.update(in, params.preprocess);
     if (done || seen++ != o.scan) return;

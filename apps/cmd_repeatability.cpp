@@ -46,7 +46,7 @@ int runRepeat(const RepeatOptions& o) {
   if (o.tol_line_distance > 0) tol.line_distance = o.tol_line_distance;
   if (o.tol_point > 0) tol.real_corner = tol.edge = o.tol_point;
   std::vector<std::string> files;
-  expandInputs(o.inputs, files);
+  const int empty_dirs = expandInputs(o.inputs, files);
   ScanExtractor ex;
   ex.setParams(params);
   MotionTracker motion;
@@ -58,7 +58,7 @@ int runRepeat(const RepeatOptions& o) {
   eval::Pose prev_pose{};
   bool have_prev = false;
   std::vector<Failure> worst;
-  int failures = 0;
+  int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
     const auto twist = motion.update(in, params.preprocess);
     if (!per_source.count(in.source)) {

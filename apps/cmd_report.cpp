@@ -89,7 +89,7 @@ int runReport(const ReportOptions& o) {
     return 2;
   }
   std::vector<std::string> files;
-  expandInputs(o.inputs, files);
+  const int empty_dirs = expandInputs(o.inputs, files);
 
   // Pass 1: every scan's landmark counts and time.
   std::vector<ScanSummary> scans;
@@ -100,7 +100,7 @@ int runReport(const ReportOptions& o) {
   bo.keep_going = o.input.keep_going;
   bo.preprocess = &params.preprocess;
   Progress progress(files);
-  int failures = 0;
+  int failures = empty_dirs;
   failures += runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {

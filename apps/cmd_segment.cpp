@@ -49,7 +49,7 @@ int runSegment(const SegmentOptions& o) {
     return 2;
   }
   std::vector<std::string> files;
-  expandInputs(o.inputs, files);
+  const int empty_dirs = expandInputs(o.inputs, files);
   std::ofstream file;
   std::ostream* out = nullptr;
   if (!openOutput(o.output, file, out)) return 2;
@@ -58,7 +58,7 @@ int runSegment(const SegmentOptions& o) {
   builder.setParams(params);
   MotionTracker motion;
   BreakpointSegmentation seg;
-  int failures = 0;
+  int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
     Status st = builder.buildScan(in, motion.update(in, params.preprocess));
     const Scan& scan = builder.scan();

@@ -74,8 +74,9 @@ Status InputOptions::build(io::ReadOptions& o) const {
   return Status::success();
 }
 
-void expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files) {
+int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files) {
   files.clear();
+  int problems = 0;
   for (const auto& in : inputs) {
     std::error_code ec;
     if (fs::is_directory(in, ec)) {
@@ -86,12 +87,16 @@ void expandInputs(const std::vector<std::string>& inputs, std::vector<std::strin
           found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
-      if (found.empty()) reportError(in, "directory contains no .pcd, .log, .clf, .bag or .csv files");
+      if (found.empty()) {
+        reportError(in, "directory contains no .pcd, .log, .clf, .bag or .csv files");
+        ++problems;
+      }
       files.insert(files.end(), found.begin(), found.end());
     } else {
       files.push_back(in);  // missing files are reported when read, in input order
     }
   }
+  return problems;
 }
 
 int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,

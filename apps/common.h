@@ -38,8 +38,9 @@ struct InputOptions {
   Status build(io::ReadOptions& options) const;
 };
 
-/// Expand files and directories (their scan files in name order).
-void expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
+/// Expand files and directories (their scan files in name order). Returns the number of
+/// problems reported (directories without scan files).
+int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
 
 /// Every scan of every file in order. A problem is reported on stderr naming the file and
 /// position; a bad scan ends its file unless keep_going (the other files are still read).

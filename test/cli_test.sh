@@ -127,6 +127,13 @@ check "--threads 2: a bad first line stops its file, other input processed" "[ $
 check "--threads 2 --keep-going: every good scan after the bad one" "[ $rc -eq 2 ] && [ \$(wc -l < '$work/bad1k.jsonl') -eq 30 ]"
 "$bin" extract "$src/data/carmen" --threads 2 2> "$work/pipe.err" | head -c 100 > /dev/null; rc=${PIPESTATUS[0]}
 check "a closed output pipe is reported, exit 2" "[ $rc -eq 2 ] && grep -q '<stdout>: output closed by its reader (broken pipe)' '$work/pipe.err'"
+if command -v script > /dev/null; then
+  # A terminal on stderr shows the progress line; a file or pipe gets none.
+  script -qefc "'$bin' extract '$src/data/carmen' -o '$work/tty.jsonl'" /dev/null > "$work/tty.out" 2>&1
+  check "progress line on a terminal" "grep -q 'scans in .* s (.* scans/s)' '$work/tty.out'"
+  "$bin" extract "$src/data/carmen" -o "$work/notty.jsonl" 2> "$work/notty.err"
+  check "no progress line when stderr is not a terminal" "[ ! -s '$work/notty.err' ]"
+fi
 
 # Range files, forced formats, other CARMEN messages.
 printf '# angle_min_deg = -90\n# angle_increment_deg = 1\n' > "$work/scan.csv"

@@ -59,6 +59,9 @@ check "repeatability: a row per log, the PCD without poses said so" "[ $rc -eq 0
 check "repeatability: pictures of failures" "[ -f '$work/fail/failure-1.png' ] && [ -f '$work/fail/failure-2.png' ] && '$png' '$work/fail/failure-1.png' 1200 900 0.003 > /dev/null"
 
 if [ -d "$src/../shared/data" ]; then
+  "$bin" report "$src/../shared/data/carmen" "$src/../shared/data/rosbag" -o "$work/shared-report" \
+    --images 8 --threads 2 2> "$work/shared-report.err"; rc=$?
+  check "report over every file of the shared data, no error" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/shared-report.err') -eq 1 ] && grep -q '^scanfeat: report of 3705 scans' '$work/shared-report.err'"
   for f in "$src"/../shared/data/carmen/*.log "$src"/../shared/data/rosbag/*.bag; do
     "$bin" render "$f" --scan 10 -o "$work/shared-$(basename "$f").png" 2>/dev/null; rc=$?
     check "render scan 10 of $(basename "$f")" "[ $rc -eq 0 ] && '$png' '$work/shared-$(basename "$f").png' 1200 900 0.003 > /dev/null"
