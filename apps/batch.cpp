@@ -90,6 +90,9 @@ class Pool {
   bool quit_ = false;
 };
 
+// Thrown from the reader's callback to stop reading when the run is asked to stop.
+struct StopReading {};
+
 }  // namespace
 
 int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read, const BatchOptions& o,
@@ -176,9 +179,12 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
     const std::string& f = files[fi];
     if (progress) progress->fileStarted(fi);
     bool read_stopped = false;
-    Status s = io::readScans(
+    Status s;
+    try {
+      s = io::readScans(
         f, ro,
         [&](io::ScanInput& in) {
+          if (o.stop && (n_fill & 63) == 0 && o.stop()) throw StopReading{};
           BatchItem& it = filling[n_fill];
           // Swap rather than copy the big buffers; the reader refills its own.
           std::swap(it.in, in);
@@ -203,6 +209,9 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
           }
           return o.keep_going;
         });
+    } catch (const StopReading&) {
+      break;
+    }
     if (!s.ok() && !read_stopped) {
       reportError(f, s.message);
       ++problems;

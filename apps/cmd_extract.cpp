@@ -122,9 +122,15 @@ int runExtract(const ExtractOptions& opt) {
       }
     }
   };
-  bo.stop = [&out] { return out.failed(); };
+  bo.stop = [&out] { return out.failed() || interrupted(); };
+  installInterruptHandler();
   failures += runBatch(files, read, bo, work, emit, &progress);
   if (!out.close()) return 2;
+  if (interrupted()) {
+    reportError(out.name(), "interrupted: the output ends with the last complete scan (" + std::to_string(emitted) +
+                                " scans written)");
+    return 130;
+  }
   return failures ? 2 : 0;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -258,6 +259,21 @@ Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::
   if (kinds.empty()) return Status::error(StatusCode::invalid_parameter, "no segmenter given");
   return Status::success();
 }
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onInterrupt(int sig) {
+  g_interrupted = 1;
+  std::signal(sig, SIG_DFL);  // a second signal ends the process at once
+}
+}  // namespace
+
+void installInterruptHandler() {
+  std::signal(SIGINT, onInterrupt);
+  std::signal(SIGTERM, onInterrupt);
+}
+
+bool interrupted() { return g_interrupted != 0; }
 
 void reportError(const std::string& file, const std::string& message) {
   std::cerr << "scanfeat: " << file << ": " << message << "\n";

@@ -87,6 +87,11 @@ class ScanExtractor {
 /// opened; the error is reported).
 bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out);
 
+/// SIGINT and SIGTERM set a flag instead of killing the process, so that a batch can stop after
+/// the last complete scan; a second signal kills as usual.
+void installInterruptHandler();
+bool interrupted();
+
 /// "scanfeat: <file>: <message>" on stderr.
 void reportError(const std::string& file, const std::string& message);
 

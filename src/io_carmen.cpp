@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 
+#include "line_reader.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -239,33 +240,36 @@ CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, 
 
 Status readCarmenLog(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
                      const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
-  std::ifstream f(path);
-  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
-  std::string line, why;
-  int lineno = 0, scans = 0, bad = 0;
-  long offset = 0, next = 0;
+  LineReader f;
+  if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
+  std::string why;
+  std::string_view line;
+  bool too_long;
+  int scans = 0, bad = 0;
   LaserScanRecord rec;
-  while (std::getline(f, line)) {
-    ++lineno;
-    offset = next;
-    next += static_cast<long>(line.size()) + 1;
-    const CarmenLine kind = parseCarmenLine(line, options, rec, why);
+  while (f.next(line, too_long)) {
+    const CarmenLine kind = too_long ? CarmenLine::bad : parseCarmenLine(line, options, rec, why);
     if (kind == CarmenLine::other) continue;
     if (kind == CarmenLine::bad) {
       ++bad;
-      if (!on_error(lineno, why)) return Status::success();
+      if (too_long) why = tooLongMessage();
+      if (!on_error(f.lineNumber(), why)) return Status::success();
       continue;
     }
-    rec.line = lineno;
-    rec.offset = offset;
+    rec.line = f.lineNumber();
+    rec.offset = f.offset();
     on_scan(rec);
     ++scans;
   }
-  if (f.bad()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
+  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(f.lineNumber()));
   if (scans == 0 && bad == 0)
     return Status::error(StatusCode::io_error,
                          "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
   return Status::success();
+}
+
+std::string tooLongMessage() {
+  return "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MB (not read)";
 }
 
 void recordToCloud(const LaserScanRecord& rec, pcl::PointCloud<PointLaser>& cloud) {

@@ -194,37 +194,42 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
   if (root.IsNull()) return Status::success();
   if (!root.IsMap()) return Status::error(StatusCode::invalid_parameter, "the configuration must be a YAML mapping");
   LandmarkParams p = params;
-  for (const auto& sec : root) {
-    const std::string name = sec.first.as<std::string>();
-    if (name == "segmenter") {  // the one top-level scalar: which segmenter runs first
-      const std::string v = sec.second.IsScalar() ? sec.second.as<std::string>() : "";
-      if (!segmenterFromName(v, p.segmenter.kind)) {
-        std::string allowed;
-        for (auto k : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(k);
-        return Status::error(StatusCode::invalid_parameter, "configuration key 'segmenter' must be one of: " + allowed);
+  // Keys that are not plain names (YAML allows maps and lists as keys) throw on conversion.
+  try {
+    for (const auto& sec : root) {
+      const std::string name = sec.first.as<std::string>();
+      if (name == "segmenter") {  // the one top-level scalar: which segmenter runs first
+        const std::string v = sec.second.IsScalar() ? sec.second.as<std::string>() : "";
+        if (!segmenterFromName(v, p.segmenter.kind)) {
+          std::string allowed;
+          for (auto k : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(k);
+          return Status::error(StatusCode::invalid_parameter, "configuration key 'segmenter' must be one of: " + allowed);
+        }
+        continue;
       }
-      continue;
-    }
-    auto it = keys().find(name);
-    if (it == keys().end())
-      return Status::error(StatusCode::invalid_parameter, "unknown configuration section '" + name + "'");
-    if (!sec.second.IsMap())
-      return Status::error(StatusCode::invalid_parameter, "section '" + name + "' must be a mapping");
-    for (const auto& kv : sec.second) {
-      const std::string key = kv.first.as<std::string>();
-      auto k = it->second.find(key);
-      if (k == it->second.end())
-        return Status::error(StatusCode::invalid_parameter, "unknown configuration key '" + name + "." + key + "'");
-      try {
-        k->second.set(kv.second, p);
-      } catch (const YAML::Exception&) {
-        return Status::error(StatusCode::invalid_parameter,
-                             "configuration key '" + name + "." + key + "' has a value of the wrong type");
-      } catch (const std::invalid_argument& e) {
-        return Status::error(StatusCode::invalid_parameter,
-                             "configuration key '" + name + "." + key + "' " + e.what());
+      auto it = keys().find(name);
+      if (it == keys().end())
+        return Status::error(StatusCode::invalid_parameter, "unknown configuration section '" + name + "'");
+      if (!sec.second.IsMap())
+        return Status::error(StatusCode::invalid_parameter, "section '" + name + "' must be a mapping");
+      for (const auto& kv : sec.second) {
+        const std::string key = kv.first.as<std::string>();
+        auto k = it->second.find(key);
+        if (k == it->second.end())
+          return Status::error(StatusCode::invalid_parameter, "unknown configuration key '" + name + "." + key + "'");
+        try {
+          k->second.set(kv.second, p);
+        } catch (const YAML::Exception&) {
+          return Status::error(StatusCode::invalid_parameter,
+                               "configuration key '" + name + "." + key + "' has a value of the wrong type");
+        } catch (const std::invalid_argument& e) {
+          return Status::error(StatusCode::invalid_parameter,
+                               "configuration key '" + name + "." + key + "' " + e.what());
+        }
       }
     }
+  } catch (const YAML::Exception& e) {
+    return Status::error(StatusCode::invalid_parameter, std::string("malformed configuration: ") + e.what());
   }
   Status s = p.validate();
   if (!s.ok()) return s;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include "line_reader.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -67,23 +68,26 @@ bool header(std::string_view line, Geometry& g, std::string& why) {
 
 Status readRangeFile(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
                      const std::function<bool(int, const std::string&)>& on_error) {
-  std::ifstream f(path);
-  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+  LineReader f;
+  if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Geometry g;
   LaserScanRecord rec;
   rec.type = "ranges";
-  std::string line, why;
+  std::string why;
+  std::string_view line;
+  bool too_long;
   int lineno = 0, scans = 0, bad = 0;
-  long offset = 0, next = 0;
   auto fail = [&](const std::string& reason) {
     ++bad;
     return on_error(lineno, reason);
   };
-  while (std::getline(f, line)) {
-    ++lineno;
-    offset = next;
-    next += static_cast<long>(line.size()) + 1;
+  while (f.next(line, too_long)) {
+    lineno = f.lineNumber();
+    if (too_long) {
+      if (!fail(tooLongMessage())) return Status::success();
+      continue;
+    }
     std::string_view s = trim(line);
     if (s.empty()) continue;
     if (s[0] == '#') {
@@ -140,11 +144,11 @@ Status readRangeFile(const std::string& path, const std::function<void(const Las
     rec.angle_min = g.has_min ? g.angle_min : -kPi / 2;
     rec.angle_increment = g.has_inc ? g.angle_increment : ((n % 2 == 1 && n > 1) ? kPi / (n - 1) : kPi / n);
     rec.line = lineno;
-    rec.offset = offset;
+    rec.offset = f.offset();
     on_scan(rec);
     ++scans;
   }
-  if (f.bad()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
+  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
   if (scans == 0 && bad == 0) return Status::error(StatusCode::io_error, "no scans (no line of ranges)");
   return Status::success();
 }

@@ -10,6 +10,8 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 
+#include "line_reader.h"
+
 namespace scanfeat {
 namespace io {
 
@@ -48,11 +50,14 @@ int typeSize(std::uint8_t t) {
 
 // PCL's reader trusts the header (a missing FIELDS line or a huge POINTS count makes it crash
 // or allocate without bound), so the header is checked here first.
-Status checkHeader(std::istream& f) {
+Status checkHeader(const std::string& path) {
   auto bad = [](int line, const std::string& why) {
     return Status::error(StatusCode::io_error, "PCD header line " + std::to_string(line) + ": " + why);
   };
-  std::string line;
+  LineReader f(65536);
+  if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
+  std::string_view view;
+  bool too_long;
   int lineno = 0;
   std::size_t nfields = 0, nsize = 0, ntype = 0, ncount = 0;
   bool has_width = false, has_height = false, has_points = false;
@@ -63,10 +68,10 @@ Status checkHeader(std::istream& f) {
     out = std::stoull(v);
     return true;
   };
-  while (std::getline(f, line)) {
+  while (f.next(view, too_long)) {
     ++lineno;
-    if (lineno > 200 || line.size() > 65536) return bad(lineno, "header too long (no DATA line)");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (lineno > 200 || too_long) return bad(lineno, "header too long (no DATA line)");
+    const std::string line(view);
     if (line.empty() || line[0] == '#') continue;
     std::istringstream is(line);
     std::string key, v;
@@ -77,7 +82,13 @@ Status checkHeader(std::istream& f) {
     if (key == "FIELDS") nfields = vals.size();
     else if (key == "SIZE") nsize = vals.size(), sizes = vals;
     else if (key == "TYPE") ntype = vals.size(), types = vals;
-    else if (key == "COUNT") ncount = vals.size();
+    else if (key == "COUNT") {
+      ncount = vals.size();
+      for (const auto& c : vals) {
+        std::uint64_t k;
+        if (!integer(c, k) || k < 1 || k > 1024) return bad(lineno, "COUNT values must be integers in [1, 1024]");
+      }
+    }
     else if (key == "WIDTH") {
       if (vals.size() != 1 || !integer(vals[0], width)) return bad(lineno, "WIDTH must be one non-negative integer");
       has_width = true;
@@ -111,6 +122,23 @@ Status checkHeader(std::istream& f) {
       if (points > kMaxScanPoints)
         return bad(lineno, "claims " + std::to_string(points) + " points, more than a scan may have (" +
                                std::to_string(kMaxScanPoints) + ")");
+      // PCL's header parser goes on past DATA while lines start with a header keyword, and
+      // would read one there (say a POINTS line with a huge count) as part of the header.
+      const int data_line = lineno;
+      while (f.next(view, too_long)) {
+        ++lineno;
+        if (too_long) break;
+        std::size_t b = 0;
+        while (b < view.size() && (view[b] == ' ' || view[b] == '\t' || view[b] == '\r')) ++b;
+        if (b == view.size()) continue;  // PCL skips blank lines too
+        const std::string_view w = view.substr(b);
+        for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+                              "VIEWPOINT", "POINTS", "DATA"})
+          if (w.substr(0, std::strlen(k)) == k)
+            return bad(lineno, "the data after DATA (line " + std::to_string(data_line) +
+                                   ") starts with the header keyword " + k);
+        break;
+      }
       return Status::success();
     } else {
       return bad(lineno, "unexpected '" + key.substr(0, 40) + "' (not a PCD header keyword)");
@@ -132,9 +160,7 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
     // A PCD starts with comments or a VERSION/FIELDS header line.
     if (head.rfind("#", 0) != 0 && head.rfind("VERSION", 0) != 0 && head.rfind("FIELDS", 0) != 0)
       return Status::error(StatusCode::io_error, "not a PCD file (no PCD header)");
-    f.clear();
-    f.seekg(0);
-    Status s = checkHeader(f);
+    Status s = checkHeader(path);
     if (!s.ok()) return s;
   }
   pcl::PCLPointCloud2 blob;
@@ -146,8 +172,13 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
   // holds is rejected before any allocation.
   int data_type = 0;
   unsigned int data_idx = 0;
-  if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) < 0)
-    return Status::error(StatusCode::io_error, "malformed PCD header");
+  // PCL reports some malformed files by throwing (std::length_error, bad_alloc, ...).
+  try {
+    if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) < 0)
+      return Status::error(StatusCode::io_error, "malformed PCD header");
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::io_error, std::string("malformed PCD header (") + e.what() + ")");
+  }
   const std::uint64_t npts = static_cast<std::uint64_t>(blob.width) * blob.height;
   std::ifstream sz(path, std::ios::binary | std::ios::ate);
   const std::uint64_t file_size = static_cast<std::uint64_t>(sz.tellg());
@@ -162,7 +193,11 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
     os << "truncated PCD: header declares " << npts << " points but the file has only " << file_size << " bytes";
     return Status::error(StatusCode::io_error, os.str());
   }
-  if (reader.read(path, blob) < 0) return Status::error(StatusCode::io_error, "malformed or truncated PCD data");
+  try {
+    if (reader.read(path, blob) < 0) return Status::error(StatusCode::io_error, "malformed or truncated PCD data");
+  } catch (const std::exception& e) {
+    return Status::error(StatusCode::io_error, std::string("malformed PCD data (") + e.what() + ")");
+  }
   if (blob.data.size() < npts * blob.point_step)
     return Status::error(StatusCode::io_error, "truncated PCD data");
   FieldReader fx, fy, fr, fb, fi;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "line_reader.h"
 #include "scanfeat/io/csv.h"
 #include "scanfeat/io/pcd.h"
 #include "scanfeat/io/rosbag.h"
@@ -100,53 +101,32 @@ Status completeScan(ScanInput& in, const ReadOptions& o) {
 
 namespace {
 
-// CARMEN logs read in large blocks and split at newlines; with deferral only the keyword is
-// looked at here, so the reading thread stays far ahead of the parsing ones.
-Status readCarmenDeferred(const std::string& path, ScanInput& in, const std::function<void(ScanInput&)>& on_scan) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
-  std::vector<char> buf(1 << 20);
-  std::string carry;  // a line split across blocks
-  int lineno = 0, scans = 0;
-  long offset = 0;    // of the line start
-  auto line = [&](const char* b, std::size_t n) {
-    ++lineno;
-    const long here = offset;
-    offset += static_cast<long>(n) + 1;
-    if (!isCarmenLaserLine(std::string_view(b, n))) return;
-    in.raw.assign(b, n);
-    in.line = lineno;
-    in.record.offset = here;
+// CARMEN logs with deferral: only the keyword is looked at here, so the reading thread stays
+// far ahead of the parsing ones.
+Status readCarmenDeferred(const std::string& path, ScanInput& in, const std::function<void(ScanInput&)>& on_scan,
+                          const std::function<bool(const std::string&, const std::string&)>& on_error) {
+  LineReader f;
+  if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
+  std::string_view line;
+  bool too_long;
+  int scans = 0, bad = 0;
+  while (f.next(line, too_long)) {
+    if (too_long) {
+      ++bad;
+      if (!on_error(path + ":" + std::to_string(f.lineNumber()), tooLongMessage())) return Status::success();
+      continue;
+    }
+    if (!isCarmenLaserLine(line)) continue;
+    in.raw.assign(line.data(), line.size());
+    in.line = f.lineNumber();
+    in.record.offset = f.offset();
     on_scan(in);
     ++in.index;
     ++scans;
-  };
-  std::size_t got;
-  while ((got = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
-    const char* p = buf.data();
-    const char* end = p + got;
-    while (p < end) {
-      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
-      if (!nl) {
-        carry.append(p, end);
-        break;
-      }
-      if (!carry.empty()) {
-        carry.append(p, nl);
-        line(carry.data(), carry.size());
-        carry.clear();
-      } else {
-        line(p, static_cast<std::size_t>(nl - p));
-      }
-      p = nl + 1;
-    }
   }
-  const bool error = std::ferror(f) != 0;
-  std::fclose(f);
-  if (!carry.empty()) line(carry.data(), carry.size());
   in.raw.clear();
-  if (error) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
-  if (scans == 0)
+  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(f.lineNumber()));
+  if (scans == 0 && bad == 0)
     return Status::error(StatusCode::io_error,
                          "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
   return Status::success();
@@ -183,7 +163,7 @@ Status readScans(const std::string& path, const ReadOptions& o, const std::funct
       return Status::success();
     }
     case InputFormat::carmen:
-      if (o.defer_parsing) return readCarmenDeferred(path, in, on_scan);
+      if (o.defer_parsing) return readCarmenDeferred(path, in, on_scan, on_error);
       return readCarmenLog(path, polar, line_error, o.carmen);
     case InputFormat::ranges: return readRangeFile(path, polar, line_error);
     case InputFormat::rosbag: {

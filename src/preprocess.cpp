@@ -102,7 +102,7 @@ Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::opti
   if (p.reference == PreprocessParams::Reference::last) ref = n - 1;
   double last_phi = -1e300;
   for (std::size_t k = 0; k < m; ++k) {
-    if (!(r[k] > 0) || !std::isfinite(r[k])) continue;
+    if (!usableRange(r[k])) continue;
     double rr = r[k], ph = in.phi[k];
     if (move) {
       // The sensor's pose at this beam relative to the reference beam, applied to the reading.

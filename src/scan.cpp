@@ -91,7 +91,7 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
   scan.angle_increment = angle_increment;
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const double rr = ranges[i];
-    if (std::isfinite(rr) && rr > 0.0)
+    if (usableRange(rr))
       scan.addReading(static_cast<int>(i), rr, angle_min + angle_increment * static_cast<double>(i));
   }
   if (scan.readings() == 0)
@@ -115,7 +115,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     const double xi = px[i], yi = py[i];
     if (!std::isfinite(xi) || !std::isfinite(yi)) continue;
     const double ri = std::sqrt(xi * xi + yi * yi);
-    if (!(ri > 0.0)) continue;
+    if (!usableRange(ri)) continue;
     double ph = given_bearings ? bearings[i] : std::atan2(yi, xi);
     if (prev >= 0) {
       if (xi == scan.x.back() && yi == scan.y.back()) {

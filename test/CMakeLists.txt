@@ -39,6 +39,9 @@ if(SCANFEAT_BUILD_APPS)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>)
 endif()
 if(SCANFEAT_BUILD_APPS)
+  add_test(NAME malformed_files
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_files_test.sh $<TARGET_FILE:scanfeat_app>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad)
   add_test(NAME pictures_and_report
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)

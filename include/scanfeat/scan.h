@@ -71,7 +71,14 @@ struct Scan {
   void finalize();
 };
 
-/// Build a scan from polar readings (NaN or non-positive range = no return).
+/// Readings outside [kMinRange, kMaxRange] are no-returns: below a millimetre nothing is
+/// measured, and beyond 10 km a value is a corrupt or sentinel number, not a range (the
+/// covariances would overflow).
+constexpr double kMinRange = 1e-3;  ///< [m]
+constexpr double kMaxRange = 1e4;   ///< [m]
+inline bool usableRange(double r) { return r >= kMinRange && r <= kMaxRange; }
+
+/// Build a scan from polar readings (NaN, infinite, or outside [kMinRange, kMaxRange] = no return).
 /// Checks: non-empty, at least one valid reading, positive increment.
 Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
                       Scan& scan);

@@ -55,6 +55,9 @@ Status readCarmenLog(const std::string& path, const std::function<void(const Las
                      const std::function<bool(int line, const std::string& reason)>& on_error,
                      const CarmenOptions& options = {});
 
+/// The reason given for a text line longer than the readers accept (16 MB).
+std::string tooLongMessage();
+
 /// A laser record as an organised PointLaser cloud (bearing kept for no-return beams).
 void recordToCloud(const LaserScanRecord& rec, pcl::PointCloud<PointLaser>& cloud);
 

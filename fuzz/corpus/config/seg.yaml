@@ -1,0 +1,3 @@
+segmenter: kf
+kf:
+  q: 100

@@ -1,0 +1,96 @@
+#pragma once
+// Reading text files line by line with a bound on the line length (internal to the readers):
+// a corrupt or hostile file with a 100 MB line costs a bounded buffer, not 100 MB.
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace scanfeat {
+namespace io {
+
+/// Longest text line the readers accept: a 10^6-beam CARMEN line is about 7 MB.
+constexpr std::size_t kMaxLineBytes = 16u << 20;
+
+class LineReader {
+ public:
+  explicit LineReader(std::size_t max_line = kMaxLineBytes) : max_(max_line), buf_(1 << 20) {}
+  ~LineReader() {
+    if (f_) std::fclose(f_);
+  }
+  LineReader(const LineReader&) = delete;
+  LineReader& operator=(const LineReader&) = delete;
+
+  bool open(const std::string& path) {
+    f_ = std::fopen(path.c_str(), "rb");
+    return f_ != nullptr;
+  }
+  /// The next line without its newline (and without a trailing '\r'); false at the end.
+  /// A line longer than the bound is skipped to its end and returned empty with too_long set.
+  bool next(std::string_view& line, bool& too_long) {
+    too_long = false;
+    carry_.clear();
+    std::size_t line_bytes = 0;  // consumed for this line, newline excluded
+    for (;;) {
+      if (pos_ == len_) {
+        if (eof_ || !f_) break;
+        len_ = std::fread(buf_.data(), 1, buf_.size(), f_);
+        pos_ = 0;
+        if (len_ == 0) {
+          eof_ = true;
+          if (std::ferror(f_)) error_ = true;
+          break;
+        }
+      }
+      const char* b = buf_.data() + pos_;
+      const char* nl = static_cast<const char*>(std::memchr(b, '\n', len_ - pos_));
+      const std::size_t n = nl ? static_cast<std::size_t>(nl - b) : len_ - pos_;
+      if (!too_long) {
+        if (nl && carry_.empty() && n <= max_) {
+          // The whole line is in the buffer: hand it out without copying.
+          pos_ += n + 1;
+          return finish(std::string_view(b, n), n + 1, line);
+        }
+        if (carry_.size() + n > max_) {
+          too_long = true;
+          std::string().swap(carry_);
+        } else {
+          carry_.append(b, n);
+        }
+      }
+      line_bytes += n;
+      pos_ += n;
+      if (nl) {
+        ++pos_;
+        return finish(too_long ? std::string_view() : std::string_view(carry_), line_bytes + 1, line);
+      }
+    }
+    if (line_bytes == 0) return false;  // nothing after the last newline
+    return finish(too_long ? std::string_view() : std::string_view(carry_), line_bytes, line);
+  }
+  int lineNumber() const { return lineno_; }
+  long offset() const { return offset_; }  ///< byte offset of the current line
+  bool error() const { return error_; }
+
+ private:
+  bool finish(std::string_view s, std::size_t consumed, std::string_view& line) {
+    ++lineno_;
+    offset_ = next_;
+    next_ += static_cast<long>(consumed);
+    if (!s.empty() && s.back() == '\r') s.remove_suffix(1);
+    line = s;
+    return true;
+  }
+  std::FILE* f_ = nullptr;
+  std::size_t max_;
+  std::vector<char> buf_;
+  std::size_t pos_ = 0, len_ = 0;
+  std::string carry_;
+  bool eof_ = false, error_ = false;
+  int lineno_ = 0;
+  long offset_ = 0, next_ = 0;
+};
+
+}  // namespace io
+}  // namespace scanfeat

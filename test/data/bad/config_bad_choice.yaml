@@ -1,0 +1,2 @@
+circles:
+  method: magic

@@ -1,0 +1,2 @@
+preprocess:
+  median_window: 4

@@ -1,0 +1,2 @@
+corners:
+  min_angle_deg: 170

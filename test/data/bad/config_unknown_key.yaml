@@ -1,0 +1,2 @@
+lines:
+  min_pts: 3

@@ -1,0 +1,2 @@
+lines:
+  min_points: many
