@@ -31,6 +31,7 @@ add_library(scanfeat
   src/line_fitters.cpp
   src/circle_fit.cpp
   src/circle_fitters.cpp
+  src/fit_by_method.cpp
   src/ellipse_fit.cpp
   src/inscribed_angle.cpp
   src/corners.cpp

@@ -1,2 +1,6 @@
 add_executable(scanfeat_bench bench_pipeline.cpp)
 target_link_libraries(scanfeat_bench PRIVATE scanfeat benchmark::benchmark)
+
+# The fitters' accuracy study (docs/fitting.md; scripts/fitting-study.sh).
+add_executable(scanfeat_fitting_study fitting_study.cpp)
+target_link_libraries(scanfeat_fitting_study PRIVATE scanfeat scanfeat_visualization)

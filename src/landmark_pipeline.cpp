@@ -10,7 +10,7 @@
 #include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/fitting/line_fitters.h"
-#include "scanfeat/fitting/propagation.h"
+#include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/landmarks/corners.h"
 #include "scanfeat/math.h"
 #include "scanfeat/segmentation/curvature_segmentation.h"
@@ -247,36 +247,6 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   pieces_.push_back(p);
 }
 
-namespace {
-
-// The chosen line fitter on points, as (theta, d); normal form with d >= 0.
-LineFit fitLineWith(LineRules::Method m, const double* x, const double* y, const double* r, const double* phi,
-                    int n, const NoiseModel& noise) {
-  switch (m) {
-    case LineRules::Method::tls: return fitLineTLS(x, y, r, phi, n, noise);
-    case LineRules::Method::lrm: return fitLineLRM(x, y, n);
-    case LineRules::Method::siadat: return fitLineSiadat(x, y, n);
-    case LineRules::Method::svd: return fitLineSVD(x, y, n);
-    case LineRules::Method::qr: return fitLineQR(x, y, n);
-  }
-  return {};
-}
-
-CircleFit fitCircleWith(CircleRules::Method m, const double* x, const double* y, const double* r,
-                        const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
-  switch (m) {
-    case CircleRules::Method::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
-    case CircleRules::Method::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
-    case CircleRules::Method::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
-    case CircleRules::Method::vandorpe: return fitCircleVandorpe(x, y, n);
-    case CircleRules::Method::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
-    case CircleRules::Method::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
-  }
-  return {};
-}
-
-}  // namespace
-
 // Join adjacent line pieces whose union is still a line: splitting a piece that held a few
 // readings of its neighbour leaves a sliver that belongs to the neighbour.
 void LandmarkPipeline::mergeAdjacentLines(std::size_t begin) {
@@ -340,7 +310,7 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       };
       const auto method = params_.lines.method;
       auto lineFit = [&](int a, int b) {
-        return fitLineWith(method, s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a, b - a + 1,
+        return fitLineBy(method, s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a, b - a + 1,
                            params_.noise);
       };
       LineFit f;
@@ -353,21 +323,10 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       }
       if (!accept(f)) continue;
       if (method != LineRules::Method::tls) {
-        // First-order covariance through the chosen fitter itself (theta differenced about the
-        // fit, so that it does not wrap).
-        const double theta0 = f.theta;
-        Eigen::Matrix2d C;
-        const bool ok = propagateCovariance<2>(
-            s.x.data() + first, s.y.data() + first, s.r.data() + first, s.phi.data() + first, last - first + 1,
-            params_.noise,
-            [&](const double* x, const double* y, const double* r, const double* phi, int n, Eigen::Vector2d& out) {
-              const LineFit g = fitLineWith(method, x, y, r, phi, n, params_.noise);
-              out << theta0 + wrapAngle(g.theta - theta0), g.d;
-              return g.status.ok();
-            },
-            C);
-        if (!ok) continue;
-        f.cov = C;
+        // The covariance through the chosen fitter itself.
+        f = fitLineWithCovariance(method, s.x.data() + first, s.y.data() + first, s.r.data() + first,
+                                  s.phi.data() + first, last - first + 1, params_.noise);
+        if (!f.status.ok()) continue;
       }
       const int n = last - first + 1;
       LineSegment l;
@@ -395,19 +354,8 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       if (cm != CircleRules::Method::lm && p.fit >= 0) {
         const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
         const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
-        f = fitCircleWith(cm, x, y, r, ph, n, params_.noise, params_.circles.fit);
+        f = fitCircleWithCovariance(cm, x, y, r, ph, n, params_.noise, params_.circles.fit);
         if (!f.status.ok()) continue;
-        Eigen::Matrix3d C;
-        const bool ok = propagateCovariance<3>(
-            x, y, r, ph, n, params_.noise,
-            [&](const double* a, const double* b, const double* c, const double* d, int m, Eigen::Vector3d& out) {
-              const CircleFit g = fitCircleWith(cm, a, b, c, d, m, params_.noise, params_.circles.fit);
-              out << g.xc, g.yc, g.rho;
-              return g.status.ok();
-            },
-            C);
-        if (!ok) continue;
-        f.cov = C;
       }
       if (params_.circles.ellipses && n >= 6) {
         // An ellipse has two more parameters: it must lower the residual sum of squares by more

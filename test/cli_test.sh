@@ -135,6 +135,20 @@ if command -v script > /dev/null; then
   check "no progress line when stderr is not a terminal" "[ ! -s '$work/notty.err' ]"
 fi
 
+# SIGINT: the run stops after the last complete scan, exit 130, no partial line.
+for _ in $(seq 100); do cat "$src"/data/carmen/*.log; done > "$work/many.log"
+"$bin" extract "$work/many.log" --threads 2 -o "$work/int.jsonl" 2> "$work/int.err" & pid=$!
+sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+check "SIGINT: exit 130, said so, only complete lines" "[ $rc -eq 130 ] && grep -q 'interrupted: the output ends with the last complete scan' '$work/int.err' && [ -s '$work/int.jsonl' ] && [ \$(grep -vc '}\$' '$work/int.jsonl') -eq 0 ] && [ \"\$(tail -c 1 '$work/int.jsonl' | od -An -c | tr -d ' ')\" = '\\n' ]"
+
+# Resource bounds: a 20 MB line is skipped with a reason; a 10^6-beam scan is processed.
+{ echo "FLASER 3 1 1 1 0 0 0 0 0 0 1.0 h 1.0"; head -c 20000000 /dev/zero | tr '\0' '1'; echo; } > "$work/long.log"
+"$bin" extract --keep-going "$work/long.log" -o /dev/null 2> "$work/long.err"; rc=$?
+check "a 20 MB line: skipped with its line number and the bound" "[ $rc -eq 2 ] && grep -q 'long.log:2: line longer than 16 MB (not read)' '$work/long.err'"
+awk 'BEGIN {printf "FLASER 1000000"; for (i = 0; i < 1000000; i++) printf " %.3f", 2 + (i % 1000) / 1000; print " 0 0 0 0 0 0 1.0 h 1.0"}' > "$work/million.log"
+"$bin" extract "$work/million.log" -o "$work/million.jsonl"; rc=$?
+check "a scan of 10^6 beams is processed" "[ $rc -eq 0 ] && grep -q '\"beams\":1000000' '$work/million.jsonl'"
+
 # Range files, forced formats, other CARMEN messages.
 printf '# angle_min_deg = -90\n# angle_increment_deg = 1\n' > "$work/scan.csv"
 awk '/^FLASER/{n++; if (n<=3) {line=""; for (i=3;i<=182;i++) line=line (i>3?",":"") $i; print line}}' "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/scan.csv"

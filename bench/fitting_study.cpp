@@ -1,0 +1,357 @@
+// Accuracy study of every fitter: bias, RMSE and NEES over the number of points, the noise,
+// the range and the arc aperture, by Monte Carlo with fixed seeds. Prints docs/fitting.md's
+// tables (Markdown) and draws its charts.
+//   scanfeat_fitting_study IMAGE_DIR > docs/fitting.md
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "scanfeat/fitting/ellipse_fit.h"
+#include "scanfeat/fitting/fit_by_method.h"
+#include "scanfeat/math.h"
+#include "scanfeat/visualization/charts.h"
+
+using namespace scanfeat;
+
+namespace {
+
+constexpr int kTrials = 400;
+
+struct Readings {
+  std::vector<double> x, y, r, phi;
+  void clear() { x.clear(), y.clear(), r.clear(), phi.clear(); }
+  // Sort by bearing: fitters take readings in scan order.
+  void sort() {
+    std::vector<int> idx(r.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return phi[a] < phi[b]; });
+    Readings s;
+    for (int i : idx) s.x.push_back(x[i]), s.y.push_back(y[i]), s.r.push_back(r[i]), s.phi.push_back(phi[i]);
+    *this = s;
+  }
+  // Points seen from the origin with Gaussian range noise.
+  void add(const Eigen::Vector2d& p, double sigma, std::mt19937_64& rng) {
+    std::normal_distribution<double> g(0.0, sigma);
+    const double ph = std::atan2(p.y(), p.x()), rr = p.norm() + g(rng);
+    r.push_back(rr), phi.push_back(ph), x.push_back(rr * std::cos(ph)), y.push_back(rr * std::sin(ph));
+  }
+};
+
+struct Stats {
+  double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0}, nees = 0;
+  long n = 0, nees_n = 0, failed = 0;
+  double bias(int k) const { return n ? sum[k] / n : NAN; }
+  double rmse(int k) const { return n ? std::sqrt(sq[k] / n) : NAN; }
+  double neesPerDof() const { return nees_n ? nees / nees_n : NAN; }
+};
+
+template <int P>
+void addError(Stats& s, const Eigen::Matrix<double, P, 1>& e, const Eigen::Matrix<double, P, P>& C, bool has_cov) {
+  ++s.n;
+  for (int k = 0; k < std::min(P, 3); ++k) s.sum[k] += e(k), s.sq[k] += e(k) * e(k);
+  if (!has_cov) return;
+  Eigen::LDLT<Eigen::Matrix<double, P, P>> l(C);
+  if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) return;
+  s.nees += e.dot(l.solve(e)) / P;
+  ++s.nees_n;
+}
+
+const std::vector<std::pair<CircleRules::Method, const char*>> kCircles = {
+    {CircleRules::Method::lm, "Núñez LM"},
+    {CircleRules::Method::gander_geometric, "Gander geometric"},
+    {CircleRules::Method::gander_algebraic, "Gander algebraic"},
+    {CircleRules::Method::vandorpe, "Vandorpe"},
+    {CircleRules::Method::guivant, "Guivant (nearest)"},
+    {CircleRules::Method::guivant_mean, "Guivant (mean)"}};
+const std::vector<std::pair<LineRules::Method, const char*>> kLines = {{LineRules::Method::tls, "TLS (polar)"},
+                                                                      {LineRules::Method::lrm, "LRM (Vandorpe)"},
+                                                                      {LineRules::Method::siadat, "Siadat"},
+                                                                      {LineRules::Method::svd, "LSM (SVD)"},
+                                                                      {LineRules::Method::qr, "LSM (QR)"}};
+
+struct CircleCase {
+  double aperture_deg = 90, radius = 0.3, range = 3.0, sigma = 0.005;
+  int n = 30;
+};
+
+Stats circleStudy(CircleRules::Method m, const CircleCase& c, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  NoiseModel noise;
+  noise.sigma_range = c.sigma;
+  Stats s;
+  Readings pts;
+  const Eigen::Vector2d centre(c.range, 0.0);
+  const double ap = deg2rad(c.aperture_deg);
+  for (int t = 0; t < kTrials; ++t) {
+    pts.clear();
+    for (int i = 0; i < c.n; ++i) {
+      // The arc faces the sensor (around angle pi); a full circle spreads over 2 pi.
+      const double th = kPi - ap / 2 + ap * (c.aperture_deg >= 360 ? i / double(c.n) : i / double(c.n - 1));
+      pts.add(centre + c.radius * Eigen::Vector2d(std::cos(th), std::sin(th)), c.sigma, rng);
+    }
+    pts.sort();
+    const CircleFit f = fitCircleWithCovariance(m, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), c.n, noise);
+    if (!f.status.ok() || !std::isfinite(f.rho)) {
+      ++s.failed;
+      continue;
+    }
+    addError<3>(s, Eigen::Vector3d(f.xc - centre.x(), f.yc - centre.y(), f.rho - c.radius), f.cov, f.cov.allFinite());
+  }
+  return s;
+}
+
+struct LineCase {
+  double theta_deg = 30, d = 3.0, length = 2.0, sigma = 0.01;
+  double offset = 0.0;  ///< [m] of the segment's middle along the line from the foot of the normal
+  int n = 20;
+};
+
+Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  NoiseModel noise;
+  noise.sigma_range = c.sigma;
+  Stats s;
+  Readings pts;
+  const double th = deg2rad(c.theta_deg);
+  const Eigen::Vector2d nrm(std::cos(th), std::sin(th)), tan(-nrm.y(), nrm.x());
+  for (int t = 0; t < kTrials; ++t) {
+    pts.clear();
+    for (int i = 0; i < c.n; ++i)
+      pts.add(c.d * nrm + (c.offset - c.length / 2 + c.length * i / (c.n - 1)) * tan, c.sigma, rng);
+    pts.sort();
+    const LineFit f = fitLineWithCovariance(m, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), c.n, noise);
+    if (!f.status.ok()) {
+      ++s.failed;
+      continue;
+    }
+    addError<2>(s, Eigen::Vector2d(wrapAngle(f.theta - th), f.d - c.d), f.cov, f.cov.allFinite());
+  }
+  return s;
+}
+
+Stats ellipseStudy(double aperture_deg, int n, double sigma, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  NoiseModel noise;
+  noise.sigma_range = sigma;
+  Stats s;
+  Readings pts;
+  const double a = 0.5, b = 0.3, phi0 = deg2rad(20), ap = deg2rad(aperture_deg);
+  const Eigen::Vector2d centre(3.0, 0.0);
+  for (int t = 0; t < kTrials; ++t) {
+    pts.clear();
+    for (int i = 0; i < n; ++i) {
+      const double u = kPi - ap / 2 + ap * (aperture_deg >= 360 ? i / double(n) : i / double(n - 1));
+      const Eigen::Vector2d q(a * std::cos(u), b * std::sin(u));
+      pts.add(centre + Eigen::Vector2d(std::cos(phi0) * q.x() - std::sin(phi0) * q.y(),
+                                       std::sin(phi0) * q.x() + std::cos(phi0) * q.y()),
+              sigma, rng);
+    }
+    pts.sort();
+    const EllipseFit f = fitEllipseHalirFlusser(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+    if (!f.status.ok()) {
+      ++s.failed;
+      continue;
+    }
+    Eigen::Matrix<double, 5, 1> e;
+    e << f.xc - centre.x(), f.yc - centre.y(), f.a - a, f.b - b, wrapAngle(2 * (f.phi - phi0)) / 2;
+    // Errors reported relative: centre distance / a, a, b.
+    Eigen::Matrix<double, 3, 1> rel(std::hypot(e(0), e(1)) / a, e(2) / a, e(3) / b);
+    ++s.n;
+    for (int k = 0; k < 3; ++k) s.sum[k] += rel(k), s.sq[k] += rel(k) * rel(k);
+    Eigen::LDLT<Eigen::Matrix<double, 5, 5>> l(f.cov);
+    if (f.cov.allFinite() && l.info() == Eigen::Success && l.vectorD().minCoeff() > 0) {
+      s.nees += e.dot(l.solve(e)) / 5;
+      ++s.nees_n;
+    }
+  }
+  return s;
+}
+
+std::string fmt(double v, const char* f = "%.2f") {
+  if (!std::isfinite(v)) return "–";
+  char b[32];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// NEES far from 1 says the covariance describes the noise but not the method's bias.
+std::string nees(double v) {
+  if (!std::isfinite(v)) return "–";
+  char b[32];
+  std::snprintf(b, sizeof b, v < 100 ? "%.2f" : "%.0e", v);
+  return b;
+}
+
+void chart(const std::string& dir, const std::string& name, const std::string& title, const std::string& xl,
+           const std::string& yl, const std::vector<ChartSeries>& series) {
+  ChartOptions o;
+  o.title = title;
+  o.x_label = xl;
+  o.y_label = yl;
+  o.width = 900;
+  o.height = 450;
+  const Status s = lineChart(series, o, dir + "/" + name);
+  if (!s.ok()) std::fprintf(stderr, "fitting_study: %s: %s\n", name.c_str(), s.message.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string dir = argc > 1 ? argv[1] : ".";
+  std::printf("# Accuracy of the fitters\n\n");
+  std::printf("Monte Carlo, %d trials per cell, fixed seeds: `bash scripts/fitting-study.sh` regenerates this\n"
+              "page and its charts (`bench/fitting_study.cpp`). Readings are seen from the origin with Gaussian\n"
+              "range noise; covariances are each fitter's first-order covariance (closed form for TLS, the\n"
+              "propagated sandwich of the LM fits, numerical propagation through the fitter for the others),\n"
+              "and NEES/dof should be 1 where the covariance is honest. Failed fits are counted, not scored.\n\n",
+              kTrials);
+
+  // --- Circles over the aperture.
+  const std::vector<double> apertures = {30, 60, 90, 120, 180, 270, 360};
+  std::printf("## Circles: arc aperture\n\nRadius 0.3 m at 3 m, 30 readings, sigma_r = 5 mm. Cells: radius bias [mm] / "
+              "radius RMSE [mm] / NEES per dof.\n\n| fitter |");
+  for (double a : apertures) std::printf(" %.0f° |", a);
+  std::printf("\n|---|");
+  for (std::size_t i = 0; i < apertures.size(); ++i) std::printf("---:|");
+  std::printf("\n");
+  std::vector<ChartSeries> bias_series, rmse_series;
+  for (const auto& [m, name] : kCircles) {
+    ChartSeries b{name, {}, {}}, r{name, {}, {}};
+    std::printf("| %s |", name);
+    for (double a : apertures) {
+      CircleCase c;
+      c.aperture_deg = a;
+      const Stats s = circleStudy(m, c, 11);
+      std::printf(" %s / %s / %s |", fmt(1e3 * s.bias(2), "%+.1f").c_str(), fmt(1e3 * s.rmse(2), "%.1f").c_str(),
+                  nees(s.neesPerDof()).c_str());
+      if (std::isfinite(s.bias(2))) b.x.push_back(a), b.y.push_back(1e3 * s.bias(2));
+      if (std::isfinite(s.rmse(2))) r.x.push_back(a), r.y.push_back(std::min(100.0, 1e3 * s.rmse(2)));
+    }
+    std::printf("\n");
+    bias_series.push_back(b);
+    rmse_series.push_back(r);
+  }
+  chart(dir, "fitting-circle-bias.png", "Circle radius bias vs arc aperture (R 0.3 m, 30 readings, 5 mm)",
+        "aperture [deg]", "radius bias [mm]", bias_series);
+  chart(dir, "fitting-circle-rmse.png", "Circle radius RMSE vs arc aperture (clipped at 100 mm)", "aperture [deg]",
+        "radius RMSE [mm]", rmse_series);
+  std::printf("\n![radius bias](images/fitting-circle-bias.png)\n\n![radius RMSE](images/fitting-circle-rmse.png)\n\n");
+
+  // --- Circles over the number of readings, the noise and the range.
+  struct Sweep {
+    const char* title;
+    const char* unit;
+    std::vector<double> values;
+    std::function<void(CircleCase&, double)> set;
+  };
+  const std::vector<Sweep> sweeps = {
+      {"number of readings (90° arc, 5 mm)", "n", {5, 8, 12, 20, 40, 80}, [](CircleCase& c, double v) { c.n = int(v); }},
+      {"range noise (90° arc, 30 readings)", "sigma_r [mm]", {1, 3, 5, 10, 20}, [](CircleCase& c, double v) { c.sigma = v / 1e3; }},
+      {"range (90° arc, 30 readings, 5 mm)", "range [m]", {1, 2, 4, 8}, [](CircleCase& c, double v) { c.range = v; }}};
+  int chart_no = 0;
+  for (const auto& sw : sweeps) {
+    std::printf("## Circles: %s\n\nCells: centre RMSE [mm] / radius RMSE [mm] / NEES per dof (failed fits).\n\n| fitter |",
+                sw.title);
+    for (double v : sw.values) std::printf(" %s %g |", sw.unit, v);
+    std::printf("\n|---|");
+    for (std::size_t i = 0; i < sw.values.size(); ++i) std::printf("---:|");
+    std::printf("\n");
+    std::vector<ChartSeries> ser;
+    for (const auto& [m, name] : kCircles) {
+      ChartSeries cs{name, {}, {}};
+      std::printf("| %s |", name);
+      for (double v : sw.values) {
+        CircleCase c;
+        sw.set(c, v);
+        const Stats s = circleStudy(m, c, 23);
+        const double centre = std::sqrt(s.rmse(0) * s.rmse(0) + s.rmse(1) * s.rmse(1));
+        std::printf(" %s / %s / %s%s |", fmt(1e3 * centre, "%.1f").c_str(), fmt(1e3 * s.rmse(2), "%.1f").c_str(),
+                    nees(s.neesPerDof()).c_str(), s.failed ? (" (" + std::to_string(s.failed) + ")").c_str() : "");
+        if (std::isfinite(centre)) cs.x.push_back(v), cs.y.push_back(std::min(200.0, 1e3 * centre));
+      }
+      std::printf("\n");
+      ser.push_back(cs);
+    }
+    const std::string png = "fitting-circle-sweep-" + std::to_string(++chart_no) + ".png";
+    chart(dir, png, std::string("Circle centre RMSE vs ") + sw.title + " (clipped at 200 mm)", sw.unit,
+          "centre RMSE [mm]", ser);
+    std::printf("\n![centre RMSE](images/%s)\n\n", png.c_str());
+  }
+
+  // --- Lines.
+  const std::vector<int> ns = {5, 10, 20, 50, 100};
+  for (double offset : {0.0, 3.0, 6.0}) {
+    std::printf("## Lines: 3 m away, normal at 30°, 2 m long, middle %.0f m along the line (incidence %.0f°), "
+                "sigma_r = 10 mm\n\nCells: theta RMSE [mrad] / d RMSE [mm] / NEES per dof.\n\n| fitter |",
+                offset, rad2deg(std::atan2(offset, 3.0)));
+    for (int n : ns) std::printf(" n %d |", n);
+    std::printf("\n|---|");
+    for (std::size_t i = 0; i < ns.size(); ++i) std::printf("---:|");
+    std::printf("\n");
+    std::vector<ChartSeries> ser;
+    for (const auto& [m, name] : kLines) {
+      ChartSeries cs{name, {}, {}};
+      std::printf("| %s |", name);
+      for (int n : ns) {
+        LineCase c;
+        c.offset = offset;
+        c.n = n;
+        const Stats s = lineStudy(m, c, 37);
+        std::printf(" %s / %s / %s |", fmt(1e3 * s.rmse(0), "%.2f").c_str(), fmt(1e3 * s.rmse(1), "%.2f").c_str(),
+                    nees(s.neesPerDof()).c_str());
+        if (std::isfinite(s.rmse(1))) cs.x.push_back(n), cs.y.push_back(std::min(50.0, 1e3 * s.rmse(1)));
+      }
+      std::printf("\n");
+      ser.push_back(cs);
+    }
+    if (offset == 6.0) {
+      chart(dir, "fitting-line-rmse.png", "Line d RMSE vs readings (incidence 63 deg)", "readings", "d RMSE [mm]", ser);
+      std::printf("\n![line d RMSE](images/fitting-line-rmse.png)\n");
+    }
+    std::printf("\n");
+  }
+
+  // --- Ellipses.
+  std::printf("## Ellipses (Halíř–Flusser): arc aperture\n\nSemi-axes 0.5 and 0.3 m at 3 m, tilted 20°, 60 readings, "
+              "sigma_r = 5 mm. Cells: centre error / a error / b error, each relative to its axis [%%] (RMSE), "
+              "and NEES per dof (5 parameters).\n\n| aperture | centre | a | b | NEES/dof | failed |\n|---:|---:|---:|---:|---:|---:|\n");
+  for (double a : {90.0, 120.0, 180.0, 216.0, 270.0, 360.0}) {
+    const Stats s = ellipseStudy(a, 60, 0.005, 53);
+    std::printf("| %.0f° | %s | %s | %s | %s | %ld |\n", a, fmt(100 * s.rmse(0), "%.2f").c_str(),
+                fmt(100 * s.rmse(1), "%.2f").c_str(), fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(),
+                s.failed);
+  }
+  std::printf("\n");
+  std::printf(
+      "## What the study says\n\n"
+      "- **Geometric circle fits are the ones to use.** The LM fit (Núñez, from the algebraic circle) and Gander's\n"
+      "  geometric fit minimise the same residual and agree to the printed digits; their radius bias is below\n"
+      "  1 mm from 60° of arc on, and their NEES/dof stays within [0.95, 1.11] from 60° of arc, 5 readings and\n"
+      "  up to 10 mm of noise. Below 60° of arc (and at 20 mm noise) the fit becomes non-linear within its own\n"
+      "  uncertainty and the first-order covariance is optimistic (NEES 1.5 at 30°).\n"
+      "- **Gander's algebraic fit shrinks** short arcs (-27 mm at 60°, -184 mm at 30°), and its error grows\n"
+      "  with the noise faster than the geometric fits'; its propagated covariance misses that bias (NEES 1.2 to\n"
+      "  7). On half a circle or more it equals the geometric fits. Use it as the geometric fit's start.\n"
+      "- **Vandorpe and Guivant are not usable with few points either: they assume what a laser sees of the\n"
+      "  object.** Vandorpe's centroid lies inside the circle on any arc short of a full one (radius -163 mm on\n"
+      "  90°); Guivant's angular-width diameter needs the full silhouette between the two tangent rays (-17 mm\n"
+      "  on 180°, -92 mm on 90°). Their cost is O(n) without iteration, which is their one advantage (bench/RESULTS.md);\n"
+      "  the paper's advice to use them with few points holds only for small objects seen whole (legs, poles).\n"
+      "  Their propagated covariances describe the noise only and are not honest about their bias (NEES 10^3 to\n"
+      "  10^23); the pipeline uses the LM fit unless asked otherwise.\n"
+      "- **Lines: every fitter is within a few per cent of TLS** on these segments; the regressions (LRM, LSM by\n"
+      "  QR) lose a little at 45° (NEES up to 1.18 with 100 readings) because they minimise vertical or horizontal\n"
+      "  rather than orthogonal residuals. Grazing incidence multiplies the d error (x4.5 at 63°) for all of them;\n"
+      "  TLS's covariance follows it (NEES/dof 0.90–1.05).\n"
+      "- **Halíř–Flusser (Fitzgibbon's direct fit)** recovers an ellipse within 1.4 %% from 180° of arc and\n"
+      "  within 0.7 %% at 216°, with NEES/dof 0.99–1.05 there; below 120° the direct fit is biased towards\n"
+      "  smaller ellipses and its covariance no longer holds — simple, one eigenproblem, but only for arcs of\n"
+      "  half the ellipse or more.\n");
+  return 0;
+}

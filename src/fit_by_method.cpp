@@ -1,0 +1,73 @@
+#include "scanfeat/fitting/fit_by_method.h"
+
+#include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/line_fitters.h"
+#include "scanfeat/fitting/propagation.h"
+#include "scanfeat/math.h"
+
+namespace scanfeat {
+
+LineFit fitLineBy(LineRules::Method m, const double* x, const double* y, const double* r, const double* phi, int n,
+                  const NoiseModel& noise) {
+  switch (m) {
+    case LineRules::Method::tls: return fitLineTLS(x, y, r, phi, n, noise);
+    case LineRules::Method::lrm: return fitLineLRM(x, y, n);
+    case LineRules::Method::siadat: return fitLineSiadat(x, y, n);
+    case LineRules::Method::svd: return fitLineSVD(x, y, n);
+    case LineRules::Method::qr: return fitLineQR(x, y, n);
+  }
+  return {};
+}
+
+CircleFit fitCircleBy(CircleRules::Method m, const double* x, const double* y, const double* r, const double* phi,
+                      int n, const NoiseModel& noise, const CircleFitOptions& o) {
+  switch (m) {
+    case CircleRules::Method::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
+    case CircleRules::Method::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
+    case CircleRules::Method::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
+    case CircleRules::Method::vandorpe: return fitCircleVandorpe(x, y, n);
+    case CircleRules::Method::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
+    case CircleRules::Method::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
+  }
+  return {};
+}
+
+LineFit fitLineWithCovariance(LineRules::Method m, const double* x, const double* y, const double* r,
+                              const double* phi, int n, const NoiseModel& noise) {
+  LineFit f = fitLineBy(m, x, y, r, phi, n, noise);
+  if (!f.status.ok() || m == LineRules::Method::tls) return f;
+  // Theta is differenced about the fit, so that it does not wrap.
+  const double theta0 = f.theta;
+  Eigen::Matrix2d C;
+  const bool ok = propagateCovariance<2>(
+      x, y, r, phi, n, noise,
+      [&](const double* a, const double* b, const double* c, const double* d, int k, Eigen::Vector2d& out) {
+        const LineFit g = fitLineBy(m, a, b, c, d, k, noise);
+        out << theta0 + wrapAngle(g.theta - theta0), g.d;
+        return g.status.ok();
+      },
+      C);
+  if (!ok) f.status = Status::error(StatusCode::degenerate, "covariance propagation failed");
+  else f.cov = C;
+  return f;
+}
+
+CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const double* y, const double* r,
+                                  const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
+  CircleFit f = fitCircleBy(m, x, y, r, phi, n, noise, o);
+  if (!f.status.ok() || m == CircleRules::Method::lm || m == CircleRules::Method::gander_geometric) return f;
+  Eigen::Matrix3d C;
+  const bool ok = propagateCovariance<3>(
+      x, y, r, phi, n, noise,
+      [&](const double* a, const double* b, const double* c, const double* d, int k, Eigen::Vector3d& out) {
+        const CircleFit g = fitCircleBy(m, a, b, c, d, k, noise, o);
+        out << g.xc, g.yc, g.rho;
+        return g.status.ok();
+      },
+      C);
+  if (!ok) f.status = Status::error(StatusCode::degenerate, "covariance propagation failed");
+  else f.cov = C;
+  return f;
+}
+
+}  // namespace scanfeat
