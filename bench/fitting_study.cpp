@@ -135,7 +135,7 @@ Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
   return s;
 }
 
-Stats ellipseStudy(double aperture_deg, int n, double sigma, unsigned seed) {
+Stats ellipseStudy(bool geometric, double aperture_deg, int n, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = sigma;
@@ -153,7 +153,9 @@ Stats ellipseStudy(double aperture_deg, int n, double sigma, unsigned seed) {
               sigma, rng);
     }
     pts.sort();
-    const EllipseFit f = fitEllipseHalirFlusser(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+    const EllipseFit f =
+        geometric ? fitEllipseGanderGeometric(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise)
+                  : fitEllipseHalirFlusser(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
     if (!f.status.ok()) {
       ++s.failed;
       continue;
@@ -318,15 +320,17 @@ int main(int argc, char** argv) {
   }
 
   // --- Ellipses.
-  std::printf("## Ellipses (Halíř–Flusser): arc aperture\n\nSemi-axes 0.5 and 0.3 m at 3 m, tilted 20°, 60 readings, "
+  std::printf("## Ellipses: arc aperture\n\nSemi-axes 0.5 and 0.3 m at 3 m, tilted 20°, 60 readings, "
               "sigma_r = 5 mm. Cells: centre error / a error / b error, each relative to its axis [%%] (RMSE), "
-              "and NEES per dof (5 parameters).\n\n| aperture | centre | a | b | NEES/dof | failed |\n|---:|---:|---:|---:|---:|---:|\n");
-  for (double a : {90.0, 120.0, 180.0, 216.0, 270.0, 360.0}) {
-    const Stats s = ellipseStudy(a, 60, 0.005, 53);
-    std::printf("| %.0f° | %s | %s | %s | %s | %ld |\n", a, fmt(100 * s.rmse(0), "%.2f").c_str(),
-                fmt(100 * s.rmse(1), "%.2f").c_str(), fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(),
-                s.failed);
-  }
+              "and NEES per dof (5 parameters).\n\n| fitter | aperture | centre | a | b | NEES/dof | failed |\n"
+              "|---|---:|---:|---:|---:|---:|---:|\n");
+  for (bool geometric : {false, true})
+    for (double a : {90.0, 120.0, 180.0, 216.0, 270.0, 360.0}) {
+      const Stats s = ellipseStudy(geometric, a, 60, 0.005, 53);
+      std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld |\n", geometric ? "Gander geometric" : "Halíř–Flusser", a,
+                  fmt(100 * s.rmse(0), "%.2f").c_str(), fmt(100 * s.rmse(1), "%.2f").c_str(),
+                  fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(), s.failed);
+    }
   std::printf("\n");
   std::printf(
       "## What the study says\n\n"

@@ -128,6 +128,22 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     A.setZero();
     b.setZero();
     double c = 0;
+    if (kind == CircleFitOptions::Residual::geometric) {
+      // The common case in scalar form (the fit runs for every curve candidate): J = (-dx/d,
+      // -dy/d, -1), e = d - rho; only the six distinct entries of J J^T are summed.
+      double axx = 0, axy = 0, ayy = 0, ax = 0, ay = 0, bx = 0, by = 0, be = 0;
+      for (int i = 0; i < n; ++i) {
+        const double dx = x[i] - at[0], dy = y[i] - at[1];
+        const double d = std::sqrt(dx * dx + dy * dy), inv = d > 0 ? 1.0 / d : 0.0;
+        const double jx = -dx * inv, jy = -dy * inv, e = d - at[2];
+        axx += jx * jx, axy += jx * jy, ayy += jy * jy, ax += jx, ay += jy;
+        bx += jx * e, by += jy * e, be += e;
+        c += e * e;
+      }
+      A << axx, axy, -ax, axy, ayy, -ay, -ax, -ay, static_cast<double>(n);
+      b << bx, by, -be;
+      return c;
+    }
     for (int i = 0; i < n; ++i) {
       double e;
       Residuals::eval(kind, x[i], y[i], at, e, Ji, gi);
@@ -178,22 +194,44 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   f.rho = u[2];
   // RMS geometric residual and the first-order (sandwich) covariance of the unweighted fit:
   // du = -(J^T J)^-1 J^T de, de_i = g_i^T dp_i, so C = A^-1 (sum_i J_i var_i J_i^T) A^-1.
-  A.setZero();
   Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
   double rss = 0;
-  for (int i = 0; i < n; ++i) {
-    double e;
-    Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
-    const double var = gi.dot(noise.pointCovarianceCS(r[i], x[i] / r[i], y[i] / r[i]) * gi);
-    A.noalias() += Ji * Ji.transpose();
-    B.noalias() += var * Ji * Ji.transpose();
-    const double gx = x[i] - u[0], gy = y[i] - u[1];
-    const double geo = std::sqrt(gx * gx + gy * gy) - u[2];
-    rss += geo * geo;
+  if (kind == CircleFitOptions::Residual::geometric) {
+    // A = J^T J at u is the last accepted normal matrix; B in scalar form. The residual's
+    // gradient with respect to the point is g = (dx, dy) / d, and var_i = g^T Sigma_i g with
+    // Sigma_i = vr (c, s)(c, s)^T + r^2 vp (-s, c)(-s, c)^T.
+    const double vr = noise.sigma_range * noise.sigma_range, vb = noise.sigma_bearing * noise.sigma_bearing;
+    double bxx = 0, bxy = 0, byy = 0, bx = 0, by = 0, b1 = 0;
+    for (int i = 0; i < n; ++i) {
+      const double dx = x[i] - u[0], dy = y[i] - u[1];
+      const double d = std::sqrt(dx * dx + dy * dy), inv = d > 0 ? 1.0 / d : 0.0;
+      const double gx = dx * inv, gy = dy * inv, c = x[i] / r[i], sn = y[i] / r[i];
+      const double radial = gx * c + gy * sn, tangential = -gx * sn + gy * c;
+      const double var = vr * radial * radial + r[i] * r[i] * vb * tangential * tangential;
+      // J = (-gx, -gy, -1)
+      bxx += var * gx * gx, bxy += var * gx * gy, byy += var * gy * gy, bx += var * gx, by += var * gy, b1 += var;
+      const double e = d - u[2];
+      rss += e * e;
+    }
+    B << bxx, bxy, bx, bxy, byy, by, bx, by, b1;
+  } else {
+    A.setZero();
+    for (int i = 0; i < n; ++i) {
+      double e;
+      Residuals::eval(kind, x[i], y[i], u, e, Ji, gi);
+      const double var = gi.dot(noise.pointCovarianceCS(r[i], x[i] / r[i], y[i] / r[i]) * gi);
+      A.noalias() += Ji * Ji.transpose();
+      B.noalias() += var * Ji * Ji.transpose();
+      const double gx = x[i] - u[0], gy = y[i] - u[1];
+      const double geo = std::sqrt(gx * gx + gy * gy) - u[2];
+      rss += geo * geo;
+    }
   }
   f.rms = std::sqrt(rss / n);
-  Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
-  if (!lu.isInvertible()) {
+  // A 3 x 3 inverse in closed form (cofactors); singular when the determinant vanishes
+  // against the matrix's scale (collinear points, or all points on the centre).
+  const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
+  if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) {
     f.status = Status::error(StatusCode::degenerate, "circle parameters are not determined by the points");
     return f;
   }
@@ -201,7 +239,7 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     const double r3[3] = {r[0], r[mid], r[n - 1]}, ph3[3] = {phi[0], phi[mid], phi[n - 1]};
     f.cov = threePointCovariance(p3, r3, ph3, noise);
   } else {
-    const Eigen::Matrix3d Ai = lu.inverse();
+    const Eigen::Matrix3d Ai = A.inverse();
     f.cov = Ai * B * Ai;
   }
   if (!converged) f.status = Status::error(StatusCode::not_converged, "iteration limit reached");

@@ -156,6 +156,10 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
                                                  {"guivant-mean", CircleRules::Method::guivant_mean}})},
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
+        {"ellipse_method", choice<CircleRules::EllipseMethod>(
+                               [](P& p) -> CircleRules::EllipseMethod& { return p.circles.ellipse_method; },
+                               {{"halir-flusser", CircleRules::EllipseMethod::halir_flusser},
+                                {"gander-geometric", CircleRules::EllipseMethod::gander_geometric}})},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
         {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},

@@ -288,6 +288,38 @@ TEST(EllipseFit, PropagatedCovarianceIsCalibrated) {
   EXPECT_LE(nees, 1.25);
 }
 
+TEST(EllipseFit, GanderGeometricIsExactAndRemovesTheDirectFitsBias) {
+  const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 40);
+  const EllipseFit f = fitEllipseGanderGeometric(p.x.data(), p.y.data(), p.n());
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  EXPECT_NEAR(f.xc, 3.0, 1e-7);
+  EXPECT_NEAR(f.yc, 1.0, 1e-7);
+  EXPECT_NEAR(f.a, 1.0, 1e-7);
+  EXPECT_NEAR(f.b, 0.6, 1e-7);
+  EXPECT_NEAR(f.phi, 0.4, 1e-7);
+  // On 120 deg of arc the direct fit shrinks the ellipse; the geometric fit does not.
+  std::mt19937 rng(8);
+  double bias_hf = 0, bias_g = 0;
+  int used = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Pts q = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, 120, 120, 40, 0.01, &rng);
+    const EllipseFit h = fitEllipseHalirFlusser(q.x.data(), q.y.data(), q.n());
+    const EllipseFit g = fitEllipseGanderGeometric(q.x.data(), q.y.data(), q.n());
+    if (!h.status.ok() || !g.status.ok()) continue;
+    bias_hf += h.a - 1.0;
+    bias_g += g.a - 1.0;
+    ++used;
+  }
+  ASSERT_GE(used, 190);
+  bias_hf /= used;
+  bias_g /= used;
+  std::cout << "semi-major bias on 120 deg: direct " << bias_hf << " m, geometric " << bias_g << " m\n";
+  EXPECT_LT(bias_hf, -0.02);
+  EXPECT_LT(std::fabs(bias_g), 0.5 * std::fabs(bias_hf));
+  const Pts line = linePoints(0.3, 2.0, 10);
+  EXPECT_FALSE(fitEllipseGanderGeometric(line.x.data(), line.y.data(), line.n()).status.ok());
+}
+
 TEST(InscribedAngle, ArcsAndLines) {
   const Pts half = arcPoints(0, 0, 1.0, 0, 180, 30);
   InscribedAngleResult r = inscribedAngleVariance(half.x.data(), half.y.data(), half.n());

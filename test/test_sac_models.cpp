@@ -105,3 +105,45 @@ TYPED_TEST(SacModels, RansacAndLmedsRecoverACircleAmongOutliers) {
   model->projectPoints(inliers, c, proj, false);
   for (const auto& p : proj) EXPECT_NEAR(std::hypot(p.x - c[0], p.y - c[1]), c[2], 1e-4);
 }
+
+// Every line and circle fitter of the study refines the consensus model: RANSAC finds the
+// inliers, the chosen fitter fits them (its bias is the fitter's own: the centroid methods
+// see a 160 deg arc as a smaller circle).
+TYPED_TEST(SacModels, EveryFitterRefinesTheConsensus) {
+  const auto lines = withOutliers<TypeParam>(false, 3);
+  for (LineRules::Method m : {LineRules::Method::tls, LineRules::Method::lrm, LineRules::Method::siadat,
+                              LineRules::Method::svd, LineRules::Method::qr}) {
+    auto model = std::make_shared<SampleConsensusModelLine2D<TypeParam>>(lines);
+    model->setFitter(m);
+    pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.02);
+    ASSERT_TRUE(ransac.computeModel());
+    Eigen::VectorXf sample, c;
+    ransac.getModelCoefficients(sample);
+    pcl::Indices inliers;
+    ransac.getInliers(inliers);
+    model->optimizeModelCoefficients(inliers, sample, c);
+    EXPECT_NEAR(wrapAngle(c[0] - 0.3), 0.0, 0.005) << static_cast<int>(m);
+    EXPECT_NEAR(c[1], 2.0, 0.005) << static_cast<int>(m);
+    const LineFit f = model->fitInliers(inliers, NoiseModel{0.005, 0.0});
+    ASSERT_TRUE(f.status.ok());
+    EXPECT_GT(f.cov(1, 1), 0.0);  // propagated through the fitter where it has no closed form
+  }
+  const auto circle = withOutliers<TypeParam>(true, 4);
+  const std::pair<CircleRules::Method, double> circles[] = {
+      {CircleRules::Method::lm, 0.005},       {CircleRules::Method::gander_geometric, 0.005},
+      {CircleRules::Method::gander_algebraic, 0.005}, {CircleRules::Method::vandorpe, 0.12},
+      {CircleRules::Method::guivant, 0.08},   {CircleRules::Method::guivant_mean, 0.08}};
+  for (const auto& [m, tol] : circles) {
+    auto model = std::make_shared<SampleConsensusModelCircleLM<TypeParam>>(circle);
+    model->setFitter(m);
+    pcl::LeastMedianSquares<TypeParam> lmeds(model, 0.02);
+    ASSERT_TRUE(lmeds.computeModel());
+    Eigen::VectorXf sample, c;
+    lmeds.getModelCoefficients(sample);
+    pcl::Indices inliers;
+    lmeds.getInliers(inliers);
+    model->optimizeModelCoefficients(inliers, sample, c);
+    EXPECT_NEAR(c[2], 0.3, tol) << static_cast<int>(m);
+    EXPECT_NEAR(std::hypot(c[0] - 2.5, c[1] - 0.4), 0.0, 2 * tol) << static_cast<int>(m);
+  }
+}

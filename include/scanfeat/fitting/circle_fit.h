@@ -33,7 +33,9 @@ struct CircleFitOptions {
   enum class Initial { three_point, algebraic };
   Initial initial = Initial::three_point;
   int max_iterations = 50;
-  double tolerance = 1e-10;  ///< relative step size that stops the iteration
+  /// Relative step size that stops the iteration: 1e-7 of (1 + |centre, radius|) is well under a
+  /// micrometre at scan ranges, a thousandth of the noise, and saves a pass over the points.
+  double tolerance = 1e-7;
 };
 
 /// Circle through three points (eq. 11-12). Returns false if they are (nearly) collinear.

@@ -32,4 +32,16 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
                                   const NoiseModel& noise);
 
+/// Gander, Golub & Strebel's geometric (parametric) fit: minimises the sum of squared
+/// orthogonal distances over the ellipse and one parameter angle per point, by Levenberg-
+/// Marquardt with the point angles eliminated (Schur complement, O(n) per step), started from
+/// the Halir-Flusser fit. Unbiased where the direct fit shrinks short arcs. Fails if the start
+/// fails or the iteration does not converge to a proper ellipse.
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations = 50);
+
+/// The same fit plus the first-order covariance of (xc, yc, a, b, phi) from the readings' polar
+/// noise (propagated through the fit).
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
+                                     const NoiseModel& noise);
+
 }  // namespace scanfeat

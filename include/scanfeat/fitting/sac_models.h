@@ -14,6 +14,7 @@
 #include <pcl/sample_consensus/sac_model.h>
 
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/point_types.h"
 
@@ -40,7 +41,8 @@ class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
 };
 
 /// Line x cos(theta) + y sin(theta) = d: coefficients (theta, d), 2-point samples, refined by
-/// the total-least-squares fit of line_fit.h.
+/// the total-least-squares fit of line_fit.h or, with setFitter, any line fitter of the study
+/// (LRM, Siadat, LSM by SVD or QR).
 template <typename PointT>
 class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>> {
  public:
@@ -55,17 +57,22 @@ class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, Sam
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_LINE; }
-  /// The TLS fit of the inliers with its covariance under `noise`.
+  /// The fitter that refines the model and fits the inliers (default TLS).
+  void setFitter(LineRules::Method method) { fitter_ = method; }
+  LineRules::Method getFitter() const { return fitter_; }
+  /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
   LineFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
+  LineRules::Method fitter_ = LineRules::Method::tls;
 };
 
 /// Circle (xc, yc, rho): 3-point samples (eq. 11), refined by the Levenberg-Marquardt fit of
-/// circle_fit.h.
+/// circle_fit.h or, with setFitter, any circle fitter of the study (Gander algebraic and
+/// geometric, Vandorpe, Guivant).
 template <typename PointT>
 class SampleConsensusModelCircleLM
     : public SampleConsensusModelScan2D<PointT, SampleConsensusModelCircleLM<PointT>> {
@@ -81,13 +88,17 @@ class SampleConsensusModelCircleLM
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_CIRCLE2D; }
-  /// The Levenberg-Marquardt fit of the inliers with its covariance under `noise`.
+  /// The fitter that refines the model and fits the inliers (default LM).
+  void setFitter(CircleRules::Method method) { fitter_ = method; }
+  CircleRules::Method getFitter() const { return fitter_; }
+  /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
   CircleFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
+  CircleRules::Method fitter_ = CircleRules::Method::lm;
 };
 
 }  // namespace scanfeat

@@ -38,6 +38,10 @@ struct CircleRules {
   /// Report a curve segment as an ellipse when an ellipse (Halir-Flusser) explains its readings
   /// better than the circle by the BIC (two more parameters); needs >= 6 readings.
   bool ellipses = false;
+  /// The ellipse fitter: Halir-Flusser's direct fit (one eigenproblem) or Gander's geometric
+  /// fit started from it (iterative; unbiased on arcs shorter than half the ellipse).
+  enum class EllipseMethod { halir_flusser, gander_geometric };
+  EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]
   /// The pipeline starts its fits from the algebraic circle (same minimum, fewer iterations).

@@ -93,7 +93,7 @@ template <typename PointT>
 LineFit SampleConsensusModelLine2D<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  return fitLineTLS(x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
+  return fitLineWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -101,7 +101,9 @@ void SampleConsensusModelLine2D<PointT>::optimizeModelCoefficients(const pcl::In
                                                                    const Eigen::VectorXf& c,
                                                                    Eigen::VectorXf& out) const {
   out = c;
-  const LineFit f = fitInliers(inliers, NoiseModel());
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  const LineFit f = fitLineBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel());
   if (f.status.ok()) out << static_cast<float>(f.theta), static_cast<float>(f.d);
 }
 
@@ -151,7 +153,7 @@ CircleFit SampleConsensusModelCircleLM<PointT>::fitInliers(const pcl::Indices& i
   detail::gather(*input_, inliers, x, y, r, phi);
   CircleFitOptions o;
   o.initial = CircleFitOptions::Initial::algebraic;
-  return fitCircleLM(x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise, o);
+  return fitCircleWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise, o);
 }
 
 template <typename PointT>
@@ -159,7 +161,12 @@ void SampleConsensusModelCircleLM<PointT>::optimizeModelCoefficients(const pcl::
                                                                      const Eigen::VectorXf& c,
                                                                      Eigen::VectorXf& out) const {
   out = c;
-  const CircleFit f = fitInliers(inliers, NoiseModel());
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  CircleFitOptions o;
+  o.initial = CircleFitOptions::Initial::algebraic;
+  const CircleFit f =
+      fitCircleBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel(), o);
   if (f.status.ok()) out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.rho);
 }
 
