@@ -110,10 +110,8 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
   // Parse (if deferred) and work; a parse failure is kept in the item for the in-order report.
   auto run = [&](int t, BatchItem& it) {
     if (!it.in.raw.empty()) {
-      const int line = it.in.line;
       it.status = io::completeScan(it.in, ro);
       if (!it.status.ok()) {
-        it.in.line = line;
         it.read_error = true;
         return;
       }

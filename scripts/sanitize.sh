@@ -6,10 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${1:-15}
 bash scripts/deps.sh
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DSCANFEAT_BUILD_TESTS=ON -DSCANFEAT_BUILD_BENCH=OFF > /dev/null
+  -DSCANFEAT_BUILD_TESTS=ON -DSCANFEAT_BUILD_BENCH=OFF -DSCANFEAT_BUILD_EXAMPLES=ON > /dev/null
 cmake --build build-asan -j"$(nproc)"
 # Leaks inside the system's OpenGL, X and fontconfig libraries (used by VTK) are theirs.
 export LSAN_OPTIONS="suppressions=$PWD/test/lsan.supp:print_suppressions=0"

@@ -28,7 +28,9 @@
   template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelLine2D<T>>;   \
   template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelCircleLM<T>>; \
   template class scanfeat::SampleConsensusModelLine2D<T>;                                     \
-  template class scanfeat::SampleConsensusModelCircleLM<T>;
+  template class scanfeat::SampleConsensusModelCircleLM<T>;                                   \
+  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelEllipse2D<T>>; \
+  template class scanfeat::SampleConsensusModelEllipse2D<T>;
 
 // PCL ships PCLBase compiled for its own point types only.
 template class pcl::PCLBase<scanfeat::PointLaser>;

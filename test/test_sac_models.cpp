@@ -147,3 +147,53 @@ TYPED_TEST(SacModels, EveryFitterRefinesTheConsensus) {
     EXPECT_NEAR(std::hypot(c[0] - 2.5, c[1] - 0.4), 0.0, 2 * tol) << static_cast<int>(m);
   }
 }
+
+// An ellipse among outliers: 6-point samples, Sampson distances, both ellipse fitters refining.
+TYPED_TEST(SacModels, RansacRecoversAnEllipseAmongOutliers) {
+  typename pcl::PointCloud<TypeParam>::Ptr cloud(new pcl::PointCloud<TypeParam>);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0, 0.003);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  const double xc = 3.0, yc = 0.5, a = 0.8, b = 0.4, phi = 0.3;
+  for (int i = 0; i < 80; ++i) {
+    const double t = deg2rad(90 + 200.0 * i / 79), ex = a * std::cos(t), ey = b * std::sin(t);
+    TypeParam p;
+    p.x = static_cast<float>(xc + ex * std::cos(phi) - ey * std::sin(phi) + g(rng));
+    p.y = static_cast<float>(yc + ex * std::sin(phi) + ey * std::cos(phi) + g(rng));
+    p.z = 0;
+    cloud->push_back(p);
+  }
+  for (int i = 0; i < 25; ++i) {
+    TypeParam p;
+    p.x = static_cast<float>(xc + u(rng));
+    p.y = static_cast<float>(yc + u(rng));
+    p.z = 0;
+    cloud->push_back(p);
+  }
+  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+    auto model = std::make_shared<SampleConsensusModelEllipse2D<TypeParam>>(cloud);
+    model->setFitter(m);
+    pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.015);
+    ransac.setMaxIterations(5000);
+    ASSERT_TRUE(ransac.computeModel());
+    Eigen::VectorXf sample, c;
+    ransac.getModelCoefficients(sample);
+    pcl::Indices inliers;
+    ransac.getInliers(inliers);
+    EXPECT_GE(inliers.size(), 70u);
+    model->optimizeModelCoefficients(inliers, sample, c);
+    // Both fits agree on this arc to 1.5 mm; the realisation of the noise puts a 1 cm short.
+    const double tol = 0.015;
+    EXPECT_NEAR(c[0], xc, tol);
+    EXPECT_NEAR(c[1], yc, tol);
+    EXPECT_NEAR(c[2], a, tol);
+    EXPECT_NEAR(c[3], b, tol);
+    EXPECT_NEAR(std::remainder(c[4] - phi, kPi), 0.0, 0.02);
+    const EllipseFit f = model->fitInliers(inliers, NoiseModel{0.003, 0.0});
+    ASSERT_TRUE(f.status.ok());
+    EXPECT_GT(f.cov(2, 2), 0.0);
+    pcl::PointCloud<TypeParam> proj;
+    model->projectPoints(inliers, c, proj, false);
+    for (const auto& p : proj) EXPECT_NEAR(model->distance(p, c), 0.0, 1e-4);
+  }
+}

@@ -14,6 +14,7 @@
 #include <pcl/sample_consensus/sac_model.h>
 
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/point_types.h"
@@ -33,8 +34,9 @@ class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
                             double threshold) const override;
 
  protected:
+  /// `size` points per sample; `coefficients` model coefficients (default: as many).
   SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud, bool random, const char* name,
-                             unsigned size);
+                             unsigned size, unsigned coefficients = 0);
   const Derived& self() const { return static_cast<const Derived&>(*this); }
   using Base::indices_;
   using Base::input_;
@@ -99,6 +101,36 @@ class SampleConsensusModelCircleLM
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
   CircleRules::Method fitter_ = CircleRules::Method::lm;
+};
+
+/// Ellipse (xc, yc, a, b, phi), a >= b, phi the major axis in (-pi/2, pi/2]: 6-point samples
+/// fitted by Halir-Flusser, distances to the model by the first-order (Sampson) distance,
+/// refined by Halir-Flusser or, with setFitter, Gander's geometric fit.
+template <typename PointT>
+class SampleConsensusModelEllipse2D
+    : public SampleConsensusModelScan2D<PointT, SampleConsensusModelEllipse2D<PointT>> {
+ public:
+  using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelEllipse2D<PointT>>;
+  using Ptr = std::shared_ptr<SampleConsensusModelEllipse2D<PointT>>;
+  explicit SampleConsensusModelEllipse2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+      : Base(cloud, random, "SampleConsensusModelEllipse2D", 6, 5) {}
+
+  bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
+  void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
+                                 Eigen::VectorXf& optimized) const override;
+  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
+                     bool copy_data_fields = true) const override;
+  pcl::SacModel getModelType() const override { return pcl::SACMODEL_ELLIPSE3D; }
+  void setFitter(CircleRules::EllipseMethod method) { fitter_ = method; }
+  CircleRules::EllipseMethod getFitter() const { return fitter_; }
+  /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
+  EllipseFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
+  double distance(const PointT& p, const Eigen::VectorXf& c) const;
+
+ protected:
+  bool isSampleGood(const pcl::Indices& samples) const override;
+  using Base::input_;
+  CircleRules::EllipseMethod fitter_ = CircleRules::EllipseMethod::halir_flusser;
 };
 
 }  // namespace scanfeat

@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <limits>
 
 #include "scanfeat/fitting/sac_models.h"
 
@@ -26,11 +27,12 @@ void gather(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& idx, std::
 
 template <typename PointT, typename Derived>
 SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud,
-                                                                        bool random, const char* name, unsigned size)
+                                                                        bool random, const char* name, unsigned size,
+                                                                        unsigned coefficients)
     : Base(random) {
   this->model_name_ = name;
   this->sample_size_ = size;
-  this->model_size_ = size;
+  this->model_size_ = coefficients ? coefficients : size;
   this->setInputCloud(cloud);
 }
 
@@ -184,6 +186,95 @@ void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inl
       o.x = static_cast<float>(c[0] + dx * c[2] / dist);
       o.y = static_cast<float>(c[1] + dy * c[2] / dist);
     }
+  }
+}
+
+// ---- ellipse ----
+
+namespace detail {
+inline EllipseFit ellipseBy(CircleRules::EllipseMethod m, const std::vector<double>& x, const std::vector<double>& y,
+                            const std::vector<double>& r, const std::vector<double>& phi, const NoiseModel* noise) {
+  const int n = static_cast<int>(x.size());
+  if (m == CircleRules::EllipseMethod::gander_geometric)
+    return noise ? fitEllipseGanderGeometric(x.data(), y.data(), r.data(), phi.data(), n, *noise)
+                 : fitEllipseGanderGeometric(x.data(), y.data(), n);
+  return noise ? fitEllipseHalirFlusser(x.data(), y.data(), r.data(), phi.data(), n, *noise)
+               : fitEllipseHalirFlusser(x.data(), y.data(), n);
+}
+}  // namespace detail
+
+template <typename PointT>
+bool SampleConsensusModelEllipse2D<PointT>::isSampleGood(const pcl::Indices& s) const {
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = i + 1; j < s.size(); ++j) {
+      const auto &a = (*input_)[s[i]], &b = (*input_)[s[j]];
+      if (std::hypot(a.x - b.x, a.y - b.y) <= 1e-6f) return false;
+    }
+  return true;
+}
+
+template <typename PointT>
+bool SampleConsensusModelEllipse2D<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+  if (s.size() != 6 || !isSampleGood(s)) return false;
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, s, x, y, r, phi);
+  if (x.size() != 6) return false;
+  const EllipseFit f = fitEllipseHalirFlusser(x.data(), y.data(), 6);
+  if (!f.status.ok() || !std::isfinite(f.a) || !(f.b > 0)) return false;
+  c.resize(5);
+  c << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
+      static_cast<float>(f.phi);
+  return true;
+}
+
+template <typename PointT>
+double SampleConsensusModelEllipse2D<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+  // In the ellipse's frame, Q = (u/a)^2 + (v/b)^2 - 1 and the Sampson distance |Q| / |grad Q|.
+  const double cp = std::cos(c[4]), sp = std::sin(c[4]), dx = p.x - c[0], dy = p.y - c[1];
+  const double u = cp * dx + sp * dy, v = -sp * dx + cp * dy, a2 = double(c[2]) * c[2], b2 = double(c[3]) * c[3];
+  const double Q = u * u / a2 + v * v / b2 - 1.0;
+  const double g = 2.0 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
+  return g > 0 ? std::fabs(Q) / g : std::numeric_limits<double>::infinity();
+}
+
+template <typename PointT>
+EllipseFit SampleConsensusModelEllipse2D<PointT>::fitInliers(const pcl::Indices& inliers,
+                                                             const NoiseModel& noise) const {
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  return detail::ellipseBy(fitter_, x, y, r, phi, &noise);
+}
+
+template <typename PointT>
+void SampleConsensusModelEllipse2D<PointT>::optimizeModelCoefficients(const pcl::Indices& inliers,
+                                                                      const Eigen::VectorXf& c,
+                                                                      Eigen::VectorXf& out) const {
+  out = c;
+  std::vector<double> x, y, r, phi;
+  detail::gather(*input_, inliers, x, y, r, phi);
+  const EllipseFit f = detail::ellipseBy(fitter_, x, y, r, phi, nullptr);
+  if (f.status.ok())
+    out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
+        static_cast<float>(f.phi);
+}
+
+template <typename PointT>
+void SampleConsensusModelEllipse2D<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
+                                                          pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
+  if (copy_data_fields) out = *input_;
+  else out.resize(inliers.size());
+  const double cp = std::cos(c[4]), sp = std::sin(c[4]);
+  for (std::size_t k = 0; k < inliers.size(); ++k) {
+    const PointT& p = (*input_)[inliers[k]];
+    // Along the ray from the centre in the ellipse's normalised frame (exact on a circle).
+    const double dx = p.x - c[0], dy = p.y - c[1];
+    const double u = cp * dx + sp * dy, v = -sp * dx + cp * dy;
+    const double s = std::sqrt(u * u / (double(c[2]) * c[2]) + v * v / (double(c[3]) * c[3]));
+    const double pu = s > 0 ? u / s : c[2], pv = s > 0 ? v / s : 0.0;
+    PointT& o = copy_data_fields ? out[inliers[k]] : out[k];
+    if (!copy_data_fields) o = p;
+    o.x = static_cast<float>(c[0] + cp * pu - sp * pv);
+    o.y = static_cast<float>(c[1] + sp * pu + cp * pv);
   }
 }
 
