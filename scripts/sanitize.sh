@@ -6,7 +6,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${1:-15}
 bash scripts/deps.sh
-flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# Eigen turns its own aligned allocator on under ASan; PCL (built without) allocates with
+# malloc, so both sides must agree that malloc is aligned, or freeing each other's clouds breaks.
+flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DSCANFEAT_BUILD_TESTS=ON -DSCANFEAT_BUILD_BENCH=OFF -DSCANFEAT_BUILD_EXAMPLES=ON > /dev/null

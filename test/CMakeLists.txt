@@ -26,7 +26,10 @@ gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
 add_executable(scanfeat_render_tests test_render.cpp)
 target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization ${VTK_LIBRARIES} GTest::gtest_main)
 vtk_module_autoinit(TARGETS scanfeat_render_tests MODULES ${VTK_LIBRARIES})
-gtest_discover_tests(scanfeat_render_tests DISCOVERY_TIMEOUT 60)
+# OpenGL drivers that Mesa loads and unloads leave allocations LeakSanitizer cannot attribute
+# (no frames to suppress by): leak checks are off for the tests that render.
+set(SCANFEAT_RENDER_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+gtest_discover_tests(scanfeat_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${SCANFEAT_RENDER_ENV}")
 
 add_executable(png_check png_check.cpp)
 target_link_libraries(png_check PRIVATE ${VTK_LIBRARIES})
@@ -45,7 +48,9 @@ if(SCANFEAT_BUILD_APPS)
   add_test(NAME pictures_and_report
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)
+  set_tests_properties(pictures_and_report PROPERTIES ENVIRONMENT "${SCANFEAT_RENDER_ENV}")
 endif()
 add_test(NAME install_and_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer
+                 "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
