@@ -253,7 +253,8 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, in
       for (int i = 0; i < n; ++i) t_new[i] = t[i] - (br[i] + bA[i].dot(dp)) / bb[i];
       const double next = cost(q, t_new);
       if (next <= current && q(2) > 0 && q(3) > 0) {
-        converged = dp.norm() <= 1e-10 * (1.0 + p.norm()) || current - next <= 1e-14 * (1.0 + current);
+        // As in the circle fit: a relative step of 1e-7 is far below the noise.
+        converged = dp.norm() <= 1e-7 * (1.0 + p.norm()) || current - next <= 1e-12 * current;
         p = q;
         t.swap(t_new);
         current = next;
