@@ -40,6 +40,23 @@ Status check(const ChartOptions& o, const std::string& path) {
   return ensureDisplay();
 }
 
+// A two-column table (x, y) for a plot.
+vtkSmartPointer<vtkTable> xyTable(const char* x_name, const char* y_name, const std::vector<double>& x,
+                                  const std::vector<double>& y) {
+  auto t = vtkSmartPointer<vtkTable>::New();
+  vtkNew<vtkDoubleArray> xs, ys;
+  xs->SetName(x_name);
+  ys->SetName(y_name);
+  t->AddColumn(xs);
+  t->AddColumn(ys);
+  t->SetNumberOfRows(static_cast<vtkIdType>(x.size()));
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    t->SetValue(static_cast<vtkIdType>(k), 0, x[k]);
+    t->SetValue(static_cast<vtkIdType>(k), 1, y[k]);
+  }
+  return t;
+}
+
 // Draw the chart off-screen and write it.
 Status write(vtkContextView* view, vtkChartXY* chart, const ChartOptions& o, const std::string& path) {
   chart->SetTitle(o.title);
@@ -76,17 +93,7 @@ Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& o, 
   for (std::size_t i = 0; i < series.size(); ++i) {
     const ChartSeries& c = series[i];
     if (c.x.size() != c.y.size() || c.x.empty()) continue;
-    auto t = vtkSmartPointer<vtkTable>::New();
-    vtkNew<vtkDoubleArray> x, y;
-    x->SetName("x");
-    y->SetName(c.name.c_str());
-    t->AddColumn(x);
-    t->AddColumn(y);
-    t->SetNumberOfRows(static_cast<vtkIdType>(c.x.size()));
-    for (std::size_t k = 0; k < c.x.size(); ++k) {
-      t->SetValue(static_cast<vtkIdType>(k), 0, c.x[k]);
-      t->SetValue(static_cast<vtkIdType>(k), 1, c.y[k]);
-    }
+    auto t = xyTable("x", c.name.c_str(), c.x, c.y);
     vtkPlot* p = chart->AddPlot(vtkChart::LINE);
     p->SetInputData(t, 0, 1);
     const unsigned char* col = kColors[i % 8];
@@ -116,17 +123,9 @@ Status histogramChart(const std::vector<double>& values, int bins, const ChartOp
   vtkNew<vtkContextView> view;
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
-  vtkNew<vtkTable> t;
-  vtkNew<vtkDoubleArray> x, y;
-  x->SetName("bin");
-  y->SetName("count");
-  t->AddColumn(x);
-  t->AddColumn(y);
-  t->SetNumberOfRows(bins);
-  for (int b = 0; b < bins; ++b) {
-    t->SetValue(b, 0, lo + (b + 0.5) * (hi - lo) / bins);
-    t->SetValue(b, 1, counts[b]);
-  }
+  std::vector<double> centres(bins);
+  for (int b = 0; b < bins; ++b) centres[b] = lo + (b + 0.5) * (hi - lo) / bins;
+  const auto t = xyTable("bin", "count", centres, counts);
   vtkPlot* p = chart->AddPlot(vtkChart::BAR);
   p->SetInputData(t, 0, 1);
   p->SetColor(kColors[0][0], kColors[0][1], kColors[0][2], 255);
@@ -143,21 +142,15 @@ Status barChart(const std::vector<std::string>& labels, const std::vector<double
   vtkNew<vtkContextView> view;
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
-  vtkNew<vtkTable> t;
-  vtkNew<vtkDoubleArray> x, y;
-  x->SetName("index");
-  y->SetName("value");
-  t->AddColumn(x);
-  t->AddColumn(y);
-  t->SetNumberOfRows(static_cast<vtkIdType>(labels.size()));
+  std::vector<double> index(labels.size());
   vtkNew<vtkDoubleArray> ticks;
   vtkNew<vtkStringArray> names;
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    t->SetValue(static_cast<vtkIdType>(i), 0, static_cast<double>(i));
-    t->SetValue(static_cast<vtkIdType>(i), 1, values[i]);
-    ticks->InsertNextValue(static_cast<double>(i));
+    index[i] = static_cast<double>(i);
+    ticks->InsertNextValue(index[i]);
     names->InsertNextValue(labels[i]);
   }
+  const auto t = xyTable("index", "value", index, values);
   vtkPlot* p = chart->AddPlot(vtkChart::BAR);
   p->SetInputData(t, 0, 1);
   p->SetColor(kColors[0][0], kColors[0][1], kColors[0][2], 255);

@@ -160,16 +160,20 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
   return f;
 }
 
-EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
-                                  const NoiseModel& noise) {
-  EllipseFit f = fitEllipseHalirFlusser(x, y, n);
+namespace {
+
+// A fit of the points plus its first-order covariance, propagated through `fit` itself.
+template <typename Fit>
+EllipseFit withCovariance(Fit fit, const double* x, const double* y, const double* r, const double* phi, int n,
+                          const NoiseModel& noise) {
+  EllipseFit f = fit(x, y, n);
   if (!f.status.ok()) return f;
   const double phi0 = f.phi;
   Eigen::Matrix<double, 5, 5> C;
   const bool ok = propagateCovariance<5>(
       x, y, r, phi, n, noise,
       [&](const double* px, const double* py, const double*, const double*, int m, Eigen::Matrix<double, 5, 1>& out) {
-        const EllipseFit g = fitEllipseHalirFlusser(px, py, m);
+        const EllipseFit g = fit(px, py, m);
         // The orientation is defined modulo pi: difference it about the fit.
         out << g.xc, g.yc, g.a, g.b, phi0 + std::remainder(g.phi - phi0, kPi);
         return g.status.ok();
@@ -177,6 +181,14 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double
       C);
   if (ok) f.cov = C;
   return f;
+}
+
+}  // namespace
+
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
+                                  const NoiseModel& noise) {
+  return withCovariance([](const double* px, const double* py, int m) { return fitEllipseHalirFlusser(px, py, m); },
+                        x, y, r, phi, n, noise);
 }
 
 namespace {
@@ -282,20 +294,8 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, in
 
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                      const NoiseModel& noise) {
-  EllipseFit f = fitEllipseGanderGeometric(x, y, n);
-  if (!f.status.ok()) return f;
-  const double phi0 = f.phi;
-  Eigen::Matrix<double, 5, 5> C;
-  const bool ok = propagateCovariance<5>(
-      x, y, r, phi, n, noise,
-      [&](const double* px, const double* py, const double*, const double*, int m, Eigen::Matrix<double, 5, 1>& out) {
-        const EllipseFit g = fitEllipseGanderGeometric(px, py, m);
-        out << g.xc, g.yc, g.a, g.b, phi0 + std::remainder(g.phi - phi0, kPi);
-        return g.status.ok();
-      },
-      C);
-  if (ok) f.cov = C;
-  return f;
+  return withCovariance([](const double* px, const double* py, int m) { return fitEllipseGanderGeometric(px, py, m); },
+                        x, y, r, phi, n, noise);
 }
 
 }  // namespace scanfeat
