@@ -356,7 +356,7 @@ int main(int argc, char** argv) {
       "  within 0.7 %% at 216°, with NEES/dof 0.99–1.05 there; below 120° the direct fit is biased towards\n"
       "  smaller ellipses and its covariance no longer holds — simple, one eigenproblem, but only for arcs of\n"
       "  half the ellipse or more. Gander's geometric fit, started from it, roughly halves the errors on\n"
-      "  90°–120° arcs (and fails to converge on 22 of 400 90° arcs), matches it from 180° on, and costs\n"
-      "  an iteration per few microseconds (bench/RESULTS.md).\n");
+      "  90°–120° arcs (and fails to converge on 22 of 400 90° arcs), matches it from 180° on, and takes\n"
+      "  about 15 µs on 50 readings, 18 times the direct fit (bench/RESULTS.md).\n");
   return 0;
 }
