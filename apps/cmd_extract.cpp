@@ -32,14 +32,6 @@ struct ExtractOptions {
   InputOptions input;
 };
 
-// A file name for the picture of a scan: "<source>-<scan>.png" with path-unsafe characters replaced.
-std::string pictureName(const io::ScanInput& in) {
-  std::string s = in.source + "-" + std::to_string(in.index);
-  for (char& c : s)
-    if (c == '/' || c == ':' || c == ' ' || c == '\\') c = '_';
-  return s + ".png";
-}
-
 int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
   io::ReadOptions read;
@@ -79,6 +71,7 @@ int runExtract(const ExtractOptions& opt) {
   ro.covariance_scale = opt.covariance_scale;
   LandmarkRenderer renderer(ro);
   bool render_failed = false;
+  std::set<std::string> picture_names;
   int failures = empty_dirs;
   BatchOptions bo;
   bo.threads = opt.threads;
@@ -113,7 +106,7 @@ int runExtract(const ExtractOptions& opt) {
     }
     out.write(it.text);
     if (render && !render_failed && it.in.index % opt.render_every == 0) {
-      const std::string png = (fs::path(opt.render_dir) / pictureName(it.in)).string();
+      const std::string png = (fs::path(opt.render_dir) / pictureName(it.in, picture_names)).string();
       Status r = renderer.render(it.view, png);
       if (!r.ok()) {
         reportError(png, r.message);

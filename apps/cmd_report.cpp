@@ -63,13 +63,6 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] + (pos - k) * (v[k + 1] - v[k]) : v.back();
 }
 
-std::string imageName(const std::string& source, int index) {
-  std::string s = source + "-" + std::to_string(index);
-  for (char& c : s)
-    if (c == '/' || c == ':' || c == ' ' || c == '\\' || c == '#' || c == '?' || c == '%') c = '_';
-  return "scans/" + s + ".png";
-}
-
 int runReport(const ReportOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
@@ -144,6 +137,7 @@ int runReport(const ReportOptions& o) {
   MotionTracker motion;
   std::size_t at = 0;
   bool render_failed = false;
+  std::set<std::string> picture_names;
   io::ReadOptions again = read;
   forEachScan(files, again, true, [&](io::ScanInput& in) {
     const auto twist = motion.update(in, params.preprocess);
@@ -158,7 +152,7 @@ int runReport(const ReportOptions& o) {
     ScanView view;
     makeScanView(one.scan(), one.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);
-    const std::string rel = imageName(in.source, in.index);
+    const std::string rel = "scans/" + pictureName(in, picture_names);
     Status r = renderer.render(view, (fs::path(o.dir) / rel).string());
     if (!r.ok()) {
       reportError((fs::path(o.dir) / rel).string(), r.message);

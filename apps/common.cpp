@@ -260,6 +260,15 @@ Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::
   return Status::success();
 }
 
+std::string pictureName(const io::ScanInput& in, std::set<std::string>& used) {
+  std::string base = in.source + "-" + std::to_string(in.index);
+  for (char& c : base)
+    if (c == '/' || c == ':' || c == ' ' || c == '\\' || c == '#' || c == '?' || c == '%') c = '_';
+  std::string name = base + ".png";
+  for (int k = 2; !used.insert(name).second; ++k) name = base + "-" + std::to_string(k) + ".png";
+  return name;
+}
+
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void onInterrupt(int sig) {

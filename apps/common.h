@@ -3,6 +3,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ class ScanExtractor {
 /// The output stream: stdout for an empty path, else the opened file (false if it cannot be
 /// opened; the error is reported).
 bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out);
+
+/// A file name for the picture of a scan, "<source>-<scan>.png" with path-unsafe characters
+/// replaced; inputs with the same file name in different directories get "-2", "-3", ... in
+/// input order (`used` remembers the names given so far).
+std::string pictureName(const io::ScanInput& in, std::set<std::string>& used);
 
 /// SIGINT and SIGTERM set a flag instead of killing the process, so that a batch can stop after
 /// the last complete scan; a second signal kills as usual.

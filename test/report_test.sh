@@ -27,6 +27,8 @@ check "render without X and without Xvfb says what to install" "[ $rc -eq 2 ] &&
 check "extract --render exits 0" "[ $rc -eq 0 ]"
 check "extract --render: one picture per PCD scan and every 10th log scan" "[ \$(ls '$work/pics' | wc -l) -eq 8 ]"
 check "extract --render: pictures named by source and scan" "[ -f '$work/pics/intel-corrected-excerpt.log-20.png' ]"
+"$bin" extract "$src/data/laboratory" "$src/data/corridor" --render "$work/pics2" -o /dev/null 2> /dev/null
+check "extract --render: same file names in two directories give distinct pictures" "[ \$(ls '$work/pics2' | wc -l) -eq 20 ] && [ -f '$work/pics2/scan_0000.pcd-0-2.png' ]"
 for f in "$work"/pics/*.png; do
   check "picture $(basename "$f") not blank" "'$png' '$f' 1200 900 0.005 > /dev/null"
 done
