@@ -153,9 +153,9 @@ Stats ellipseStudy(bool geometric, double aperture_deg, int n, double sigma, uns
               sigma, rng);
     }
     pts.sort();
-    const EllipseFit f =
-        geometric ? fitEllipseGanderGeometric(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise)
-                  : fitEllipseHalirFlusser(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+    const EllipseFit f = fitEllipseWithCovariance(
+        geometric ? CircleRules::EllipseMethod::gander_geometric : CircleRules::EllipseMethod::halir_flusser,
+        pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
     if (!f.status.ok()) {
       ++s.failed;
       continue;

@@ -70,4 +70,15 @@ CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const 
   return f;
 }
 
+EllipseFit fitEllipseBy(CircleRules::EllipseMethod m, const double* x, const double* y, int n) {
+  return m == CircleRules::EllipseMethod::gander_geometric ? fitEllipseGanderGeometric(x, y, n)
+                                                            : fitEllipseHalirFlusser(x, y, n);
+}
+
+EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod m, const double* x, const double* y, const double* r,
+                                    const double* phi, int n, const NoiseModel& noise) {
+  return m == CircleRules::EllipseMethod::gander_geometric ? fitEllipseGanderGeometric(x, y, r, phi, n, noise)
+                                                            : fitEllipseHalirFlusser(x, y, r, phi, n, noise);
+}
+
 }  // namespace scanfeat

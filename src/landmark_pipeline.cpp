@@ -133,9 +133,7 @@ bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
   const int n = last - first + 1;
   if (n < std::max(6, params_.circles.min_points)) return false;
   const Scan& s = *scan_;
-  const EllipseFit e = params_.circles.ellipse_method == CircleRules::EllipseMethod::gander_geometric
-                           ? fitEllipseGanderGeometric(s.x.data() + first, s.y.data() + first, n)
-                           : fitEllipseHalirFlusser(s.x.data() + first, s.y.data() + first, n);
+  const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first, n);
   if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius) return false;
   const double rss = e.rms * e.rms * n;
   int split;
@@ -364,9 +362,7 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         // than the BIC penalty 2 ln(n) sigma^2.
         const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
         const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
-        const EllipseFit e = params_.circles.ellipse_method == CircleRules::EllipseMethod::gander_geometric
-                                 ? fitEllipseGanderGeometric(x, y, r, ph, n, params_.noise)
-                                 : fitEllipseHalirFlusser(x, y, r, ph, n, params_.noise);
+        const EllipseFit e = fitEllipseWithCovariance(params_.circles.ellipse_method, x, y, r, ph, n, params_.noise);
         const double var = rangeVariance();
         if (e.status.ok() && e.cov.allFinite() &&
             e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n) {

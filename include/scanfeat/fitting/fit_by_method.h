@@ -1,9 +1,10 @@
 #pragma once
 /// \file fit_by_method.h
-/// Run the line or circle fitter named by the parameters (LineRules::Method,
-/// CircleRules::Method) and give its covariance: closed-form for TLS and the LM circle fit,
+/// Run the line, circle or ellipse fitter named by the parameters (LineRules::Method,
+/// CircleRules::Method, CircleRules::EllipseMethod) and give its covariance: closed-form for TLS and the LM circle fit,
 /// first-order propagation through the fitter itself for the others.
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/landmarks/landmark_params.h"
 
@@ -24,5 +25,11 @@ LineFit fitLineWithCovariance(LineRules::Method method, const double* x, const d
 CircleFit fitCircleWithCovariance(CircleRules::Method method, const double* x, const double* y, const double* r,
                                   const double* phi, int n, const NoiseModel& noise,
                                   const CircleFitOptions& options = {});
+
+/// The chosen ellipse fitter (Halir-Flusser or Gander geometric), without covariance.
+EllipseFit fitEllipseBy(CircleRules::EllipseMethod method, const double* x, const double* y, int n);
+/// As fitEllipseBy, with the covariance propagated from the readings' polar noise.
+EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod method, const double* x, const double* y,
+                                    const double* r, const double* phi, int n, const NoiseModel& noise);
 
 }  // namespace scanfeat

@@ -191,17 +191,6 @@ void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inl
 
 // ---- ellipse ----
 
-namespace detail {
-inline EllipseFit ellipseBy(CircleRules::EllipseMethod m, const std::vector<double>& x, const std::vector<double>& y,
-                            const std::vector<double>& r, const std::vector<double>& phi, const NoiseModel* noise) {
-  const int n = static_cast<int>(x.size());
-  if (m == CircleRules::EllipseMethod::gander_geometric)
-    return noise ? fitEllipseGanderGeometric(x.data(), y.data(), r.data(), phi.data(), n, *noise)
-                 : fitEllipseGanderGeometric(x.data(), y.data(), n);
-  return noise ? fitEllipseHalirFlusser(x.data(), y.data(), r.data(), phi.data(), n, *noise)
-               : fitEllipseHalirFlusser(x.data(), y.data(), n);
-}
-}  // namespace detail
 
 template <typename PointT>
 bool SampleConsensusModelEllipse2D<PointT>::isSampleGood(const pcl::Indices& s) const {
@@ -242,7 +231,7 @@ EllipseFit SampleConsensusModelEllipse2D<PointT>::fitInliers(const pcl::Indices&
                                                              const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  return detail::ellipseBy(fitter_, x, y, r, phi, &noise);
+  return fitEllipseWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -252,7 +241,7 @@ void SampleConsensusModelEllipse2D<PointT>::optimizeModelCoefficients(const pcl:
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  const EllipseFit f = detail::ellipseBy(fitter_, x, y, r, phi, nullptr);
+  const EllipseFit f = fitEllipseBy(fitter_, x.data(), y.data(), static_cast<int>(x.size()));
   if (f.status.ok())
     out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
         static_cast<float>(f.phi);
