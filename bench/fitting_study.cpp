@@ -45,7 +45,7 @@ struct Readings {
 
 struct Stats {
   double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0}, nees = 0;
-  long n = 0, nees_n = 0, failed = 0;
+  long n = 0, nees_n = 0, failed = 0, withheld = 0;
   double bias(int k) const { return n ? sum[k] / n : NAN; }
   double rmse(int k) const { return n ? std::sqrt(sq[k] / n) : NAN; }
   double neesPerDof() const { return nees_n ? nees / nees_n : NAN; }
@@ -153,21 +153,25 @@ Stats ellipseStudy(bool geometric, double aperture_deg, int n, double sigma, uns
               sigma, rng);
     }
     pts.sort();
-    const EllipseFit f = fitEllipseWithCovariance(
-        geometric ? CircleRules::EllipseMethod::gander_geometric : CircleRules::EllipseMethod::halir_flusser,
-        pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+    const auto method =
+        geometric ? CircleRules::EllipseMethod::gander_geometric : CircleRules::EllipseMethod::halir_flusser;
+    // The fitter's accuracy over every fit; NEES over the fits that offer a covariance.
+    const EllipseFit f = fitEllipseBy(method, pts.x.data(), pts.y.data(), n);
     if (!f.status.ok()) {
       ++s.failed;
       continue;
     }
+    const EllipseFit fc = fitEllipseWithCovariance(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(),
+                                                   n, noise);
+    if (!fc.status.ok()) ++s.withheld;
     Eigen::Matrix<double, 5, 1> e;
     e << f.xc - centre.x(), f.yc - centre.y(), f.a - a, f.b - b, wrapAngle(2 * (f.phi - phi0)) / 2;
     // Errors reported relative: centre distance / a, a, b.
     Eigen::Matrix<double, 3, 1> rel(std::hypot(e(0), e(1)) / a, e(2) / a, e(3) / b);
     ++s.n;
     for (int k = 0; k < 3; ++k) s.sum[k] += rel(k), s.sq[k] += rel(k) * rel(k);
-    Eigen::LDLT<Eigen::Matrix<double, 5, 5>> l(f.cov);
-    if (f.cov.allFinite() && l.info() == Eigen::Success && l.vectorD().minCoeff() > 0) {
+    Eigen::LDLT<Eigen::Matrix<double, 5, 5>> l(fc.cov);
+    if (fc.status.ok() && fc.cov.allFinite() && l.info() == Eigen::Success && l.vectorD().minCoeff() > 0) {
       s.nees += e.dot(l.solve(e)) / 5;
       ++s.nees_n;
     }
@@ -209,9 +213,12 @@ int main(int argc, char** argv) {
   std::printf("# Accuracy of the fitters\n\n");
   std::printf("Monte Carlo, %d trials per cell, fixed seeds: `bash scripts/fitting-study.sh` regenerates this\n"
               "page and its charts (`bench/fitting_study.cpp`). Readings are seen from the origin with Gaussian\n"
-              "range noise; covariances are each fitter's first-order covariance (closed form for TLS, the\n"
-              "propagated sandwich of the LM fits, numerical propagation through the fitter for the others),\n"
-              "and NEES/dof should be 1 where the covariance is honest. Failed fits are counted, not scored.\n\n",
+              "range noise. Covariances are those the library offers: first order for the unbiased fitters (closed\n"
+              "form for TLS, the sandwich of the geometric circle and ellipse fits, numerical propagation through\n"
+              "the other line fitters); for the biased circle fitters and the direct ellipse fit, their mean\n"
+              "squared error given the readings, the geometric fit's covariance plus d d^T with d their difference\n"
+              "from the geometric fit. NEES/dof should be 1 where the covariance is honest. Failed fits are\n"
+              "counted, not scored.\n\n",
               kTrials);
 
   // --- Circles over the aperture.
@@ -322,14 +329,16 @@ int main(int argc, char** argv) {
   // --- Ellipses.
   std::printf("## Ellipses: arc aperture\n\nSemi-axes 0.5 and 0.3 m at 3 m, tilted 20°, 60 readings, "
               "sigma_r = 5 mm. Cells: centre error / a error / b error, each relative to its axis [%%] (RMSE), "
-              "and NEES per dof (5 parameters).\n\n| fitter | aperture | centre | a | b | NEES/dof | failed |\n"
-              "|---|---:|---:|---:|---:|---:|---:|\n");
+              "and NEES per dof (5 parameters) over the fits that offer a covariance; fits without one (a semi-axis "
+              "uncertain by more than 5 %%, or no geometric fit) are counted.\n\n"
+              "| fitter | aperture | centre | a | b | NEES/dof | no covariance | failed |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (bool geometric : {false, true})
-    for (double a : {90.0, 120.0, 180.0, 216.0, 270.0, 360.0}) {
+    for (double a : {90.0, 120.0, 150.0, 180.0, 216.0, 270.0, 360.0}) {
       const Stats s = ellipseStudy(geometric, a, 60, 0.005, 53);
-      std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld |\n", geometric ? "Gander geometric" : "Halíř–Flusser", a,
-                  fmt(100 * s.rmse(0), "%.2f").c_str(), fmt(100 * s.rmse(1), "%.2f").c_str(),
-                  fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(), s.failed);
+      std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld | %ld |\n", geometric ? "Gander geometric" : "Halíř–Flusser",
+                  a, fmt(100 * s.rmse(0), "%.2f").c_str(), fmt(100 * s.rmse(1), "%.2f").c_str(),
+                  fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(), s.withheld, s.failed);
     }
   std::printf("\n");
   std::printf(
@@ -339,24 +348,38 @@ int main(int argc, char** argv) {
       "  problem is so flat that their stopping points differ); their radius bias is below 1 mm from 60° on, and\n"
       "  their NEES/dof stays within [0.95, 1.11] from 60° of arc, 5 readings and up to 10 mm of noise. Below\n"
       "  60° of arc (and at 20 mm noise) the fit becomes non-linear within its own uncertainty and the\n"
-      "  first-order covariance is optimistic (NEES 1.5 at 30°).\n"      "- **Gander's algebraic fit shrinks** short arcs (-27 mm at 60°, -184 mm at 30°), and its error grows\n"
-      "  with the noise faster than the geometric fits'; its propagated covariance misses that bias (NEES 1.2 to\n"
-      "  7). On half a circle or more it equals the geometric fits. Use it as the geometric fit's start.\n"
+      "  first-order covariance is optimistic (NEES 1.5 at 30°, 1.6 at 20 mm): the error of the radius is\n"
+      "  skewed there (1/curvature), and no first-order covariance of (xc, yc, rho) can follow it.\n"      "- **Gander's algebraic fit shrinks** short arcs (-27 mm at 60°, -184 mm at 30°), and its error grows\n"
+      "  with the noise faster than the geometric fits'. Its offered covariance is its mean squared error about\n"
+      "  the geometric fit and covers that bias wherever the geometric fit's own covariance holds (the noise\n"
+      "  alone gave NEES 1.2 to 7 here). On half a circle or more it equals the geometric fits. Use it as the\n"
+      "  geometric fit's start.\n"
       "- **Vandorpe and Guivant are not usable with few points either: they assume what a laser sees of the\n"
       "  object.** Vandorpe's centroid lies inside the circle on any arc short of a full one (radius -163 mm on\n"
       "  90°); Guivant's angular-width diameter needs the full silhouette between the two tangent rays (-17 mm\n"
       "  on 180°, -92 mm on 90°). Their cost is O(n) without iteration, which is their one advantage (bench/RESULTS.md);\n"
       "  the paper's advice to use them with few points holds only for small objects seen whole (legs, poles).\n"
-      "  Their propagated covariances describe the noise only and are not honest about their bias (NEES 10^3 to\n"
-      "  10^23); the pipeline uses the LM fit unless asked otherwise.\n"
+      "  Propagating their noise alone gave NEES/dof of 10^3 to 10^23 (it says nothing of the bias); the\n"
+      "  covariance they offer is their mean squared error about the geometric fit, which holds\n"
+      "  (NEES/dof 0.95–1.10 from 60° of arc and up to 10 mm of noise; at 30° or 20 mm, where the geometric\n"
+      "  fit's own covariance fails, theirs fails with it: 1.4–1.6). The pipeline\n"
+      "  uses the LM fit unless asked otherwise.\n"
       "- **Lines: every fitter is within 2 %% of TLS** on these segments (normal at 30°, where neither\n"
       "  regression axis is degenerate; LRM regresses x on y for steep lines), and every covariance holds\n"
       "  (NEES/dof 0.90–1.05). Grazing incidence multiplies the d error about five times at 63° for all of\n"
       "  them, and their covariances follow it.\n"      "- **Halíř–Flusser (Fitzgibbon's direct fit)** recovers an ellipse within 1.4 %% from 180° of arc and\n"
-      "  within 0.7 %% at 216°, with NEES/dof 0.99–1.05 there; below 120° the direct fit is biased towards\n"
-      "  smaller ellipses and its covariance no longer holds — simple, one eigenproblem, but only for arcs of\n"
-      "  half the ellipse or more. Gander's geometric fit, started from it, roughly halves the errors on\n"
-      "  90°–120° arcs (and fails to converge on 22 of 400 90° arcs), matches it from 180° on, and takes\n"
-      "  about 15 µs on 50 readings, 18 times the direct fit (bench/RESULTS.md).\n");
+      "  within 0.7 %% at 216°; below 150° the direct fit is biased towards smaller ellipses — simple, one\n"
+      "  eigenproblem, but only for arcs of half the ellipse or more. Gander's geometric fit, started from\n"
+      "  it, roughly halves the errors on 90°–120° arcs (and fails to converge on 22 of 400 90° arcs),\n"
+      "  matches it from 180° on, and takes about 15 µs on 50 readings, 18 times the direct fit\n"
+      "  (bench/RESULTS.md).\n"
+      "- **Ellipse covariances.** The geometric fit's sandwich covariance holds from 150° of arc (NEES/dof\n"
+      "  0.97–1.07). Below that a semi-axis is uncertain by more than 5 %% and the first-order covariance is\n"
+      "  far from honest (NEES/dof 5 at 120°, 56 at 90°), so no covariance is offered there: the fit is\n"
+      "  rejected as not determined and the pipeline keeps the circle. The direct fit's mean squared error\n"
+      "  holds at 150° (1.00), where its bias makes its error 9 %% larger than the geometric fit's; on longer arcs\n"
+      "  it is conservative (0.79–0.90), because there the direct fit is more precise than the unweighted\n"
+      "  geometric fit it is measured against. A laser sees at most half of a convex object, so arcs past\n"
+      "  180° come only from several scans.\n");
   return 0;
 }

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <Eigen/Dense>
 
-#include "scanfeat/fitting/propagation.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -162,37 +162,6 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
 
 namespace {
 
-// A fit of the points plus its first-order covariance, propagated through `fit` itself.
-template <typename Fit>
-EllipseFit withCovariance(Fit fit, const double* x, const double* y, const double* r, const double* phi, int n,
-                          const NoiseModel& noise) {
-  EllipseFit f = fit(x, y, n);
-  if (!f.status.ok()) return f;
-  const double phi0 = f.phi;
-  Eigen::Matrix<double, 5, 5> C;
-  const bool ok = propagateCovariance<5>(
-      x, y, r, phi, n, noise,
-      [&](const double* px, const double* py, const double*, const double*, int m, Eigen::Matrix<double, 5, 1>& out) {
-        const EllipseFit g = fit(px, py, m);
-        // The orientation is defined modulo pi: difference it about the fit.
-        out << g.xc, g.yc, g.a, g.b, phi0 + std::remainder(g.phi - phi0, kPi);
-        return g.status.ok();
-      },
-      C);
-  if (ok) f.cov = C;
-  return f;
-}
-
-}  // namespace
-
-EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
-                                  const NoiseModel& noise) {
-  return withCovariance([](const double* px, const double* py, int m) { return fitEllipseHalirFlusser(px, py, m); },
-                        x, y, r, phi, n, noise);
-}
-
-namespace {
-
 // Orientation in (-pi/2, pi/2] with a >= b.
 void normalise(EllipseFit& f) {
   if (f.b > f.a) {
@@ -205,7 +174,11 @@ void normalise(EllipseFit& f) {
 
 }  // namespace
 
-EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations) {
+namespace {
+
+// The geometric fit; with a noise model (r, phi, noise not null) also its first-order covariance.
+EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_iterations, const double* r,
+                            const double* phi, const NoiseModel* noise) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   // Parameters p = (xc, yc, a, b, alpha) and one angle t_i per point: the point
@@ -286,16 +259,82 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, in
     return f;
   }
   f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
+  f.cov.setZero();
+  if (noise) {
+    // Sandwich at the minimum. With the point angle eliminated, reading i moves the fit only
+    // through its displacement along the ellipse normal n_i: v_i = A_i^T n_i, normal matrix
+    // S = sum v_i v_i^T, cov = S^-1 (sum var_i v_i v_i^T) S^-1, var_i the reading's variance
+    // along n_i.
+    Eigen::Matrix<double, 5, 5> S = Eigen::Matrix<double, 5, 5>::Zero(), B = S;
+    const double c = std::cos(p(4)), s = std::sin(p(4));
+    for (int i = 0; i < n; ++i) {
+      const double ct = std::cos(t[i]), st = std::sin(t[i]);
+      const double u = p(2) * ct, v = p(3) * st;
+      // Tangent d(model)/dt and the unit normal perpendicular to it.
+      const double tx = -c * p(2) * st - s * p(3) * ct, ty = -s * p(2) * st + c * p(3) * ct;
+      const double tn = std::hypot(tx, ty);
+      if (!(tn > 0)) continue;
+      const double nx = -ty / tn, ny = tx / tn;
+      Eigen::Matrix<double, 5, 1> vi;
+      vi << -nx, -ny, -(c * ct * nx + s * ct * ny), s * st * nx - c * st * ny,
+          (s * u + c * v) * nx - (c * u - s * v) * ny;
+      S.noalias() += vi * vi.transpose();
+      B.noalias() += noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), nx, ny) * vi * vi.transpose();
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> l(S);
+    if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
+      f.status = Status::error(StatusCode::degenerate, "geometric ellipse fit: singular normal matrix");
+      return f;
+    }
+    const Eigen::Matrix<double, 5, 5> Si = l.solve(Eigen::Matrix<double, 5, 5>::Identity());
+    f.cov = Si * B * Si;
+    f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
+    if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * p(2)) ||
+        !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * p(3))) {
+      f.status = Status::error(StatusCode::rejected,
+                               "ellipse not determined: a semi-axis is uncertain by more than 5 %");
+      return f;
+    }
+  }
+  if (f.b > f.a) {
+    // normalise() swaps the axes; the covariance follows.
+    Eigen::PermutationMatrix<5> P;
+    P.indices() << 0, 1, 3, 2, 4;
+    f.cov = (P * f.cov * P.transpose()).eval();
+  }
   normalise(f);
   f.rms = std::sqrt(current / n);
-  f.cov.setZero();
   return f;
+}
+
+}  // namespace
+
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations) {
+  return geometricEllipse(x, y, n, max_iterations, nullptr, nullptr, nullptr);
 }
 
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                      const NoiseModel& noise) {
-  return withCovariance([](const double* px, const double* py, int m) { return fitEllipseGanderGeometric(px, py, m); },
-                        x, y, r, phi, n, noise);
+  return geometricEllipse(x, y, n, 50, r, phi, &noise);
+}
+
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
+                                  const NoiseModel& noise) {
+  EllipseFit f = fitEllipseHalirFlusser(x, y, n);
+  if (!f.status.ok()) return f;
+  // The direct fit is biased on arcs short of half the ellipse, so the covariance of its noise
+  // alone is not honest. Its mean squared error given the readings is: the geometric fit g is
+  // first-order unbiased with covariance C_g, so f - truth = (f - g) + (g - truth) has second
+  // moment C_g + d d^T with d = f - g.
+  const EllipseFit g = fitEllipseGanderGeometric(x, y, r, phi, n, noise);
+  if (!g.status.ok()) {
+    f.status = Status::error(g.status.code, std::string("no covariance: ") + g.status.message);
+    return f;
+  }
+  Eigen::Matrix<double, 5, 1> d;
+  d << f.xc - g.xc, f.yc - g.yc, f.a - g.a, f.b - g.b, std::remainder(f.phi - g.phi, kPi);
+  f.cov = g.cov + d * d.transpose();
+  return f;
 }
 
 }  // namespace scanfeat

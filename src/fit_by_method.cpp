@@ -56,17 +56,17 @@ CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const 
                                   const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
   CircleFit f = fitCircleBy(m, x, y, r, phi, n, noise, o);
   if (!f.status.ok() || m == CircleRules::Method::lm || m == CircleRules::Method::gander_geometric) return f;
-  Eigen::Matrix3d C;
-  const bool ok = propagateCovariance<3>(
-      x, y, r, phi, n, noise,
-      [&](const double* a, const double* b, const double* c, const double* d, int k, Eigen::Vector3d& out) {
-        const CircleFit g = fitCircleBy(m, a, b, c, d, k, noise, o);
-        out << g.xc, g.yc, g.rho;
-        return g.status.ok();
-      },
-      C);
-  if (!ok) f.status = Status::error(StatusCode::degenerate, "covariance propagation failed");
-  else f.cov = C;
+  // Vandorpe, Guivant and the algebraic fit are biased (they shrink arcs or assume the whole
+  // silhouette), so the covariance of their noise alone is not honest. Their mean squared
+  // error given the readings is: the geometric fit g is first-order unbiased with covariance
+  // C_g, so f - truth = (f - g) + (g - truth) has second moment C_g + d d^T, d = f - g.
+  const CircleFit g = fitCircleLM(x, y, r, phi, n, noise, o);
+  if (!g.status.ok()) {
+    f.status = Status::error(g.status.code, "no covariance: " + g.status.message);
+    return f;
+  }
+  const Eigen::Vector3d d(f.xc - g.xc, f.yc - g.yc, f.rho - g.rho);
+  f.cov = g.cov + d * d.transpose();
   return f;
 }
 

@@ -362,10 +362,14 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         // than the BIC penalty 2 ln(n) sigma^2.
         const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
         const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
-        const EllipseFit e = fitEllipseWithCovariance(params_.circles.ellipse_method, x, y, r, ph, n, params_.noise);
+        const auto em = params_.circles.ellipse_method;
         const double var = rangeVariance();
-        if (e.status.ok() && e.cov.allFinite() &&
-            e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n) {
+        // The covariance (a geometric fit) only for an ellipse that wins the test.
+        EllipseFit e = fitEllipseBy(em, x, y, n);
+        const bool better =
+            e.status.ok() && e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n;
+        if (better) e = fitEllipseWithCovariance(em, x, y, r, ph, n, params_.noise);
+        if (better && e.status.ok() && e.cov.allFinite()) {
           EllipseSegment es;
           es.xc = e.xc;
           es.yc = e.yc;

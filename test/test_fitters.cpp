@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/fit_by_method.h"
+#include "scanfeat/fitting/propagation.h"
 #include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/math.h"
 
@@ -197,6 +199,38 @@ TEST(CircleFitters, GeometricFitIsUnbiasedWhereAlgebraicFitsShrink) {
 #include "scanfeat/fitting/inscribed_angle.h"
 
 namespace {
+TEST(CircleFitters, BiasedFittersOfferTheirMeanSquaredError) {
+  // Vandorpe, Guivant and the algebraic fit miss the radius by up to 160 mm on these arcs; the
+  // covariance they offer must cover that error, not only their noise.
+  NoiseModel noise;
+  noise.sigma_range = 0.005;
+  for (double span : {90.0, 180.0})
+    for (auto m : {CircleRules::Method::gander_algebraic, CircleRules::Method::vandorpe, CircleRules::Method::guivant,
+                   CircleRules::Method::guivant_mean}) {
+      std::mt19937 rng(21);
+      std::normal_distribution<double> g(0, noise.sigma_range);
+      double nees = 0;
+      const int trials = 400;
+      for (int t = 0; t < trials; ++t) {
+        // The side of a 0.3 m post 3 m ahead that faces the sensor, in bearing order.
+        const Pts clean = arcPoints(3.0, 0.0, 0.3, 180 + span / 2, -span, 20);
+        Pts p;
+        for (int i = 0; i < clean.n(); ++i) {
+          const double rr = clean.r[i] + g(rng);
+          p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
+        }
+        const CircleFit f =
+            fitCircleWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+        ASSERT_TRUE(f.status.ok()) << f.status.message;
+        const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
+        nees += e.dot(f.cov.ldlt().solve(e)) / 3 / trials;
+      }
+      std::cout << "method " << static_cast<int>(m) << " on " << span << " deg: mean NEES/dof " << nees << "\n";
+      EXPECT_GE(nees, 0.8);
+      EXPECT_LE(nees, 1.25);
+    }
+}
+
 Pts ellipsePoints(double xc, double yc, double a, double b, double phi, double from_deg, double span_deg, int n,
                   double sigma = 0, std::mt19937* rng = nullptr) {
   Pts p;
@@ -263,29 +297,83 @@ TEST(EllipseFit, DegenerateInputGivesAStatus) {
   EXPECT_FALSE(ellipseFromConic(c).status.ok());
 }
 
-TEST(EllipseFit, PropagatedCovarianceIsCalibrated) {
+namespace {
+// Readings of a clean shape with Gaussian noise along each ray, as the sensor makes it.
+Pts rangeNoise(const Pts& clean, double sigma, std::mt19937& rng) {
+  std::normal_distribution<double> g(0, sigma);
+  Pts p;
+  for (int i = 0; i < clean.n(); ++i) {
+    const double rr = clean.r[i] + g(rng);
+    p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
+  }
+  return p;
+}
+
+// Mean NEES/dof of an ellipse fitter's covariance on 60 readings of the 1 x 0.6 m ellipse.
+double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_deg, int trials) {
   std::mt19937 rng(5);
   NoiseModel noise;
   noise.sigma_range = 0.005;
   double nees = 0;
-  const int trials = 300;
-  std::normal_distribution<double> g(0, 1);
   for (int t = 0; t < trials; ++t) {
-    // Noise along the ray, as the sensor makes it.
-    Pts clean = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 60), p;
-    for (int i = 0; i < clean.n(); ++i) {
-      const double rr = clean.r[i] + noise.sigma_range * g(rng);
-      p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
-    }
-    const EllipseFit f = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
-    ASSERT_TRUE(f.status.ok());
+    const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, from_deg, span_deg, 60), 0.005, rng);
+    const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+    EXPECT_TRUE(f.status.ok()) << f.status.message;
+    if (!f.status.ok()) return NAN;
     Eigen::Matrix<double, 5, 1> e;
     e << f.xc - 3.0, f.yc - 1.0, f.a - 1.0, f.b - 0.6, f.phi - 0.4;
     nees += e.dot(f.cov.ldlt().solve(e)) / 5 / trials;
   }
-  std::cout << "Halir-Flusser mean NEES/dof " << nees << "\n";
-  EXPECT_GE(nees, 0.8);
-  EXPECT_LE(nees, 1.25);
+  return nees;
+}
+}  // namespace
+
+TEST(EllipseFit, CovariancesAreCalibratedWhereTheDirectFitIsBiasedAndWhereItIsNot) {
+  // 150 deg: the direct fit shrinks the ellipse, and only its mean squared error about the
+  // geometric fit covers that; 216 deg: both fits unbiased.
+  for (double span : {150.0, 216.0})
+    for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+      const double nees = ellipseNees(m, 90 - span / 2, span, 300);
+      std::cout << (m == CircleRules::EllipseMethod::halir_flusser ? "Halir-Flusser" : "geometric") << " on "
+                << span << " deg: mean NEES/dof " << nees << "\n";
+      EXPECT_GE(nees, 0.8);
+      EXPECT_LE(nees, 1.25);
+    }
+}
+
+TEST(EllipseFit, GeometricCovarianceEqualsPropagationThroughTheFit) {
+  std::mt19937 rng(11);
+  NoiseModel noise;
+  noise.sigma_range = 0.005;
+  noise.sigma_bearing = 0.001;
+  const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 60), 0.005, rng);
+  const EllipseFit f =
+      fitEllipseGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  Eigen::Matrix<double, 5, 5> C;
+  ASSERT_TRUE(propagateCovariance<5>(
+      p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise,
+      [&](const double* x, const double* y, const double*, const double*, int m, Eigen::Matrix<double, 5, 1>& out) {
+        const EllipseFit g = fitEllipseGanderGeometric(x, y, m, 200);
+        out << g.xc, g.yc, g.a, g.b, g.phi;
+        return g.status.ok();
+      },
+      C));
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(f.cov(k, k), C(k, k), 0.02 * C(k, k)) << "parameter " << k;
+}
+
+TEST(EllipseFit, AnEllipseNotDeterminedOffersNoCovariance) {
+  // 90 deg of arc: a first-order covariance would be far from honest (docs/fitting.md).
+  std::mt19937 rng(3);
+  NoiseModel noise;
+  noise.sigma_range = 0.005;
+  const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, 45, 90, 60), 0.005, rng);
+  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+    const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+    EXPECT_EQ(f.status.code, StatusCode::rejected) << f.status.message;
+    EXPECT_NE(f.status.message.find("not determined"), std::string::npos) << f.status.message;
+  }
+  EXPECT_TRUE(fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.n()).status.ok());
 }
 
 TEST(EllipseFit, GanderGeometricIsExactAndRemovesTheDirectFitsBias) {

@@ -3,7 +3,8 @@
 /// The circle fitters of the comparative study (Premebida & Nunes §3.3) besides the
 /// Levenberg-Marquardt fit of circle_fit.h: Vandorpe's centroid estimate, Gander's algebraic
 /// fit (||u|| = 1), Gander's geometric fit, and Guivant's two approximations from the range
-/// readings. Covariances only where a fit defines one (the geometric fit).
+/// readings. Covariances only where a fit defines one (the geometric fit); fit_by_method.h gives
+/// every fitter an honest one.
 #include "scanfeat/fitting/circle_fit.h"
 
 namespace scanfeat {

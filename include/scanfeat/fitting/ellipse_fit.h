@@ -27,8 +27,10 @@ EllipseFit ellipseFromConic(const Eigen::Matrix<double, 6, 1>& conic);
 /// "not an ellipse" if no eigenvector satisfies the ellipse constraint 4AC - B^2 > 0.
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
 
-/// The same fit plus the first-order covariance of (xc, yc, a, b, phi) from the readings' polar
-/// noise (propagated through the fit).
+/// The same fit plus its mean squared error matrix over (xc, yc, a, b, phi) given the readings:
+/// the geometric fit's covariance plus d d^T, d the difference between the two fits. The direct
+/// fit shrinks arcs short of half the ellipse, so the covariance of its noise alone would not be
+/// honest there. Fails (status) where the geometric fit fails, as then no honest covariance exists.
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
                                   const NoiseModel& noise);
 
@@ -39,8 +41,15 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double
 /// fails or the iteration does not converge to a proper ellipse.
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations = 50);
 
-/// The same fit plus the first-order covariance of (xc, yc, a, b, phi) from the readings' polar
-/// noise (propagated through the fit).
+/// Largest relative standard deviation of a semi-axis for which an ellipse's covariance is
+/// offered. On shorter arcs the ellipse is not determined and a first-order covariance is far
+/// from honest (Monte Carlo NEES/dof 5 on 120 deg of a 0.5 x 0.3 m ellipse at 5 mm, 56 on 90 deg;
+/// docs/fitting.md); from 150 deg on it holds.
+constexpr double kEllipseMaxAxisSigma = 0.05;
+
+/// The same fit plus the first-order (sandwich) covariance of (xc, yc, a, b, phi) from the
+/// readings' polar noise along the ellipse normals, in O(n). Rejected (status) when a semi-axis'
+/// standard deviation exceeds kEllipseMaxAxisSigma of it.
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                      const NoiseModel& noise);
 

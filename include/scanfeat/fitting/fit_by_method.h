@@ -1,8 +1,9 @@
 #pragma once
 /// \file fit_by_method.h
 /// Run the line, circle or ellipse fitter named by the parameters (LineRules::Method,
-/// CircleRules::Method, CircleRules::EllipseMethod) and give its covariance: closed-form for TLS and the LM circle fit,
-/// first-order propagation through the fitter itself for the others.
+/// CircleRules::Method, CircleRules::EllipseMethod) and give its covariance: closed form for TLS and
+/// the geometric fits, first-order propagation through the fitter for the other line fitters, and
+/// the mean squared error about the geometric fit for the biased circle and ellipse fitters.
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/line_fit.h"
@@ -21,14 +22,18 @@ CircleFit fitCircleBy(CircleRules::Method method, const double* x, const double*
 /// As fitLineBy, with the covariance of every method (propagated where there is no closed form).
 LineFit fitLineWithCovariance(LineRules::Method method, const double* x, const double* y, const double* r,
                               const double* phi, int n, const NoiseModel& noise);
-/// As fitCircleBy, with the covariance of every method (propagated where there is no closed form).
+/// As fitCircleBy, with a covariance for every method: the LM and geometric fits' own; for the
+/// biased fitters (Vandorpe, Guivant, Gander algebraic) their mean squared error given the
+/// readings, the LM fit's covariance plus d d^T with d their difference from it. Fails (status)
+/// where the LM fit fails.
 CircleFit fitCircleWithCovariance(CircleRules::Method method, const double* x, const double* y, const double* r,
                                   const double* phi, int n, const NoiseModel& noise,
                                   const CircleFitOptions& options = {});
 
 /// The chosen ellipse fitter (Halir-Flusser or Gander geometric), without covariance.
 EllipseFit fitEllipseBy(CircleRules::EllipseMethod method, const double* x, const double* y, int n);
-/// As fitEllipseBy, with the covariance propagated from the readings' polar noise.
+/// As fitEllipseBy, with the covariance: the geometric fit's sandwich, or for Halir-Flusser its
+/// mean squared error about the geometric fit (see ellipse_fit.h).
 EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod method, const double* x, const double* y,
                                     const double* r, const double* phi, int n, const NoiseModel& noise);
 
