@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/fitting/line_fit.h"
@@ -40,17 +41,42 @@ Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned see
   };
   const std::size_t n = segs.size();
   touching_.assign(n, std::vector<std::uint8_t>(n, 0));
+  contact_.assign(n, std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()));
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      touching_[i][j] = i == j || dist(segs[i].first, segs[j].first, segs[j].second) < 1e-9 ||
-                        dist(segs[i].second, segs[j].first, segs[j].second) < 1e-9 ||
-                        dist(segs[j].first, segs[i].first, segs[i].second) < 1e-9 ||
-                        dist(segs[j].second, segs[i].first, segs[i].second) < 1e-9;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) {
+        touching_[i][j] = 1;
+        continue;
+      }
+      // An end point of one lying on the other (a shared vertex or a T-junction).
+      for (const auto& [e, a, b] : {std::tuple{segs[i].first, segs[j].first, segs[j].second},
+                                    std::tuple{segs[i].second, segs[j].first, segs[j].second},
+                                    std::tuple{segs[j].first, segs[i].first, segs[i].second},
+                                    std::tuple{segs[j].second, segs[i].first, segs[i].second}})
+        if (dist(e, a, b) < 1e-9) {
+          touching_[i][j] = 1;
+          contact_[i][j] = e;
+          break;
+        }
+    }
 }
 
 void Simulator::groundTruthSegments(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
+                                    const Pose2& pose, double angle_min, double inc,
                                     std::vector<std::pair<int, int>>& out) const {
   out.clear();
+  const Eigen::Vector2d o(pose.x, pose.y);
+  // Readings j < i on two walls that touch see a continuous surface only if the contact lies
+  // between their rays and in view: not a T-junction behind the first wall, nor a corner
+  // hidden by something nearer.
+  auto seenBetween = [&](int a, int b, int j, int i) {
+    const Eigen::Vector2d v = contact_[a][b] - o;
+    const double bearing = wrapAngle(std::atan2(v.y(), v.x()) - pose.theta);
+    const double tol = 1e-9;
+    if (bearing < angle_min + inc * j - tol || bearing > angle_min + inc * i + tol) return false;
+    const RayHit h = castRay(scene_, o, pose.theta + bearing, v.norm() + 1.0);
+    return !h.hit || h.range >= v.norm() - 1e-6;
+  };
   const int n = static_cast<int>(hits.size());
   const int cbase = circlePrimitiveBase(scene_);
   int last = -1, prim = -1;
@@ -62,7 +88,8 @@ void Simulator::groundTruthSegments(const std::vector<RayHit>& hits, const std::
     }
     const int p = hits[i].primitive;
     bool goes_on = last >= 0 && i - last - 1 <= rules_.max_gap_beams;
-    if (goes_on) goes_on = p == prim || (p < cbase && prim < cbase && touching_[p][prim]);
+    if (goes_on)
+      goes_on = p == prim || (p < cbase && prim < cbase && touching_[p][prim] && seenBetween(p, prim, last, i));
     if (goes_on) out.back().second = i;
     else out.emplace_back(i, i);
     last = i;
@@ -344,7 +371,7 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
   groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
               rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
   groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr);
-  groundTruthSegments(returned, on_surface, out.truth.segments);
+  groundTruthSegments(returned, on_surface, pose, amin, inc, out.truth.segments);
   return out;
 }
 

@@ -39,6 +39,29 @@ TEST(Simulator, GroundTruthOfASingleWall) {
   EXPECT_GT(l.cov(0, 0), 0.0);  // predicted covariance for sigma 0 uses a floor, not zero
 }
 
+TEST(Simulator, GroundTruthSegmentsBreakWhereTouchingWallsMeetOutOfView) {
+  // A wall x = 2 up to y = 0 and, seen past its end, a wall from (2, -1) to (4, 1) that meets
+  // it at a T-junction behind it: the readings jump from one to the other with no surface in
+  // between, so the ground truth breaks there even though the walls touch. Where the second
+  // wall meets the first in view (a corner between the rays) it does not.
+  SensorModel sensor;
+  sensor.sigma_range = 0;
+  auto segmentsOf = [&](const Scene& s) { return Simulator(s, sensor, 1).scan({}).truth.segments; };
+  Scene t;
+  t.polylines.push_back({{Eigen::Vector2d(2, -2), Eigen::Vector2d(2, 0)}, false});
+  t.polylines.push_back({{Eigen::Vector2d(2, -1), Eigen::Vector2d(4, 1)}, false});
+  const auto behind = segmentsOf(t);
+  ASSERT_EQ(behind.size(), 2u);
+  EXPECT_EQ(behind[0].second, 180);  // bearing 0 is the last reading on x = 2
+  EXPECT_EQ(behind[1].first, 181);
+  Scene c;
+  c.polylines.push_back({{Eigen::Vector2d(2, -2), Eigen::Vector2d(2, 0), Eigen::Vector2d(4, 1)}, false});
+  const auto corner = segmentsOf(c);
+  ASSERT_EQ(corner.size(), 1u);
+  EXPECT_EQ(corner[0].first, 90);  // bearing -45 deg: (2, -2)
+  EXPECT_EQ(corner[0].second, 180 + 28);  // (4, 1): atan(1 / 4) = 14.04 deg
+}
+
 TEST(Simulator, DropoutsAndMixedPixels) {
   SensorModel sensor;
   sensor.dropout_probability = 1.0;
