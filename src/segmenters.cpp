@@ -127,21 +127,28 @@ struct FilterState {
 //                                             the prediction's); false if the model breaks down
 //   double measure(const Scan&, int k, double& R);  reading k as the measured first state
 //                                             component (H = [1 0]) and its variance R
+// A pass is resumable so that two can run interleaved (segmentSequential).
 template <typename Filter>
-void segmentSequential(const Scan& s, const BreakpointParams& common, double alpha, Filter& f,
-                       BreakpointSegmentation& out) {
-  out.clear();
-  const int m = static_cast<int>(s.readings());
-  if (m == 0) return;
-  const double gate = chiSquareQuantile(1, alpha);
-  const int need = f.initReadings();
+struct GatePass {
+  const Scan& s;
+  const BreakpointParams& common;
+  double gate;
+  Filter f;
+  BreakpointSegmentation& out;
   FilterState st;
   int start = 0, count = 1;
-  if (need == 1) f.init(s, 0, st);
-  auto close = [&](int last) {
+  int k = 1;  // the next reading to test
+
+  void begin(int first) {
+    start = first;
+    count = 1;
+    k = first + 1;
+    if (f.initReadings() == 1) f.init(s, first, st);
+  }
+  void close(int last) {
     if (last - start + 1 >= common.min_cluster_points) out.clusters.push_back({start, last});
-  };
-  auto breakAt = [&](int left) {
+  }
+  void breakAt(int left) {
     Breakpoint bp;
     bp.left = left;
     bp.gap_beams = s.beam[left + 1] - s.beam[left] - 1;
@@ -149,14 +156,19 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, double alp
     out.breakpoints.push_back(bp);
     close(left);
     start = left + 1;
-  };
-  for (int k = 1; k < m; ++k) {
+  }
+  // Tests reading k and moves on; true if a segment ended there. The pass's state after a
+  // restart is a function of (k, start, count) alone: the filter is re-initialised from the
+  // scan.
+  bool step() {
+    const int need = f.initReadings();
     const int apart = s.beam[k] - s.beam[k - 1];
     bool split = apart - 1 > common.max_gap_beams;
     if (!split && count < need) {  // second reading of a two-reading start: nothing to test yet
       ++count;
       f.init(s, start, st);
-      continue;
+      ++k;
+      return false;
     }
     if (!split) {
       double S = 0, inv_S = 0, R = 0;
@@ -168,23 +180,87 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, double alp
         if (!split) {
           st.update(nu, inv_S);
           ++count;
+          ++k;
+          return false;
         }
       }
     }
-    if (!split) continue;
     if (need == 2 && count == 2 && apart - 1 <= common.max_gap_beams && k == start + 2) {
       // The first test after a two-reading start failed: the start reading is the odd one
       // out (an isolated reading); restart from the next two.
       breakAt(start);
       count = 2;
       f.init(s, start, st);
-      continue;
+    } else {
+      breakAt(k - 1);
+      count = 1;
+      if (need == 1) f.init(s, k, st);
     }
-    breakAt(k - 1);
-    count = 1;
-    if (need == 1) f.init(s, k, st);
+    ++k;
+    return true;
   }
-  close(m - 1);
+};
+
+// Each reading's update waits for the previous one, so one pass is bound by latency, not by
+// throughput. The scan is therefore cut in two and the second half run as its own pass, from
+// a fresh start, interleaved with the first. The first pass then goes on into the second
+// half until it restarts in exactly the state in which the second pass restarted at the same
+// reading: from there both passes compute the same thing, and the second pass's segments are
+// taken. The result is identical to one pass over the whole scan (tested); if the passes
+// never meet, the first pass simply runs to the end.
+thread_local bool interleaved_passes = true;
+
+template <typename Filter>
+void segmentSequential(const Scan& s, const BreakpointParams& common, double alpha, const Filter& model,
+                       BreakpointSegmentation& out) {
+  out.clear();
+  const int m = static_cast<int>(s.readings());
+  if (m == 0) return;
+  const double gate = chiSquareQuantile(1, alpha);
+  GatePass<Filter> a{s, common, gate, model, out};
+  a.begin(0);
+  constexpr int kMinReadingsToSplit = 64;
+  if (m < kMinReadingsToSplit || !interleaved_passes) {
+    while (a.k < m) a.step();
+    a.close(m - 1);
+    return;
+  }
+  struct Restart {
+    int k, start, count;
+    std::size_t breakpoints, clusters;  // sizes of the second pass's output after it
+  };
+  thread_local BreakpointSegmentation tail;
+  thread_local std::vector<Restart> restarts;
+  tail.clear();
+  restarts.clear();
+  GatePass<Filter> b{s, common, gate, model, tail};
+  const int h = m / 2;
+  b.begin(h);
+  auto stepB = [&] {
+    if (b.step()) restarts.push_back({b.k, b.start, b.count, tail.breakpoints.size(), tail.clusters.size()});
+  };
+  while (a.k < h && b.k < m) {
+    a.step();
+    stepB();
+  }
+  while (b.k < m) stepB();
+  b.close(m - 1);
+  while (a.k < h) a.step();
+  std::size_t e = 0;
+  while (a.k < m) {
+    if (!a.step()) continue;
+    while (e < restarts.size() && restarts[e].k < a.k) ++e;
+    if (e == restarts.size()) continue;
+    const Restart& r = restarts[e];
+    if (r.k == a.k && r.start == a.start && r.count == a.count) {
+      out.breakpoints.insert(out.breakpoints.end(), tail.breakpoints.begin() + static_cast<std::ptrdiff_t>(r.breakpoints),
+                             tail.breakpoints.end());
+      out.clusters.insert(out.clusters.end(), tail.clusters.begin() + static_cast<std::ptrdiff_t>(r.clusters),
+                          tail.clusters.end());
+      return;
+    }
+  }
+  a.close(m - 1);
 }
 
 struct KalmanFilterModel {
@@ -320,6 +396,8 @@ struct AdaModel {
 };
 
 }  // namespace
+
+void setInterleavedKalmanPasses(bool on) { interleaved_passes = on; }
 
 void segmentKalman(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& common,
                    const NoiseModel& noise, BreakpointSegmentation& out) {

@@ -206,3 +206,58 @@ TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
     }
   }
 }
+
+TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
+  // Every pose of the four scenes at two noise levels, a round room (one segment: the passes
+  // never meet) and random clutter with dropouts and isolated readings.
+  std::vector<Scan> scans;
+  for (const sim::Scene& scene : {sim::laboratoryScene(), sim::corridorScene(), sim::hallScene(), sim::streetScene()})
+    for (double sigma : {0.01, 0.03}) {
+      sim::SensorModel sensor;
+      sensor.sigma_range = sigma;
+      sensor.dropout_probability = 0.02;
+      if (scene.name == "street") sensor.max_range = 30;
+      sim::Simulator simulator(scene, sensor, 7);
+      for (const auto& pose : scene.trajectory) {
+        const auto sc = simulator.scan(pose);
+        scans.push_back(fromRanges(sc.ranges, sc.angle_min, sc.angle_increment));
+      }
+    }
+  scans.push_back(sceneScan(sim::wallScene(), 0.01, 1));
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0, 0.005);
+  std::vector<double> round(361);
+  for (auto& v : round) v = 3.0 + g(rng);  // inside a round room: one segment, no restart to meet at
+  scans.push_back(fromRanges(round, -kPi / 2, kPi / 360));
+  std::uniform_real_distribution<double> u(0.5, 8.0), coin(0, 1);
+  for (int t = 0; t < 50; ++t) {
+    std::vector<double> r(361);
+    double level = u(rng);
+    for (auto& v : r) {
+      if (coin(rng) < 0.05) level = u(rng);
+      v = coin(rng) < 0.05 ? std::numeric_limits<double>::quiet_NaN() : level + 0.01 * (coin(rng) - 0.5);
+    }
+    scans.push_back(fromRanges(r, -kPi / 2, kPi / 360));
+  }
+  auto same = [](const BreakpointSegmentation& a, const BreakpointSegmentation& b) {
+    if (a.clusters.size() != b.clusters.size() || a.breakpoints.size() != b.breakpoints.size()) return false;
+    for (std::size_t i = 0; i < a.clusters.size(); ++i)
+      if (a.clusters[i].first != b.clusters[i].first || a.clusters[i].last != b.clusters[i].last) return false;
+    for (std::size_t i = 0; i < a.breakpoints.size(); ++i)
+      if (a.breakpoints[i].left != b.breakpoints[i].left || a.breakpoints[i].gap_beams != b.breakpoints[i].gap_beams ||
+          a.breakpoints[i].nearer != b.breakpoints[i].nearer)
+        return false;
+    return true;
+  };
+  for (K k : {K::kf, K::segments, K::ada}) {
+    int differ = 0;
+    for (const Scan& s : scans) {
+      const BreakpointSegmentation two = run(k, s);
+      setInterleavedKalmanPasses(false);
+      const BreakpointSegmentation one = run(k, s);
+      setInterleavedKalmanPasses(true);
+      if (!same(one, two)) ++differ;
+    }
+    EXPECT_EQ(differ, 0) << segmenterName(k) << " over " << scans.size() << " scans";
+  }
+}

@@ -80,6 +80,12 @@ void segmentSantos(const Scan& scan, const SantosParams& p, const BreakpointPara
                    const NoiseModel& noise, BreakpointSegmentation& out);
 void segmentLee(const Scan& scan, const LeeParams& p, const BreakpointParams& common,
                 const NoiseModel& noise, BreakpointSegmentation& out);
+/// The Kalman segmenters (kf, segments, ada) run a scan of 64 readings or more as two
+/// interleaved passes, which gives the same segments as one pass in about two thirds of the
+/// time (bench/RESULTS.md). `false` makes this thread's calls run one pass: for the tests and
+/// benchmarks that compare the two.
+void setInterleavedKalmanPasses(bool on);
+
 void segmentKalman(const Scan& scan, const KalmanBreakpointParams& p, const BreakpointParams& common,
                    const NoiseModel& noise, BreakpointSegmentation& out);
 void segmentSegments(const Scan& scan, const SegmentsParams& p, const BreakpointParams& common,
