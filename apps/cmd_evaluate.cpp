@@ -1,4 +1,5 @@
 // scanfeat evaluate: detections against simulated ground truth (the paper's Table I).
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -141,14 +142,23 @@ int runEvaluate(const EvaluateOptions& o) {
     evaluation.add(truth, det);
   }
   if (!kinds.empty()) {
-    std::cout << "| segmenter | GT segments | recovered | over-segmented | under-segmented | breakpoint precision | "
+    const double far = seg_eval.empty() ? 15.0 : seg_eval[0].farRange();
+    std::cout << "| segmenter | GT segments | recovered | recovered < " << far << " m | recovered >= " << far
+              << " m | over-segmented | under-segmented | breakpoint precision | "
                  "breakpoint recall | segments / scan | time / scan [us] |\n";
-    std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     char buf[512];
+    auto share = [](double v) {
+      if (!std::isfinite(v)) return std::string("–");
+      char b[16];
+      std::snprintf(b, sizeof b, "%.3f", v);
+      return std::string(b);
+    };
     for (std::size_t m = 0; m < kinds.size(); ++m) {
       const auto& e = seg_eval[m];
-      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
-                    segmenterName(kinds[m]), e.truthSegments(), e.recovered(), e.overSegmented(), e.underSegmented(),
+      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
+                    segmenterName(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
+                    share(e.recoveredFar()).c_str(), e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
                     e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
       std::cout << buf;
     }

@@ -122,9 +122,12 @@ Status checkHeader(const std::string& path) {
       if (points > kMaxScanPoints)
         return bad(lineno, "claims " + std::to_string(points) + " points, more than a scan may have (" +
                                std::to_string(kMaxScanPoints) + ")");
-      // PCL's header parser goes on past DATA while lines start with a header keyword, and
-      // would read one there (say a POINTS line with a huge count) as part of the header.
+      // PCL's header parser goes on past DATA while lines start with a header keyword or '#',
+      // and would read a keyword there (say a POINTS line with a huge count) as part of the
+      // header. A '#' line it skips as a comment: binary data may well begin with that byte,
+      // while in ASCII data it is not a number.
       const int data_line = lineno;
+      const bool binary = vals[0] != "ascii";
       while (f.next(view, too_long)) {
         ++lineno;
         if (too_long) break;
@@ -132,6 +135,7 @@ Status checkHeader(const std::string& path) {
         while (b < view.size() && (view[b] == ' ' || view[b] == '\t' || view[b] == '\r')) ++b;
         if (b == view.size()) continue;  // PCL skips blank lines too
         const std::string_view w = view.substr(b);
+        if (binary && w[0] == '#') continue;
         for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
                               "VIEWPOINT", "POINTS", "DATA"})
           if (w.substr(0, std::strlen(k)) == k)

@@ -20,6 +20,21 @@ void SegmentationEvaluation::add(const Scan& scan, const std::vector<std::pair<i
     for (int b = std::max(0, truth[g].first); b <= std::min(n - 1, truth[g].second); ++b)
       if (scan.valid[b]) gt_label_[b] = static_cast<int>(g);
   std::vector<int> det_size(det.clusters.size(), 0), gt_size(truth.size(), 0);
+  // Median range of each ground-truth segment's readings.
+  std::vector<double> median_range(truth.size(), 0.0);
+  {
+    std::vector<int> reading(n, -1);
+    for (std::size_t k = 0; k < scan.readings(); ++k) reading[scan.beam[k]] = static_cast<int>(k);
+    for (std::size_t g = 0; g < truth.size(); ++g) {
+      ranges_.clear();
+      for (int b = std::max(0, truth[g].first); b <= std::min(n - 1, truth[g].second); ++b)
+        if (reading[b] >= 0) ranges_.push_back(scan.r[reading[b]]);
+      if (ranges_.empty()) continue;
+      auto mid = ranges_.begin() + static_cast<std::ptrdiff_t>(ranges_.size() / 2);
+      std::nth_element(ranges_.begin(), mid, ranges_.end());
+      median_range[g] = *mid;
+    }
+  }
   for (std::size_t d = 0; d < det.clusters.size(); ++d)
     for (int k = det.clusters[d].first; k <= det.clusters[d].last; ++k) {
       det_label_[scan.beam[k]] = static_cast<int>(d);
@@ -56,6 +71,10 @@ void SegmentationEvaluation::add(const Scan& scan, const std::vector<std::pair<i
       inside += 2 * c >= det_size[d];
     }
     recovered_ += exact;
+    if (median_range[g] >= far_range_) {
+      ++gt_far_;
+      recovered_far_ += exact;
+    }
     over_ += inside >= 2;
     under_ += under[g];
   }

@@ -1,4 +1,6 @@
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -43,6 +45,30 @@ TEST(Pcd, RoundTripKeepsNoReturnsAndBearings) {
     EXPECT_FLOAT_EQ(d[4].x, c[4].x);
     EXPECT_FLOAT_EQ(d[4].intensity, 7.f);
   }
+}
+
+TEST(Pcd, BinaryDataMayBeginWithAnyByte) {
+  // '#' opens a comment in the header; as the first byte of binary data it is just data.
+  pcl::PointCloud<PointLaser> c;
+  for (int i = 0; i < 3; ++i) {
+    PointLaser p;
+    std::uint32_t bits = 0x3f800023u;  // 1.0000042f: little-endian, its first byte is '#'
+    std::memcpy(&p.x, &bits, sizeof bits);
+    p.y = 0.5f * i;
+    p.z = 0;
+    p.range = std::hypot(p.x, p.y);
+    p.bearing = std::atan2(p.y, p.x);
+    p.intensity = 0;
+    c.push_back(p);
+  }
+  const std::string f = tmp("hash_first.pcd");
+  ASSERT_TRUE(io::writeScanPcd(f, c, true).ok());
+  pcl::PointCloud<PointLaser> d;
+  const Status st = io::readScanPcd(f, d);
+  ASSERT_TRUE(st.ok()) << st.message;
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[0].x, c[0].x);
+  EXPECT_FLOAT_EQ(d[2].y, 1.0f);
 }
 
 TEST(Pcd, ReadsAnyCloudWithXY) {

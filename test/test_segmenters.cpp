@@ -261,3 +261,28 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
     EXPECT_EQ(differ, 0) << segmenterName(k) << " over " << scans.size() << " scans";
   }
 }
+
+TEST(SegmentationEvaluation, ScoresAgainstKnownSegmentsAndSplitsThemByRange) {
+  // Three ground-truth segments of ten readings: at 2 m, 20 m and 2 m.
+  std::vector<double> r(30, 2.0);
+  for (int i = 10; i < 20; ++i) r[i] = 20.0;
+  const Scan s = fromRanges(r, 0.0, deg2rad(0.5));
+  const std::vector<std::pair<int, int>> truth = {{0, 9}, {10, 19}, {20, 29}};
+  BreakpointSegmentation det;
+  det.clusters = {{0, 9}, {10, 14}, {15, 19}, {20, 29}};  // the far one cut in two
+  eval::SegmentationEvaluation e;
+  e.add(s, truth, det, 1.0);
+  EXPECT_EQ(e.truthSegments(), 3);
+  EXPECT_EQ(e.truthSegmentsFar(), 1);
+  EXPECT_NEAR(e.recovered(), 2.0 / 3, 1e-12);
+  EXPECT_NEAR(e.recoveredNear(), 1.0, 1e-12);
+  EXPECT_NEAR(e.recoveredFar(), 0.0, 1e-12);
+  EXPECT_NEAR(e.overSegmented(), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(e.underSegmented(), 0.0, 1e-12);
+  eval::SegmentationEvaluation merged;
+  det.clusters = {{0, 19}, {20, 29}};  // the first two taken as one
+  merged.add(s, truth, det, 1.0);
+  EXPECT_NEAR(merged.recovered(), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(merged.underSegmented(), 2.0 / 3, 1e-12);
+  EXPECT_TRUE(std::isnan(eval::SegmentationEvaluation().recoveredFar()));
+}
