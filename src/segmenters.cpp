@@ -139,6 +139,9 @@ struct GatePass {
   int start = 0, count = 1;
   int k = 1;  // the next reading to test
 
+  GatePass(const Scan& scan, const BreakpointParams& c, double g, const Filter& model, BreakpointSegmentation& o)
+      : s(scan), common(c), gate(g), f(model), out(o) {}
+
   void begin(int first) {
     start = first;
     count = 1;
@@ -298,15 +301,6 @@ struct KalmanFilterModel {
   double r2_ = 0;
 };
 
-// Angle at the reading between the ray back to the sensor and the line through the next one,
-// from two readings (law of sines), with its derivatives with respect to both ranges.
-void startAngle(double r0, double r1, double d, double& phi, double& dphi_dr0, double& dphi_dr1) {
-  const double A = r1 * std::sin(d), B = r0 - r1 * std::cos(d), n2 = A * A + B * B;
-  phi = std::atan2(A, B);
-  dphi_dr0 = -A / n2;
-  dphi_dr1 = (B * std::sin(d) + A * std::cos(d)) / n2;
-}
-
 // Covariance J diag(v, v) J^T of a state derived from two readings, J = [[0, 1], [a0, a1]].
 void twoReadingCovariance(double v, double a0, double a1, FilterState& st) {
   st.p00 = v;
@@ -318,19 +312,31 @@ struct SegmentsModel {
   const SegmentsParams& p;
   const NoiseModel& noise;
   double sd, cd;  // sine and cosine of the angular step
+  // Sine and cosine of 1 .. 11 steps, for the pair that starts a segment across a gap.
+  double sn[12], cs[12];
+  SegmentsModel(const SegmentsParams& params, const NoiseModel& n, double step)
+      : p(params), noise(n), sd(std::sin(step)), cd(std::cos(step)) {
+    for (int a = 1; a < 12; ++a) sn[a] = std::sin(a * step), cs[a] = std::cos(a * step);
+  }
   int initReadings() const { return 2; }
   // Table 1's state (r, phi), phi the angle between the wall and the ray back to the sensor,
   // carried as (r, t = cot phi): the law-of-sines step r' = r sin(phi) / sin(phi + d) becomes
   // r' = r / D, t' = (t cos d - sin d) / D with D = cos d + t sin d, one division and no
   // trigonometry. (The printed Jacobian has sin(phi) where dr'/dphi has sin(d).)
   void init(const Scan& s, int k, FilterState& st) {
-    const double dk = s.phi[k + 1] - s.phi[k];
-    double phi0, a0, a1;
-    startAngle(s.r[k], s.r[k + 1], dk, phi0, a0, a1);
-    const double phi1 = phi0 + dk, sn = std::sin(phi1);
-    const double dt = -1.0 / (sn * sn);  // d(cot)/d(phi)
-    st.x0 = s.r[k + 1];
-    st.x1 = std::cos(phi1) / sn;
+    // The angle phi0 at reading k between the ray back to the sensor and the line to reading
+    // k + 1 (law of sines): cot phi0 = B / A with A = r1 sin d, B = r0 - r1 cos d; then one
+    // step on to reading k + 1, t1 = cot(phi0 + d), and d t1 / d phi = -(1 + t1^2).
+    const int a = s.beam[k + 1] - s.beam[k];
+    const double sdk = a < 12 ? sn[a] : std::sin(s.phi[k + 1] - s.phi[k]);
+    const double cdk = a < 12 ? cs[a] : std::cos(s.phi[k + 1] - s.phi[k]);
+    const double r0 = s.r[k], r1 = s.r[k + 1];
+    const double A = r1 * sdk, B = r0 - r1 * cdk, n2 = A * A + B * B;
+    const double t0 = B / A, t1 = (t0 * cdk - sdk) / (t0 * sdk + cdk);
+    const double dt = -(1.0 + t1 * t1);
+    const double a0 = -A / n2, a1 = (B * sdk + A * cdk) / n2;  // d phi0 / d r0, d phi0 / d r1
+    st.x0 = r1;
+    st.x1 = t1;
     twoReadingCovariance(noise.sigma_range * noise.sigma_range, dt * a0, dt * a1, st);
   }
   bool predict(FilterState& st, double R, double& S, double& inv_S) {
@@ -406,7 +412,7 @@ void segmentKalman(const Scan& s, const KalmanBreakpointParams& p, const Breakpo
 }
 void segmentSegments(const Scan& s, const SegmentsParams& p, const BreakpointParams& common,
                      const NoiseModel& noise, BreakpointSegmentation& out) {
-  SegmentsModel f{p, noise, std::sin(s.angle_increment), std::cos(s.angle_increment)};
+  SegmentsModel f(p, noise, s.angle_increment);
   segmentSequential(s, common, p.alpha, f, out);
 }
 void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common, const NoiseModel& noise,
