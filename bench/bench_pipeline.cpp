@@ -10,6 +10,7 @@
 #include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/io/scan_reader.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
 #include "scanfeat/math.h"
@@ -122,6 +123,38 @@ void BM_Segmenter(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Segmenter)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
+
+// Every segmenter over the 60 real 361-beam scans of the bundled CSAIL and MIT excerpts in
+// turn: cluttered offices, so many more segments (and Kalman restarts) than the laboratory.
+void BM_SegmenterRealScans(benchmark::State& state) {
+  static const std::vector<Scan> scans = [] {
+    std::vector<Scan> out;
+    for (const char* log : {"csail-corrected-excerpt.log", "mit-csail-robotlaser1-excerpt.log"})
+      io::readScans(std::string(SCANFEAT_DATA_DIR "/carmen/") + log, io::ReadOptions(),
+                    [&](io::ScanInput& in) {
+                      Scan s;
+                      if (scanFromRanges(in.record.ranges, in.record.angle_min, in.record.angle_increment, s).ok())
+                        out.push_back(std::move(s));
+                    },
+                    [](const std::string&, const std::string&) { return true; });
+    return out;
+  }();
+  if (scans.empty()) {
+    state.SkipWithError("no scans in " SCANFEAT_DATA_DIR "/carmen");
+    return;
+  }
+  SegmenterParams p;
+  p.kind = allSegmenters()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(segmenterName(p.kind));
+  BreakpointSegmentation seg;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    runSegmenter(scans[k++ % scans.size()], p, NoiseModel(), seg);
+    benchmark::DoNotOptimize(seg.clusters.data());
+  }
+  state.counters["scans"] = static_cast<double>(scans.size());
+}
+BENCHMARK(BM_SegmenterRealScans)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
 
 void BM_Curvature(benchmark::State& state) {
   const Scan scan = labScan(361);
