@@ -186,23 +186,34 @@ TEST(MethodSegmentation, PclInterface) {
 }
 
 TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
-  // Laboratory and hall (walls, furniture, pillars, people), sigma_r = 1 cm: the adaptive
-  // detector and the Kalman methods recover >= 95 % of the ground-truth segments with
-  // under-segmentation <= 2 %.
-  for (const sim::Scene& scene : {sim::laboratoryScene(), sim::hallScene()}) {
+  // sigma_r = 1 cm: the adaptive detector and the Kalman methods recover >= 95 % of the
+  // ground-truth segments with under-segmentation <= 2 % in the laboratory and the hall; the
+  // Kalman methods also in the corridor (the ABD's lambda splits its grazing walls and it
+  // merges a column standing 5 cm in front of one); on the street all four within 15 m
+  // (beyond, beams are 13-26 cm apart; docs/segmentation.md).
+  struct Case {
+    sim::Scene scene;
+    std::vector<K> methods;
+    bool near_only;
+  };
+  const std::vector<Case> cases = {{sim::laboratoryScene(), {K::abd, K::kf, K::segments, K::ada}, false},
+                                   {sim::hallScene(), {K::abd, K::kf, K::segments, K::ada}, false},
+                                   {sim::corridorScene(), {K::kf, K::segments, K::ada}, false},
+                                   {sim::streetScene(), {K::abd, K::kf, K::segments, K::ada}, true}};
+  for (const Case& c : cases) {
     sim::SensorModel sensor;
-    sim::Simulator simulator(scene, sensor, 3);
-    std::vector<eval::SegmentationEvaluation> ev(allSegmenters().size());
-    for (const auto& pose : scene.trajectory) {
+    sensor.max_range = c.scene.max_range;
+    sim::Simulator simulator(c.scene, sensor, 3);
+    std::vector<eval::SegmentationEvaluation> ev(c.methods.size());
+    for (const auto& pose : c.scene.trajectory) {
       const auto sc = simulator.scan(pose);
       const Scan s = fromRanges(sc.ranges, sc.angle_min, sc.angle_increment);
-      for (std::size_t m = 0; m < ev.size(); ++m) ev[m].add(s, sc.truth.segments, run(allSegmenters()[m], s), 0.0);
+      for (std::size_t m = 0; m < ev.size(); ++m) ev[m].add(s, sc.truth.segments, run(c.methods[m], s), 0.0);
     }
     for (std::size_t m = 0; m < ev.size(); ++m) {
-      const K k = allSegmenters()[m];
-      if (k != K::abd && k != K::kf && k != K::segments && k != K::ada) continue;
-      EXPECT_GE(ev[m].recovered(), 0.95) << scene.name << " " << segmenterName(k);
-      EXPECT_LE(ev[m].underSegmented(), 0.02) << scene.name << " " << segmenterName(k);
+      const double recovered = c.near_only ? ev[m].recoveredNear() : ev[m].recovered();
+      EXPECT_GE(recovered, 0.95) << c.scene.name << " " << segmenterName(c.methods[m]);
+      EXPECT_LE(ev[m].underSegmented(), 0.02) << c.scene.name << " " << segmenterName(c.methods[m]);
     }
   }
 }
@@ -216,7 +227,7 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
       sim::SensorModel sensor;
       sensor.sigma_range = sigma;
       sensor.dropout_probability = 0.02;
-      if (scene.name == "street") sensor.max_range = 30;
+      sensor.max_range = scene.max_range;
       sim::Simulator simulator(scene, sensor, 7);
       for (const auto& pose : scene.trajectory) {
         const auto sc = simulator.scan(pose);
