@@ -176,72 +176,142 @@ void normalise(EllipseFit& f) {
 
 namespace {
 
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+// Point i of the parametric ellipse p = (xc, yc, a, b, alpha) at the angle t_i, given by its
+// cosine and sine: the residual r = x_i - model, A = d r / d p (2 x 5, rows ax and ay) and the
+// tangent T = d model / d t.
+struct EllipsePoint {
+  double rx, ry, ax[5], ay[5], tx, ty;
+  EllipsePoint(const Vec5& p, double ca, double sa, double ct, double st, double x, double y) {
+    const double u = p(2) * ct, v = p(3) * st;
+    rx = x - p(0) - (ca * u - sa * v);
+    ry = y - p(1) - (sa * u + ca * v);
+    ax[0] = -1, ax[1] = 0, ax[2] = -ca * ct, ax[3] = sa * st, ax[4] = sa * u + ca * v;
+    ay[0] = 0, ay[1] = -1, ay[2] = -sa * ct, ay[3] = -ca * st, ay[4] = -(ca * u - sa * v);
+    tx = -ca * p(2) * st - sa * p(3) * ct;
+    ty = -sa * p(2) * st + ca * p(3) * ct;
+  }
+  // A^T n for the normal n = (-ty, tx) / |T| (times |T|).
+  Vec5 normalColumns() const {
+    Vec5 w;
+    for (int k = 0; k < 5; ++k) w(k) = -ty * ax[k] + tx * ay[k];
+    return w;
+  }
+};
+
+// Rotates the unit vector (c, s) by the small angle d (the point angle's Gauss-Newton step)
+// without trigonometry for |d| < 0.1 (series to d^7, far below rounding), and keeps it unit.
+inline void rotate(double& c, double& s, double d) {
+  double cd, sd;
+  if (std::fabs(d) < 0.1) {
+    // Multiplications by constant reciprocals: the compiler keeps a division by 12 as one.
+    constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42;
+    const double d2 = d * d;
+    cd = 1 - d2 * k2 * (1 - d2 * k12 * (1 - d2 * k30));
+    sd = d * (1 - d2 * k6 * (1 - d2 * k20 * (1 - d2 * k42)));
+  } else {
+    cd = std::cos(d);
+    sd = std::sin(d);
+  }
+  const double c2 = c * cd - s * sd, s2 = s * cd + c * sd;
+  const double k = 1.5 - 0.5 * (c2 * c2 + s2 * s2);  // one Newton step to unit length
+  c = c2 * k;
+  s = s2 * k;
+}
+
 // The geometric fit; with a noise model (r, phi, noise not null) also its first-order covariance.
 EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_iterations, const double* r,
                             const double* phi, const NoiseModel* noise) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
-  // Parameters p = (xc, yc, a, b, alpha) and one angle t_i per point: the point
-  // z + Q(alpha) (a cos t, b sin t) is the model of reading i.
-  Eigen::Matrix<double, 5, 1> p(f.xc, f.yc, f.a, f.b, f.phi);
-  std::vector<double> t(n), t_new(n);
-  auto initAngles = [&](const Eigen::Matrix<double, 5, 1>& q, std::vector<double>& ang) {
-    const double c = std::cos(q(4)), s = std::sin(q(4));
+  // Parameters p = (xc, yc, a, b, alpha) and one angle t_i per point, kept as its cosine and
+  // sine: the point z + Q(alpha) (a cos t, b sin t) is the model of reading i. With t_i
+  // eliminated, reading i constrains p only along the ellipse normal n_i: the normal equations
+  // are S = sum w_i w_i^T, g = sum w_i (n_i . r_i), w_i = A_i^T n_i, and the best t step
+  // given dp is dt_i = T_i . (r_i + A_i dp) / |T_i|^2.
+  thread_local std::vector<double> ct, st, ct_new, st_new, tr, tt, tA, tr_new, tt_new, tA_new, NR;
+  thread_local std::vector<double> W[5], WI[5];
+  for (auto* v : {&ct, &st, &ct_new, &st_new, &tr, &tt, &tr_new, &tt_new, &NR}) v->resize(n);
+  for (int k = 0; k < 5; ++k) W[k].resize(n), WI[k].resize(n);
+  tA.resize(5 * static_cast<std::size_t>(n));
+  tA_new.resize(5 * static_cast<std::size_t>(n));
+  Vec5 p(f.xc, f.yc, f.a, f.b, f.phi);
+  {
+    const double ca = std::cos(p(4)), sa = std::sin(p(4));
     for (int i = 0; i < n; ++i) {
-      const double dx = x[i] - q(0), dy = y[i] - q(1);
-      ang[i] = std::atan2((-s * dx + c * dy) / q(3), (c * dx + s * dy) / q(2));
+      const double dx = x[i] - p(0), dy = y[i] - p(1);
+      const double u = (ca * dx + sa * dy) / p(2), v = (-sa * dx + ca * dy) / p(3), h = std::sqrt(u * u + v * v);
+      ct[i] = h > 0 ? u / h : 1.0;
+      st[i] = h > 0 ? v / h : 0.0;
     }
-  };
-  auto cost = [&](const Eigen::Matrix<double, 5, 1>& q, const std::vector<double>& ang) {
-    const double c = std::cos(q(4)), s = std::sin(q(4));
-    double sum = 0;
+  }
+  // One pass at (q, angles): the cost and the normal equations, and per point T . r, T^T A and
+  // 1 / |T|^2 for the angle steps.
+  auto linearise = [&](const Vec5& q, const std::vector<double>& c, const std::vector<double>& s, Mat5& S, Vec5& g,
+                       double* Tr, double* ATt, double* iTT) {
+    const double ca = std::cos(q(4)), sa = std::sin(q(4));
+    double cost = 0;
+    // Per point first, then S and g as dot products over the points: accumulating 20 sums
+    // point by point keeps them in memory, one store-to-load chain per point.
     for (int i = 0; i < n; ++i) {
-      const double u = q(2) * std::cos(ang[i]), v = q(3) * std::sin(ang[i]);
-      const double rx = x[i] - q(0) - (c * u - s * v), ry = y[i] - q(1) - (s * u + c * v);
-      sum += rx * rx + ry * ry;
+      const EllipsePoint e(q, ca, sa, c[i], s[i], x[i], y[i]);
+      cost += e.rx * e.rx + e.ry * e.ry;
+      const double TT = e.tx * e.tx + e.ty * e.ty;
+      const double inv = TT > 0 ? 1.0 / TT : 0.0;
+      for (int k = 0; k < 5; ++k) {
+        const double w = -e.ty * e.ax[k] + e.tx * e.ay[k];
+        W[k][i] = w;
+        WI[k][i] = w * inv;
+        ATt[5 * i + k] = e.tx * e.ax[k] + e.ty * e.ay[k];
+      }
+      NR[i] = -e.ty * e.rx + e.tx * e.ry;
+      Tr[i] = e.tx * e.rx + e.ty * e.ry;
+      iTT[i] = inv;
     }
-    return sum;
+    // Eigen's dot products keep several partial sums: a plain loop is one chain of n adds.
+    using Map = Eigen::Map<const Eigen::VectorXd>;
+    const Map nr(NR.data(), n);
+    for (int j = 0; j < 5; ++j) {
+      const Map wj(WI[j].data(), n);
+      g(j) = wj.dot(nr);
+      for (int k = j; k < 5; ++k) S(j, k) = S(k, j) = wj.dot(Map(W[k].data(), n));
+    }
+    return cost;
   };
-  initAngles(p, t);
-  double lambda = 1e-3, current = cost(p, t);
+  Mat5 S, S_new;
+  Vec5 g, g_new;
+  double current = linearise(p, ct, st, S, g, tr.data(), tA.data(), tt.data());
+  double lambda = 1e-3;
   bool converged = false;
-  int it = 0;
-  for (; it < max_iterations && !converged; ++it) {
-    // Normal equations with the point angles eliminated: for point i the 2 x 5 block A_i and
-    // the 2-vector b_i = d r_i / d t_i.
-    Eigen::Matrix<double, 5, 5> S = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
-    std::vector<Eigen::Matrix<double, 1, 5>> bA(n);
-    std::vector<double> bb(n), br(n);
-    const double c = std::cos(p(4)), s = std::sin(p(4));
-    for (int i = 0; i < n; ++i) {
-      const double ct = std::cos(t[i]), st = std::sin(t[i]);
-      const double u = p(2) * ct, v = p(3) * st;
-      const Eigen::Vector2d r(x[i] - p(0) - (c * u - s * v), y[i] - p(1) - (s * u + c * v));
-      Eigen::Matrix<double, 2, 5> A;
-      A << -1, 0, -c * ct, s * st, s * u + c * v,  //
-          0, -1, -s * ct, -c * st, -(c * u - s * v);
-      const Eigen::Vector2d b(-(c * -p(2) * st - s * p(3) * ct), -(s * -p(2) * st + c * p(3) * ct));
-      const double bi = b.squaredNorm() + 1e-300;
-      bA[i] = b.transpose() * A;
-      bb[i] = bi;
-      br[i] = b.dot(r);
-      S.noalias() += A.transpose() * A - bA[i].transpose() * bA[i] / bi;
-      g.noalias() += A.transpose() * r - bA[i].transpose() * (br[i] / bi);
-    }
+  for (int it = 0; it < max_iterations && !converged; ++it) {
     for (int attempt = 0; attempt < 10; ++attempt) {
-      Eigen::Matrix<double, 5, 5> M = S;
+      Mat5 M = S;
       M.diagonal() *= 1.0 + lambda;
-      const Eigen::Matrix<double, 5, 1> dp = M.ldlt().solve(-g);
+      const Vec5 dp = M.ldlt().solve(-g);
       if (!dp.allFinite()) break;
-      const Eigen::Matrix<double, 5, 1> q = p + dp;
-      for (int i = 0; i < n; ++i) t_new[i] = t[i] - (br[i] + bA[i].dot(dp)) / bb[i];
-      const double next = cost(q, t_new);
+      const Vec5 q = p + dp;
+      for (int i = 0; i < n; ++i) {
+        double d = tr[i];
+        for (int k = 0; k < 5; ++k) d += tA[5 * i + k] * dp(k);
+        ct_new[i] = ct[i];
+        st_new[i] = st[i];
+        rotate(ct_new[i], st_new[i], d * tt[i]);
+      }
+      // The trial point's cost comes with its normal equations, used if the step is taken.
+      const double next = linearise(q, ct_new, st_new, S_new, g_new, tr_new.data(), tA_new.data(), tt_new.data());
       if (next <= current && q(2) > 0 && q(3) > 0) {
         // As in the circle fit: a relative step of 1e-7 is far below the noise.
         converged = dp.norm() <= 1e-7 * (1.0 + p.norm()) || current - next <= 1e-12 * current;
         p = q;
-        t.swap(t_new);
+        ct.swap(ct_new);
+        st.swap(st_new);
+        tr.swap(tr_new);
+        tA.swap(tA_new);
+        tt.swap(tt_new);
+        S = S_new;
+        g = g_new;
         current = next;
         lambda = std::max(lambda * 0.3, 1e-12);
         break;
@@ -261,32 +331,26 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
   f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
   f.cov.setZero();
   if (noise) {
-    // Sandwich at the minimum. With the point angle eliminated, reading i moves the fit only
-    // through its displacement along the ellipse normal n_i: v_i = A_i^T n_i, normal matrix
-    // S = sum v_i v_i^T, cov = S^-1 (sum var_i v_i v_i^T) S^-1, var_i the reading's variance
-    // along n_i.
-    Eigen::Matrix<double, 5, 5> S = Eigen::Matrix<double, 5, 5>::Zero(), B = S;
-    const double c = std::cos(p(4)), s = std::sin(p(4));
+    // Sandwich at the minimum: reading i moves the fit only through its displacement along
+    // the normal n_i, so cov = S^-1 (sum var_i v_i v_i^T) S^-1 with v_i = A_i^T n_i and var_i
+    // the reading's variance along n_i.
+    Mat5 Sv = Mat5::Zero(), B = Mat5::Zero();
+    const double ca = std::cos(p(4)), sa = std::sin(p(4));
     for (int i = 0; i < n; ++i) {
-      const double ct = std::cos(t[i]), st = std::sin(t[i]);
-      const double u = p(2) * ct, v = p(3) * st;
-      // Tangent d(model)/dt and the unit normal perpendicular to it.
-      const double tx = -c * p(2) * st - s * p(3) * ct, ty = -s * p(2) * st + c * p(3) * ct;
-      const double tn = std::hypot(tx, ty);
+      const EllipsePoint e(p, ca, sa, ct[i], st[i], x[i], y[i]);
+      const double tn = std::hypot(e.tx, e.ty);
       if (!(tn > 0)) continue;
-      const double nx = -ty / tn, ny = tx / tn;
-      Eigen::Matrix<double, 5, 1> vi;
-      vi << -nx, -ny, -(c * ct * nx + s * ct * ny), s * st * nx - c * st * ny,
-          (s * u + c * v) * nx - (c * u - s * v) * ny;
-      S.noalias() += vi * vi.transpose();
-      B.noalias() += noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), nx, ny) * vi * vi.transpose();
+      const Vec5 v = e.normalColumns() / tn;
+      Sv.noalias() += v * v.transpose();
+      B.noalias() += noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), -e.ty / tn, e.tx / tn) * v *
+                     v.transpose();
     }
-    const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> l(S);
+    const Eigen::LDLT<Mat5> l(Sv);
     if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
       f.status = Status::error(StatusCode::degenerate, "geometric ellipse fit: singular normal matrix");
       return f;
     }
-    const Eigen::Matrix<double, 5, 5> Si = l.solve(Eigen::Matrix<double, 5, 5>::Identity());
+    const Mat5 Si = l.solve(Mat5::Identity());
     f.cov = Si * B * Si;
     f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
     if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * p(2)) ||
