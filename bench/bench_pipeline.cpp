@@ -152,7 +152,6 @@ void BM_SegmenterRealScans(benchmark::State& state) {
     runSegmenter(scans[k++ % scans.size()], p, NoiseModel(), seg);
     benchmark::DoNotOptimize(seg.clusters.data());
   }
-  state.counters["scans"] = static_cast<double>(scans.size());
 }
 BENCHMARK(BM_SegmenterRealScans)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
 
@@ -217,7 +216,7 @@ BENCHMARK_CAPTURE(fitterBench, circle_gander_algebraic, true, [](const Fifty& p)
 BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p) { return fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, ellipse_halir_flusser, true, [](const Fifty& p) { return fitEllipseHalirFlusser(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 // The geometric ellipse fit on 50 readings of a real ellipse (semi-axes 0.5 and 0.3 m, 216 deg of
-// arc): on the circle arc above it is ill-posed (a = b leaves the orientation free) and crawls.
+// arc): on the circle arc above it is ill-posed (a = b leaves the orientation free) and slow.
 static void BM_EllipseGanderGeometric(benchmark::State& state) {
   std::vector<double> x, y;
   for (int i = 0; i < 50; ++i) {
