@@ -62,10 +62,7 @@ int runEvaluate(const EvaluateOptions& o) {
   }
   LandmarkParams params;
   Status s = o.params.build(params);
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   ScanExtractor ex;
   ex.setParams(params);
   eval::Evaluation evaluation;
@@ -74,10 +71,7 @@ int runEvaluate(const EvaluateOptions& o) {
   std::vector<SegmenterParams::Kind> kinds;
   if (!o.segmenters.empty()) {
     s = parseSegmenterList(o.segmenters, kinds);
-    if (!s.ok()) {
-      std::cerr << "scanfeat: " << s.message << "\n";
-      return 2;
-    }
+    if (!s.ok()) return usageError(s);
   }
   std::vector<eval::SegmentationEvaluation> seg_eval(
       kinds.size(), eval::SegmentationEvaluation(params.segmenter.breakpoints.min_cluster_points,

@@ -35,18 +35,14 @@ struct ExtractOptions {
 int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
   io::ReadOptions read;
-  Status s = opt.params.build(params);
-  if (s.ok()) s = opt.input.build(read);
+  Status s = buildSettings(opt.params, opt.input, params, read);
   if (opt.ellipses) params.circles.ellipses = true;
   if (s.ok() && !opt.segmenter.empty() && !segmenterFromName(opt.segmenter, params.segmenter.kind))
     s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (s.ok() && (opt.threads < 1 || opt.threads > 256))
     s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
   if (s.ok() && opt.render_every < 1) s = Status::error(StatusCode::invalid_parameter, "--render-every must be >= 1");
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   if (opt.print_config) {
     std::cout << io::paramsToYaml(params);
     return 0;

@@ -24,13 +24,9 @@ struct RenderCmdOptions {
 int runRender(const RenderCmdOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
-  Status s = o.params.build(params);
-  if (s.ok()) s = o.input.build(read);
+  Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok() && o.scan < 0) s = Status::error(StatusCode::invalid_parameter, "--scan must be >= 0");
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
   ScanExtractor ex;

@@ -35,13 +35,9 @@ struct Failure {
 int runRepeat(const RepeatOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
-  Status s = o.params.build(params);
-  if (s.ok()) s = o.input.build(read);
+  Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok() && o.max_failures < 0) s = Status::error(StatusCode::invalid_parameter, "--max-failures must be >= 0");
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   eval::Tolerances tol = eval::repeatabilityTolerances();
   if (o.tol_line_distance > 0) tol.line_distance = o.tol_line_distance;
   if (o.tol_point > 0) tol.real_corner = tol.edge = o.tol_point;

@@ -66,14 +66,10 @@ double quantile(std::vector<double> v, double q) {
 int runReport(const ReportOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
-  Status s = o.params.build(params);
-  if (s.ok()) s = o.input.build(read);
+  Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok() && (o.threads < 1 || o.threads > 256)) s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
   if (s.ok() && o.images < 0) s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   std::error_code ec;
   fs::create_directories(fs::path(o.dir) / "scans", ec);
   if (!ec) fs::create_directories(fs::path(o.dir) / "charts", ec);

@@ -39,15 +39,11 @@ double percentile(std::vector<double> v, double q) {
 
 int runSegment(const SegmentOptions& o) {
   LandmarkParams params;
-  Status s = o.params.build(params);
-  std::vector<SegmenterParams::Kind> kinds;
   io::ReadOptions read;
+  std::vector<SegmenterParams::Kind> kinds;
+  Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok()) s = parseSegmenterList(o.segmenter, kinds);
-  if (s.ok()) s = o.input.build(read);
-  if (!s.ok()) {
-    std::cerr << "scanfeat: " << s.message << "\n";
-    return 2;
-  }
+  if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
   std::ofstream file;

@@ -67,6 +67,18 @@ void InputOptions::add(CLI::App& cmd) {
   cmd.add_flag("--keep-going", keep_going, "skip bad scans and read on (default: a bad scan ends its file)");
 }
 
+Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options, LandmarkParams& params,
+                     io::ReadOptions& read) {
+  Status s = param_options.build(params);
+  if (s.ok()) s = input_options.build(read);
+  return s;
+}
+
+int usageError(const Status& s) {
+  std::cerr << "scanfeat: " << s.message << "\n";
+  return 2;
+}
+
 Status InputOptions::build(io::ReadOptions& o) const {
   o.topic = topic;
   if (!io::formatFromName(format, o.format))

@@ -39,6 +39,13 @@ struct InputOptions {
   Status build(io::ReadOptions& options) const;
 };
 
+/// A command's landmark parameters and read options from its options.
+Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options, LandmarkParams& params,
+                     io::ReadOptions& read);
+
+/// Prints "scanfeat: <reason>" on stderr and returns 2, the exit status of a usage error.
+int usageError(const Status& s);
+
 /// Expand files and directories (their scan files in name order). Returns the number of
 /// problems reported (directories without scan files).
 int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string>& files);
