@@ -260,10 +260,10 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
       cost += e.rx * e.rx + e.ry * e.ry;
       const double TT = e.tx * e.tx + e.ty * e.ty;
       const double inv = TT > 0 ? 1.0 / TT : 0.0;
+      const Vec5 w = e.normalColumns();
       for (int k = 0; k < 5; ++k) {
-        const double w = -e.ty * e.ax[k] + e.tx * e.ay[k];
-        W[k][i] = w;
-        WI[k][i] = w * inv;
+        W[k][i] = w(k);
+        WI[k][i] = w(k) * inv;
         ATt[5 * i + k] = e.tx * e.ax[k] + e.ty * e.ay[k];
       }
       NR[i] = -e.ty * e.rx + e.tx * e.ry;
