@@ -1,6 +1,7 @@
 #include "scanfeat/fitting/circle_fit.h"
 
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -74,6 +75,55 @@ struct Residuals {
 };
 
 
+// Range residual of a reading (range r, bearing cosine c and sine s) at u = (xc, yc, rho):
+// e = r - rm with rm the range at which the beam meets the circle (the nearer crossing, or
+// the farther one for a reading beyond the beam's closest approach to the centre, which a
+// sensor sees only of a circle it stands inside or in simulations of whole circles), and
+// de/du. A beam meeting the circle at an incidence whose cosine is below kRangeResidualMinCos,
+// or missing it, counts by its geometric distance over that cosine: the value and derivative
+// the range residual has there to first order, bounded.
+struct RangeResidual {
+  double e, jx, jy, jr;
+  // k = |c|^2 - rho^2, shared by the readings of one pass.
+  RangeResidual(double px, double py, double r, double c, double s, const Eigen::Vector3d& u, double k) {
+    constexpr double kCos = kRangeResidualMinCos;
+    const double cu = u[0] * c + u[1] * s, disc = cu * cu - k, lim = kCos * u[2];
+    const double sq = disc > 0 ? std::sqrt(disc) : 0.0;
+    const double side = r > cu ? 1.0 : -1.0;  // farther or nearer crossing
+    const double rm = cu + side * sq;
+    if (disc >= lim * lim && rm > 0) {
+      // On the circle F = |q - c| - rho = 0 at q = rm (c, s): d rm = (n . dc + d rho) / (n . u)
+      // with n = (q - c) / rho and n . u = side sq / rho; e = r - rm.
+      const double v = -side / sq;
+      e = r - rm;
+      jx = v * (rm * c - u[0]), jy = v * (rm * s - u[1]), jr = v * u[2];
+    } else {
+      const double dx = px - u[0], dy = py - u[1];
+      const double d = std::sqrt(dx * dx + dy * dy), inv = d > 0 ? 1.0 / d : 0.0;
+      const double w = -side / kCos;
+      e = -w * (d - u[2]);
+      jx = w * dx * inv, jy = w * dy * inv, jr = w;
+    }
+  }
+  // Variance of e from the reading's noise: its displacement along the circle's normal n over
+  // n . u (hit) or over kCos (miss); (jx, jy) = jr n in both cases.
+  double variance(const NoiseModel& noise, double r, double c, double s) const {
+    return noise.varianceAlongCS(r, c, s, jx, jy);
+  }
+};
+
+// Solves the symmetric 3 x 3 system A h = -b by cofactors (Eigen's LDLT costs more than a
+// pass over 50 readings); h is not finite when A is singular, which rejects the step.
+Eigen::Vector3d solveSymmetric3(const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
+  const double c00 = A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2), c01 = A(0, 2) * A(1, 2) - A(0, 1) * A(2, 2);
+  const double c02 = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1), c11 = A(0, 0) * A(2, 2) - A(0, 2) * A(0, 2);
+  const double c12 = A(0, 1) * A(0, 2) - A(0, 0) * A(1, 2), c22 = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1);
+  const double det = A(0, 0) * c00 + A(0, 1) * c01 + A(0, 2) * c02;
+  const double k = -1.0 / det;
+  return {k * (c00 * b[0] + c01 * b[1] + c02 * b[2]), k * (c01 * b[0] + c11 * b[1] + c12 * b[2]),
+          k * (c02 * b[0] + c12 * b[1] + c22 * b[2])};
+}
+
 Eigen::Matrix3d threePointCovariance(const Eigen::Vector2d* p, const double* r, const double* phi,
                                      const NoiseModel& noise) {
   // Paper appendix: propagate the three points' covariances through eq. 11 (central differences).
@@ -122,6 +172,15 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   // Levenberg-Marquardt with Marquardt's diagonal scaling. Each trial point costs one pass,
   // which also gives the normal equations for the next step when the trial is accepted.
   const auto kind = options.residual;
+  // The range residual's beam directions, once.
+  thread_local std::vector<double> bc, bs;
+  if (kind == CircleFitOptions::Residual::range) {
+    bc.resize(n), bs.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
+      bc[i] = x[i] * ir, bs[i] = y[i] * ir;
+    }
+  }
   Eigen::Vector3d Ji;
   Eigen::Vector2d gi;
   auto normal = [&](const Eigen::Vector3d& at, Eigen::Matrix3d& A, Eigen::Vector3d& b) {
@@ -144,6 +203,20 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       b << bx, by, -be;
       return c;
     }
+    if (kind == CircleFitOptions::Residual::range) {
+      const double k = at[0] * at[0] + at[1] * at[1] - at[2] * at[2];
+      double axx = 0, axy = 0, axr = 0, ayy = 0, ayr = 0, arr = 0, bx = 0, by = 0, br = 0;
+      for (int i = 0; i < n; ++i) {
+        const RangeResidual q(x[i], y[i], r[i], bc[i], bs[i], at, k);
+        axx += q.jx * q.jx, axy += q.jx * q.jy, axr += q.jx * q.jr;
+        ayy += q.jy * q.jy, ayr += q.jy * q.jr, arr += q.jr * q.jr;
+        bx += q.jx * q.e, by += q.jy * q.e, br += q.jr * q.e;
+        c += q.e * q.e;
+      }
+      A << axx, axy, axr, axy, ayy, ayr, axr, ayr, arr;
+      b << bx, by, br;
+      return c;
+    }
     for (int i = 0; i < n; ++i) {
       double e;
       Residuals::eval(kind, x[i], y[i], at, e, Ji, gi);
@@ -164,8 +237,16 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     while (!accepted) {
       Eigen::Matrix3d Ad = A;
       Ad.diagonal() *= (1.0 + lambda);
-      const Eigen::Vector3d h = Ad.ldlt().solve(-b);
+      const Eigen::Vector3d h = solveSymmetric3(Ad, b);
       const Eigen::Vector3d un = u + h;
+      if (lambda <= 1e-3 && h.norm() <= options.tolerance * (1.0 + u.norm())) {
+        // A step this small (near Gauss-Newton, lambda small) changes the fit by less than the
+        // tolerance: take it without the pass that would confirm it (A and b stay those of the
+        // point before it).
+        u = un;
+        converged = true;
+        break;
+      }
       const double cn = normal(un, An, bn);
       if (std::isfinite(cn) && cn <= c) {
         converged = h.norm() <= options.tolerance * (1.0 + u.norm()) || (c - cn) <= 1e-14 * c;
@@ -197,9 +278,9 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
   double rss = 0;
   if (kind == CircleFitOptions::Residual::geometric) {
-    // A = J^T J at u is the last accepted normal matrix; B in scalar form. The residual's
-    // gradient with respect to the point is g = (dx, dy) / d, and var_i = g^T Sigma_i g with
-    // Sigma_i = vr (c, s)(c, s)^T + r^2 vp (-s, c)(-s, c)^T.
+    // A = J^T J is the last accepted normal matrix (at u, or one negligible step before it);
+    // B in scalar form. The residual's gradient with respect to the point is g = (dx, dy) / d,
+    // and var_i = g^T Sigma_i g with Sigma_i = vr (c, s)(c, s)^T + r^2 vp (-s, c)(-s, c)^T.
     const double vr = noise.sigma_range * noise.sigma_range, vb = noise.sigma_bearing * noise.sigma_bearing;
     double bxx = 0, bxy = 0, byy = 0, bx = 0, by = 0, b1 = 0;
     for (int i = 0; i < n; ++i) {
@@ -214,6 +295,17 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       rss += e * e;
     }
     B << bxx, bxy, bx, bxy, byy, by, bx, by, b1;
+  } else if (kind == CircleFitOptions::Residual::range) {
+    // A = J^T J is the last accepted normal matrix (as above); B = sum var_i J_i J_i^T.
+    for (int i = 0; i < n; ++i) {
+      const double c = bc[i], sn = bs[i];
+      const RangeResidual q(x[i], y[i], r[i], c, sn, u, u[0] * u[0] + u[1] * u[1] - u[2] * u[2]);
+      const Eigen::Vector3d J(q.jx, q.jy, q.jr);
+      B.noalias() += q.variance(noise, r[i], c, sn) * J * J.transpose();
+      const double dx = x[i] - u[0], dy = y[i] - u[1];
+      const double e = std::sqrt(dx * dx + dy * dy) - u[2];
+      rss += e * e;
+    }
   } else {
     A.setZero();
     for (int i = 0; i < n; ++i) {

@@ -81,7 +81,6 @@ CircleFit fitCircleGanderAlgebraic(const double* x, const double* y, int n) {
 CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                    const NoiseModel& noise) {
   CircleFitOptions o;
-  o.initial = CircleFitOptions::Initial::algebraic;
   o.residual = CircleFitOptions::Residual::geometric;
   return fitCircleLM(x, y, r, phi, n, noise, o);
 }

@@ -55,12 +55,16 @@ LineFit fitLineWithCovariance(LineRules::Method m, const double* x, const double
 CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const double* y, const double* r,
                                   const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
   CircleFit f = fitCircleBy(m, x, y, r, phi, n, noise, o);
-  if (!f.status.ok() || m == CircleRules::Method::lm || m == CircleRules::Method::gander_geometric) return f;
-  // Vandorpe, Guivant and the algebraic fit are biased (they shrink arcs or assume the whole
-  // silhouette), so the covariance of their noise alone is not honest. Their mean squared
-  // error given the readings is: the geometric fit g is first-order unbiased with covariance
-  // C_g, so f - truth = (f - g) + (g - truth) has second moment C_g + d d^T, d = f - g.
-  const CircleFit g = fitCircleLM(x, y, r, phi, n, noise, o);
+  if (!f.status.ok() || m == CircleRules::Method::lm) return f;
+  // The other fitters are biased: Vandorpe, Guivant and the algebraic fit shrink arcs or
+  // assume the whole silhouette, and the orthogonal-distance (Gander geometric) fit is biased
+  // by order sigma^2 / rho under noise along the beams. So the covariance of their noise alone
+  // is not honest. Their mean squared error given the readings is: the range-residual LM fit g
+  // (maximum likelihood under range noise) is first-order unbiased with covariance C_g, so
+  // f - truth = (f - g) + (g - truth) has second moment C_g + d d^T, d = f - g.
+  CircleFitOptions ref = o;
+  ref.residual = CircleFitOptions::Residual::range;
+  const CircleFit g = fitCircleLM(x, y, r, phi, n, noise, ref);
   if (!g.status.ok()) {
     f.status = Status::error(g.status.code, "no covariance: " + g.status.message);
     return f;

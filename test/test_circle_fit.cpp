@@ -79,11 +79,79 @@ TEST(CircleFit, GanderSixPointExample) {
     r.push_back(std::hypot(x[i], y[i]));
     phi.push_back(std::atan2(y[i], x[i]));
   }
-  const CircleFit f = fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 6, NoiseModel());
+  // The published fit minimises orthogonal distances (these points are not range readings).
+  CircleFitOptions o;
+  o.residual = CircleFitOptions::Residual::geometric;
+  const CircleFit f = fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 6, NoiseModel(), o);
   ASSERT_TRUE(f.status.ok()) << f.status.message;
   EXPECT_NEAR(f.xc, 4.7398, 1e-4);
   EXPECT_NEAR(f.yc, 2.9835, 1e-4);
   EXPECT_NEAR(f.rho, 4.7142, 1e-4);
+}
+
+TEST(CircleFit, RangeResidualIsUnbiasedUnderRangeNoiseWhereOrthogonalDistanceIsNot) {
+  // 120 readings of a 90 deg arc of radius 0.3 m facing the sensor 3 m away, sigma_r = 2 cm
+  // along the beams: the orthogonal-distance fit shrinks the radius by about 2 cm (its bias
+  // does not fall with the number of readings, so its covariance is far from honest); the
+  // range residual, the maximum-likelihood fit here, is unbiased and its covariance holds.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  NoiseModel noise;
+  noise.sigma_range = 0.02;
+  const int n = 120, trials = 300;
+  double bias[2] = {0, 0}, nees[2] = {0, 0};
+  int ok[2] = {0, 0};
+  for (int t = 0; t < trials; ++t) {
+    Readings a;
+    for (int i = 0; i < n; ++i) {
+      const double th = kPi - kPi / 4 + kPi / 2 * i / (n - 1);
+      const double px = 3.0 + 0.3 * std::cos(th), py = 0.3 * std::sin(th);
+      const double ph = std::atan2(py, px), rr = std::hypot(px, py) + noise.sigma_range * g(rng);
+      a.r.push_back(rr), a.phi.push_back(ph), a.x.push_back(rr * std::cos(ph)), a.y.push_back(rr * std::sin(ph));
+    }
+    for (int k = 0; k < 2; ++k) {
+      CircleFitOptions o;
+      o.residual = k == 0 ? CircleFitOptions::Residual::range : CircleFitOptions::Residual::geometric;
+      const CircleFit f = fit(a, noise, o);
+      if (!f.status.ok()) continue;
+      const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
+      bias[k] += e[2];
+      nees[k] += e.dot(f.cov.ldlt().solve(e)) / 3;
+      ++ok[k];
+    }
+  }
+  ASSERT_EQ(ok[0], trials);
+  ASSERT_EQ(ok[1], trials);
+  // Radius standard deviation about 15 mm: the mean of 300 is within 1 mm at 1.2 sigma.
+  EXPECT_NEAR(bias[0] / trials, 0.0, 0.002);
+  EXPECT_LT(bias[1] / trials, -0.012);
+  EXPECT_GT(nees[0] / trials, 0.8);
+  EXPECT_LT(nees[0] / trials, 1.25);
+  EXPECT_GT(nees[1] / trials, 1.5);
+}
+
+TEST(CircleFit, RangeResidualCountsGrazingAndMissedBeamsByTheirDistance) {
+  // The whole visible half of a circle, out to 89 deg of incidence: the beams at its rim meet
+  // the fitted circle beyond the range residual's limit or miss it; noise-free, the fit is
+  // exact, and with noise every fit converges.
+  std::mt19937 rng(5);
+  const Readings exact = arc(2.0, -0.5, 0.4, deg2rad(0.25), 0.0, rng);
+  const CircleFit f = fit(exact, NoiseModel());
+  ASSERT_TRUE(f.status.ok()) << f.status.message;
+  EXPECT_NEAR(f.xc, 2.0, 1e-9);
+  EXPECT_NEAR(f.yc, -0.5, 1e-9);
+  EXPECT_NEAR(f.rho, 0.4, 1e-9);
+  NoiseModel noise;
+  noise.sigma_range = 0.01;
+  noise.sigma_bearing = 0.002;
+  for (int t = 0; t < 50; ++t) {
+    const Readings a = arc(2.0, -0.5, 0.4, deg2rad(0.25), 0.01, rng);
+    const CircleFit g = fit(a, noise);
+    ASSERT_TRUE(g.status.ok()) << g.status.message;
+    EXPECT_NEAR(g.rho, 0.4, 0.02);
+    EXPECT_TRUE(g.cov.allFinite());
+    EXPECT_GT(g.cov.determinant(), 0.0);
+  }
 }
 
 TEST(CircleFit, DegenerateInputHasAStatus) {

@@ -200,13 +200,17 @@ TEST(CircleFitters, GeometricFitIsUnbiasedWhereAlgebraicFitsShrink) {
 
 namespace {
 TEST(CircleFitters, BiasedFittersOfferTheirMeanSquaredError) {
-  // Vandorpe, Guivant and the algebraic fit miss the radius by up to 160 mm on these arcs; the
-  // covariance they offer must cover that error, not only their noise.
+  // Vandorpe, Guivant and the algebraic fit miss the radius by up to 160 mm on these arcs, and
+  // the orthogonal-distance fit is biased under range noise; the covariance they offer must
+  // cover that error, not only their noise. The LM fit's own is checked alongside. (At 2 cm
+  // on 20 readings of 90 deg the radius is uncertain by 12 %, where first order ends: NEES/dof
+  // 1.20-1.26 for every fitter.)
   NoiseModel noise;
-  noise.sigma_range = 0.005;
+  for (double sigma : {0.005, 0.01})
   for (double span : {90.0, 180.0})
-    for (auto m : {CircleRules::Method::gander_algebraic, CircleRules::Method::vandorpe, CircleRules::Method::guivant,
-                   CircleRules::Method::guivant_mean}) {
+    for (auto m : {CircleRules::Method::lm, CircleRules::Method::gander_geometric, CircleRules::Method::gander_algebraic,
+                   CircleRules::Method::vandorpe, CircleRules::Method::guivant, CircleRules::Method::guivant_mean}) {
+      noise.sigma_range = sigma;
       std::mt19937 rng(21);
       std::normal_distribution<double> g(0, noise.sigma_range);
       double nees = 0;
@@ -225,7 +229,8 @@ TEST(CircleFitters, BiasedFittersOfferTheirMeanSquaredError) {
         const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
         nees += e.dot(f.cov.ldlt().solve(e)) / 3 / trials;
       }
-      std::cout << "method " << static_cast<int>(m) << " on " << span << " deg: mean NEES/dof " << nees << "\n";
+      std::cout << "method " << static_cast<int>(m) << " on " << span << " deg, sigma " << sigma
+                << ": mean NEES/dof " << nees << "\n";
       EXPECT_GE(nees, 0.8);
       EXPECT_LE(nees, 1.25);
     }

@@ -19,19 +19,35 @@ struct CircleFit {
   int iterations = 0;
 };
 
+/// Cosine of the incidence (between beam and circle normal) below which the range residual
+/// gives way to the geometric distance over this cosine: d(range)/d(radius) = 1 / cos grows
+/// without bound towards the circle's rim, where the range residual turns strongly non-linear
+/// and a mixed pixel pulls hardest. 0.5 (60 deg) measured best: with 0.25, NEES/dof 1.85
+/// instead of 1.27 on 480 readings of a half circle at 2 cm, and 20 instead of 7.6 for the
+/// corridor's circles with mixed pixels; with 0.7 the orthogonal bias returns (1.63 instead of
+/// 1.00 on a 90 deg arc).
+constexpr double kRangeResidualMinCos = 0.5;
+
 struct CircleFitOptions {
-  /// Residual minimised. geometric: |p - c| - rho (unbiased, default). algebraic: the
-  /// paper's eq. 8 residual |p - c|^2 - rho^2, which shrinks the radius on short arcs.
-  enum class Residual { geometric, algebraic };
-  Residual residual = Residual::geometric;
+  /// Residual minimised. range (default): the reading's range minus the range at which its
+  /// beam meets the circle, the maximum-likelihood fit under range noise; where the beam meets
+  /// the circle at an incidence whose cosine is below kRangeResidualMinCos (or misses it), the
+  /// geometric distance over that cosine, what the range residual tends to there.
+  /// geometric: |p - c| - rho, the orthogonal distance: under noise along the beams it is biased
+  /// by order sigma^2 / rho, amplified on partial arcs (-21 mm on a 90 deg arc of 0.3 m at
+  /// sigma = 2 cm, docs/fitting.md). algebraic: the paper's eq. 8 residual |p - c|^2 - rho^2,
+  /// which shrinks the radius on short arcs.
+  enum class Residual { range, geometric, algebraic };
+  Residual residual = Residual::range;
   /// Covariance: propagated (first-order, from the noise model through the fit) or
   /// three_point (the paper's appendix: the three initial points propagated through eq. 11).
   enum class Covariance { propagated, three_point };
   Covariance covariance = Covariance::propagated;
-  /// Initial guess: the circle through the first, middle and last points (eq. 11, the
-  /// paper's choice) or the algebraic circle of all points (closer, so fewer iterations).
+  /// Initial guess: the algebraic circle of all points (default: closer, so fewer iterations
+  /// to the same minimum) or the circle through the first, middle and last points (eq. 11,
+  /// the paper's choice).
   enum class Initial { three_point, algebraic };
-  Initial initial = Initial::three_point;
+  Initial initial = Initial::algebraic;
   int max_iterations = 50;
   /// Relative step size that stops the iteration: 1e-7 of (1 + |centre, radius|) is well under a
   /// micrometre at scan ranges, a thousandth of the noise, and saves a pass over the points.

@@ -19,8 +19,9 @@ CircleFit fitCircleVandorpe(const double* x, const double* y, int n);
 /// Biased towards small radii on short arcs. Degenerate if the points are collinear.
 CircleFit fitCircleGanderAlgebraic(const double* x, const double* y, int n);
 
-/// Gander et al. geometric fit: minimises the geometric distances (Levenberg-Marquardt from
-/// the algebraic circle), with the propagated covariance of fitCircleLM.
+/// Gander et al. geometric fit: minimises the orthogonal distances (Levenberg-Marquardt from
+/// the algebraic circle), with the propagated covariance of its noise (which leaves out its
+/// bias under range noise: fitCircleWithCovariance offers its mean squared error instead).
 CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                    const NoiseModel& noise);
 

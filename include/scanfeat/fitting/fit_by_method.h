@@ -22,10 +22,11 @@ CircleFit fitCircleBy(CircleRules::Method method, const double* x, const double*
 /// As fitLineBy, with the covariance of every method (propagated where there is no closed form).
 LineFit fitLineWithCovariance(LineRules::Method method, const double* x, const double* y, const double* r,
                               const double* phi, int n, const NoiseModel& noise);
-/// As fitCircleBy, with a covariance for every method: the LM and geometric fits' own; for the
-/// biased fitters (Vandorpe, Guivant, Gander algebraic) their mean squared error given the
-/// readings, the LM fit's covariance plus d d^T with d their difference from it. Fails (status)
-/// where the LM fit fails.
+/// As fitCircleBy, with a covariance for every method: the LM fit's own; for the biased fitters
+/// (Vandorpe, Guivant, Gander algebraic, and Gander geometric, whose orthogonal distances are
+/// biased under range noise) their mean squared error given the readings, the covariance of
+/// the range-residual LM fit plus d d^T with d their difference from it. Fails (status) where
+/// that fit fails.
 CircleFit fitCircleWithCovariance(CircleRules::Method method, const double* x, const double* y, const double* r,
                                   const double* phi, int n, const NoiseModel& noise,
                                   const CircleFitOptions& options = {});

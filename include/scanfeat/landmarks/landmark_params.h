@@ -44,12 +44,7 @@ struct CircleRules {
   EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]
-  /// The pipeline starts its fits from the algebraic circle (same minimum, fewer iterations).
-  CircleFitOptions fit = [] {
-    CircleFitOptions o;
-    o.initial = CircleFitOptions::Initial::algebraic;
-    return o;
-  }();
+  CircleFitOptions fit;
 };
 
 struct CornerRules {

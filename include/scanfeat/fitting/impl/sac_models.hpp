@@ -153,9 +153,7 @@ template <typename PointT>
 CircleFit SampleConsensusModelCircleLM<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  CircleFitOptions o;
-  o.initial = CircleFitOptions::Initial::algebraic;
-  return fitCircleWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise, o);
+  return fitCircleWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -165,10 +163,8 @@ void SampleConsensusModelCircleLM<PointT>::optimizeModelCoefficients(const pcl::
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  CircleFitOptions o;
-  o.initial = CircleFitOptions::Initial::algebraic;
   const CircleFit f =
-      fitCircleBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel(), o);
+      fitCircleBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel());
   if (f.status.ok()) out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.rho);
 }
 
