@@ -379,7 +379,7 @@ int main(int argc, char** argv) {
       "  within 0.7 %% at 216°; below 150° the direct fit is biased towards smaller ellipses — simple, one\n"
       "  eigenproblem, but only for arcs of half the ellipse or more. Gander's geometric fit, started from\n"
       "  it, roughly halves the errors on 90°–120° arcs (and fails to converge on 22 of 400 90° arcs),\n"
-      "  matches it from 180° on, and takes about 6 µs on 50 readings, 7 times the direct fit\n"
+      "  matches it from 180° on, and takes about 5 µs on 50 readings, 6 times the direct fit\n"
       "  (bench/RESULTS.md).\n"
       "- **Ellipse covariances.** The geometric fit's sandwich covariance holds from 150° of arc (NEES/dof\n"
       "  0.97–1.07). Below that a semi-axis is uncertain by more than 5 %% and the first-order covariance is\n"

@@ -299,11 +299,20 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
         st_new[i] = st[i];
         rotate(ct_new[i], st_new[i], d * tt[i]);
       }
+      // As in the circle fit: a relative step of 1e-7 is far below the noise; near Gauss-Newton
+      // (lambda small) such a step is taken without the pass that would confirm it.
+      const bool tiny = dp.norm() <= 1e-7 * (1.0 + p.norm());
+      if (tiny && lambda <= 1e-3 && q(2) > 0 && q(3) > 0) {
+        p = q;
+        ct.swap(ct_new);
+        st.swap(st_new);
+        converged = true;
+        break;
+      }
       // The trial point's cost comes with its normal equations, used if the step is taken.
       const double next = linearise(q, ct_new, st_new, S_new, g_new, tr_new.data(), tA_new.data(), tt_new.data());
       if (next <= current && q(2) > 0 && q(3) > 0) {
-        // As in the circle fit: a relative step of 1e-7 is far below the noise.
-        converged = dp.norm() <= 1e-7 * (1.0 + p.norm()) || current - next <= 1e-12 * current;
+        converged = tiny || current - next <= 1e-12 * current;
         p = q;
         ct.swap(ct_new);
         st.swap(st_new);
