@@ -217,17 +217,31 @@ BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p)
 BENCHMARK_CAPTURE(fitterBench, ellipse_halir_flusser, true, [](const Fifty& p) { return fitEllipseHalirFlusser(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 // The geometric ellipse fit on 50 readings of a real ellipse (semi-axes 0.5 and 0.3 m, 216 deg of
 // arc): on the circle arc above it is ill-posed (a = b leaves the orientation free) and slow.
-static void BM_EllipseGanderGeometric(benchmark::State& state) {
-  std::vector<double> x, y;
-  for (int i = 0; i < 50; ++i) {
-    const double t = deg2rad(-108 + 216.0 * i / 49), wobble = 0.003 * std::sin(7.0 * i);
-    const double ex = (0.5 + wobble) * std::cos(t), ey = (0.3 + wobble) * std::sin(t);
-    x.push_back(3.0 + ex * std::cos(0.35) - ey * std::sin(0.35));
-    y.push_back(0.5 + ex * std::sin(0.35) + ey * std::cos(0.35));
+struct EllipseArc {
+  std::vector<double> x, y, r, phi;
+  EllipseArc() {
+    for (int i = 0; i < 50; ++i) {
+      const double t = deg2rad(-108 + 216.0 * i / 49), wobble = 0.003 * std::sin(7.0 * i);
+      const double ex = (0.5 + wobble) * std::cos(t), ey = (0.3 + wobble) * std::sin(t);
+      x.push_back(3.0 + ex * std::cos(0.35) - ey * std::sin(0.35));
+      y.push_back(0.5 + ex * std::sin(0.35) + ey * std::cos(0.35));
+      r.push_back(std::hypot(x.back(), y.back()));
+      phi.push_back(std::atan2(y.back(), x.back()));
+    }
   }
-  for (auto _ : state) benchmark::DoNotOptimize(fitEllipseGanderGeometric(x.data(), y.data(), 50));
+};
+static void BM_EllipseGanderGeometric(benchmark::State& state) {
+  const EllipseArc e;
+  for (auto _ : state) benchmark::DoNotOptimize(fitEllipseGanderGeometric(e.x.data(), e.y.data(), 50));
 }
 BENCHMARK(BM_EllipseGanderGeometric)->Unit(benchmark::kNanosecond);
+// The range-residual ellipse fit with its covariance, on the same arc.
+static void BM_EllipseRange(benchmark::State& state) {
+  const EllipseArc e;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fitEllipseRange(e.x.data(), e.y.data(), e.r.data(), e.phi.data(), 50, NoiseModel()));
+}
+BENCHMARK(BM_EllipseRange)->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, inscribed_angle, true, [](const Fifty& p) { return inscribedAngleVariance(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(fitterBench, circle_guivant, true, [](const Fifty& p) { return fitCircleGuivant(p.r.data(), p.phi.data(), 50, GuivantCentre::nearest); })->Unit(benchmark::kNanosecond);
 

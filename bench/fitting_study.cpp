@@ -135,7 +135,11 @@ Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
   return s;
 }
 
-Stats ellipseStudy(bool geometric, double aperture_deg, int n, double sigma, unsigned seed) {
+// The study's ellipse fitters: the pipeline's two (direct, Gander geometric) and the
+// range-residual fit, the reference of the direct fit's mean squared error.
+enum class EllipseFitter { halir_flusser, gander_geometric, range };
+
+Stats ellipseStudy(EllipseFitter fitter, double aperture_deg, int n, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = sigma;
@@ -153,16 +157,25 @@ Stats ellipseStudy(bool geometric, double aperture_deg, int n, double sigma, uns
               sigma, rng);
     }
     pts.sort();
-    const auto method =
-        geometric ? CircleRules::EllipseMethod::gander_geometric : CircleRules::EllipseMethod::halir_flusser;
     // The fitter's accuracy over every fit; NEES over the fits that offer a covariance.
-    const EllipseFit f = fitEllipseBy(method, pts.x.data(), pts.y.data(), n);
-    if (!f.status.ok()) {
-      ++s.failed;
-      continue;
+    EllipseFit f, fc;
+    if (fitter == EllipseFitter::range) {
+      // A fit without a covariance (rejected as not determined) is still scored, as for the others.
+      f = fc = fitEllipseRange(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+      if (!fc.status.ok() && fc.status.code != StatusCode::rejected) {
+        ++s.failed;
+        continue;
+      }
+    } else {
+      const auto method = fitter == EllipseFitter::gander_geometric ? CircleRules::EllipseMethod::gander_geometric
+                                                                     : CircleRules::EllipseMethod::halir_flusser;
+      f = fitEllipseBy(method, pts.x.data(), pts.y.data(), n);
+      if (!f.status.ok()) {
+        ++s.failed;
+        continue;
+      }
+      fc = fitEllipseWithCovariance(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
     }
-    const EllipseFit fc = fitEllipseWithCovariance(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(),
-                                                   n, noise);
     if (!fc.status.ok()) ++s.withheld;
     Eigen::Matrix<double, 5, 1> e;
     e << f.xc - centre.x(), f.yc - centre.y(), f.a - a, f.b - b, wrapAngle(2 * (f.phi - phi0)) / 2;
@@ -330,13 +343,16 @@ int main(int argc, char** argv) {
   std::printf("## Ellipses: arc aperture\n\nSemi-axes 0.5 and 0.3 m at 3 m, tilted 20°, 60 readings, "
               "sigma_r = 5 mm. Cells: centre error / a error / b error, each relative to its axis [%%] (RMSE), "
               "and NEES per dof (5 parameters) over the fits that offer a covariance; fits without one (a semi-axis "
-              "uncertain by more than 5 %%, or no geometric fit) are counted.\n\n"
+              "uncertain by more than 4 %%, or no reference fit) are counted.\n\n"
               "| fitter | aperture | centre | a | b | NEES/dof | no covariance | failed |\n"
               "|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (bool geometric : {false, true})
-    for (double a : {90.0, 120.0, 150.0, 180.0, 216.0, 270.0, 360.0}) {
-      const Stats s = ellipseStudy(geometric, a, 60, 0.005, 53);
-      std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld | %ld |\n", geometric ? "Gander geometric" : "Halíř–Flusser",
+  for (auto fitter : {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric, EllipseFitter::range})
+    for (double a : {90.0, 120.0, 135.0, 150.0, 180.0, 216.0, 270.0, 360.0}) {
+      const Stats s = ellipseStudy(fitter, a, 60, 0.005, 53);
+      const char* name = fitter == EllipseFitter::halir_flusser      ? "Halíř–Flusser"
+                         : fitter == EllipseFitter::gander_geometric ? "Gander geometric"
+                                                                     : "range residuals (LM)";
+      std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld | %ld |\n", name,
                   a, fmt(100 * s.rmse(0), "%.2f").c_str(), fmt(100 * s.rmse(1), "%.2f").c_str(),
                   fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(), s.withheld, s.failed);
     }
@@ -381,13 +397,20 @@ int main(int argc, char** argv) {
       "  it, roughly halves the errors on 90°–120° arcs (and fails to converge on 22 of 400 90° arcs),\n"
       "  matches it from 180° on, and takes about 5 µs on 50 readings, 6 times the direct fit\n"
       "  (bench/RESULTS.md).\n"
-      "- **Ellipse covariances.** The geometric fit's sandwich covariance holds from 150° of arc (NEES/dof\n"
-      "  0.97–1.07). Below that a semi-axis is uncertain by more than 5 %% and the first-order covariance is\n"
-      "  far from honest (NEES/dof 5 at 120°, 56 at 90°), so no covariance is offered there: the fit is\n"
-      "  rejected as not determined and the pipeline keeps the circle. The direct fit's mean squared error\n"
-      "  holds at 150° (1.00), where its bias makes its error 9 %% larger than the geometric fit's; on longer arcs\n"
-      "  it is conservative (0.79–0.90), because there the direct fit is more precise than the unweighted\n"
-      "  geometric fit it is measured against. A laser sees at most half of a convex object, so arcs past\n"
-      "  180° come only from several scans.\n");
+      "- **The range-residual ellipse fit** (LM on the readings' range residuals, the maximum-likelihood\n"
+      "  fit under range noise, as for circles) is the most precise from 120° on (semi-axis a within 2.75 %%\n"
+      "  at 150° against 3.32 %% for Gander's fit and 3.60 %% for the direct fit) and needs no angle per\n"
+      "  reading: O(n) per step on five unknowns (7.6 µs with its covariance on 50 readings).\n"
+      "- **Ellipse covariances.** The geometric and range-residual fits' sandwich covariances hold from 150°\n"
+      "  of arc (NEES/dof 0.97–1.07). Below that a semi-axis is uncertain by more than 4 %% and the\n"
+      "  first-order covariance is far from honest (NEES/dof 5 at 120°, 56 at 90°), so no covariance is\n"
+      "  offered there: the fit is rejected as not determined and the pipeline keeps the circle. At 135°,\n"
+      "  where the test passes about a third of the fits, it passes those that came out small, whose\n"
+      "  estimated spread is small with them: NEES/dof 1.4–1.5 over those (8.5 over the three geometric\n"
+      "  fits that pass). The direct fit's mean squared error about the range-residual fit holds from 150°\n"
+      "  (1.01–1.02): that fit being the maximum-likelihood one, its error is uncorrelated with its\n"
+      "  difference from the direct fit, so C + d d^T has no cross term to miss; about Gander's fit, which\n"
+      "  is not efficient under range noise, the same sum was conservative on long arcs (0.79–0.90). A\n"
+      "  laser sees at most half of a convex object, so arcs past 180° come only from several scans.\n");
   return 0;
 }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
+#include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -201,6 +203,33 @@ struct EllipsePoint {
   }
 };
 
+// f.cov = Si B Si (Si the inverse normal matrix); false, with f rejected (its parameters
+// normalised, its covariance not offered), if a semi-axis is uncertain by more than
+// kEllipseMaxAxisSigma.
+bool sandwich(const Mat5& Si, const Mat5& B, EllipseFit& f) {
+  f.cov = Si * B * Si;
+  f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
+  if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * f.a) || !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * f.b)) {
+    f.status = Status::error(StatusCode::rejected, "ellipse not determined: a semi-axis is uncertain by more than " +
+                                                       std::to_string(static_cast<int>(kEllipseMaxAxisSigma * 100 + 0.5)) +
+                                                       " %");
+    f.cov.setZero();
+    normalise(f);
+    return false;
+  }
+  return true;
+}
+
+// normalise() with the covariance following the swap of the axes.
+void normaliseWithCovariance(EllipseFit& f) {
+  if (f.b > f.a) {
+    Eigen::PermutationMatrix<5> P;
+    P.indices() << 0, 1, 3, 2, 4;
+    f.cov = (P * f.cov * P.transpose()).eval();
+  }
+  normalise(f);
+}
+
 // Rotates the unit vector (c, s) by the small angle d (the point angle's Gauss-Newton step)
 // without trigonometry for |d| < 0.1 (series to d^7, far below rounding), and keeps it unit.
 inline void rotate(double& c, double& s, double d) {
@@ -359,28 +388,176 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
       f.status = Status::error(StatusCode::degenerate, "geometric ellipse fit: singular normal matrix");
       return f;
     }
-    const Mat5 Si = l.solve(Mat5::Identity());
-    f.cov = Si * B * Si;
-    f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
-    if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * p(2)) ||
-        !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * p(3))) {
-      f.status = Status::error(StatusCode::rejected,
-                               "ellipse not determined: a semi-axis is uncertain by more than 5 %");
-      return f;
-    }
+    if (!sandwich(l.solve(Mat5::Identity()), B, f)) return f;
   }
-  if (f.b > f.a) {
-    // normalise() swaps the axes; the covariance follows.
-    Eigen::PermutationMatrix<5> P;
-    P.indices() << 0, 1, 3, 2, 4;
-    f.cov = (P * f.cov * P.transpose()).eval();
-  }
-  normalise(f);
+  normaliseWithCovariance(f);
   f.rms = std::sqrt(current / n);
   return f;
 }
 
+// What the readings of one pass share: the ellipse p = (xc, yc, a, b, alpha) and the sensor
+// in the ellipse's frame.
+struct EllipseFrame {
+  double ca, sa, ia, ib, ia2, ib2, o1, o2;
+  explicit EllipseFrame(const Vec5& p)
+      : ca(std::cos(p(4))), sa(std::sin(p(4))), ia(1.0 / p(2)), ib(1.0 / p(3)), ia2(ia * ia), ib2(ib * ib),
+        o1(-(p(0) * ca + p(1) * sa)), o2(p(0) * sa - p(1) * ca) {}
+};
+
+// Range residual of a reading (range r, bearing cosine c and sine s) at the ellipse p: e = r - t
+// with t the range at which the beam meets the ellipse F = (u1 / a)^2 + (u2 / b)^2 - 1 = 0
+// (u = the point in the ellipse's frame; nearer or farther crossing as for circles), and
+// J = de/dp = F_p / F_t by implicit differentiation. As for circles, a beam meeting the ellipse
+// at an incidence whose cosine is below kRangeResidualMinCos, or missing it, counts by its
+// Sampson distance F / |grad F| over that cosine. var: e's variance from the reading's noise.
+struct EllipseRangeResidual {
+  double e, J[5], var = 0.0, sampson = 0.0;
+  EllipseRangeResidual(const Vec5& p, const EllipseFrame& q, double px, double py, double r, double c, double s,
+                       const NoiseModel* noise, bool want_sampson) {
+    constexpr double kCos = kRangeResidualMinCos;
+    const double ca = q.ca, sa = q.sa, ia2 = q.ia2, ib2 = q.ib2;
+    // The beam o + t d in the ellipse's frame, o the sensor: A t^2 + 2 B t + C = 0.
+    const double d1 = c * ca + s * sa, d2 = -c * sa + s * ca;
+    const double A = d1 * d1 * ia2 + d2 * d2 * ib2, B = q.o1 * d1 * ia2 + q.o2 * d2 * ib2;
+    const double C = q.o1 * q.o1 * ia2 + q.o2 * q.o2 * ib2 - 1.0, disc = B * B - A * C;
+    const double iA = 1.0 / A;
+    const double side = r > -B * iA ? 1.0 : -1.0;  // beyond the beam's closest approach or not
+    const double t = disc > 0 ? (-B + side * std::sqrt(disc)) * iA : 0.0;
+    // F's gradient (g1, g2) in the frame and F_p, at the crossing or at the reading.
+    auto at = [&](double u1, double u2, double& g1, double& g2, double* Fp) {
+      g1 = 2 * u1 * ia2, g2 = 2 * u2 * ib2;
+      Fp[0] = -(g1 * ca - g2 * sa);
+      Fp[1] = -(g1 * sa + g2 * ca);
+      Fp[2] = -g1 * u1 * q.ia;
+      Fp[3] = -g2 * u2 * q.ib;
+      Fp[4] = g1 * u2 - g2 * u1;
+    };
+    double g1, g2, Fp[5];
+    double Ft = 0, gg = 0;
+    bool hit = disc > 0 && t > 0;
+    if (hit) {
+      at(q.o1 + t * d1, q.o2 + t * d2, g1, g2, Fp);
+      Ft = g1 * d1 + g2 * d2;
+      gg = g1 * g1 + g2 * g2;
+      hit = Ft * Ft >= kCos * kCos * gg;
+    }
+    if (hit) {
+      e = r - t;
+      const double iFt = 1.0 / Ft;
+      for (int k = 0; k < 5; ++k) J[k] = Fp[k] * iFt;
+      if (want_sampson) sampson = e * std::fabs(Ft) / std::sqrt(gg);
+      if (noise) {
+        // A bearing error turns the beam: dt/dphi = -t (grad F . u') / F_t.
+        const double dt = -t * (g1 * (-s * ca + c * sa) + g2 * (s * sa + c * ca)) * iFt;
+        var = noise->sigma_range * noise->sigma_range + noise->sigma_bearing * noise->sigma_bearing * dt * dt;
+      }
+    } else {
+      const double wx = px - p(0), wy = py - p(1);
+      const double u1 = wx * ca + wy * sa, u2 = -wx * sa + wy * ca;
+      at(u1, u2, g1, g2, Fp);
+      const double gn = std::sqrt(g1 * g1 + g2 * g2), ign = gn > 0 ? 1.0 / gn : 0.0;
+      const double F = u1 * u1 * ia2 + u2 * u2 * ib2 - 1.0, k = side * ign / kCos;
+      sampson = F * ign;
+      e = side * sampson / kCos;
+      // d|grad F| / dp = (g1 dg1 + g2 dg2) / |grad F|, g1 = 2 u1 / a^2, g2 = 2 u2 / b^2.
+      const double dg1[5] = {-2 * ca * ia2, -2 * sa * ia2, -2 * g1 * q.ia, 0.0, 2 * u2 * ia2};
+      const double dg2[5] = {2 * sa * ib2, -2 * ca * ib2, 0.0, -2 * g2 * q.ib, -2 * u1 * ib2};
+      for (int m = 0; m < 5; ++m) J[m] = k * (Fp[m] - F * (g1 * dg1[m] + g2 * dg2[m]) * ign * ign);
+      if (noise && gn > 0)
+        var = noise->varianceAlongCS(r, c, s, (g1 * ca - g2 * sa) * ign, (g1 * sa + g2 * ca) * ign) / (kCos * kCos);
+    }
+  }
+};
+
 }  // namespace
+
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
+                           const NoiseModel& noise, int max_iterations) {
+  EllipseFit f = fitEllipseHalirFlusser(x, y, n);
+  if (!f.status.ok()) return f;
+  thread_local std::vector<double> bc, bs;
+  bc.resize(n), bs.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
+    bc[i] = x[i] * ir, bs[i] = y[i] * ir;
+  }
+  (void)phi;  // the bearings' cosines and sines come from (x, y) / r, without trigonometry
+  auto pass = [&](const Vec5& q, Mat5& A, Vec5& g, const NoiseModel* nm, Mat5* B, double* sampson_ss) {
+    const EllipseFrame frame(q);
+    double a[15] = {0}, gs[5] = {0}, cost = 0;  // upper triangle of J^T J, J^T e
+    A.setZero();
+    for (int i = 0; i < n; ++i) {
+      const EllipseRangeResidual e(q, frame, x[i], y[i], r[i], bc[i], bs[i], nm, sampson_ss != nullptr);
+      for (int j = 0, m = 0; j < 5; ++j) {
+        gs[j] += e.J[j] * e.e;
+        for (int k = j; k < 5; ++k) a[m++] += e.J[j] * e.J[k];
+      }
+      cost += e.e * e.e;
+      if (B) B->noalias() += e.var * Eigen::Map<const Vec5>(e.J) * Eigen::Map<const Vec5>(e.J).transpose();
+      if (sampson_ss) *sampson_ss += e.sampson * e.sampson;
+    }
+    for (int j = 0, m = 0; j < 5; ++j) {
+      g(j) = gs[j];
+      for (int k = j; k < 5; ++k, ++m) A(j, k) = A(k, j) = a[m];
+    }
+    return cost;
+  };
+  Vec5 p(f.xc, f.yc, f.a, f.b, f.phi);
+  Mat5 A, An;
+  Vec5 g, gn;
+  double current = pass(p, A, g, nullptr, nullptr, nullptr), lambda = 1e-3;
+  bool converged = false;
+  for (int it = 0; it < max_iterations && !converged; ++it) {
+    bool accepted = false;
+    while (!accepted) {
+      Mat5 M = A;
+      M.diagonal() *= 1.0 + lambda;
+      const Vec5 dp = M.ldlt().solve(-g);
+      const Vec5 q = p + dp;
+      const bool tiny = dp.allFinite() && dp.norm() <= 1e-7 * (1.0 + p.norm());
+      if (tiny && lambda <= 1e-3 && q(2) > 0 && q(3) > 0) {
+        p = q;  // taken without the pass that would confirm it, as in the circle fit
+        converged = true;
+        break;
+      }
+      const double next = dp.allFinite() && q(2) > 0 && q(3) > 0 ? pass(q, An, gn, nullptr, nullptr, nullptr) : NAN;
+      if (std::isfinite(next) && next <= current) {
+        converged = tiny || current - next <= 1e-12 * current;
+        p = q, A = An, g = gn, current = next;
+        lambda = std::max(lambda * 0.3, 1e-12);
+        accepted = true;
+      } else {
+        lambda *= 10;
+        if (lambda > 1e12) {
+          converged = true;  // no step lowers the cost: at the minimum
+          break;
+        }
+      }
+    }
+  }
+  if (!p.allFinite() || !(p(2) > 0) || !(p(3) > 0)) {
+    f.status = Status::error(StatusCode::not_converged, "range ellipse fit diverged");
+    return f;
+  }
+  if (!converged) {
+    f.status = Status::error(StatusCode::not_converged, "range ellipse fit did not converge");
+    return f;
+  }
+  f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
+  // Sandwich covariance of the unweighted fit at the minimum, and the RMS Sampson distance.
+  Mat5 B = Mat5::Zero();
+  double ss = 0;
+  pass(p, A, g, &noise, &B, &ss);
+  f.rms = std::sqrt(ss / n);
+  const Eigen::LDLT<Mat5> l(A);
+  if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
+    f.status = Status::error(StatusCode::degenerate, "range ellipse fit: singular normal matrix");
+    return f;
+  }
+  if (!sandwich(l.solve(Mat5::Identity()), B, f)) return f;
+  normaliseWithCovariance(f);
+  return f;
+}
 
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations) {
   return geometricEllipse(x, y, n, max_iterations, nullptr, nullptr, nullptr);
@@ -396,10 +573,13 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   // The direct fit is biased on arcs short of half the ellipse, so the covariance of its noise
-  // alone is not honest. Its mean squared error given the readings is: the geometric fit g is
-  // first-order unbiased with covariance C_g, so f - truth = (f - g) + (g - truth) has second
-  // moment C_g + d d^T with d = f - g.
-  const EllipseFit g = fitEllipseGanderGeometric(x, y, r, phi, n, noise);
+  // alone is not honest. Its mean squared error given the readings is: the range-residual fit g
+  // is first-order unbiased with covariance C_g, so f - truth = (f - g) + (g - truth) has second
+  // moment C_g + d d^T + cross terms with d = f - g; the cross terms vanish because g is the
+  // maximum-likelihood fit (efficient: its error is uncorrelated with its difference from any
+  // other unbiased fit). Measured against the orthogonal-distance fit, which is not efficient
+  // under range noise, the same sum was conservative (NEES/dof 0.79 on the whole ellipse).
+  const EllipseFit g = fitEllipseRange(x, y, r, phi, n, noise);
   if (!g.status.ok()) {
     f.status = Status::error(g.status.code, std::string("no covariance: ") + g.status.message);
     return f;

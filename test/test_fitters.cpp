@@ -314,15 +314,18 @@ Pts rangeNoise(const Pts& clean, double sigma, std::mt19937& rng) {
   return p;
 }
 
-// Mean NEES/dof of an ellipse fitter's covariance on 60 readings of the 1 x 0.6 m ellipse.
-double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_deg, int trials) {
+// Mean NEES/dof of an ellipse fitter's covariance on 60 readings of the 1 x 0.6 m ellipse
+// (the range-residual fit if range is set).
+double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_deg, int trials, bool range = false) {
   std::mt19937 rng(5);
   NoiseModel noise;
   noise.sigma_range = 0.005;
   double nees = 0;
   for (int t = 0; t < trials; ++t) {
     const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, from_deg, span_deg, 60), 0.005, rng);
-    const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+    const EllipseFit f =
+        range ? fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise)
+              : fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
     EXPECT_TRUE(f.status.ok()) << f.status.message;
     if (!f.status.ok()) return NAN;
     Eigen::Matrix<double, 5, 1> e;
@@ -344,6 +347,32 @@ TEST(EllipseFit, CovariancesAreCalibratedWhereTheDirectFitIsBiasedAndWhereItIsNo
       EXPECT_GE(nees, 0.8);
       EXPECT_LE(nees, 1.25);
     }
+}
+
+TEST(EllipseFit, RangeResidualFitIsExactAndItsCovarianceHolds) {
+  // Noise-free: exact on an arc and on the whole ellipse (whose far side the beams meet at
+  // their farther crossing), grazing beams included.
+  for (double span : {216.0, 359.0}) {
+    const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, span, 60);
+    const EllipseFit f = fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    ASSERT_TRUE(f.status.ok()) << f.status.message;
+    EXPECT_NEAR(f.xc, 3.0, 1e-7);
+    EXPECT_NEAR(f.yc, 1.0, 1e-7);
+    EXPECT_NEAR(f.a, 1.0, 1e-7);
+    EXPECT_NEAR(f.b, 0.6, 1e-7);
+    EXPECT_NEAR(f.phi, 0.4, 1e-7);
+  }
+  // Its own covariance, and the direct fit's mean squared error about it, which on the whole
+  // ellipse was conservative (NEES/dof 0.79) about the orthogonal-distance fit.
+  for (double span : {150.0, 216.0, 359.0}) {
+    const double own = ellipseNees(CircleRules::EllipseMethod::halir_flusser, 90 - span / 2, span, 300, true);
+    const double direct = ellipseNees(CircleRules::EllipseMethod::halir_flusser, 90 - span / 2, span, 300);
+    std::cout << "range-residual fit on " << span << " deg: mean NEES/dof " << own << ", direct fit " << direct << "\n";
+    EXPECT_GE(own, 0.8);
+    EXPECT_LE(own, 1.25);
+    EXPECT_GE(direct, 0.8);
+    EXPECT_LE(direct, 1.25);
+  }
 }
 
 TEST(EllipseFit, GeometricCovarianceEqualsPropagationThroughTheFit) {

@@ -28,9 +28,10 @@ EllipseFit ellipseFromConic(const Eigen::Matrix<double, 6, 1>& conic);
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
 
 /// The same fit plus its mean squared error matrix over (xc, yc, a, b, phi) given the readings:
-/// the geometric fit's covariance plus d d^T, d the difference between the two fits. The direct
-/// fit shrinks arcs short of half the ellipse, so the covariance of its noise alone would not be
-/// honest there. Fails (status) where the geometric fit fails, as then no honest covariance exists.
+/// the range-residual fit's covariance plus d d^T, d the difference between the two fits. The
+/// direct fit shrinks arcs short of half the ellipse, so the covariance of its noise alone would
+/// not be honest there. Fails (status) where the range-residual fit fails or is not determined,
+/// as then no honest covariance exists.
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
                                   const NoiseModel& noise);
 
@@ -44,13 +45,26 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, in
 /// Largest relative standard deviation of a semi-axis for which an ellipse's covariance is
 /// offered. On shorter arcs the ellipse is not determined and a first-order covariance is far
 /// from honest (Monte Carlo NEES/dof 5 on 120 deg of a 0.5 x 0.3 m ellipse at 5 mm, 56 on 90 deg;
-/// docs/fitting.md); from 150 deg on it holds.
-constexpr double kEllipseMaxAxisSigma = 0.05;
+/// docs/fitting.md); from 150 deg on it holds. Between, the test passes the fits that came out
+/// small (their estimated spread shrinks with the axes), whose covariance is optimistic:
+/// NEES/dof 1.4-1.5 over the third of 135 deg arcs that pass at 4 %; at 5 % two of 400 120 deg
+/// arcs passed the range-residual fit's test, with NEES/dof 31-42.
+constexpr double kEllipseMaxAxisSigma = 0.04;
 
 /// The same fit plus the first-order (sandwich) covariance of (xc, yc, a, b, phi) from the
 /// readings' polar noise along the ellipse normals, in O(n). Rejected (status) when a semi-axis'
 /// standard deviation exceeds kEllipseMaxAxisSigma of it.
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
                                      const NoiseModel& noise);
+
+/// Ellipse fit on range residuals: the readings' ranges minus the ranges at which their beams
+/// meet the ellipse, the maximum-likelihood fit under range noise (Gander's geometric fit
+/// minimises orthogonal distances, biased under noise along the beams), by Levenberg-Marquardt
+/// on (xc, yc, a, b, phi) from the Halir-Flusser fit, O(n) per step; as for circles
+/// (kRangeResidualMinCos), beams grazing the ellipse or missing it count by their Sampson
+/// distance. With the first-order (sandwich) covariance; rejected (status) when a semi-axis'
+/// standard deviation exceeds kEllipseMaxAxisSigma of it.
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
+                           const NoiseModel& noise, int max_iterations = 50);
 
 }  // namespace scanfeat

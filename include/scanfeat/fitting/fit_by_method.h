@@ -1,9 +1,10 @@
 #pragma once
 /// \file fit_by_method.h
 /// Run the line, circle or ellipse fitter named by the parameters (LineRules::Method,
-/// CircleRules::Method, CircleRules::EllipseMethod) and give its covariance: closed form for TLS and
-/// the geometric fits, first-order propagation through the fitter for the other line fitters, and
-/// the mean squared error about the geometric fit for the biased circle and ellipse fitters.
+/// CircleRules::Method, CircleRules::EllipseMethod) and give its covariance: closed form for TLS,
+/// the LM circle fit and the geometric ellipse fit, first-order propagation through the fitter for
+/// the other line fitters, and the mean squared error about the range-residual (maximum-likelihood)
+/// fit for the biased circle and ellipse fitters.
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/line_fit.h"
@@ -34,7 +35,7 @@ CircleFit fitCircleWithCovariance(CircleRules::Method method, const double* x, c
 /// The chosen ellipse fitter (Halir-Flusser or Gander geometric), without covariance.
 EllipseFit fitEllipseBy(CircleRules::EllipseMethod method, const double* x, const double* y, int n);
 /// As fitEllipseBy, with the covariance: the geometric fit's sandwich, or for Halir-Flusser its
-/// mean squared error about the geometric fit (see ellipse_fit.h).
+/// mean squared error about the range-residual fit (see ellipse_fit.h).
 EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod method, const double* x, const double* y,
                                     const double* r, const double* phi, int n, const NoiseModel& noise);
 
