@@ -203,10 +203,16 @@ struct EllipsePoint {
   }
 };
 
-// f.cov = Si B Si (Si the inverse normal matrix); false, with f rejected (its parameters
-// normalised, its covariance not offered), if a semi-axis is uncertain by more than
+// f.cov = A^-1 B A^-1 (A the normal matrix); false if A is singular, or, with f rejected (its
+// parameters normalised, its covariance not offered), if a semi-axis is uncertain by more than
 // kEllipseMaxAxisSigma.
-bool sandwich(const Mat5& Si, const Mat5& B, EllipseFit& f) {
+bool sandwich(const Mat5& A, const Mat5& B, const char* fit, EllipseFit& f) {
+  const Eigen::LDLT<Mat5> l(A);
+  if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
+    f.status = Status::error(StatusCode::degenerate, std::string(fit) + ": singular normal matrix");
+    return false;
+  }
+  const Mat5 Si = l.solve(Mat5::Identity());
   f.cov = Si * B * Si;
   f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
   if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * f.a) || !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * f.b)) {
@@ -217,6 +223,20 @@ bool sandwich(const Mat5& Si, const Mat5& B, EllipseFit& f) {
     normalise(f);
     return false;
   }
+  return true;
+}
+
+// The iteration's outcome into f: false, with f's status set, if it diverged or did not converge.
+bool iterationResult(const Vec5& p, bool converged, const char* fit, EllipseFit& f) {
+  if (!p.allFinite() || !(p(2) > 0) || !(p(3) > 0)) {
+    f.status = Status::error(StatusCode::not_converged, std::string(fit) + " diverged");
+    return false;
+  }
+  if (!converged) {
+    f.status = Status::error(StatusCode::not_converged, std::string(fit) + " did not converge");
+    return false;
+  }
+  f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
   return true;
 }
 
@@ -358,15 +378,7 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
       if (attempt == 9) converged = true;  // no step lowers the cost: at the minimum
     }
   }
-  if (!p.allFinite() || !(p(2) > 0) || !(p(3) > 0)) {
-    f.status = Status::error(StatusCode::not_converged, "geometric ellipse fit diverged");
-    return f;
-  }
-  if (!converged) {
-    f.status = Status::error(StatusCode::not_converged, "geometric ellipse fit did not converge");
-    return f;
-  }
-  f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
+  if (!iterationResult(p, converged, "geometric ellipse fit", f)) return f;
   f.cov.setZero();
   if (noise) {
     // Sandwich at the minimum: reading i moves the fit only through its displacement along
@@ -383,12 +395,7 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
       B.noalias() += noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), -e.ty / tn, e.tx / tn) * v *
                      v.transpose();
     }
-    const Eigen::LDLT<Mat5> l(Sv);
-    if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
-      f.status = Status::error(StatusCode::degenerate, "geometric ellipse fit: singular normal matrix");
-      return f;
-    }
-    if (!sandwich(l.solve(Mat5::Identity()), B, f)) return f;
+    if (!sandwich(Sv, B, "geometric ellipse fit", f)) return f;
   }
   normaliseWithCovariance(f);
   f.rms = std::sqrt(current / n);
@@ -535,26 +542,13 @@ EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, co
       }
     }
   }
-  if (!p.allFinite() || !(p(2) > 0) || !(p(3) > 0)) {
-    f.status = Status::error(StatusCode::not_converged, "range ellipse fit diverged");
-    return f;
-  }
-  if (!converged) {
-    f.status = Status::error(StatusCode::not_converged, "range ellipse fit did not converge");
-    return f;
-  }
-  f.xc = p(0), f.yc = p(1), f.a = p(2), f.b = p(3), f.phi = p(4);
+  if (!iterationResult(p, converged, "range ellipse fit", f)) return f;
   // Sandwich covariance of the unweighted fit at the minimum, and the RMS Sampson distance.
   Mat5 B = Mat5::Zero();
   double ss = 0;
   pass(p, A, g, &noise, &B, &ss);
   f.rms = std::sqrt(ss / n);
-  const Eigen::LDLT<Mat5> l(A);
-  if (l.info() != Eigen::Success || !(l.vectorD().minCoeff() > 0)) {
-    f.status = Status::error(StatusCode::degenerate, "range ellipse fit: singular normal matrix");
-    return f;
-  }
-  if (!sandwich(l.solve(Mat5::Identity()), B, f)) return f;
+  if (!sandwich(A, B, "range ellipse fit", f)) return f;
   normaliseWithCovariance(f);
   return f;
 }

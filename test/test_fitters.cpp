@@ -254,15 +254,20 @@ Pts ellipsePoints(double xc, double yc, double a, double b, double phi, double f
 }
 }  // namespace
 
+// The fit is the ellipse (3, 1), axes 1 and 0.6, at 0.4 rad, within tol.
+static void expectTestEllipse(const EllipseFit& f, double tol) {
+  EXPECT_NEAR(f.xc, 3.0, tol);
+  EXPECT_NEAR(f.yc, 1.0, tol);
+  EXPECT_NEAR(f.a, 1.0, tol);
+  EXPECT_NEAR(f.b, 0.6, tol);
+  EXPECT_NEAR(f.phi, 0.4, tol);
+}
+
 TEST(EllipseFit, ExactRecoveryAndConicSign) {
   const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 40);
   const EllipseFit f = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.n());
   ASSERT_TRUE(f.status.ok()) << f.status.message;
-  EXPECT_NEAR(f.xc, 3.0, 1e-8);
-  EXPECT_NEAR(f.yc, 1.0, 1e-8);
-  EXPECT_NEAR(f.a, 1.0, 1e-8);
-  EXPECT_NEAR(f.b, 0.6, 1e-8);
-  EXPECT_NEAR(f.phi, 0.4, 1e-8);
+  expectTestEllipse(f, 1e-8);
   EXPECT_NEAR(f.rms, 0.0, 1e-8);
   // The conic of a unit circle scaled by -1 gives the same ellipse; a major axis at 100 deg wraps.
   Eigen::Matrix<double, 6, 1> c;
@@ -356,11 +361,7 @@ TEST(EllipseFit, RangeResidualFitIsExactAndItsCovarianceHolds) {
     const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, span, 60);
     const EllipseFit f = fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
     ASSERT_TRUE(f.status.ok()) << f.status.message;
-    EXPECT_NEAR(f.xc, 3.0, 1e-7);
-    EXPECT_NEAR(f.yc, 1.0, 1e-7);
-    EXPECT_NEAR(f.a, 1.0, 1e-7);
-    EXPECT_NEAR(f.b, 0.6, 1e-7);
-    EXPECT_NEAR(f.phi, 0.4, 1e-7);
+    expectTestEllipse(f, 1e-7);
   }
   // Its own covariance, and the direct fit's mean squared error about it, which on the whole
   // ellipse was conservative (NEES/dof 0.79) about the orthogonal-distance fit.
@@ -414,11 +415,7 @@ TEST(EllipseFit, GanderGeometricIsExactAndRemovesTheDirectFitsBias) {
   const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 40);
   const EllipseFit f = fitEllipseGanderGeometric(p.x.data(), p.y.data(), p.n());
   ASSERT_TRUE(f.status.ok()) << f.status.message;
-  EXPECT_NEAR(f.xc, 3.0, 1e-7);
-  EXPECT_NEAR(f.yc, 1.0, 1e-7);
-  EXPECT_NEAR(f.a, 1.0, 1e-7);
-  EXPECT_NEAR(f.b, 0.6, 1e-7);
-  EXPECT_NEAR(f.phi, 0.4, 1e-7);
+  expectTestEllipse(f, 1e-7);
   // On 120 deg of arc the direct fit shrinks the ellipse; the geometric fit does not.
   std::mt19937 rng(8);
   double bias_hf = 0, bias_g = 0;
