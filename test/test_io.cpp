@@ -222,4 +222,11 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_EQ(r.curvature.k_max, 12);
   EXPECT_FALSE(r.corners.virtual_corners);
   EXPECT_NEAR(r.corners.min_angle, q.corners.min_angle, 1e-9);
+  // Circle residuals by name; the range residual is the default.
+  LandmarkParams c;
+  EXPECT_EQ(c.circles.fit.residual, CircleFitOptions::Residual::range);
+  ASSERT_TRUE(io::parseParamsYaml("circles:\n  residual: geometric\n", c).ok());
+  EXPECT_EQ(c.circles.fit.residual, CircleFitOptions::Residual::geometric);
+  s = io::parseParamsYaml("circles:\n  residual: polar\n", c);
+  EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
 }
