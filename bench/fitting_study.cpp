@@ -135,11 +135,7 @@ Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
   return s;
 }
 
-// The study's ellipse fitters: the pipeline's two (direct, Gander geometric) and the
-// range-residual fit, the reference of the direct fit's mean squared error.
-enum class EllipseFitter { halir_flusser, gander_geometric, range };
-
-Stats ellipseStudy(EllipseFitter fitter, double aperture_deg, int n, double sigma, unsigned seed) {
+Stats ellipseStudy(CircleRules::EllipseMethod method, double aperture_deg, int n, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = sigma;
@@ -158,24 +154,13 @@ Stats ellipseStudy(EllipseFitter fitter, double aperture_deg, int n, double sigm
     }
     pts.sort();
     // The fitter's accuracy over every fit; NEES over the fits that offer a covariance.
-    EllipseFit f, fc;
-    if (fitter == EllipseFitter::range) {
-      // A fit without a covariance (rejected as not determined) is still scored, as for the others.
-      f = fc = fitEllipseRange(pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
-      if (!fc.status.ok() && fc.status.code != StatusCode::rejected) {
-        ++s.failed;
-        continue;
-      }
-    } else {
-      const auto method = fitter == EllipseFitter::gander_geometric ? CircleRules::EllipseMethod::gander_geometric
-                                                                     : CircleRules::EllipseMethod::halir_flusser;
-      f = fitEllipseBy(method, pts.x.data(), pts.y.data(), n);
-      if (!f.status.ok()) {
-        ++s.failed;
-        continue;
-      }
-      fc = fitEllipseWithCovariance(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
+    const EllipseFit f = fitEllipseBy(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n);
+    if (!f.status.ok()) {
+      ++s.failed;
+      continue;
     }
+    const EllipseFit fc =
+        fitEllipseWithCovariance(method, pts.x.data(), pts.y.data(), pts.r.data(), pts.phi.data(), n, noise);
     if (!fc.status.ok()) ++s.withheld;
     Eigen::Matrix<double, 5, 1> e;
     e << f.xc - centre.x(), f.yc - centre.y(), f.a - a, f.b - b, wrapAngle(2 * (f.phi - phi0)) / 2;
@@ -346,12 +331,13 @@ int main(int argc, char** argv) {
               "uncertain by more than 4 %%, or no reference fit) are counted.\n\n"
               "| fitter | aperture | centre | a | b | NEES/dof | no covariance | failed |\n"
               "|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (auto fitter : {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric, EllipseFitter::range})
+  using EM = CircleRules::EllipseMethod;
+  for (auto method : {EM::halir_flusser, EM::gander_geometric, EM::range})
     for (double a : {90.0, 120.0, 135.0, 150.0, 180.0, 216.0, 270.0, 360.0}) {
-      const Stats s = ellipseStudy(fitter, a, 60, 0.005, 53);
-      const char* name = fitter == EllipseFitter::halir_flusser      ? "Halíř–Flusser"
-                         : fitter == EllipseFitter::gander_geometric ? "Gander geometric"
-                                                                     : "range residuals (LM)";
+      const Stats s = ellipseStudy(method, a, 60, 0.005, 53);
+      const char* name = method == EM::halir_flusser      ? "Halíř–Flusser"
+                         : method == EM::gander_geometric ? "Gander geometric"
+                                                          : "range residuals (LM)";
       std::printf("| %s | %.0f° | %s | %s | %s | %s | %ld | %ld |\n", name,
                   a, fmt(100 * s.rmse(0), "%.2f").c_str(), fmt(100 * s.rmse(1), "%.2f").c_str(),
                   fmt(100 * s.rmse(2), "%.2f").c_str(), nees(s.neesPerDof()).c_str(), s.withheld, s.failed);

@@ -476,10 +476,9 @@ struct EllipseRangeResidual {
   }
 };
 
-}  // namespace
-
-EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
-                           const NoiseModel& noise, int max_iterations) {
+// The range-residual fit; with a noise model (noise not null) also its covariance.
+EllipseFit rangeEllipse(const double* x, const double* y, const double* r, int n, const NoiseModel* noise,
+                        int max_iterations) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   thread_local std::vector<double> bc, bs;
@@ -488,7 +487,6 @@ EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, co
     const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
     bc[i] = x[i] * ir, bs[i] = y[i] * ir;
   }
-  (void)phi;  // the bearings' cosines and sines come from (x, y) / r, without trigonometry
   auto pass = [&](const Vec5& q, Mat5& A, Vec5& g, const NoiseModel* nm, Mat5* B, double* sampson_ss) {
     const EllipseFrame frame(q);
     double a[15] = {0}, gs[5] = {0}, cost = 0;  // upper triangle of J^T J, J^T e
@@ -543,14 +541,28 @@ EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, co
     }
   }
   if (!iterationResult(p, converged, "range ellipse fit", f)) return f;
-  // Sandwich covariance of the unweighted fit at the minimum, and the RMS Sampson distance.
+  // The RMS Sampson distance, and the sandwich covariance of the unweighted fit at the minimum.
   Mat5 B = Mat5::Zero();
   double ss = 0;
-  pass(p, A, g, &noise, &B, &ss);
+  pass(p, A, g, noise, noise ? &B : nullptr, &ss);
   f.rms = std::sqrt(ss / n);
-  if (!sandwich(A, B, "range ellipse fit", f)) return f;
+  f.cov.setZero();
+  if (noise && !sandwich(A, B, "range ellipse fit", f)) return f;
   normaliseWithCovariance(f);
   return f;
+}
+
+}  // namespace
+
+// The bearings' cosines and sines come from (x, y) / r, without trigonometry: phi is not read.
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double*, int n,
+                           const NoiseModel& noise, int max_iterations) {
+  return rangeEllipse(x, y, r, n, &noise, max_iterations);
+}
+
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double*, int n,
+                           int max_iterations) {
+  return rangeEllipse(x, y, r, n, nullptr, max_iterations);
 }
 
 EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations) {

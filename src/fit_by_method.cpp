@@ -74,15 +74,24 @@ CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const 
   return f;
 }
 
-EllipseFit fitEllipseBy(CircleRules::EllipseMethod m, const double* x, const double* y, int n) {
-  return m == CircleRules::EllipseMethod::gander_geometric ? fitEllipseGanderGeometric(x, y, n)
-                                                            : fitEllipseHalirFlusser(x, y, n);
+EllipseFit fitEllipseBy(CircleRules::EllipseMethod m, const double* x, const double* y, const double* r,
+                        const double* phi, int n) {
+  switch (m) {
+    case CircleRules::EllipseMethod::halir_flusser: return fitEllipseHalirFlusser(x, y, n);
+    case CircleRules::EllipseMethod::gander_geometric: return fitEllipseGanderGeometric(x, y, n);
+    case CircleRules::EllipseMethod::range: return fitEllipseRange(x, y, r, phi, n);
+  }
+  return {};
 }
 
 EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod m, const double* x, const double* y, const double* r,
                                     const double* phi, int n, const NoiseModel& noise) {
-  return m == CircleRules::EllipseMethod::gander_geometric ? fitEllipseGanderGeometric(x, y, r, phi, n, noise)
-                                                            : fitEllipseHalirFlusser(x, y, r, phi, n, noise);
+  switch (m) {
+    case CircleRules::EllipseMethod::halir_flusser: return fitEllipseHalirFlusser(x, y, r, phi, n, noise);
+    case CircleRules::EllipseMethod::gander_geometric: return fitEllipseGanderGeometric(x, y, r, phi, n, noise);
+    case CircleRules::EllipseMethod::range: return fitEllipseRange(x, y, r, phi, n, noise);
+  }
+  return {};
 }
 
 }  // namespace scanfeat

@@ -159,7 +159,8 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"ellipse_method", choice<CircleRules::EllipseMethod>(
                                [](P& p) -> CircleRules::EllipseMethod& { return p.circles.ellipse_method; },
                                {{"halir-flusser", CircleRules::EllipseMethod::halir_flusser},
-                                {"gander-geometric", CircleRules::EllipseMethod::gander_geometric}})},
+                                {"gander-geometric", CircleRules::EllipseMethod::gander_geometric},
+                                {"range", CircleRules::EllipseMethod::range}})},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
         {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},

@@ -133,7 +133,8 @@ bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
   const int n = last - first + 1;
   if (n < std::max(6, params_.circles.min_points)) return false;
   const Scan& s = *scan_;
-  const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first, n);
+  const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first,
+                                    s.r.data() + first, s.phi.data() + first, n);
   if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius) return false;
   const double rss = e.rms * e.rms * n;
   int split;
@@ -365,7 +366,7 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         const auto em = params_.circles.ellipse_method;
         const double var = rangeVariance();
         // The covariance (a geometric fit) only for an ellipse that wins the test.
-        EllipseFit e = fitEllipseBy(em, x, y, n);
+        EllipseFit e = fitEllipseBy(em, x, y, r, ph, n);
         const bool better =
             e.status.ok() && e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n;
         if (better) e = fitEllipseWithCovariance(em, x, y, r, ph, n, params_.noise);

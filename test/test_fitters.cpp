@@ -343,12 +343,13 @@ double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_de
 
 TEST(EllipseFit, CovariancesAreCalibratedWhereTheDirectFitIsBiasedAndWhereItIsNot) {
   // 150 deg: the direct fit shrinks the ellipse, and only its mean squared error about the
-  // geometric fit covers that; 216 deg: both fits unbiased.
+  // range-residual fit covers that; 216 deg: all fits unbiased.
+  using EM = CircleRules::EllipseMethod;
   for (double span : {150.0, 216.0})
-    for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+    for (auto m : {EM::halir_flusser, EM::gander_geometric, EM::range}) {
       const double nees = ellipseNees(m, 90 - span / 2, span, 300);
-      std::cout << (m == CircleRules::EllipseMethod::halir_flusser ? "Halir-Flusser" : "geometric") << " on "
-                << span << " deg: mean NEES/dof " << nees << "\n";
+      std::cout << (m == EM::halir_flusser ? "Halir-Flusser" : m == EM::gander_geometric ? "geometric" : "range")
+                << " on " << span << " deg: mean NEES/dof " << nees << "\n";
       EXPECT_GE(nees, 0.8);
       EXPECT_LE(nees, 1.25);
     }
@@ -403,7 +404,8 @@ TEST(EllipseFit, AnEllipseNotDeterminedOffersNoCovariance) {
   NoiseModel noise;
   noise.sigma_range = 0.005;
   const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, 45, 90, 60), 0.005, rng);
-  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric,
+                 CircleRules::EllipseMethod::range}) {
     const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
     EXPECT_EQ(f.status.code, StatusCode::rejected) << f.status.message;
     EXPECT_NE(f.status.message.find("not determined"), std::string::npos) << f.status.message;

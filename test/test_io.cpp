@@ -229,4 +229,6 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_EQ(c.circles.fit.residual, CircleFitOptions::Residual::geometric);
   s = io::parseParamsYaml("circles:\n  residual: polar\n", c);
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
+  ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
+  EXPECT_EQ(c.circles.ellipse_method, CircleRules::EllipseMethod::range);
 }

@@ -328,18 +328,25 @@ TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
   params.noise.sigma_range = 0.002;
   params.circles.max_radius = 2.0;
   params.circles.ellipses = true;
-  LandmarkPipeline p(params);
-  Landmarks lm;
-  ASSERT_TRUE(p.run(scan, lm).ok());
-  ASSERT_EQ(lm.ellipses.size(), 1u);
-  EXPECT_TRUE(lm.circles.empty());
-  const EllipseSegment& e = lm.ellipses[0];
-  EXPECT_NEAR(e.xc, xc, 0.02);
-  EXPECT_NEAR(e.yc, yc, 0.02);
-  EXPECT_NEAR(e.a, a, 0.03);
-  EXPECT_NEAR(e.b, b, 0.02);
-  EXPECT_NEAR(e.phi, ph, deg2rad(3));
-  EXPECT_GT(e.cov(0, 0), 0.0);
+  using EM = CircleRules::EllipseMethod;
+  // (Gander's geometric fit leaves a semi-axis uncertain by more than 4 % on the 25 readings the
+  // pipeline keeps - the 26th, at the rim, is left out as an outlier - so it reports none here.)
+  for (auto em : {EM::halir_flusser, EM::range}) {
+    params.circles.ellipse_method = em;
+    LandmarkPipeline p(params);
+    Landmarks lm;
+    ASSERT_TRUE(p.run(scan, lm).ok());
+    ASSERT_EQ(lm.ellipses.size(), 1u) << static_cast<int>(em);
+    EXPECT_TRUE(lm.circles.empty());
+    const EllipseSegment& e = lm.ellipses[0];
+    EXPECT_NEAR(e.xc, xc, 0.02);
+    EXPECT_NEAR(e.yc, yc, 0.02);
+    EXPECT_NEAR(e.a, a, 0.03);
+    EXPECT_NEAR(e.b, b, 0.02);
+    EXPECT_NEAR(e.phi, ph, deg2rad(3));
+    EXPECT_GT(e.cov(0, 0), 0.0);
+  }
+  params.circles.ellipse_method = EM::halir_flusser;
   // A circle stays a circle (the BIC does not pay for two more parameters) in nearly every scan
   // (sigma_r = 1 cm, the pipeline told so).
   sim::SensorModel sensor;

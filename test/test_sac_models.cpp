@@ -170,7 +170,8 @@ TYPED_TEST(SacModels, RansacRecoversAnEllipseAmongOutliers) {
     p.z = 0;
     cloud->push_back(p);
   }
-  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric}) {
+  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric,
+                 CircleRules::EllipseMethod::range}) {
     auto model = std::make_shared<SampleConsensusModelEllipse2D<TypeParam>>(cloud);
     model->setFitter(m);
     pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.015);
@@ -182,7 +183,7 @@ TYPED_TEST(SacModels, RansacRecoversAnEllipseAmongOutliers) {
     ransac.getInliers(inliers);
     EXPECT_GE(inliers.size(), 70u);
     model->optimizeModelCoefficients(inliers, sample, c);
-    // Both fits agree on this arc to 1.5 mm; the realisation of the noise puts a 1 cm short.
+    // The fits agree on this arc to 1.5 mm; the realisation of the noise puts a 1 cm short.
     const double tol = 0.015;
     EXPECT_NEAR(c[0], xc, tol);
     EXPECT_NEAR(c[1], yc, tol);

@@ -66,5 +66,8 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const dou
 /// standard deviation exceeds kEllipseMaxAxisSigma of it.
 EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
                            const NoiseModel& noise, int max_iterations = 50);
+/// The same fit without its covariance (never rejected as not determined).
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
+                           int max_iterations = 50);
 
 }  // namespace scanfeat

@@ -32,10 +32,12 @@ CircleFit fitCircleWithCovariance(CircleRules::Method method, const double* x, c
                                   const double* phi, int n, const NoiseModel& noise,
                                   const CircleFitOptions& options = {});
 
-/// The chosen ellipse fitter (Halir-Flusser or Gander geometric), without covariance.
-EllipseFit fitEllipseBy(CircleRules::EllipseMethod method, const double* x, const double* y, int n);
-/// As fitEllipseBy, with the covariance: the geometric fit's sandwich, or for Halir-Flusser its
-/// mean squared error about the range-residual fit (see ellipse_fit.h).
+/// The chosen ellipse fitter (Halir-Flusser, Gander geometric or range residuals), without
+/// covariance.
+EllipseFit fitEllipseBy(CircleRules::EllipseMethod method, const double* x, const double* y, const double* r,
+                        const double* phi, int n);
+/// As fitEllipseBy, with the covariance: the geometric and range-residual fits' sandwiches, or for
+/// Halir-Flusser its mean squared error about the range-residual fit (see ellipse_fit.h).
 EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod method, const double* x, const double* y,
                                     const double* r, const double* phi, int n, const NoiseModel& noise);
 

@@ -40,7 +40,7 @@ struct CircleRules {
   bool ellipses = false;
   /// The ellipse fitter: Halir-Flusser's direct fit (one eigenproblem) or Gander's geometric
   /// fit started from it (iterative; unbiased on arcs shorter than half the ellipse).
-  enum class EllipseMethod { halir_flusser, gander_geometric };
+  enum class EllipseMethod { halir_flusser, gander_geometric, range };
   EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]

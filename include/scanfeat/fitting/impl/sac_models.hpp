@@ -237,7 +237,7 @@ void SampleConsensusModelEllipse2D<PointT>::optimizeModelCoefficients(const pcl:
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  const EllipseFit f = fitEllipseBy(fitter_, x.data(), y.data(), static_cast<int>(x.size()));
+  const EllipseFit f = fitEllipseBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()));
   if (f.status.ok())
     out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
         static_cast<float>(f.phi);
