@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "scanfeat/math.h"
+
 namespace scanfeat {
 
 bool circleThroughThreePoints(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
@@ -174,13 +176,7 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   const auto kind = options.residual;
   // The range residual's beam directions, once.
   thread_local std::vector<double> bc, bs;
-  if (kind == CircleFitOptions::Residual::range) {
-    bc.resize(n), bs.resize(n);
-    for (int i = 0; i < n; ++i) {
-      const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
-      bc[i] = x[i] * ir, bs[i] = y[i] * ir;
-    }
-  }
+  if (kind == CircleFitOptions::Residual::range) beamDirections(x, y, r, n, bc, bs);
   Eigen::Vector3d Ji;
   Eigen::Vector2d gi;
   auto normal = [&](const Eigen::Vector3d& at, Eigen::Matrix3d& A, Eigen::Vector3d& b) {
@@ -297,9 +293,10 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     B << bxx, bxy, bx, bxy, byy, by, bx, by, b1;
   } else if (kind == CircleFitOptions::Residual::range) {
     // A = J^T J is the last accepted normal matrix (as above); B = sum var_i J_i J_i^T.
+    const double k = u[0] * u[0] + u[1] * u[1] - u[2] * u[2];
     for (int i = 0; i < n; ++i) {
       const double c = bc[i], sn = bs[i];
-      const RangeResidual q(x[i], y[i], r[i], c, sn, u, u[0] * u[0] + u[1] * u[1] - u[2] * u[2]);
+      const RangeResidual q(x[i], y[i], r[i], c, sn, u, k);
       const Eigen::Vector3d J(q.jx, q.jy, q.jr);
       B.noalias() += q.variance(noise, r[i], c, sn) * J * J.transpose();
       const double dx = x[i] - u[0], dy = y[i] - u[1];

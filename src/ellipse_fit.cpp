@@ -482,11 +482,7 @@ EllipseFit rangeEllipse(const double* x, const double* y, const double* r, int n
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   thread_local std::vector<double> bc, bs;
-  bc.resize(n), bs.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
-    bc[i] = x[i] * ir, bs[i] = y[i] * ir;
-  }
+  beamDirections(x, y, r, n, bc, bs);
   auto pass = [&](const Vec5& q, Mat5& A, Vec5& g, const NoiseModel* nm, Mat5* B, double* sampson_ss) {
     const EllipseFrame frame(q);
     double a[15] = {0}, gs[5] = {0}, cost = 0;  // upper triangle of J^T J, J^T e

@@ -2,6 +2,7 @@
 /// \file math.h
 /// Small numeric helpers shared by the algorithms.
 #include <cmath>
+#include <vector>
 
 namespace scanfeat {
 
@@ -20,6 +21,17 @@ inline double wrapAngle(double a) {
 inline double lineDirectionDifference(double a, double b) {
   double d = std::fmod(std::fabs(a - b), kPi);
   return d < 0 ? d + kPi : d;
+}
+
+/// The unit beam directions (c, s) = (x, y) / r of n readings, without trigonometry (zero for a
+/// reading at range 0).
+inline void beamDirections(const double* x, const double* y, const double* r, int n, std::vector<double>& c,
+                           std::vector<double>& s) {
+  c.resize(n), s.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;
+    c[i] = x[i] * ir, s[i] = y[i] * ir;
+  }
 }
 
 /// Upper quantile of the chi-square distribution with k degrees of freedom:
