@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "output.h"
 #include "scanfeat/evaluation/evaluator.h"
 #include "scanfeat/evaluation/segmentation_evaluator.h"
 #include "scanfeat/io/json.h"
@@ -33,6 +34,21 @@ struct EvaluateOptions {
 
 int runEvaluate(const EvaluateOptions& o) {
   const fs::path gt_path = fs::path(o.dir) / "ground_truth.jsonl";
+  {
+    // Everything evaluate reads: the simulated scans, the ground truth, the detections.
+    std::vector<std::string> inputs;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(o.dir, ec)) inputs.push_back(e.path().string());
+    if (!o.detections.empty()) inputs.push_back(o.detections);
+    rememberInputs(inputs);
+    if (!o.json_out.empty()) {
+      const Status s = refuseInput(o.json_out);
+      if (!s.ok()) {
+        reportError(o.json_out, s.message);
+        return 2;
+      }
+    }
+  }
   std::ifstream gt(gt_path);
   if (!gt) {
     reportError(gt_path.string(), "cannot open (run 'scanfeat simulate' first)");
@@ -161,8 +177,11 @@ int runEvaluate(const EvaluateOptions& o) {
   }
   std::cout << evaluation.table();
   if (!o.json_out.empty()) {
-    std::ofstream js(o.json_out);
-    js << evaluation.json() << "\n";
+    const Status w = replaceFileWith(o.json_out, evaluation.json() + "\n");
+    if (!w.ok()) {
+      reportError(o.json_out, w.message);
+      return 2;
+    }
   }
   return failures ? 2 : 0;
 }

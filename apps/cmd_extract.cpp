@@ -103,7 +103,7 @@ int runExtract(const ExtractOptions& opt) {
     out.write(it.text);
     if (render && !render_failed && it.in.index % opt.render_every == 0) {
       const std::string png = (fs::path(opt.render_dir) / pictureName(it.in, picture_names)).string();
-      Status r = renderer.render(it.view, png);
+      Status r = writeReplacing(png, [&](const std::string& where) { return renderer.render(it.view, where); });
       if (!r.ok()) {
         reportError(png, r.message);
         render_failed = true;  // the same reason would repeat for every scan

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "common.h"
+#include "output.h"
 #include "scanfeat/visualization/landmark_renderer.h"
 
 namespace scanfeat {
@@ -29,6 +30,11 @@ int runRender(const RenderCmdOptions& o) {
   if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
+  s = refuseInput(o.output);
+  if (!s.ok()) {
+    reportError(o.output, s.message);
+    return 2;
+  }
   ScanExtractor ex;
   ex.setParams(params);
   RenderOptions ro;
@@ -56,7 +62,7 @@ int runRender(const RenderCmdOptions& o) {
     ScanView view;
     makeScanView(ex.scan(), ex.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);
-    st = renderer.render(view, o.output);
+    st = writeReplacing(o.output, [&](const std::string& where) { return renderer.render(view, where); });
     if (!st.ok()) {
       reportError(o.output, st.message);
       ++failures;

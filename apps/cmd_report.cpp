@@ -6,9 +6,11 @@
 #include <iostream>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "batch.h"
 #include "common.h"
+#include "output.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/visualization/charts.h"
 #include "scanfeat/visualization/landmark_renderer.h"
@@ -149,7 +151,8 @@ int runReport(const ReportOptions& o) {
     makeScanView(one.scan(), one.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);
     const std::string rel = "scans/" + pictureName(in, picture_names);
-    Status r = renderer.render(view, (fs::path(o.dir) / rel).string());
+    Status r = writeReplacing((fs::path(o.dir) / rel).string(),
+                              [&](const std::string& where) { return renderer.render(view, where); });
     if (!r.ok()) {
       reportError((fs::path(o.dir) / rel).string(), r.message);
       render_failed = true;
@@ -178,7 +181,8 @@ int runReport(const ReportOptions& o) {
   }
   const std::size_t good = times.size();
   std::vector<std::string> chart_errors;
-  auto chart = [&](Status st, const std::string& name) {
+  auto chart = [&](const std::string& name, const std::function<Status(const std::string&)>& draw) {
+    const Status st = writeReplacing((fs::path(o.dir) / name).string(), draw);
     if (!st.ok()) {
       reportError((fs::path(o.dir) / name).string(), st.message);
       chart_errors.push_back(name);
@@ -202,25 +206,22 @@ int runReport(const ReportOptions& o) {
   co.x_label = "scan (in input order)";
   co.y_label = "count";
   co.width = 1000;
-  chart(lineChart({sl, sc, sr, sv, se}, co, (fs::path(o.dir) / "charts/counts.png").string()), "charts/counts.png");
+  chart("charts/counts.png", [&](const std::string& where) { return lineChart({sl, sc, sr, sv, se}, co, where); });
   co = ChartOptions();
   co.title = "Extraction time per scan";
   co.x_label = "time [us]";
   co.y_label = "scans";
-  chart(histogramChart(times, 40, co, (fs::path(o.dir) / "charts/time.png").string()), "charts/time.png");
+  chart("charts/time.png", [&](const std::string& where) { return histogramChart(times, 40, co, where); });
   co.title = "Landmarks in all scans";
   co.x_label = "";
   co.y_label = "count";
-  chart(barChart({"lines", "circles", "ellipses", "real corners", "virtual corners", "edges"},
-                 {tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]}, co, (fs::path(o.dir) / "charts/totals.png").string()),
-        "charts/totals.png");
+  chart("charts/totals.png", [&](const std::string& where) {
+    return barChart({"lines", "circles", "ellipses", "real corners", "virtual corners", "edges"},
+                    {tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]}, co, where);
+  });
 
   // The page.
-  std::ofstream f(fs::path(o.dir) / "index.html");
-  if (!f) {
-    reportError((fs::path(o.dir) / "index.html").string(), "cannot open for writing");
-    return 2;
-  }
+  std::ostringstream f;
   char buf[512];
   f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>scanfeat report</title>\n"
        "<style>body{font-family:sans-serif;margin:2em;color:#222;max-width:1300px}"
@@ -275,9 +276,10 @@ int runReport(const ReportOptions& o) {
     f << "</td></tr>\n";
   }
   f << "</table>\n</body></html>\n";
-  f.close();
-  if (!f) {
-    reportError((fs::path(o.dir) / "index.html").string(), "write failed");
+  const std::string page = (fs::path(o.dir) / "index.html").string();
+  const Status written = replaceFileWith(page, f.str());
+  if (!written.ok()) {
+    reportError(page, written.message);
     return 2;
   }
   std::cerr << "scanfeat: report of " << n << " scans in " << (fs::path(o.dir) / "index.html").string() << "\n";

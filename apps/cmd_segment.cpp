@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common.h"
+#include "output.h"
 
 namespace scanfeat {
 namespace app {
@@ -46,9 +47,8 @@ int runSegment(const SegmentOptions& o) {
   if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
-  std::ofstream file;
-  std::ostream* out = nullptr;
-  if (!openOutput(o.output, file, out)) return 2;
+  OutputFile out;
+  if (!out.open(o.output)) return 2;
   std::vector<MethodSummary> sum(kinds.size());
   ScanExtractor builder;
   builder.setParams(params);
@@ -80,7 +80,7 @@ int runSegment(const SegmentOptions& o) {
       nlohmann::json segs = nlohmann::json::array();
       for (const auto& c : seg.clusters) segs.push_back({scan.beam[c.first], scan.beam[c.last]});
       j["segments"] = std::move(segs);
-      *out << j.dump() << '\n';
+      out.write(j.dump() + '\n');
     }
     if (!st.ok()) {
       reportError(in.position(), st.message);
@@ -88,8 +88,8 @@ int runSegment(const SegmentOptions& o) {
     }
   });
   if (o.summary) {
-    *out << "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n";
-    *out << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    out.write("| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n");
+    out.write("|---|---:|---:|---:|---:|---:|---:|---:|\n");
     char buf[512];
     for (std::size_t m = 0; m < kinds.size(); ++m) {
       const MethodSummary& ms = sum[m];
@@ -97,10 +97,10 @@ int runSegment(const SegmentOptions& o) {
       std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", segmenterName(kinds[m]),
                     ms.scans, ms.scans ? double(ms.segments) / ms.scans : 0.0, percentile(len, 0.5),
                     percentile(len, 0.1), percentile(len, 0.9), percentile(ms.times, 0.5), percentile(ms.times, 0.99));
-      *out << buf;
+      out.write(buf);
     }
   }
-  out->flush();
+  if (!out.close()) return 2;
   return failures ? 2 : 0;
 }
 

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "output.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/math.h"
 
@@ -109,6 +110,7 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
       files.push_back(in);  // missing files are reported when read, in input order
     }
   }
+  rememberInputs(files);
   return problems;
 }
 
@@ -191,21 +193,6 @@ Status ScanExtractor::process(const io::ScanInput& in, const std::optional<Twist
   if (s.ok()) s = pipeline_.run(*current_, out);
   time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return s;
-}
-
-bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out) {
-  out = &std::cout;
-  if (path.empty()) return true;
-  // A large buffer: JSON Lines output runs at tens of MB/s and small writes cost system time.
-  static thread_local std::vector<char> buffer(1 << 20);
-  file.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  file.open(path);
-  if (!file) {
-    reportError(path, "cannot open for writing");
-    return false;
-  }
-  out = &file;
-  return true;
 }
 
 namespace {

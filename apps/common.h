@@ -91,10 +91,6 @@ class ScanExtractor {
   const Scan* current_ = &raw_;
 };
 
-/// The output stream: stdout for an empty path, else the opened file (false if it cannot be
-/// opened; the error is reported).
-bool openOutput(const std::string& path, std::ofstream& file, std::ostream*& out);
-
 /// A file name for the picture of a scan, "<source>-<scan>.png" with path-unsafe characters
 /// replaced; inputs with the same file name in different directories get "-2", "-3", ... in
 /// input order (`used` remembers the names given so far).

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "line_reader.h"
+#include "stream_readers.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -242,6 +243,11 @@ Status readCarmenLog(const std::string& path, const std::function<void(const Las
                      const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
   LineReader f;
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
+  return readCarmenLines(f, on_scan, on_error, options);
+}
+
+Status readCarmenLines(LineReader& f, const std::function<void(const LaserScanRecord&)>& on_scan,
+                       const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
   std::string why;
   std::string_view line;
   bool too_long;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "line_reader.h"
+#include "stream_readers.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -70,6 +71,11 @@ Status readRangeFile(const std::string& path, const std::function<void(const Las
                      const std::function<bool(int, const std::string&)>& on_error) {
   LineReader f;
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
+  return readRangeLines(f, on_scan, on_error);
+}
+
+Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRecord&)>& on_scan,
+                      const std::function<bool(int, const std::string&)>& on_error) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Geometry g;
   LaserScanRecord rec;

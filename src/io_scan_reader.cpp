@@ -8,6 +8,7 @@
 #include <map>
 
 #include "line_reader.h"
+#include "stream_readers.h"
 #include "scanfeat/io/csv.h"
 #include "scanfeat/io/pcd.h"
 #include "scanfeat/io/rosbag.h"
@@ -38,23 +39,35 @@ const char* formatName(InputFormat f) {
   return "?";
 }
 
-Status detectFormat(const std::string& path, InputFormat& format) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return Status::error(StatusCode::io_error, "no such file");
-  if (fs::is_directory(path, ec)) return Status::error(StatusCode::io_error, "is a directory");
+namespace {
+
+constexpr std::size_t kHeadBytes = 511;  // what format detection looks at
+
+InputFormat formatFromExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".pcd") format = InputFormat::pcd;
-  else if (ext == ".log" || ext == ".clf") format = InputFormat::carmen;
-  else if (ext == ".bag") format = InputFormat::rosbag;
-  else if (ext == ".csv" || ext == ".txt") format = InputFormat::ranges;
-  else format = InputFormat::automatic;
-  if (format != InputFormat::automatic) return Status::success();
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
-  char head[512] = {0};
-  f.read(head, sizeof(head) - 1);
-  const std::string h(head, static_cast<std::size_t>(f.gcount()));
+  if (ext == ".pcd") return InputFormat::pcd;
+  if (ext == ".log" || ext == ".clf") return InputFormat::carmen;
+  if (ext == ".bag") return InputFormat::rosbag;
+  if (ext == ".csv" || ext == ".txt") return InputFormat::ranges;
+  return InputFormat::automatic;
+}
+
+// The first bytes of a stream, as many as detection looks at (fewer only at its end).
+std::string readHead(std::FILE* f) {
+  std::string h(kHeadBytes, '\0');
+  std::size_t n = 0;
+  while (n < h.size()) {
+    const std::size_t k = std::fread(&h[n], 1, h.size() - n, f);
+    if (k == 0) break;
+    n += k;
+  }
+  h.resize(n);
+  return h;
+}
+
+Status formatFromHead(const std::string& h, InputFormat& format) {
+  format = InputFormat::automatic;
   if (h.compare(0, 13, "#ROSBAG V2.0\n") == 0) format = InputFormat::rosbag;
   else if (h.find("\nVERSION") != std::string::npos || h.compare(0, 7, "VERSION") == 0 ||
            h.compare(0, 5, "# .PC") == 0)
@@ -84,6 +97,26 @@ Status detectFormat(const std::string& path, InputFormat& format) {
   return Status::success();
 }
 
+bool isRegularFile(const std::string& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);  // follows symlinks (/dev/stdin to a pipe is not one)
+}
+
+}  // namespace
+
+Status detectFormat(const std::string& path, InputFormat& format) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status::error(StatusCode::io_error, "no such file");
+  if (fs::is_directory(path, ec)) return Status::error(StatusCode::io_error, "is a directory");
+  format = formatFromExtension(path);
+  if (format != InputFormat::automatic) return Status::success();
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+  const std::string head = readHead(f);
+  std::fclose(f);
+  return formatFromHead(head, format);
+}
+
 std::string ScanInput::position() const {
   if (line > 0) return path + ":" + std::to_string(line);
   return path;
@@ -103,10 +136,9 @@ namespace {
 
 // CARMEN logs with deferral: only the keyword is looked at here, so the reading thread stays
 // far ahead of the parsing ones.
-Status readCarmenDeferred(const std::string& path, ScanInput& in, const std::function<void(ScanInput&)>& on_scan,
+Status readCarmenDeferred(LineReader& f, const std::string& path, ScanInput& in,
+                          const std::function<void(ScanInput&)>& on_scan,
                           const std::function<bool(const std::string&, const std::string&)>& on_error) {
-  LineReader f;
-  if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   std::string_view line;
   bool too_long;
   int scans = 0, bad = 0;
@@ -137,12 +169,36 @@ Status readCarmenDeferred(const std::string& path, ScanInput& in, const std::fun
 Status readScans(const std::string& path, const ReadOptions& o, const std::function<void(ScanInput&)>& on_scan,
                  const std::function<bool(const std::string&, const std::string&)>& on_error) {
   InputFormat format = o.format;
-  if (format == InputFormat::automatic) {
-    Status s = detectFormat(path, format);
-    if (!s.ok()) return s;
-  } else {
+  // A pipe, a terminal or a device can be read once only: detection peeks at the one open
+  // stream, and the text reader that follows gets those bytes back.
+  LineReader once;
+  bool opened = false;
+  {
     std::error_code ec;
     if (!fs::exists(path, ec)) return Status::error(StatusCode::io_error, "no such file");
+    if (fs::is_directory(path, ec)) return Status::error(StatusCode::io_error, "is a directory");
+  }
+  if (format == InputFormat::automatic) format = formatFromExtension(path);
+  const bool regular = isRegularFile(path);
+  if (format == InputFormat::automatic) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return Status::error(StatusCode::io_error, "cannot open file");
+    const std::string head = readHead(f);
+    Status s = formatFromHead(head, format);
+    if (!s.ok() || regular) {
+      std::fclose(f);
+      if (!s.ok()) return s;
+    } else {
+      once.adopt(f, head);
+      opened = true;
+    }
+  }
+  if (!regular && (format == InputFormat::pcd || format == InputFormat::rosbag))
+    return Status::error(StatusCode::io_error,
+                         std::string(format == InputFormat::pcd ? "a PCD file" : "a ROS bag") +
+                             " cannot be read from a pipe or a device (it is read in several passes): give the file itself");
+  if (!opened && (format == InputFormat::carmen || format == InputFormat::ranges)) {
+    if (!once.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   }
   ScanInput in;
   in.path = path;
@@ -163,9 +219,9 @@ Status readScans(const std::string& path, const ReadOptions& o, const std::funct
       return Status::success();
     }
     case InputFormat::carmen:
-      if (o.defer_parsing) return readCarmenDeferred(path, in, on_scan, on_error);
-      return readCarmenLog(path, polar, line_error, o.carmen);
-    case InputFormat::ranges: return readRangeFile(path, polar, line_error);
+      if (o.defer_parsing) return readCarmenDeferred(once, path, in, on_scan, on_error);
+      return readCarmenLines(once, polar, line_error, o.carmen);
+    case InputFormat::ranges: return readRangeLines(once, polar, line_error);
     case InputFormat::rosbag: {
       std::map<std::string, int> per_topic;
       const std::string file = in.source;

@@ -26,6 +26,15 @@ class LineReader {
     f_ = std::fopen(path.c_str(), "rb");
     return f_ != nullptr;
   }
+  /// Read from an open stream (taken over: closed by the destructor) whose first bytes, `head`,
+  /// were already read from it (they come first).
+  void adopt(std::FILE* f, const std::string& head) {
+    f_ = f;
+    if (buf_.size() < head.size()) buf_.resize(head.size());
+    std::memcpy(buf_.data(), head.data(), head.size());
+    pos_ = 0;
+    len_ = head.size();
+  }
   /// The next line without its newline (and without a trailing '\r'); false at the end.
   /// A line longer than the bound is skipped to its end and returned empty with too_long set.
   bool next(std::string_view& line, bool& too_long) {

@@ -179,5 +179,43 @@ printf 'preprocess:\n  range_bias: 0.01\n' > "$work/pre3.yaml"
 "$bin" extract "$src/data/real" --config "$work/pre3.yaml" > /dev/null 2> "$work/pre3.err"; rc=$?
 check "range_bias must be a list" "[ $rc -eq 2 ] && grep -q \"preprocess.range_bias' must be a list\" '$work/pre3.err'"
 
+# No output ever destroys an input: an output path naming an input (itself, a symlink or a hard
+# link to it) is refused before anything is written; outputs replace their file only when done.
+keep="$work/keep" && mkdir -p "$keep"
+cp "$src/data/carmen/intel-corrected-excerpt.log" "$keep/in.log"
+cp "$src/data/laboratory/scan_0000.pcd" "$keep/g.pcd"
+ln -sf in.log "$keep/link.log" && ln -f "$keep/in.log" "$keep/hard.log"
+sum_before=$(cat "$keep/in.log" "$keep/g.pcd" | sha256sum)
+for o in in.log link.log hard.log; do
+  "$bin" extract "$keep/in.log" -o "$keep/$o" 2> "$work/keep.err"; rc=$?
+  check "extract -o $o (the input): refused, exit 2, named" "[ $rc -eq 2 ] && grep -q '$o: is one of the inputs' '$work/keep.err'"
+  "$bin" segment "$keep/in.log" -o "$keep/$o" 2> /dev/null; rc=$?
+  check "segment -o $o (the input): refused, exit 2" "[ $rc -eq 2 ]"
+done
+"$bin" render "$keep/g.pcd" -o "$keep/g.pcd" 2> "$work/keep.err"; rc=$?
+check "render -o the input: refused, exit 2" "[ $rc -eq 2 ] && grep -q 'g.pcd: is one of the inputs' '$work/keep.err'"
+"$bin" report "$keep/in.log" --images 0 -o "$keep" > /dev/null 2>&1
+"$bin" extract "$keep/g.pcd" "$keep/in.log" --render "$keep" -o "$keep/out.jsonl" 2> /dev/null
+check "inputs unchanged after every refused or nearby output" "[ \"\$(cat '$keep/in.log' '$keep/g.pcd' | sha256sum)\" = '$sum_before' ] && [ -L '$keep/link.log' ]"
+printf 'old\n' > "$keep/prev.jsonl"
+"$bin" extract "$keep/in.log" -o "$keep/prev.jsonl" > /dev/null; rc=$?
+check "an existing output is replaced whole" "[ $rc -eq 0 ] && [ \$(wc -l < '$keep/prev.jsonl') -eq 30 ] && ! grep -q old '$keep/prev.jsonl'"
+check "no temporary files left" "[ -z \"\$(ls -A '$keep' | grep '^\\.')\" ]"
+ln -sf prev.jsonl "$keep/outlink.jsonl"
+"$bin" extract "$src/data/real/intel_0100.pcd" -o "$keep/outlink.jsonl"; rc=$?
+check "an output symlink stays a link; its target gets the output" "[ $rc -eq 0 ] && [ -L '$keep/outlink.jsonl' ] && [ \$(wc -l < '$keep/prev.jsonl') -eq 1 ]"
+"$bin" extract "$src/data/real/intel_0100.pcd" -o /dev/null; rc=$?
+check "-o /dev/null is written, not replaced" "[ $rc -eq 0 ] && [ -c /dev/null ]"
+
+# A log on a pipe: format detection peeks without losing the first bytes.
+cat "$src/data/carmen/intel-corrected-excerpt.log" | "$bin" extract /dev/stdin > "$work/pipe.jsonl"; rc=$?
+check "cat log | extract /dev/stdin: every scan" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/pipe.jsonl') -eq 30 ] && cmp -s <(strip '$work/pipe.jsonl' | sed 's/\"source\":\"[^\"]*\"//') <(grep intel-corrected '$work/t1.jsonl' | sed 's/,\"time_us\":[^}]*}\$/}/; s/\"source\":\"[^\"]*\"//')"
+cat "$src/data/carmen/intel-corrected-excerpt.log" | "$bin" extract --threads 2 /dev/stdin > "$work/pipe2.jsonl"; rc=$?
+check "cat log | extract --threads 2 /dev/stdin: every scan" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/pipe2.jsonl') -eq 30 ]"
+cat "$work/scan.csv" | "$bin" segment /dev/stdin > "$work/pipe3.jsonl"; rc=$?
+check "cat ranges.csv | segment /dev/stdin: every scan" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/pipe3.jsonl') -eq 3 ]"
+cat "$src/data/real/intel_0100.pcd" | "$bin" extract /dev/stdin 2> "$work/pipe.err"; rc=$?
+check "a PCD on a pipe: refused with what to do" "[ $rc -eq 2 ] && grep -q '/dev/stdin: a PCD file cannot be read from a pipe' '$work/pipe.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
