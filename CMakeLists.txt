@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.16)
 # C is required: PCL's VTK lookup asks for MPI::MPI_C.
 project(scanfeat VERSION 0.1.0 LANGUAGES C CXX)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Batch processing of many scans: reading on the calling thread, the work on a pool of
 // threads, results handed back in input order.

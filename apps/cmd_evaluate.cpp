@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat evaluate: detections against simulated ground truth (the paper's Table I).
 #include <cmath>
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat extract: landmarks of scans as JSON Lines, optionally with a picture of each scan.
 #include <filesystem>
 #include <fstream>

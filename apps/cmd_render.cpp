@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat render: a picture of one scan and its landmarks.
 #include <iostream>
 #include <memory>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat repeatability: how often landmarks are found again in the next scan of a log with
 // corrected poses.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat report: a static HTML report (parameters, counts, timing, charts, pictures).
 #include <algorithm>
 #include <cstdio>

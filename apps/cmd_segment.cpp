@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat segment: a scan segmenter alone, as JSON Lines or as a summary table.
 #include <algorithm>
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat simulate: ray-cast scans of a built-in scene with ground truth.
 #include <cmath>
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // scanfeat: natural landmarks from 2D laser scans.
 #include <csignal>
 #include <iostream>

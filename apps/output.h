@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Output of the scanfeat commands: whole lines, written by a thread of their own so that the
 // kernel's copying overlaps the extraction; errors (a full disk, a closed pipe) are reported

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_executable(scanfeat_bench bench_pipeline.cpp)
 target_link_libraries(scanfeat_bench PRIVATE scanfeat benchmark::benchmark)
 target_compile_definitions(scanfeat_bench PRIVATE SCANFEAT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

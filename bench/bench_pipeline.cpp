@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Speed of the landmark pipeline and of its stages (Google Benchmark, Release build).
 // Results: bench/RESULTS.md.
 #include <benchmark/benchmark.h>

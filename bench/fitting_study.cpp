@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Accuracy study of every fitter: bias, RMSE and NEES over the number of points, the noise,
 // the range and the arc aperture, by Monte Carlo with fixed seeds. Prints docs/fitting.md's
 // tables (Markdown) and draws its charts.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Run the benchmarks (Release build) and print the figures that bench/RESULTS.md records.
 set -euo pipefail
 cd "$(dirname "$0")/.."

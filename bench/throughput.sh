@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Throughput of the whole command: read a CARMEN log, extract, write JSON Lines to a file.
 # The Intel log (910 scans) is repeated 20 times so that process start-up (about 20 ms of
 # dynamic linking) does not weigh in. Runs with 1 and 2 threads alternate, 15 of each, and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters)
 add_executable(example_passthrough_extract passthrough_extract.cpp)
 target_link_libraries(example_passthrough_extract PRIVATE scanfeat scanfeat_visualization ${PCL_FILTERS_LIBRARIES}

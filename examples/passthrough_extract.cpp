@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A PCL pipeline: read a scan, keep the readings within 5 m with pcl::PassThrough (organised,
 // so filtered beams become no-returns and the beam order survives), extract landmarks, and
 // draw them off-screen into a PNG if a third argument names one.

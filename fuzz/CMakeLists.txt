@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Fuzz targets. With clang and SCANFEAT_FUZZ_ENGINE=ON they link libFuzzer (scripts/fuzz.sh);
 # otherwise each links a replay driver and the test suite runs it over the committed corpus.
 set(SCANFEAT_FUZZ_TARGETS carmen pcd rosbag csv config pipeline)

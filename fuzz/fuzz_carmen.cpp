@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CARMEN log reader (every message type), both reading modes, and the pipeline on what it reads.
 #include "fuzz_common.h"
 #include "scanfeat/io/carmen.h"

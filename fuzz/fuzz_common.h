@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Shared by the fuzz targets: the input as a file (the readers' entry points take paths), and
 // checks that whatever the pipeline returns is well-formed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // YAML configuration: any text is accepted or rejected with a message; accepted parameters
 // print back to YAML that parses to the same printout.
 #include "fuzz_common.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Range-file reader (header keys, separators, no-returns) and the pipeline.
 #include "fuzz_common.h"
 #include "scanfeat/io/csv.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PCD reader (header checks before PCL) and the pipeline on the cloud it returns.
 #include "fuzz_common.h"
 #include "scanfeat/impl/scan.hpp"

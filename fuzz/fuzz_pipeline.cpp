@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The pipeline, every segmenter and the pre-processing on arbitrary range arrays: the first
 // bytes choose the geometry and the value coding, the rest are ranges (raw doubles with NaN,
 // +-inf, negative, huge and denormal values, or small integers for constant and alternating

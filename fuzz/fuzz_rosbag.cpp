@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // ROS 1 bag reader (records, chunks, connections, LaserScan messages) and the pipeline.
 #include "fuzz_common.h"
 #include "scanfeat/io/rosbag.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Runs a fuzz target over files (its committed corpus) without libFuzzer, so that the normal
 // build's test suite replays every corpus input: replay DIR_OR_FILE...
 #include <cstdint>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # API reference from the headers (Doxygen; installed with apt-get when missing).
 set -euo pipefail
 cd "$(dirname "$0")/.."

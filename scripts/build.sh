@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Configure and build scanfeat (Release) in ./build. Extra arguments go to cmake.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The main job on the bundled scans: extract every landmark (JSON Lines), draw pictures of
 # them, write an HTML report, and evaluate the simulated laboratory against its ground truth.
 set -euo pipefail

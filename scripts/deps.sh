@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Install the Debian packages scanfeat needs, if any is missing (Debian bookworm).
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Reproduce the figures of docs/evaluation.md: simulated laboratory and corridor at
 # sigma_r = 1 cm and at 2 cm with mixed pixels and dropouts, and 1000-scan Monte Carlo runs of
 # a fixed wall, circle, real corner and virtual corner. Writes out/evaluation/*.md.

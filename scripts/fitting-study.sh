@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The fitters' accuracy study: docs/fitting.md and its charts docs/images/fitting-*.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (GCC, into
 # build-asan), then a short run of every fuzz target (clang, libFuzzer; scripts/fuzz.sh).
 # Usage: scripts/sanitize.sh [FUZZ_SECONDS_PER_TARGET]   (default 15; 0 skips fuzzing)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Reproduce the tables of docs/segmentation.md: every segmenter on simulated indoor and
 # outdoor scenes at two noise levels, and on the real CARMEN logs of ../shared/data.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Build everything and run the whole test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."

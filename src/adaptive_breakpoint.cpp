@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
 
 #include <cmath>

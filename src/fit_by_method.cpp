@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/fitting/fit_by_method.h"
 
 #include "scanfeat/fitting/circle_fitters.h"

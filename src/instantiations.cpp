@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Explicit instantiations of every template for the supported point types, compiled once here.
 #include <pcl/impl/pcl_base.hpp>
 #include <pcl/point_types.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/io/rosbag.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/landmarks/landmark_pipeline.h"
 
 #include <algorithm>

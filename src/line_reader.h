@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Reading text files line by line with a bound on the line length (internal to the readers):
 // a corrupt or hostile file with a 100 MB line costs a bounded buffer, not 100 MB.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Internal: the loop shared by the distance-based segmenters.
 #include "scanfeat/segmentation/adaptive_breakpoint.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // The text readers over an already open LineReader (internal to the readers): an input that can
 // be read only once, such as a pipe, is opened a single time, its first bytes looked at to

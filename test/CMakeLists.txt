@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -54,3 +55,8 @@ add_test(NAME install_and_find_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer
                  "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+if(SCANFEAT_BUILD_APPS)
+  # The output of `scanfeat extract` on data/ and the shared logs against recorded digests.
+  add_test(NAME extract_output_digest
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/output-digest.sh $<TARGET_FILE:scanfeat_app>)
+endif()

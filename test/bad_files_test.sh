@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Every malformed file in test/data/bad/ (listed in EXPECTED.tsv with its expected message) is
 # given to scanfeat extract together with a good scan: exit status 2, a message naming the file
 # and the reason, and the good scan still processed. Configuration files (mode "config") must

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of the scanfeat command on data/ and on bad input.
 set -uo pipefail
 bin=$1 src=$2 work=$3 write_bag=$4

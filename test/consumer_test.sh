@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Install scanfeat into a scratch prefix, build an outside project with find_package(scanfeat)
 # and run it.
 set -euo pipefail

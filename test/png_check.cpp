@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // png_check FILE WIDTH HEIGHT MIN_INK: exit 0 if the PNG has that size and at least MIN_INK of
 // its pixels are not white (a blank or broken picture fails). Prints what it found.
 #include <cstdio>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Pictures and reports end to end: scanfeat render / extract --render / report on bundled real
 # and simulated scans (and on ../shared/data when it is beside the project), the report opened
 # in headless Chromium and its screenshot checked.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Pre-processing: median filter, range-bias correction, motion de-skew.
 #include <cmath>
 #include <limits>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Input formats: CARMEN message types, range files, format detection.
 #include <cmath>
 #include <filesystem>

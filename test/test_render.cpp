@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Off-screen pictures: size, content, and the landmark colours where the landmarks are.
 #include <cmath>
 #include <filesystem>

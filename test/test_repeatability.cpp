@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Repeatability: frame changes of landmarks and re-detection across consecutive scans.
 #include <cmath>
 

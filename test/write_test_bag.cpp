@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes a small ROS 1 bag (format 2.0, one uncompressed chunk) for the tests: 5
 // sensor_msgs/LaserScan messages on /front_scan (a wall at 2 m, 181 beams over 180 deg, one
 // no-return beam) and 2 messages of another type on /odom.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file math.h
 /// Small numeric helpers shared by the algorithms.

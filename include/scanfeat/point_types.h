@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file point_types.h
 /// The laser point type: Cartesian position plus the raw polar reading.

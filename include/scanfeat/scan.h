@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scan.h
 /// Scan model: an ordered 2D scan in beam order, its angular geometry and the noise model.

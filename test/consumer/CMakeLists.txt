@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A project outside scanfeat's tree that uses the installed package.
 cmake_minimum_required(VERSION 3.16)
 project(scanfeat_consumer LANGUAGES C CXX)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Extract the landmarks of a simulated corner through the installed library.
 #include <cmath>
 #include <iostream>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file evaluator.h
 /// Matching of detected landmarks to ground truth and the statistics of the paper's Table I:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file repeatability.h
 /// Repeatability on real logs with corrected poses: how often a landmark of a scan is found

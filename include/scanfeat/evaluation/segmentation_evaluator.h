@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file segmentation_evaluator.h
 /// Scan segmenters against ground-truth segments: share recovered exactly, over- and

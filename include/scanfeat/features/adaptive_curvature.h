@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file adaptive_curvature.h
 /// Adaptive curvature function (Nunez et al. 2006/2008, angle formulation): per reading a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file circle_fit.h
 /// Circle fit by Levenberg-Marquardt (Nunez eq. 8-12) with a first-order covariance of

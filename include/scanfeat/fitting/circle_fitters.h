@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file circle_fitters.h
 /// The circle fitters of the comparative study (Premebida & Nunes §3.3) besides the

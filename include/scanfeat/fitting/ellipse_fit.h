@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file ellipse_fit.h
 /// Direct least-squares ellipse fit (Fitzgibbon et al.) in the numerically stable form of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file fit_by_method.h
 /// Run the line, circle or ellipse fitter named by the parameters (LineRules::Method,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file inscribed_angle.h
 /// Inscribed Angle Variance (Xavier et al. 2005): the angles at each interior point of a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file line_fit.h
 /// Total-least-squares line fit in normal form x cos(theta) + y sin(theta) = d (Nunez eq. 5)

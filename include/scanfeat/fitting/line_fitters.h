@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file line_fitters.h
 /// The line fitters of the comparative study (Premebida & Nunes §3.2) besides the polar

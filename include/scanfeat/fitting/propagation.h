@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file propagation.h
 /// First-order covariance of any fitter's parameters from the readings' polar noise, by

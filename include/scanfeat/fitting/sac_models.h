@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file sac_models.h
 /// pcl::SampleConsensusModel subclasses for the scan fitters, so that

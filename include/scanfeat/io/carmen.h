@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file carmen.h
 /// CARMEN log reader: FLASER, RLASER (old format), RAWLASER1-4, ROBOTLASER1-2 (new format).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file config.h
 /// YAML configuration of the landmark pipeline (keys in docs/configuration.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file csv.h
 /// Plain range files: one scan per line, ranges separated by commas and/or white space.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file json.h
 /// Landmarks as JSON Lines (schema in docs/schema.md).

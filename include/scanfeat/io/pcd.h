@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file pcd.h
 /// Reading and writing scan clouds as PCD files.

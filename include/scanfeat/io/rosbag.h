@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file rosbag.h
 /// A compact reader of ROS 1 bags (format 2.0, uncompressed chunks) for sensor_msgs/LaserScan;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scan_reader.h
 /// One entry point for every scan file format: PCD, CARMEN logs, ROS 1 bags and plain range

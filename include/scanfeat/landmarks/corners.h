@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file corners.h
 /// Corners (eq. 13-14) and edges (eq. 15) with first-order covariances.

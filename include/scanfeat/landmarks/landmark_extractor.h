@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file landmark_extractor.h
 /// LandmarkExtractor<PointT>: the whole pipeline on an organised PCL scan cloud.

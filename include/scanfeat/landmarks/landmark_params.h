@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file landmark_params.h
 /// All parameters of the landmark pipeline in one struct (maps 1:1 onto the YAML config).

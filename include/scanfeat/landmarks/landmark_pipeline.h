@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file landmark_pipeline.h
 /// The whole curvature-based landmark pipeline on a Scan (non-template core). Buffers are

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file landmarks.h
 /// Landmark types, all in the sensor frame of the scan, each with its covariance.

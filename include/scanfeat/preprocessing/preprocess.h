@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file preprocess.h
 /// Optional stages applied to a scan before segmentation, all off by default: a median filter

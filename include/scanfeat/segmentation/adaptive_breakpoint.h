@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file adaptive_breakpoint.h
 /// Adaptive Breakpoint Detector (Borges & Aldon 2004) on a Scan: clusters and breakpoints.

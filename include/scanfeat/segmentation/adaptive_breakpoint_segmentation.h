@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file adaptive_breakpoint_segmentation.h
 /// PCL-style Adaptive Breakpoint Detector.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file curvature_segmentation.h
 /// Curvature segmentation: corners at curvature peaks (with non-maximum suppression) and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file method_segmentation.h
 /// PCL front ends of the segmenters in segmenters.h, as ScanSegmentation subclasses:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scan_segmentation.h
 /// Base class of the scan segmenters: pcl::PCLBase in, clusters as pcl::PointIndices out.

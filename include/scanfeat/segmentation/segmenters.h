@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file segmenters.h
 /// The scan segmenters of the comparative study (Premebida & Nunes, §2): distance-based

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scene.h
 /// 2D scenes of polylines and circles, and a 2D pose.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scenes.h
 /// The built-in evaluation scenes, each with a 50-pose trajectory.

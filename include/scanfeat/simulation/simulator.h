@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file simulator.h
 /// Ray-cast laser scans of a Scene with an LMS200-like sensor, and the ground truth of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file charts.h
 /// Simple charts for reports, drawn off-screen with VTK's chart classes to PNG.

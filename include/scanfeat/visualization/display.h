@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file display.h
 /// An X display for VTK's off-screen rendering (Debian's VTK renders through GLX).

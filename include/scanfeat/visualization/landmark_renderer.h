@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file landmark_renderer.h
 /// Off-screen pictures of a scan and its landmarks (VTK), in the style of Nunez et al.'s

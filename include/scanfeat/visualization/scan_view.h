@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scan_view.h
 /// What a picture of one scan shows: its readings coloured by segment and its landmarks.
