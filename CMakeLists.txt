@@ -22,60 +22,100 @@ find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
 
-add_library(scanfeat
-  src/scan.cpp
-  src/math.cpp
-  src/adaptive_breakpoint.cpp
-  src/adaptive_curvature.cpp
-  src/segmenters.cpp
-  src/line_fit.cpp
-  src/line_fitters.cpp
-  src/circle_fit.cpp
-  src/circle_fitters.cpp
-  src/fit_by_method.cpp
-  src/ellipse_fit.cpp
-  src/inscribed_angle.cpp
-  src/corners.cpp
-  src/landmark_params.cpp
-  src/landmark_pipeline.cpp
-  src/instantiations.cpp
-  src/io_pcd.cpp
-  src/io_carmen.cpp
-  src/io_rosbag.cpp
-  src/io_json.cpp
-  src/io_config.cpp
-  src/io_csv.cpp
-  src/io_scan_reader.cpp
-  src/preprocess.cpp
-  src/scan_view.cpp
-  src/scene.cpp
-  src/simulator.cpp
-  src/scenes.cpp
-  src/evaluator.cpp
-  src/repeatability.cpp
-  src/segmentation_evaluator.cpp
+# One library per layer; dependencies run one way (docs/architecture.md):
+#   core (scan model, segmentation, features, fitting, landmarks, preprocessing)
+#     <- io (readers, writers, configuration), simulation (simulator, evaluators),
+#        visualization (VTK pictures and charts, optional)
+# and the umbrella scanfeat::scanfeat with every layer that was built.
+function(scanfeat_add_layer name export_name)
+  add_library(${name} ${ARGN})
+  add_library(scanfeat::${export_name} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name} OUTPUT_NAME ${name})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+scanfeat_add_layer(scanfeat_core core
+  src/core/scan.cpp
+  src/core/math.cpp
+  src/core/instantiations.cpp
+  src/segmentation/adaptive_breakpoint.cpp
+  src/segmentation/segmenters.cpp
+  src/segmentation/instantiations.cpp
+  src/features/adaptive_curvature.cpp
+  src/features/instantiations.cpp
+  src/fitting/line_fit.cpp
+  src/fitting/line_fitters.cpp
+  src/fitting/circle_fit.cpp
+  src/fitting/circle_fitters.cpp
+  src/fitting/fit_by_method.cpp
+  src/fitting/ellipse_fit.cpp
+  src/fitting/inscribed_angle.cpp
+  src/fitting/instantiations.cpp
+  src/preprocessing/preprocess.cpp
+  src/landmarks/corners.cpp
+  src/landmarks/landmark_params.cpp
+  src/landmarks/landmark_pipeline.cpp
+  src/landmarks/instantiations.cpp
 )
-add_library(scanfeat::scanfeat ALIAS scanfeat)
-target_include_directories(scanfeat PUBLIC
+target_include_directories(scanfeat_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(scanfeat SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_link_libraries(scanfeat
-  PUBLIC Eigen3::Eigen ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES}
-  PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
-target_compile_options(scanfeat PRIVATE -Wall -Wextra)
+target_include_directories(scanfeat_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_link_libraries(scanfeat_core PUBLIC Eigen3::Eigen ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
+
+scanfeat_add_layer(scanfeat_io io
+  src/io/pcd.cpp
+  src/io/carmen.cpp
+  src/io/rosbag.cpp
+  src/io/json.cpp
+  src/io/config.cpp
+  src/io/csv.cpp
+  src/io/scan_reader.cpp
+)
+target_link_libraries(scanfeat_io PUBLIC scanfeat_core PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+
+scanfeat_add_layer(scanfeat_simulation simulation
+  src/simulation/scene.cpp
+  src/simulation/simulator.cpp
+  src/simulation/scenes.cpp
+  src/evaluation/evaluator.cpp
+  src/evaluation/repeatability.cpp
+  src/evaluation/segmentation_evaluator.cpp
+)
+target_link_libraries(scanfeat_simulation PUBLIC scanfeat_core PRIVATE nlohmann_json::nlohmann_json)
 
 # Off-screen rendering and charts (VTK through an X display; Xvfb is started when needed).
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
+# Without VTK the rest of the library still builds; pictures, the commands and their tests
+# need it.
+find_package(VTK QUIET COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
   RenderingFreeType RenderingAnnotation RenderingContext2D RenderingContextOpenGL2 ChartsCore
   ViewsContext2D IOImage InteractionStyle)
-find_package(X11 REQUIRED)
-add_library(scanfeat_visualization src/landmark_renderer.cpp src/charts.cpp src/display.cpp)
-add_library(scanfeat::visualization ALIAS scanfeat_visualization)
-set_target_properties(scanfeat_visualization PROPERTIES EXPORT_NAME visualization)
-target_link_libraries(scanfeat_visualization PUBLIC scanfeat PRIVATE ${VTK_LIBRARIES} X11::X11)
-target_compile_options(scanfeat_visualization PRIVATE -Wall -Wextra)
-vtk_module_autoinit(TARGETS scanfeat_visualization MODULES ${VTK_LIBRARIES})
+find_package(X11 QUIET)
+if(VTK_FOUND AND X11_FOUND)
+  set(SCANFEAT_HAVE_VISUALIZATION ON)
+  scanfeat_add_layer(scanfeat_visualization visualization
+    src/visualization/scan_view.cpp
+    src/visualization/landmark_renderer.cpp
+    src/visualization/charts.cpp
+    src/visualization/display.cpp)
+  target_link_libraries(scanfeat_visualization PUBLIC scanfeat_core PRIVATE ${VTK_LIBRARIES} X11::X11)
+  vtk_module_autoinit(TARGETS scanfeat_visualization MODULES ${VTK_LIBRARIES})
+else()
+  set(SCANFEAT_HAVE_VISUALIZATION OFF)
+  message(STATUS "scanfeat: VTK or X11 not found: scanfeat::visualization, the scanfeat command, the "
+                 "examples and the tests are not built (install libvtk9-dev and libx11-dev for them)")
+  set(SCANFEAT_BUILD_APPS OFF)
+  set(SCANFEAT_BUILD_TESTS OFF)
+  set(SCANFEAT_BUILD_EXAMPLES OFF)
+  set(SCANFEAT_BUILD_BENCH OFF)
+endif()
+
+add_library(scanfeat INTERFACE)
+add_library(scanfeat::scanfeat ALIAS scanfeat)
+target_link_libraries(scanfeat INTERFACE scanfeat_core scanfeat_io scanfeat_simulation)
+if(SCANFEAT_HAVE_VISUALIZATION)
+  target_link_libraries(scanfeat INTERFACE scanfeat_visualization)
+endif()
 
 if(SCANFEAT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
@@ -110,14 +150,26 @@ if(SCANFEAT_BUILD_BENCH)
   endif()
 endif()
 
-# Package config so that find_package(scanfeat) works after cmake --install.
+# Package config so that find_package(scanfeat [COMPONENTS core io simulation visualization])
+# works after cmake --install; each component has its own targets file, so a user of core
+# needs none of the others' dependencies.
 include(CMakePackageConfigHelpers)
-install(TARGETS scanfeat scanfeat_visualization EXPORT scanfeatTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT scanfeatTargets NAMESPACE scanfeat::
+set(SCANFEAT_COMPONENTS core io simulation)
+if(SCANFEAT_HAVE_VISUALIZATION)
+  list(APPEND SCANFEAT_COMPONENTS visualization)
+endif()
+foreach(c ${SCANFEAT_COMPONENTS})
+  install(TARGETS scanfeat_${c} EXPORT scanfeat_${c}_targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT scanfeat_${c}_targets NAMESPACE scanfeat:: FILE scanfeat-${c}-targets.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scanfeat)
+endforeach()
+install(TARGETS scanfeat EXPORT scanfeat_umbrella_targets)
+install(EXPORT scanfeat_umbrella_targets NAMESPACE scanfeat:: FILE scanfeat-umbrella-targets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scanfeat)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_package_config_file(cmake/scanfeatConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/scanfeatConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scanfeat)

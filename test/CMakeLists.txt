@@ -25,7 +25,7 @@ gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
 
 # Pictures need VTK and an X display (started by the renderer when there is none).
 add_executable(scanfeat_render_tests test_render.cpp)
-target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization ${VTK_LIBRARIES} GTest::gtest_main)
+target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization scanfeat_simulation ${VTK_LIBRARIES} GTest::gtest_main)
 vtk_module_autoinit(TARGETS scanfeat_render_tests MODULES ${VTK_LIBRARIES})
 # OpenGL drivers that Mesa loads and unloads leave allocations LeakSanitizer cannot attribute
 # (no frames to suppress by): leak checks are off for the tests that render.
@@ -60,3 +60,7 @@ if(SCANFEAT_BUILD_APPS)
   add_test(NAME extract_output_digest
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/output-digest.sh $<TARGET_FILE:scanfeat_app>)
 endif()
+add_test(NAME find_package_core_without_vtk
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core ${CMAKE_CURRENT_BINARY_DIR}/consumer_core
+                 "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")

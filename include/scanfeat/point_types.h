@@ -20,6 +20,11 @@ struct EIGEN_ALIGN16 PointLaser {
 
 }  // namespace scanfeat
 
+/// The point types every template is compiled for, as a Boost.Preprocessor sequence for
+/// PCL_INSTANTIATE (each module's src/<module>/instantiations.cpp). Other types: include the
+/// impl/*.hpp headers (see docs/user-guide.md).
+#define SCANFEAT_POINT_TYPES (pcl::PointXYZ)(pcl::PointXYZI)(scanfeat::PointLaser)
+
 POINT_CLOUD_REGISTER_POINT_STRUCT(scanfeat::PointLaser,
                                   (float, x, x)(float, y, y)(float, z, z)(float, range, range)(
                                       float, bearing, bearing)(float, intensity, intensity))
