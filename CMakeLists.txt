@@ -37,6 +37,7 @@ endfunction()
 scanfeat_add_layer(scanfeat_core core
   src/core/scan.cpp
   src/core/math.cpp
+  src/core/kinds.cpp
   src/core/instantiations.cpp
   src/segmentation/adaptive_breakpoint.cpp
   src/segmentation/segmenters.cpp

@@ -168,7 +168,7 @@ int runEvaluate(const EvaluateOptions& o) {
     for (std::size_t m = 0; m < kinds.size(); ++m) {
       const auto& e = seg_eval[m];
       std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
-                    segmenterName(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
+                    toString(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
                     share(e.recoveredFar()).c_str(), e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
                     e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
       std::cout << buf;

@@ -38,7 +38,7 @@ int runExtract(const ExtractOptions& opt) {
   io::ReadOptions read;
   Status s = buildSettings(opt.params, opt.input, params, read);
   if (opt.ellipses) params.circles.ellipses = true;
-  if (s.ok() && !opt.segmenter.empty() && !segmenterFromName(opt.segmenter, params.segmenter.kind))
+  if (s.ok() && !opt.segmenter.empty() && !fromString(opt.segmenter, params.segmenter.kind))
     s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (s.ok() && (opt.threads < 1 || opt.threads > 256))
     s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");

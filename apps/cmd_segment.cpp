@@ -76,7 +76,7 @@ int runSegment(const SegmentOptions& o) {
       nlohmann::json j;
       j["source"] = in.source;
       j["scan"] = in.index;
-      if (kinds.size() > 1) j["segmenter"] = segmenterName(kinds[m]);
+      if (kinds.size() > 1) j["segmenter"] = toString(kinds[m]);
       j["time_us"] = t;
       nlohmann::json segs = nlohmann::json::array();
       for (const auto& c : seg.clusters) segs.push_back({scan.beam[c.first], scan.beam[c.last]});
@@ -95,7 +95,7 @@ int runSegment(const SegmentOptions& o) {
     for (std::size_t m = 0; m < kinds.size(); ++m) {
       const MethodSummary& ms = sum[m];
       std::vector<double> len(ms.lengths.begin(), ms.lengths.end());
-      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", segmenterName(kinds[m]),
+      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", toString(kinds[m]),
                     ms.scans, ms.scans ? double(ms.segments) / ms.scans : 0.0, percentile(len, 0.5),
                     percentile(len, 0.1), percentile(len, 0.9), percentile(ms.times, 0.5), percentile(ms.times, 0.99));
       out.write(buf);

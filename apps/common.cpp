@@ -242,16 +242,16 @@ void Progress::finish() {
 Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds) {
   kinds.clear();
   if (text == "all") {
-    kinds = allSegmenters();
+    kinds = allKinds<SegmenterKind>();
     return Status::success();
   }
   std::stringstream ss(text);
   std::string name;
   while (std::getline(ss, name, ',')) {
     SegmenterParams::Kind k;
-    if (!segmenterFromName(name, k)) {
+    if (!fromString(name, k)) {
       std::string allowed;
-      for (auto a : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(a);
+      allowed = kindNames<SegmenterKind>();
       return Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + name + "' (known: " + allowed + ", all)");
     }
     kinds.push_back(k);

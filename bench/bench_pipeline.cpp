@@ -115,8 +115,8 @@ BENCHMARK(BM_Breakpoints)->Unit(benchmark::kMicrosecond);
 void BM_Segmenter(benchmark::State& state) {
   const Scan scan = labScan(361);
   SegmenterParams p;
-  p.kind = allSegmenters()[static_cast<std::size_t>(state.range(0))];
-  state.SetLabel(segmenterName(p.kind));
+  p.kind = allKinds<SegmenterKind>()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(toString(p.kind));
   BreakpointSegmentation seg;
   for (auto _ : state) {
     runSegmenter(scan, p, NoiseModel(), seg);
@@ -145,8 +145,8 @@ void BM_SegmenterRealScans(benchmark::State& state) {
     return;
   }
   SegmenterParams p;
-  p.kind = allSegmenters()[static_cast<std::size_t>(state.range(0))];
-  state.SetLabel(segmenterName(p.kind));
+  p.kind = allKinds<SegmenterKind>()[static_cast<std::size_t>(state.range(0))];
+  state.SetLabel(toString(p.kind));
   BreakpointSegmentation seg;
   std::size_t k = 0;
   for (auto _ : state) {

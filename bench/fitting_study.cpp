@@ -63,25 +63,25 @@ void addError(Stats& s, const Eigen::Matrix<double, P, 1>& e, const Eigen::Matri
   ++s.nees_n;
 }
 
-const std::vector<std::pair<CircleRules::Method, const char*>> kCircles = {
-    {CircleRules::Method::lm, "Núñez LM"},
-    {CircleRules::Method::gander_geometric, "Gander geometric"},
-    {CircleRules::Method::gander_algebraic, "Gander algebraic"},
-    {CircleRules::Method::vandorpe, "Vandorpe"},
-    {CircleRules::Method::guivant, "Guivant (nearest)"},
-    {CircleRules::Method::guivant_mean, "Guivant (mean)"}};
-const std::vector<std::pair<LineRules::Method, const char*>> kLines = {{LineRules::Method::tls, "TLS (polar)"},
-                                                                      {LineRules::Method::lrm, "LRM (Vandorpe)"},
-                                                                      {LineRules::Method::siadat, "Siadat"},
-                                                                      {LineRules::Method::svd, "LSM (SVD)"},
-                                                                      {LineRules::Method::qr, "LSM (QR)"}};
+const std::vector<std::pair<CircleFitter, const char*>> kCircles = {
+    {CircleFitter::lm, "Núñez LM"},
+    {CircleFitter::gander_geometric, "Gander geometric"},
+    {CircleFitter::gander_algebraic, "Gander algebraic"},
+    {CircleFitter::vandorpe, "Vandorpe"},
+    {CircleFitter::guivant, "Guivant (nearest)"},
+    {CircleFitter::guivant_mean, "Guivant (mean)"}};
+const std::vector<std::pair<LineFitter, const char*>> kLines = {{LineFitter::tls, "TLS (polar)"},
+                                                                      {LineFitter::lrm, "LRM (Vandorpe)"},
+                                                                      {LineFitter::siadat, "Siadat"},
+                                                                      {LineFitter::svd, "LSM (SVD)"},
+                                                                      {LineFitter::qr, "LSM (QR)"}};
 
 struct CircleCase {
   double aperture_deg = 90, radius = 0.3, range = 3.0, sigma = 0.005;
   int n = 30;
 };
 
-Stats circleStudy(CircleRules::Method m, const CircleCase& c, unsigned seed) {
+Stats circleStudy(CircleFitter m, const CircleCase& c, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = c.sigma;
@@ -113,7 +113,7 @@ struct LineCase {
   int n = 20;
 };
 
-Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
+Stats lineStudy(LineFitter m, const LineCase& c, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = c.sigma;
@@ -136,7 +136,7 @@ Stats lineStudy(LineRules::Method m, const LineCase& c, unsigned seed) {
   return s;
 }
 
-Stats ellipseStudy(CircleRules::EllipseMethod method, double aperture_deg, int n, double sigma, unsigned seed) {
+Stats ellipseStudy(EllipseFitter method, double aperture_deg, int n, double sigma, unsigned seed) {
   std::mt19937_64 rng(seed);
   NoiseModel noise;
   noise.sigma_range = sigma;
@@ -332,7 +332,7 @@ int main(int argc, char** argv) {
               "uncertain by more than 4 %%, or no reference fit) are counted.\n\n"
               "| fitter | aperture | centre | a | b | NEES/dof | no covariance | failed |\n"
               "|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  using EM = CircleRules::EllipseMethod;
+  using EM = EllipseFitter;
   for (auto method : {EM::halir_flusser, EM::gander_geometric, EM::range})
     for (double a : {90.0, 120.0, 135.0, 150.0, 180.0, 216.0, 270.0, 360.0}) {
       const Stats s = ellipseStudy(method, a, 60, 0.005, 53);

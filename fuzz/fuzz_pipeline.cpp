@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!scanFromRanges(r, amin, inc, scan).ok()) return 0;
   LandmarkParams params;
   params.circles.ellipses = (geo & 0x80) != 0;
-  params.segmenter.kind = allSegmenters()[seg % allSegmenters().size()];
+  params.segmenter.kind = allKinds<SegmenterKind>()[seg % allKinds<SegmenterKind>().size()];
   if (pre & 1) params.preprocess.median_window = 3 + 2 * ((pre >> 1) & 3);
   if (pre & 8) params.preprocess.range_bias = {0.01 * ((pre >> 4) & 3), -0.001};
   params.preprocess.deskew = (pre & 0x40) != 0;

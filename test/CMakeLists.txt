@@ -64,3 +64,5 @@ add_test(NAME find_package_core_without_vtk
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core ${CMAKE_CURRENT_BINARY_DIR}/consumer_core
                  "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+# Module include order (no cycles) and licence identifiers.
+add_test(NAME source_layout COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layout.sh)

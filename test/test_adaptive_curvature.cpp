@@ -6,7 +6,7 @@
 
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/math.h"
-#include "scanfeat/segmentation/curvature_segmentation.h"
+#include "scanfeat/features/curvature_segmentation.h"
 
 using namespace scanfeat;
 

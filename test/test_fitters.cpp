@@ -209,8 +209,8 @@ TEST(CircleFitters, BiasedFittersOfferTheirMeanSquaredError) {
   NoiseModel noise;
   for (double sigma : {0.005, 0.01})
   for (double span : {90.0, 180.0})
-    for (auto m : {CircleRules::Method::lm, CircleRules::Method::gander_geometric, CircleRules::Method::gander_algebraic,
-                   CircleRules::Method::vandorpe, CircleRules::Method::guivant, CircleRules::Method::guivant_mean}) {
+    for (auto m : {CircleFitter::lm, CircleFitter::gander_geometric, CircleFitter::gander_algebraic,
+                   CircleFitter::vandorpe, CircleFitter::guivant, CircleFitter::guivant_mean}) {
       noise.sigma_range = sigma;
       std::mt19937 rng(21);
       std::normal_distribution<double> g(0, noise.sigma_range);
@@ -322,7 +322,7 @@ Pts rangeNoise(const Pts& clean, double sigma, std::mt19937& rng) {
 
 // Mean NEES/dof of an ellipse fitter's covariance on 60 readings of the 1 x 0.6 m ellipse
 // (the range-residual fit if range is set).
-double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_deg, int trials, bool range = false) {
+double ellipseNees(EllipseFitter m, double from_deg, double span_deg, int trials, bool range = false) {
   std::mt19937 rng(5);
   NoiseModel noise;
   noise.sigma_range = 0.005;
@@ -345,7 +345,7 @@ double ellipseNees(CircleRules::EllipseMethod m, double from_deg, double span_de
 TEST(EllipseFit, CovariancesAreCalibratedWhereTheDirectFitIsBiasedAndWhereItIsNot) {
   // 150 deg: the direct fit shrinks the ellipse, and only its mean squared error about the
   // range-residual fit covers that; 216 deg: all fits unbiased.
-  using EM = CircleRules::EllipseMethod;
+  using EM = EllipseFitter;
   for (double span : {150.0, 216.0})
     for (auto m : {EM::halir_flusser, EM::gander_geometric, EM::range}) {
       const double nees = ellipseNees(m, 90 - span / 2, span, 300);
@@ -368,8 +368,8 @@ TEST(EllipseFit, RangeResidualFitIsExactAndItsCovarianceHolds) {
   // Its own covariance, and the direct fit's mean squared error about it, which on the whole
   // ellipse was conservative (NEES/dof 0.79) about the orthogonal-distance fit.
   for (double span : {150.0, 216.0, 359.0}) {
-    const double own = ellipseNees(CircleRules::EllipseMethod::halir_flusser, 90 - span / 2, span, 300, true);
-    const double direct = ellipseNees(CircleRules::EllipseMethod::halir_flusser, 90 - span / 2, span, 300);
+    const double own = ellipseNees(EllipseFitter::halir_flusser, 90 - span / 2, span, 300, true);
+    const double direct = ellipseNees(EllipseFitter::halir_flusser, 90 - span / 2, span, 300);
     std::cout << "range-residual fit on " << span << " deg: mean NEES/dof " << own << ", direct fit " << direct << "\n";
     EXPECT_GE(own, 0.8);
     EXPECT_LE(own, 1.25);
@@ -405,8 +405,8 @@ TEST(EllipseFit, AnEllipseNotDeterminedOffersNoCovariance) {
   NoiseModel noise;
   noise.sigma_range = 0.005;
   const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, 45, 90, 60), 0.005, rng);
-  for (auto m : {CircleRules::EllipseMethod::halir_flusser, CircleRules::EllipseMethod::gander_geometric,
-                 CircleRules::EllipseMethod::range}) {
+  for (auto m : {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric,
+                 EllipseFitter::range}) {
     const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
     EXPECT_EQ(f.status.code, StatusCode::rejected) << f.status.message;
     EXPECT_NE(f.status.message.find("not determined"), std::string::npos) << f.status.message;

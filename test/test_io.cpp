@@ -231,5 +231,5 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   s = io::parseParamsYaml("circles:\n  residual: polar\n", c);
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
-  EXPECT_EQ(c.circles.ellipse_method, CircleRules::EllipseMethod::range);
+  EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
 }

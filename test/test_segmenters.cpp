@@ -21,7 +21,7 @@ BreakpointSegmentation run(K kind, const Scan& s, double sigma = 0.01) {
   p.kind = kind;
   NoiseModel n;
   n.sigma_range = sigma;
-  EXPECT_TRUE(p.validate(s.angle_increment).ok()) << segmenterName(kind);
+  EXPECT_TRUE(p.validate(s.angle_increment).ok()) << toString(kind);
   BreakpointSegmentation out;
   runSegmenter(s, p, n, out);
   return out;
@@ -58,23 +58,23 @@ TEST(Segmenters, ThresholdsMatchTheirFormulas) {
 }
 
 TEST(Segmenters, NamesRoundTrip) {
-  for (K k : allSegmenters()) {
+  for (K k : allKinds<SegmenterKind>()) {
     K back;
-    ASSERT_TRUE(segmenterFromName(segmenterName(k), back));
+    ASSERT_TRUE(fromString(toString(k), back));
     EXPECT_EQ(back, k);
   }
   K k;
-  EXPECT_FALSE(segmenterFromName("magic", k));
+  EXPECT_FALSE(fromString("magic", k));
 }
 
 TEST(Segmenters, EveryMethodSplitsTwoWallsAtDifferentDepths) {
   std::vector<double> r(200, 2.0);
   for (int i = 100; i < 200; ++i) r[i] = 3.0;
   const Scan s = fromRanges(r, deg2rad(-50), deg2rad(0.5));
-  for (K k : allSegmenters()) {
+  for (K k : allKinds<SegmenterKind>()) {
     const auto out = run(k, s);
-    ASSERT_EQ(out.clusters.size(), 2u) << segmenterName(k);
-    EXPECT_EQ(s.beam[out.clusters[0].last], 99) << segmenterName(k);
+    ASSERT_EQ(out.clusters.size(), 2u) << toString(k);
+    EXPECT_EQ(s.beam[out.clusters[0].last], 99) << toString(k);
     EXPECT_EQ(out.breakpoints.at(0).nearer, Breakpoint::Nearer::left);
   }
 }
@@ -82,7 +82,7 @@ TEST(Segmenters, EveryMethodSplitsTwoWallsAtDifferentDepths) {
 TEST(Segmenters, WallAtSixtyDegreesIsNotSplitByTheAdaptiveAndKalmanMethods) {
   const auto r = scanfeat::testing::wallRanges(0.0, 2.0, 41, deg2rad(50), deg2rad(70), 0.01, 3);
   const Scan s = fromRanges(r, deg2rad(50), deg2rad(0.5));
-  for (K k : {K::abd, K::kf, K::segments, K::ada}) EXPECT_EQ(run(k, s).clusters.size(), 1u) << segmenterName(k);
+  for (K k : {K::abd, K::kf, K::segments, K::ada}) EXPECT_EQ(run(k, s).clusters.size(), 1u) << toString(k);
 }
 
 TEST(Segmenters, ExactPlanarPredictionFollowsAWallAtGrazingIncidence) {
@@ -91,8 +91,8 @@ TEST(Segmenters, ExactPlanarPredictionFollowsAWallAtGrazingIncidence) {
   const Scan s = fromRanges(r, deg2rad(75), deg2rad(0.5));
   for (K k : {K::segments, K::ada}) {
     const auto out = run(k, s, 0.001);
-    EXPECT_EQ(out.clusters.size(), 1u) << segmenterName(k);
-    EXPECT_TRUE(out.breakpoints.empty()) << segmenterName(k);
+    EXPECT_EQ(out.clusters.size(), 1u) << toString(k);
+    EXPECT_TRUE(out.breakpoints.empty()) << toString(k);
   }
 }
 
@@ -102,12 +102,12 @@ TEST(Segmenters, APersonsTwoLegsAreTwoSegments) {
   scene.addPerson(2.0, 0.0, kPi);  // facing the sensor: legs side by side at y = -0.15 and 0.15
   scene.trajectory.push_back({});
   const Scan s = sceneScan(scene, 0.01, 5);
-  for (K k : allSegmenters()) {
+  for (K k : allKinds<SegmenterKind>()) {
     const auto out = run(k, s);
     int legs = 0;
     for (const auto& c : out.clusters)
       if (s.r[c.first] < 3.0 && s.r[c.last] < 3.0) ++legs;
-    EXPECT_EQ(legs, 2) << segmenterName(k);
+    EXPECT_EQ(legs, 2) << toString(k);
   }
 }
 
@@ -115,7 +115,7 @@ TEST(Segmenters, ASingleDropoutDoesNotSplitAWall) {
   auto r = scanfeat::testing::wallRanges(0.0, 2.0, 181, deg2rad(-45), deg2rad(45), 0.01, 7);
   r[90] = std::numeric_limits<double>::quiet_NaN();
   const Scan s = fromRanges(r, deg2rad(-45), deg2rad(0.5));
-  for (K k : allSegmenters()) EXPECT_EQ(run(k, s).clusters.size(), 1u) << segmenterName(k);
+  for (K k : allKinds<SegmenterKind>()) EXPECT_EQ(run(k, s).clusters.size(), 1u) << toString(k);
 }
 
 TEST(Segmenters, KalmanGateFalseAlarmRateIsCloseToAlpha) {
@@ -213,8 +213,8 @@ TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
     }
     for (std::size_t m = 0; m < ev.size(); ++m) {
       const double recovered = c.near_only ? ev[m].recoveredNear() : ev[m].recovered();
-      EXPECT_GE(recovered, 0.95) << c.scene.name << " " << segmenterName(c.methods[m]);
-      EXPECT_LE(ev[m].underSegmented(), 0.02) << c.scene.name << " " << segmenterName(c.methods[m]);
+      EXPECT_GE(recovered, 0.95) << c.scene.name << " " << toString(c.methods[m]);
+      EXPECT_LE(ev[m].underSegmented(), 0.02) << c.scene.name << " " << toString(c.methods[m]);
     }
   }
 }
@@ -270,7 +270,7 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
       setInterleavedKalmanPasses(true);
       if (!same(one, two)) ++differ;
     }
-    EXPECT_EQ(differ, 0) << segmenterName(k) << " over " << scans.size() << " scans";
+    EXPECT_EQ(differ, 0) << toString(k) << " over " << scans.size() << " scans";
   }
 }
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scanfeat/segmentation/curvature_segmentation.h"
+#include "scanfeat/features/curvature_segmentation.h"
 
 namespace scanfeat {
 

@@ -8,35 +8,35 @@
 
 namespace scanfeat {
 
-LineFit fitLineBy(LineRules::Method m, const double* x, const double* y, const double* r, const double* phi, int n,
+LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* r, const double* phi, int n,
                   const NoiseModel& noise) {
   switch (m) {
-    case LineRules::Method::tls: return fitLineTLS(x, y, r, phi, n, noise);
-    case LineRules::Method::lrm: return fitLineLRM(x, y, n);
-    case LineRules::Method::siadat: return fitLineSiadat(x, y, n);
-    case LineRules::Method::svd: return fitLineSVD(x, y, n);
-    case LineRules::Method::qr: return fitLineQR(x, y, n);
+    case LineFitter::tls: return fitLineTLS(x, y, r, phi, n, noise);
+    case LineFitter::lrm: return fitLineLRM(x, y, n);
+    case LineFitter::siadat: return fitLineSiadat(x, y, n);
+    case LineFitter::svd: return fitLineSVD(x, y, n);
+    case LineFitter::qr: return fitLineQR(x, y, n);
   }
   return {};
 }
 
-CircleFit fitCircleBy(CircleRules::Method m, const double* x, const double* y, const double* r, const double* phi,
+CircleFit fitCircleBy(CircleFitter m, const double* x, const double* y, const double* r, const double* phi,
                       int n, const NoiseModel& noise, const CircleFitOptions& o) {
   switch (m) {
-    case CircleRules::Method::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
-    case CircleRules::Method::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
-    case CircleRules::Method::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
-    case CircleRules::Method::vandorpe: return fitCircleVandorpe(x, y, n);
-    case CircleRules::Method::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
-    case CircleRules::Method::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
+    case CircleFitter::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
+    case CircleFitter::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
+    case CircleFitter::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
+    case CircleFitter::vandorpe: return fitCircleVandorpe(x, y, n);
+    case CircleFitter::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
+    case CircleFitter::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
   }
   return {};
 }
 
-LineFit fitLineWithCovariance(LineRules::Method m, const double* x, const double* y, const double* r,
+LineFit fitLineWithCovariance(LineFitter m, const double* x, const double* y, const double* r,
                               const double* phi, int n, const NoiseModel& noise) {
   LineFit f = fitLineBy(m, x, y, r, phi, n, noise);
-  if (!f.status.ok() || m == LineRules::Method::tls) return f;
+  if (!f.status.ok() || m == LineFitter::tls) return f;
   // Theta is differenced about the fit, so that it does not wrap.
   const double theta0 = f.theta;
   Eigen::Matrix2d C;
@@ -53,10 +53,10 @@ LineFit fitLineWithCovariance(LineRules::Method m, const double* x, const double
   return f;
 }
 
-CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const double* y, const double* r,
+CircleFit fitCircleWithCovariance(CircleFitter m, const double* x, const double* y, const double* r,
                                   const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
   CircleFit f = fitCircleBy(m, x, y, r, phi, n, noise, o);
-  if (!f.status.ok() || m == CircleRules::Method::lm) return f;
+  if (!f.status.ok() || m == CircleFitter::lm) return f;
   // The other fitters are biased: Vandorpe, Guivant and the algebraic fit shrink arcs or
   // assume the whole silhouette, and the orthogonal-distance (Gander geometric) fit is biased
   // by order sigma^2 / rho under noise along the beams. So the covariance of their noise alone
@@ -75,22 +75,22 @@ CircleFit fitCircleWithCovariance(CircleRules::Method m, const double* x, const 
   return f;
 }
 
-EllipseFit fitEllipseBy(CircleRules::EllipseMethod m, const double* x, const double* y, const double* r,
+EllipseFit fitEllipseBy(EllipseFitter m, const double* x, const double* y, const double* r,
                         const double* phi, int n) {
   switch (m) {
-    case CircleRules::EllipseMethod::halir_flusser: return fitEllipseHalirFlusser(x, y, n);
-    case CircleRules::EllipseMethod::gander_geometric: return fitEllipseGanderGeometric(x, y, n);
-    case CircleRules::EllipseMethod::range: return fitEllipseRange(x, y, r, phi, n);
+    case EllipseFitter::halir_flusser: return fitEllipseHalirFlusser(x, y, n);
+    case EllipseFitter::gander_geometric: return fitEllipseGanderGeometric(x, y, n);
+    case EllipseFitter::range: return fitEllipseRange(x, y, r, phi, n);
   }
   return {};
 }
 
-EllipseFit fitEllipseWithCovariance(CircleRules::EllipseMethod m, const double* x, const double* y, const double* r,
+EllipseFit fitEllipseWithCovariance(EllipseFitter m, const double* x, const double* y, const double* r,
                                     const double* phi, int n, const NoiseModel& noise) {
   switch (m) {
-    case CircleRules::EllipseMethod::halir_flusser: return fitEllipseHalirFlusser(x, y, r, phi, n, noise);
-    case CircleRules::EllipseMethod::gander_geometric: return fitEllipseGanderGeometric(x, y, r, phi, n, noise);
-    case CircleRules::EllipseMethod::range: return fitEllipseRange(x, y, r, phi, n, noise);
+    case EllipseFitter::halir_flusser: return fitEllipseHalirFlusser(x, y, r, phi, n, noise);
+    case EllipseFitter::gander_geometric: return fitEllipseGanderGeometric(x, y, r, phi, n, noise);
+    case EllipseFitter::range: return fitEllipseRange(x, y, r, phi, n, noise);
   }
   return {};
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -60,6 +61,14 @@ Key choice(Ref ref, std::vector<std::pair<std::string, E>> names) {
               if (ref(const_cast<LandmarkParams&>(p)) == e) return name;
             return std::string("?");
           }};
+}
+
+// A kind of kinds.h, written by its name.
+template <typename E, typename Ref>
+Key kindChoice(Ref ref) {
+  std::vector<std::pair<std::string, E>> names;
+  for (E e : allKinds<E>()) names.emplace_back(toString(e), e);
+  return choice<E>(ref, std::move(names));
 }
 
 // A list of numbers (YAML sequence), printed in flow style.
@@ -124,21 +133,14 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"u_k", plain<double>([](P& p) -> double& { return p.curvature.u_k; })},
         {"smoothing_sigma", plain<double>([](P& p) -> double& { return p.curvature.smoothing_sigma; })}}},
       {"segmentation",
-       {{"classifier", choice<CurvatureSegmentationParams::Classifier>(
-                           [](P& p) -> CurvatureSegmentationParams::Classifier& { return p.segmentation.classifier; },
-                           {{"fit", CurvatureSegmentationParams::Classifier::fit},
-                            {"curvature", CurvatureSegmentationParams::Classifier::curvature},
-                            {"iav", CurvatureSegmentationParams::Classifier::iav}})},
+       {{"classifier", kindChoice<PieceClassifier>([](P& p) -> PieceClassifier& { return p.segmentation.classifier; })},
         {"corner_threshold", plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
         {"nms_radius", plain<int>([](P& p) -> int& { return p.segmentation.nms_radius; })},
         {"curve_mean_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_mean_min; })},
         {"curve_ss_max", plain<double>([](P& p) -> double& { return p.segmentation.curve_ss_max; })},
         {"curve_ratio_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_ratio_min; })}}},
       {"lines",
-       {{"method", choice<LineRules::Method>([](P& p) -> LineRules::Method& { return p.lines.method; },
-                                              {{"tls", LineRules::Method::tls}, {"lrm", LineRules::Method::lrm},
-                                               {"siadat", LineRules::Method::siadat}, {"svd", LineRules::Method::svd},
-                                               {"qr", LineRules::Method::qr}})},
+       {{"method", kindChoice<LineFitter>([](P& p) -> LineFitter& { return p.lines.method; })},
         {"min_points", plain<int>([](P& p) -> int& { return p.lines.min_points; })},
         {"min_length", plain<double>([](P& p) -> double& { return p.lines.min_length; })},
         {"model_sigma", plain<double>([](P& p) -> double& { return p.lines.model_sigma; })},
@@ -148,20 +150,10 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"max_split_depth", plain<int>([](P& p) -> int& { return p.lines.max_split_depth; })},
         {"max_end_outliers", plain<int>([](P& p) -> int& { return p.lines.max_end_outliers; })}}},
       {"circles",
-       {{"method", choice<CircleRules::Method>([](P& p) -> CircleRules::Method& { return p.circles.method; },
-                                                {{"lm", CircleRules::Method::lm},
-                                                 {"gander-algebraic", CircleRules::Method::gander_algebraic},
-                                                 {"gander-geometric", CircleRules::Method::gander_geometric},
-                                                 {"vandorpe", CircleRules::Method::vandorpe},
-                                                 {"guivant", CircleRules::Method::guivant},
-                                                 {"guivant-mean", CircleRules::Method::guivant_mean}})},
+       {{"method", kindChoice<CircleFitter>([](P& p) -> CircleFitter& { return p.circles.method; })},
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
-        {"ellipse_method", choice<CircleRules::EllipseMethod>(
-                               [](P& p) -> CircleRules::EllipseMethod& { return p.circles.ellipse_method; },
-                               {{"halir-flusser", CircleRules::EllipseMethod::halir_flusser},
-                                {"gander-geometric", CircleRules::EllipseMethod::gander_geometric},
-                                {"range", CircleRules::EllipseMethod::range}})},
+        {"ellipse_method", kindChoice<EllipseFitter>([](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
         {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},
@@ -207,10 +199,9 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
       const std::string name = sec.first.as<std::string>();
       if (name == "segmenter") {  // the one top-level scalar: which segmenter runs first
         const std::string v = sec.second.IsScalar() ? sec.second.as<std::string>() : "";
-        if (!segmenterFromName(v, p.segmenter.kind)) {
-          std::string allowed;
-          for (auto k : allSegmenters()) allowed += std::string(allowed.empty() ? "" : ", ") + segmenterName(k);
-          return Status::error(StatusCode::invalid_parameter, "configuration key 'segmenter' must be one of: " + allowed);
+        if (!fromString(v, p.segmenter.kind)) {
+          return Status::error(StatusCode::invalid_parameter,
+                               "configuration key 'segmenter' must be one of: " + kindNames<SegmenterKind>());
         }
         continue;
       }
@@ -254,7 +245,7 @@ Status loadParamsYaml(const std::string& path, LandmarkParams& params) {
 
 std::string paramsToYaml(const LandmarkParams& params) {
   std::ostringstream os;
-  os << "segmenter: " << segmenterName(params.segmenter.kind) << "\n";
+  os << "segmenter: " << toString(params.segmenter.kind) << "\n";
   for (const auto& [sec, ks] : keys()) {
     os << sec << ":\n";
     for (const auto& [name, key] : ks) os << "  " << name << ": " << key.get(params) << "\n";

@@ -14,7 +14,7 @@
 #include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/landmarks/corners.h"
 #include "scanfeat/math.h"
-#include "scanfeat/segmentation/curvature_segmentation.h"
+#include "scanfeat/features/curvature_segmentation.h"
 
 namespace scanfeat {
 

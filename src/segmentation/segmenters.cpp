@@ -424,33 +424,6 @@ void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& commo
 
 // ---- registry ----
 
-const char* segmenterName(SegmenterParams::Kind k) {
-  switch (k) {
-    case SegmenterParams::Kind::abd: return "abd";
-    case SegmenterParams::Kind::dietmayer: return DietmayerParams::name;
-    case SegmenterParams::Kind::santos: return SantosParams::name;
-    case SegmenterParams::Kind::lee: return LeeParams::name;
-    case SegmenterParams::Kind::kf: return KalmanBreakpointParams::name;
-    case SegmenterParams::Kind::segments: return SegmentsParams::name;
-    case SegmenterParams::Kind::ada: return AdaParams::name;
-  }
-  return "?";
-}
-
-std::vector<SegmenterParams::Kind> allSegmenters() {
-  using K = SegmenterParams::Kind;
-  return {K::abd, K::dietmayer, K::santos, K::lee, K::kf, K::segments, K::ada};
-}
-
-bool segmenterFromName(const std::string& name, SegmenterParams::Kind& kind) {
-  for (auto k : allSegmenters())
-    if (name == segmenterName(k)) {
-      kind = k;
-      return true;
-    }
-  return false;
-}
-
 Status SegmenterParams::validate(double inc) const {
   using K = Kind;
   if (Status s = breakpoints.validateShared(); !s.ok()) return s;

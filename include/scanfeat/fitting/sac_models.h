@@ -61,8 +61,8 @@ class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, Sam
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_LINE; }
   /// The fitter that refines the model and fits the inliers (default TLS).
-  void setFitter(LineRules::Method method) { fitter_ = method; }
-  LineRules::Method getFitter() const { return fitter_; }
+  void setFitter(LineFitter method) { fitter_ = method; }
+  LineFitter getFitter() const { return fitter_; }
   /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
   LineFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
@@ -70,7 +70,7 @@ class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, Sam
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
-  LineRules::Method fitter_ = LineRules::Method::tls;
+  LineFitter fitter_ = LineFitter::tls;
 };
 
 /// Circle (xc, yc, rho): 3-point samples (eq. 11), refined by the Levenberg-Marquardt fit of
@@ -92,8 +92,8 @@ class SampleConsensusModelCircleLM
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_CIRCLE2D; }
   /// The fitter that refines the model and fits the inliers (default LM).
-  void setFitter(CircleRules::Method method) { fitter_ = method; }
-  CircleRules::Method getFitter() const { return fitter_; }
+  void setFitter(CircleFitter method) { fitter_ = method; }
+  CircleFitter getFitter() const { return fitter_; }
   /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
   CircleFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
@@ -101,7 +101,7 @@ class SampleConsensusModelCircleLM
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
-  CircleRules::Method fitter_ = CircleRules::Method::lm;
+  CircleFitter fitter_ = CircleFitter::lm;
 };
 
 /// Ellipse (xc, yc, a, b, phi), a >= b, phi the major axis in (-pi/2, pi/2]: 6-point samples
@@ -122,8 +122,8 @@ class SampleConsensusModelEllipse2D
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_ELLIPSE3D; }
-  void setFitter(CircleRules::EllipseMethod method) { fitter_ = method; }
-  CircleRules::EllipseMethod getFitter() const { return fitter_; }
+  void setFitter(EllipseFitter method) { fitter_ = method; }
+  EllipseFitter getFitter() const { return fitter_; }
   /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
   EllipseFit fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const;
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
@@ -131,7 +131,7 @@ class SampleConsensusModelEllipse2D
  protected:
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
-  CircleRules::EllipseMethod fitter_ = CircleRules::EllipseMethod::halir_flusser;
+  EllipseFitter fitter_ = EllipseFitter::halir_flusser;
 };
 
 }  // namespace scanfeat

@@ -4,11 +4,12 @@
 /// All parameters of the landmark pipeline in one struct (maps 1:1 onto the YAML config).
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/kinds.h"
 #include "scanfeat/math.h"
 #include "scanfeat/preprocessing/preprocess.h"
 #include "scanfeat/scan.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
-#include "scanfeat/segmentation/curvature_segmentation.h"
+#include "scanfeat/features/curvature_segmentation.h"
 #include "scanfeat/segmentation/segmenters.h"
 
 namespace scanfeat {
@@ -16,7 +17,7 @@ namespace scanfeat {
 struct LineRules {
   /// The line fitter: total least squares in polar form (default, closed-form covariance) or
   /// one of line_fitters.h (covariance by first-order propagation through that fitter).
-  enum class Method { tls, lrm, siadat, svd, qr };
+  using Method = LineFitter;  ///< names in kinds.h
   Method method = Method::tls;
   int min_points = 6;          ///< readings a line needs
   double min_length = 0.25;    ///< [m] length a line needs
@@ -33,7 +34,7 @@ struct LineRules {
 struct CircleRules {
   /// The circle fitter of reported curve segments: the Levenberg-Marquardt fit (default) or one
   /// of circle_fitters.h (covariance by first-order propagation through that fitter).
-  enum class Method { lm, gander_algebraic, gander_geometric, vandorpe, guivant, guivant_mean };
+  using Method = CircleFitter;  ///< names in kinds.h
   Method method = Method::lm;
   int min_points = 5;
   /// Report a curve segment as an ellipse when an ellipse (Halir-Flusser) explains its readings
@@ -41,7 +42,7 @@ struct CircleRules {
   bool ellipses = false;
   /// The ellipse fitter: Halir-Flusser's direct fit (one eigenproblem) or Gander's geometric
   /// fit started from it (iterative; unbiased on arcs shorter than half the ellipse).
-  enum class EllipseMethod { halir_flusser, gander_geometric, range };
+  using EllipseMethod = EllipseFitter;
   EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
   double min_radius = 0.05;    ///< [m]
   double max_radius = 1.5;     ///< [m]

@@ -10,6 +10,7 @@
 
 #include "scanfeat/math.h"
 #include "scanfeat/scan.h"
+#include "scanfeat/kinds.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
 
 namespace scanfeat {
@@ -96,7 +97,7 @@ void segmentAda(const Scan& scan, const AdaParams& p, const BreakpointParams& co
 
 /// A segmenter chosen by name, with every method's parameters.
 struct SegmenterParams {
-  enum class Kind { abd, dietmayer, santos, lee, kf, segments, ada };
+  using Kind = SegmenterKind;  ///< names in kinds.h
   Kind kind = Kind::abd;
   BreakpointParams breakpoints;  ///< ABD parameters, and min_cluster_points / max_gap_beams for all
   DietmayerParams dietmayer;
@@ -107,11 +108,6 @@ struct SegmenterParams {
   AdaParams ada;
   Status validate(double angle_increment) const;
 };
-
-/// Names: abd, dietmayer, santos, lee, kf, segments, ada.
-const char* segmenterName(SegmenterParams::Kind kind);
-bool segmenterFromName(const std::string& name, SegmenterParams::Kind& kind);
-std::vector<SegmenterParams::Kind> allSegmenters();
 
 /// Run the chosen segmenter.
 void runSegmenter(const Scan& scan, const SegmenterParams& params, const NoiseModel& noise,

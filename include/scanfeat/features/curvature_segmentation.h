@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scanfeat/features/adaptive_curvature.h"
+#include "scanfeat/kinds.h"
 
 namespace scanfeat {
 
@@ -15,7 +16,7 @@ struct CurvatureSegmentationParams {
   /// `curvature` the paper's curve test on the curvature samples (isCurvePiece); `iav` the
   /// inscribed angle variance (inscribed_angle.h) says arc. The circle fit must pass its
   /// chi-square test in every case.
-  enum class Classifier { fit, curvature, iav };
+  using Classifier = PieceClassifier;  ///< names in kinds.h
   Classifier classifier = Classifier::fit;
   /// |kappa| above which a local maximum is a corner candidate. |kappa| = sin^2(psi / 2) for a
   /// turn psi: 0.06 is about 28 deg, below the 30 deg that a real corner needs.
