@@ -53,9 +53,11 @@ scanfeat_add_layer(scanfeat_core core
   src/fitting/inscribed_angle.cpp
   src/fitting/instantiations.cpp
   src/preprocessing/preprocess.cpp
+  src/preprocessing/motion.cpp
   src/landmarks/corners.cpp
   src/landmarks/landmark_params.cpp
   src/landmarks/landmark_pipeline.cpp
+  src/landmarks/scan_extractor.cpp
   src/landmarks/instantiations.cpp
 )
 target_include_directories(scanfeat_core PUBLIC

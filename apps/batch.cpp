@@ -195,7 +195,7 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
           it.read_error = false;
           it.text.clear();
           it.twist.reset();
-          if (deskew && it.in.raw.empty()) it.twist = motion.update(it.in, *pre);
+          if (deskew && it.in.raw.empty()) it.twist = inputTwist(motion, it.in, *pre);
           if (++n_fill == chunk) dispatch();
           if (progress) progress->update(scans, it.in.record.offset);
         },

@@ -140,7 +140,7 @@ int runEvaluate(const EvaluateOptions& o) {
       bool got = false;
       failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
         double t_us;
-        Status st = ex.process(in, std::nullopt, det, t_us);
+        Status st = extractInput(ex, in, std::nullopt, det, t_us);
         if (!st.ok()) {
           reportError(in.position(), st.message);
           ++failures;

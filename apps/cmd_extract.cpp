@@ -78,7 +78,7 @@ int runExtract(const ExtractOptions& opt) {
   long emitted = 0;
   auto work = [&](int t, BatchItem& it) {
     ScanExtractor& e = ex[static_cast<std::size_t>(t)];
-    it.status = e.process(it.in, it.twist, it.landmarks, it.time_us);
+    it.status = extractInput(e, it.in, it.twist, it.landmarks, it.time_us);
     if (!it.status.ok()) return;
     io::ScanRecord rec;
     rec.source = it.in.source;

@@ -49,12 +49,12 @@ int runRender(const RenderCmdOptions& o) {
   bool done = false;
   int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
-    const auto twist = motion.update(in, params.preprocess);
+    const auto twist = inputTwist(motion, in, params.preprocess);
     if (done || seen++ != o.scan) return;
     done = true;
     Landmarks lm;
     double t_us = 0;
-    Status st = ex.process(in, twist, lm, t_us);
+    Status st = extractInput(ex, in, twist, lm, t_us);
     if (!st.ok()) {
       reportError(in.position(), st.message);
       ++failures;

@@ -57,7 +57,7 @@ int runRepeat(const RepeatOptions& o) {
   std::vector<Failure> worst;
   int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
-    const auto twist = motion.update(in, params.preprocess);
+    const auto twist = inputTwist(motion, in, params.preprocess);
     if (!per_source.count(in.source)) {
       order.push_back(in.source);
       per_source[in.source];
@@ -66,7 +66,7 @@ int runRepeat(const RepeatOptions& o) {
     prev_source = in.source;
     Landmarks lm;
     double t_us;
-    Status st = ex.process(in, twist, lm, t_us);
+    Status st = extractInput(ex, in, twist, lm, t_us);
     if (!st.ok()) {
       reportError(in.position(), st.message);
       ++failures;

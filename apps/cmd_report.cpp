@@ -96,7 +96,7 @@ int runReport(const ReportOptions& o) {
   failures += runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {
-        it.status = ex[static_cast<std::size_t>(t)].process(it.in, it.twist, it.landmarks, it.time_us);
+        it.status = extractInput(ex[static_cast<std::size_t>(t)], it.in, it.twist, it.landmarks, it.time_us);
       },
       [&](BatchItem& it) {
         ScanSummary sm;
@@ -139,7 +139,7 @@ int runReport(const ReportOptions& o) {
   std::set<std::string> picture_names;
   io::ReadOptions again = read;
   forEachScan(files, again, true, [&](io::ScanInput& in) {
-    const auto twist = motion.update(in, params.preprocess);
+    const auto twist = inputTwist(motion, in, params.preprocess);
     // Scans are matched by source and index, as pass 1 may have skipped bad ones.
     while (at < n && scans[at].source == in.source && scans[at].index < in.index) ++at;
     if (at >= n || scans[at].source != in.source || scans[at].index != in.index) return;
@@ -147,7 +147,7 @@ int runReport(const ReportOptions& o) {
     if (render_failed || !chosen.count(idx) || !scans[idx].ok) return;
     Landmarks lm;
     double t_us;
-    if (!one.process(in, twist, lm, t_us).ok()) return;
+    if (!extractInput(one, in, twist, lm, t_us).ok()) return;
     ScanView view;
     makeScanView(one.scan(), one.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);

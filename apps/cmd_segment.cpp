@@ -57,7 +57,7 @@ int runSegment(const SegmentOptions& o) {
   BreakpointSegmentation seg;
   int failures = empty_dirs;
   failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
-    Status st = builder.buildScan(in, motion.update(in, params.preprocess));
+    Status st = buildInputScan(builder, in, inputTwist(motion, in, params.preprocess));
     const Scan& scan = builder.scan();
     for (std::size_t m = 0; m < kinds.size() && st.ok(); ++m) {
       SegmenterParams sp = params.segmenter;

@@ -34,6 +34,16 @@ void ParamOptions::add(CLI::App& cmd) {
   cmd.add_flag("--deskew", deskew, "correct the robot's motion during each scan (log velocities or odometry)");
 }
 
+namespace {
+// An option naming a kind (kinds.h); empty leaves the value as it is.
+template <typename Kind>
+Status kindOption(const char* option, const char* key, const std::string& name, Kind& value) {
+  if (name.empty() || fromString(name, value)) return Status::success();
+  return Status::error(StatusCode::invalid_parameter, std::string(option) + ": unknown " + key + " '" + name +
+                                                          "': must be one of: " + kindNames<Kind>());
+}
+}  // namespace
+
 Status ParamOptions::build(LandmarkParams& params) const {
   params = LandmarkParams();
   if (!config.empty()) {
@@ -42,22 +52,15 @@ Status ParamOptions::build(LandmarkParams& params) const {
   }
   if (sigma_range) params.noise.sigma_range = *sigma_range;
   if (sigma_bearing) params.noise.sigma_bearing = *sigma_bearing;
-  // The fitter names are the configuration's (one mapping, one set of messages).
-  if (!line_fit.empty()) {
-    Status s = io::parseParamsYaml("lines:\n  method: \"" + line_fit + "\"\n", params);
-    if (!s.ok()) return Status::error(s.code, "--line-fit: " + s.message);
-  }
-  if (!classifier.empty()) {
-    Status s = io::parseParamsYaml("segmentation:\n  classifier: \"" + classifier + "\"\n", params);
-    if (!s.ok()) return Status::error(s.code, "--classifier: " + s.message);
-  }
-  if (!circle_fit.empty()) {
-    Status s = io::parseParamsYaml("circles:\n  method: \"" + circle_fit + "\"\n", params);
-    if (!s.ok()) return Status::error(s.code, "--circle-fit: " + s.message);
-  }
+  // The names are those of kinds.h, as in the configuration; the values are set in the
+  // parameter structs directly.
+  Status s = kindOption("--line-fit", "lines.method", line_fit, params.lines.method);
+  if (s.ok()) s = kindOption("--classifier", "segmentation.classifier", classifier, params.segmentation.classifier);
+  if (s.ok()) s = kindOption("--circle-fit", "circles.method", circle_fit, params.circles.method);
+  if (!s.ok()) return s;
   if (median) params.preprocess.median_window = *median;
   if (deskew) params.preprocess.deskew = true;
-  Status s = params.validate();
+  s = params.validate();
   if (!s.ok() && median && s.message.find("median_window") != std::string::npos)
     return Status::error(s.code, "--median: " + s.message);
   return s;
@@ -139,61 +142,15 @@ int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& re
   return problems;
 }
 
-std::optional<Twist> velocityTwist(const io::LaserScanRecord& rec) {
-  if (!rec.velocity) return std::nullopt;
-  std::array<double, 3> mount{0.0, 0.0, 0.0};
-  // ROBOTLASER logs give the laser and robot poses in one frame: their difference is the mount.
-  if (rec.pose && rec.odometry && rec.type.rfind("ROBOTLASER", 0) == 0) {
-    const auto& l = *rec.pose;
-    const auto& r = *rec.odometry;
-    const double c = std::cos(r[2]), s = std::sin(r[2]);
-    mount = {c * (l[0] - r[0]) + s * (l[1] - r[1]), -s * (l[0] - r[0]) + c * (l[1] - r[1]), wrapAngle(l[2] - r[2])};
-  }
-  return sensorTwist((*rec.velocity)[0], (*rec.velocity)[1], mount);
-}
-
-std::optional<Twist> MotionTracker::update(const io::ScanInput& in, const PreprocessParams& p) {
-  if (!p.deskew) return std::nullopt;
-  const io::LaserScanRecord& rec = in.record;
-  std::optional<Twist> t;
-  if (p.motion != PreprocessParams::Motion::odometry) t = velocityTwist(rec);
-  if (!t && p.motion != PreprocessParams::Motion::velocity && rec.odometry && rec.stamp && odom_ &&
-      source_ == in.source)
-    t = twistFromOdometry(*odom_, *rec.odometry, *rec.stamp - stamp_);
-  source_ = in.source;
-  odom_ = rec.odometry;
-  stamp_ = rec.stamp.value_or(0.0);
-  return t;
-}
-
-Status ScanExtractor::setParams(const LandmarkParams& p) {
-  Status s = pipeline_.setParams(p);
-  if (s.ok()) params_ = p;
+Status extractInput(ScanExtractor& ex, const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out,
+                    double& time_us) {
+  Status s = in.polar() ? ex.extract(in.record, twist, out) : ex.extract(*in.cloud, twist, out);
+  time_us = ex.lastTimeUs();
   return s;
 }
 
-Status ScanExtractor::buildScan(const io::ScanInput& in, const std::optional<Twist>& twist) {
-  Status s = in.polar() ? scanFromRanges(in.record.ranges, in.record.angle_min, in.record.angle_increment, raw_)
-                        : scanFromCloud(*in.cloud, raw_);
-  current_ = &raw_;
-  if (!s.ok() || !params_.preprocess.enabled()) return s;
-  const PreprocessParams& p = params_.preprocess;
-  double beam_time = p.beam_time;
-  if (!(beam_time > 0) && in.polar()) beam_time = in.record.time_increment;
-  if (!(beam_time > 0)) beam_time = p.rotation_period * raw_.angle_increment / (2.0 * kPi);
-  s = preprocessScan(p, raw_, twist, beam_time, pre_);
-  if (s.ok()) current_ = &pre_;
-  return s;
-}
-
-Status ScanExtractor::process(const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out,
-                              double& time_us) {
-  out.clear();
-  const auto t0 = std::chrono::steady_clock::now();
-  Status s = buildScan(in, twist);
-  if (s.ok()) s = pipeline_.run(*current_, out);
-  time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  return s;
+Status buildInputScan(ScanExtractor& ex, const io::ScanInput& in, const std::optional<Twist>& twist) {
+  return in.polar() ? ex.buildScan(in.record, twist) : ex.buildScan(*in.cloud, twist);
 }
 
 namespace {

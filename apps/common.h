@@ -12,6 +12,8 @@
 
 #include "scanfeat/io/scan_reader.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/landmarks/scan_extractor.h"
+#include "scanfeat/preprocessing/motion.h"
 #include "scanfeat/preprocessing/preprocess.h"
 #include "scanfeat/visualization/scan_view.h"
 
@@ -57,40 +59,16 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
 int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,
                 const std::function<void(io::ScanInput&)>& fn);
 
-/// The sensor twist for de-skew, from a record's velocities or from consecutive odometry poses
-/// (per source), as the parameters ask.
-class MotionTracker {
- public:
-  std::optional<Twist> update(const io::ScanInput& in, const PreprocessParams& p);
-
- private:
-  std::string source_;
-  std::optional<std::array<double, 3>> odom_;
-  double stamp_ = 0.0;
-};
-
-/// The twist given by a record's own velocities (ROBOTLASER tv, rv), if it has them.
-std::optional<Twist> velocityTwist(const io::LaserScanRecord& rec);
-
-/// Builds the scan of an input (with pre-processing) and runs the pipeline; buffers are reused.
-class ScanExtractor {
- public:
-  Status setParams(const LandmarkParams& p);
-  /// time_us covers building the scan and the pipeline, not reading.
-  Status process(const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out, double& time_us);
-  /// Only build the scan (with pre-processing), for the segmenters alone.
-  Status buildScan(const io::ScanInput& in, const std::optional<Twist>& twist);
-  /// The scan of the last process() or buildScan() call (after pre-processing).
-  const Scan& scan() const { return *current_; }
-  const LandmarkPipeline& pipeline() const { return pipeline_; }
-  const LandmarkParams& params() const { return params_; }
-
- private:
-  LandmarkParams params_;
-  LandmarkPipeline pipeline_;
-  Scan raw_, pre_;
-  const Scan* current_ = &raw_;
-};
+/// The library's extraction path (landmarks/scan_extractor.h) on a scan as read: its record or
+/// its cloud. time_us covers building the scan and the pipeline, not reading.
+Status extractInput(ScanExtractor& extractor, const io::ScanInput& in, const std::optional<Twist>& twist,
+                    Landmarks& out, double& time_us);
+/// Only build the scan of an input (with pre-processing), for the segmenters alone.
+Status buildInputScan(ScanExtractor& extractor, const io::ScanInput& in, const std::optional<Twist>& twist);
+/// The twist of a read scan for de-skew (MotionTracker of preprocessing/motion.h, per source).
+inline std::optional<Twist> inputTwist(MotionTracker& motion, const io::ScanInput& in, const PreprocessParams& p) {
+  return motion.update(in.source, in.record, p);
+}
 
 /// A file name for the picture of a scan, "<source>-<scan>.png" with path-unsafe characters
 /// replaced; inputs with the same file name in different directories get "-2", "-3", ... in

@@ -18,6 +18,7 @@ add_executable(scanfeat_tests
   test_preprocess.cpp
   test_readers.cpp
   test_repeatability.cpp
+  test_scan_extractor.cpp
 )
 target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

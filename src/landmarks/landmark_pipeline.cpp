@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/landmarks/landmark_pipeline.h"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,7 +26,10 @@ namespace {
 constexpr double kOutlierSigmas = 4.0;
 }  // namespace
 
-LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) : params_(params) {}
+LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) {
+  const Status s = setParams(params);
+  if (!s.ok()) throw std::invalid_argument(s.message);
+}
 
 Status LandmarkPipeline::setParams(const LandmarkParams& params) {
   Status s = params.validate();

@@ -7,6 +7,7 @@
 #include <pcl/pcl_base.h>
 
 #include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/point_types.h"
 #include "scanfeat/scan.h"
 
@@ -19,6 +20,8 @@ namespace scanfeat {
 ///   if (!extractor.extract(landmarks)) std::cerr << extractor.lastStatus().message;
 /// \endcode
 /// Indices (setIndices) select the beams that count as readings; the others are no-returns.
+/// The cloud goes through ScanExtractor: the parameters' pre-processing applies (without a
+/// twist, so no de-skew).
 template <typename PointT>
 class LandmarkExtractor : public pcl::PCLBase<PointT> {
  public:
@@ -26,22 +29,22 @@ class LandmarkExtractor : public pcl::PCLBase<PointT> {
   using ConstPtr = std::shared_ptr<const LandmarkExtractor<PointT>>;
 
   LandmarkExtractor() = default;
-  explicit LandmarkExtractor(const LandmarkParams& params) { pipeline_.setParams(params); }
+  /// Throws std::invalid_argument, naming the bad key, when `params` do not validate.
+  explicit LandmarkExtractor(const LandmarkParams& params) : extractor_(params) {}
 
   /// Returns the validation status; invalid parameters are not applied.
-  Status setParams(const LandmarkParams& params) { return pipeline_.setParams(params); }
-  const LandmarkParams& getParams() const { return pipeline_.params(); }
+  Status setParams(const LandmarkParams& params) { return extractor_.setParams(params); }
+  const LandmarkParams& getParams() const { return extractor_.params(); }
 
   bool extract(Landmarks& out);
   const Status& lastStatus() const { return status_; }
 
   /// The scan and intermediate results of the last extract().
-  const Scan& scan() const { return scan_; }
-  const LandmarkPipeline& pipeline() const { return pipeline_; }
+  const Scan& scan() const { return extractor_.scan(); }
+  const LandmarkPipeline& pipeline() const { return extractor_.pipeline(); }
 
  private:
-  LandmarkPipeline pipeline_;
-  Scan scan_;
+  ScanExtractor extractor_;
   Status status_;
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;

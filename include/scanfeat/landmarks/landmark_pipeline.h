@@ -25,6 +25,7 @@ struct Piece {
 
 class LandmarkPipeline {
  public:
+  /// Throws std::invalid_argument, naming the bad key, when `params` do not validate.
   explicit LandmarkPipeline(const LandmarkParams& params = {});
 
   /// Replace the parameters; returns the validation status (parameters kept only if ok).

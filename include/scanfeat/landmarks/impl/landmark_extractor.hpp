@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 #include "scanfeat/impl/scan.hpp"
+#include "scanfeat/landmarks/impl/scan_extractor.hpp"
 #include "scanfeat/landmarks/landmark_extractor.h"
 
 namespace scanfeat {
@@ -12,9 +13,8 @@ bool LandmarkExtractor<PointT>::extract(Landmarks& out) {
     status_ = Status::error(StatusCode::invalid_input, "no input cloud");
     return false;
   }
-  const std::vector<int>* idx = (use_indices_ && !fake_indices_) ? indices_.get() : nullptr;
-  status_ = scanFromCloud(*input_, scan_, idx);
-  if (status_.ok()) status_ = pipeline_.run(scan_, out);
+  const pcl::Indices* idx = (use_indices_ && !fake_indices_) ? indices_.get() : nullptr;
+  status_ = extractor_.extract(*input_, std::nullopt, out, idx);
   this->deinitCompute();
   return status_.ok();
 }

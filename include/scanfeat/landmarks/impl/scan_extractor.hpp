@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+#include "scanfeat/impl/scan.hpp"
+#include "scanfeat/landmarks/scan_extractor.h"
+
+namespace scanfeat {
+
+namespace detail {
+double steadyMicroseconds();
+}  // namespace detail
+
+template <typename PointT>
+Status ScanExtractor::buildScan(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
+                                const pcl::Indices* indices) {
+  return preprocess(scanFromCloud(cloud, raw_, indices), 0.0, twist);
+}
+
+template <typename PointT>
+Status ScanExtractor::extract(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist, Landmarks& out,
+                              const pcl::Indices* indices) {
+  out.clear();
+  const double t0 = detail::steadyMicroseconds();
+  Status s = buildScan(cloud, twist, indices);
+  if (!s.ok()) {
+    time_us_ = detail::steadyMicroseconds() - t0;
+    return s;
+  }
+  return run(out, t0);
+}
+
+}  // namespace scanfeat

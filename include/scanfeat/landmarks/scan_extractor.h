@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file scan_extractor.h
+/// The library's extraction path, as every command and LandmarkExtractor run it: a scan record
+/// (ranges, bearings, beam timing, the sensor's twist) or an ordered cloud becomes a Scan, the
+/// configured pre-processing (range bias, median filter, de-skew) is applied, and the landmark
+/// pipeline runs on the result. Buffers are reused from one scan to the next.
+#include <optional>
+
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+
+#include "scanfeat/laser_scan_record.h"
+#include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/preprocessing/preprocess.h"
+#include "scanfeat/scan.h"
+
+namespace scanfeat {
+
+class ScanExtractor {
+ public:
+  /// Default parameters.
+  ScanExtractor();
+  /// Throws std::invalid_argument, naming the bad key, when `params` do not validate.
+  explicit ScanExtractor(const LandmarkParams& params);
+
+  /// Validates and takes `params`; on an error the previous parameters stay.
+  Status setParams(const LandmarkParams& params);
+  const LandmarkParams& params() const { return params_; }
+
+  /// Landmarks of a polar scan. The beam time for de-skew is PreprocessParams::beam_time, else
+  /// the record's time_increment, else the rotation period's share of one beam.
+  Status extract(const LaserScanRecord& record, const std::optional<Twist>& twist, Landmarks& out);
+  /// Landmarks of an ordered 1xN cloud (NaN = no return); `indices`, when given, keeps only
+  /// those points (the others count as no-returns).
+  template <typename PointT>
+  Status extract(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist, Landmarks& out,
+                 const pcl::Indices* indices = nullptr);
+
+  /// Only build the scan (with pre-processing), for the segmenters alone.
+  Status buildScan(const LaserScanRecord& record, const std::optional<Twist>& twist);
+  template <typename PointT>
+  Status buildScan(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
+                   const pcl::Indices* indices = nullptr);
+
+  /// The scan of the last call (after pre-processing).
+  const Scan& scan() const { return *current_; }
+  const LandmarkPipeline& pipeline() const { return pipeline_; }
+  /// [us] building the scan and the pipeline in the last extract() (reading excluded).
+  double lastTimeUs() const { return time_us_; }
+
+ private:
+  Status preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist);
+  Status run(Landmarks& out, double t0);
+
+  LandmarkParams params_;
+  LandmarkPipeline pipeline_;
+  Scan raw_, pre_;
+  const Scan* current_ = &raw_;
+  double time_us_ = 0.0;
+};
+
+}  // namespace scanfeat

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "scanfeat/landmarks/scan_extractor.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "scanfeat/landmarks/impl/scan_extractor.hpp"
+#include "scanfeat/math.h"
+
+namespace scanfeat {
+
+namespace detail {
+double steadyMicroseconds() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace detail
+
+ScanExtractor::ScanExtractor() : ScanExtractor(LandmarkParams()) {}
+
+ScanExtractor::ScanExtractor(const LandmarkParams& params) {
+  const Status s = setParams(params);
+  if (!s.ok()) throw std::invalid_argument(s.message);
+}
+
+Status ScanExtractor::setParams(const LandmarkParams& p) {
+  Status s = pipeline_.setParams(p);
+  if (s.ok()) params_ = p;
+  return s;
+}
+
+Status ScanExtractor::preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist) {
+  current_ = &raw_;
+  if (!built.ok() || !params_.preprocess.enabled()) return built;
+  const PreprocessParams& p = params_.preprocess;
+  double beam_time = p.beam_time;
+  if (!(beam_time > 0)) beam_time = input_beam_time;
+  if (!(beam_time > 0)) beam_time = p.rotation_period * raw_.angle_increment / (2.0 * kPi);
+  Status s = preprocessScan(p, raw_, twist, beam_time, pre_);
+  if (s.ok()) current_ = &pre_;
+  return s;
+}
+
+Status ScanExtractor::buildScan(const LaserScanRecord& rec, const std::optional<Twist>& twist) {
+  return preprocess(scanFromRanges(rec.ranges, rec.angle_min, rec.angle_increment, raw_), rec.time_increment, twist);
+}
+
+Status ScanExtractor::run(Landmarks& out, double t0) {
+  Status s = pipeline_.run(*current_, out);
+  time_us_ = detail::steadyMicroseconds() - t0;
+  return s;
+}
+
+Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist, Landmarks& out) {
+  out.clear();
+  const double t0 = detail::steadyMicroseconds();
+  Status s = buildScan(rec, twist);
+  if (!s.ok()) {
+    time_us_ = detail::steadyMicroseconds() - t0;
+    return s;
+  }
+  return run(out, t0);
+}
+
+}  // namespace scanfeat
