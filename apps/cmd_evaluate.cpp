@@ -33,23 +33,94 @@ struct EvaluateOptions {
   ParamOptions params;
 };
 
-int runEvaluate(const EvaluateOptions& o) {
-  const fs::path gt_path = fs::path(o.dir) / "ground_truth.jsonl";
-  {
-    // Everything evaluate reads: the simulated scans, the ground truth, the detections.
-    std::vector<std::string> inputs;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(o.dir, ec)) inputs.push_back(e.path().string());
-    if (!o.detections.empty()) inputs.push_back(o.detections);
-    rememberInputs(inputs);
-    if (!o.json_out.empty()) {
-      const Status s = refuseInput(o.json_out);
-      if (!s.ok()) {
-        reportError(o.json_out, s.message);
-        return 2;
-      }
+// Remembers everything evaluate reads (the simulated scans, the ground truth, the detections)
+// and refuses a JSON output that is one of them.
+bool guardInputs(const EvaluateOptions& o) {
+  std::vector<std::string> inputs;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(o.dir, ec)) inputs.push_back(e.path().string());
+  if (!o.detections.empty()) inputs.push_back(o.detections);
+  rememberInputs(inputs);
+  if (!o.json_out.empty()) {
+    const Status s = refuseInput(o.json_out);
+    if (!s.ok()) {
+      reportError(o.json_out, s.message);
+      return false;
     }
   }
+  return true;
+}
+
+// The detections of `scanfeat extract`, keyed by source file name.
+bool readDetections(const std::string& path, std::map<std::string, Landmarks>& given) {
+  std::ifstream in(path);
+  if (!in) {
+    reportError(path, "cannot open");
+    return false;
+  }
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    io::ScanRecord rec;
+    Landmarks lm;
+    Status s = io::fromJsonLine(line, rec, lm);
+    if (!s.ok()) {
+      reportError(path + ":" + std::to_string(n), s.message);
+      return false;
+    }
+    given[rec.source] = lm;
+  }
+  return true;
+}
+
+// One ground-truth record; false when it is malformed (a field missing or of the wrong type).
+bool parseTruth(const std::string& line, sim::GroundTruth& truth, std::string& file) {
+  const auto j = nlohmann::json::parse(line, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("file") || !j["file"].is_string() || !j.contains("visible") ||
+      !io::landmarksFromJson(j["visible"].dump(), truth.visible).ok() ||
+      !io::landmarksFromJson(j.value("acceptable", nlohmann::json::object()).dump(), truth.acceptable).ok())
+    return false;
+  if (j.contains("marginal_edges") && j["marginal_edges"].is_array())
+    for (const auto& v : j["marginal_edges"]) truth.marginal_edges.push_back(v.is_number() && v.get<double>() != 0);
+  if (j.contains("segments") && j["segments"].is_array())
+    for (const auto& v : j["segments"]) {
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer()) return false;
+      truth.segments.emplace_back(v[0].get<int>(), v[1].get<int>());
+    }
+  file = j["file"].get<std::string>();
+  return true;
+}
+
+// The segmentation study's table: every listed segmenter against the ground-truth segments.
+void printSegmentationTable(const std::vector<SegmenterParams::Kind>& kinds,
+                            const std::vector<eval::SegmentationEvaluation>& seg_eval) {
+  const double far = seg_eval.empty() ? 15.0 : seg_eval[0].farRange();
+  std::cout << "| segmenter | GT segments | recovered | recovered < " << far << " m | recovered >= " << far
+            << " m | over-segmented | under-segmented | breakpoint precision | "
+               "breakpoint recall | segments / scan | time / scan [us] |\n";
+  std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char buf[512];
+  auto share = [](double v) {
+    if (!std::isfinite(v)) return std::string("–");
+    char b[16];
+    std::snprintf(b, sizeof b, "%.3f", v);
+    return std::string(b);
+  };
+  for (std::size_t m = 0; m < kinds.size(); ++m) {
+    const auto& e = seg_eval[m];
+    std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
+                  toString(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
+                  share(e.recoveredFar()).c_str(), e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
+                  e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
+    std::cout << buf;
+  }
+  std::cout << "\nScans: " << (kinds.empty() ? 0 : seg_eval[0].scans()) << "\n";
+}
+
+int runEvaluate(const EvaluateOptions& o) {
+  const fs::path gt_path = fs::path(o.dir) / "ground_truth.jsonl";
+  if (!guardInputs(o)) return 2;
   std::ifstream gt(gt_path);
   if (!gt) {
     reportError(gt_path.string(), "cannot open (run 'scanfeat simulate' first)");
@@ -57,26 +128,7 @@ int runEvaluate(const EvaluateOptions& o) {
   }
   // Detections given as a file, keyed by source file name; otherwise extracted here.
   std::map<std::string, Landmarks> given;
-  if (!o.detections.empty()) {
-    std::ifstream in(o.detections);
-    if (!in) {
-      reportError(o.detections, "cannot open");
-      return 2;
-    }
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-      ++n;
-      io::ScanRecord rec;
-      Landmarks lm;
-      Status s = io::fromJsonLine(line, rec, lm);
-      if (!s.ok()) {
-        reportError(o.detections + ":" + std::to_string(n), s.message);
-        return 2;
-      }
-      given[rec.source] = lm;
-    }
-  }
+  if (!o.detections.empty() && !readDetections(o.detections, given)) return 2;
   LandmarkParams params;
   Status s = o.params.build(params);
   if (!s.ok()) return usageError(s);
@@ -99,20 +151,12 @@ int runEvaluate(const EvaluateOptions& o) {
   int lineno = 0, failures = 0;
   while (std::getline(gt, line)) {
     ++lineno;
-    const auto j = nlohmann::json::parse(line, nullptr, false);
     sim::GroundTruth truth;
-    if (j.is_discarded() || !j.contains("file") || !j.contains("visible") ||
-        !io::landmarksFromJson(j["visible"].dump(), truth.visible).ok() ||
-        !io::landmarksFromJson(j.value("acceptable", nlohmann::json::object()).dump(), truth.acceptable).ok()) {
+    std::string file;
+    if (!parseTruth(line, truth, file)) {
       reportError(gt_path.string() + ":" + std::to_string(lineno), "malformed ground-truth record");
       return 2;
     }
-    if (j.contains("marginal_edges") && j["marginal_edges"].is_array())
-      for (const auto& v : j["marginal_edges"]) truth.marginal_edges.push_back(v.is_number() && v.get<int>() != 0);
-    if (j.contains("segments") && j["segments"].is_array())
-      for (const auto& v : j["segments"])
-        if (v.is_array() && v.size() == 2) truth.segments.emplace_back(v[0].get<int>(), v[1].get<int>());
-    const std::string file = j["file"].get<std::string>();
     if (!kinds.empty()) {
       failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
         if (!in.cloud || !scanFromCloud(*in.cloud, scan).ok()) return;
@@ -153,27 +197,7 @@ int runEvaluate(const EvaluateOptions& o) {
     evaluation.add(truth, det);
   }
   if (!kinds.empty()) {
-    const double far = seg_eval.empty() ? 15.0 : seg_eval[0].farRange();
-    std::cout << "| segmenter | GT segments | recovered | recovered < " << far << " m | recovered >= " << far
-              << " m | over-segmented | under-segmented | breakpoint precision | "
-                 "breakpoint recall | segments / scan | time / scan [us] |\n";
-    std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-    char buf[512];
-    auto share = [](double v) {
-      if (!std::isfinite(v)) return std::string("–");
-      char b[16];
-      std::snprintf(b, sizeof b, "%.3f", v);
-      return std::string(b);
-    };
-    for (std::size_t m = 0; m < kinds.size(); ++m) {
-      const auto& e = seg_eval[m];
-      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
-                    toString(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
-                    share(e.recoveredFar()).c_str(), e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
-                    e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
-      std::cout << buf;
-    }
-    std::cout << "\nScans: " << (kinds.empty() ? 0 : seg_eval[0].scans()) << "\n";
+    printSegmentationTable(kinds, seg_eval);
     return failures ? 2 : 0;
   }
   std::cout << evaluation.table();

@@ -66,25 +66,9 @@ double quantile(std::vector<double> v, double q) {
   return k + 1 < v.size() ? v[k] + (pos - k) * (v[k + 1] - v[k]) : v.back();
 }
 
-int runReport(const ReportOptions& o) {
-  LandmarkParams params;
-  io::ReadOptions read;
-  Status s = buildSettings(o.params, o.input, params, read);
-  if (s.ok() && (o.threads < 1 || o.threads > 256)) s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
-  if (s.ok() && o.images < 0) s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
-  if (!s.ok()) return usageError(s);
-  std::error_code ec;
-  fs::create_directories(fs::path(o.dir) / "scans", ec);
-  if (!ec) fs::create_directories(fs::path(o.dir) / "charts", ec);
-  if (ec) {
-    reportError(o.dir, "cannot create directory: " + ec.message());
-    return 2;
-  }
-  std::vector<std::string> files;
-  const int empty_dirs = expandInputs(o.inputs, files);
-
-  // Pass 1: every scan's landmark counts and time.
-  std::vector<ScanSummary> scans;
+// Pass 1: every scan's landmark counts and time.
+int summarizeScans(const ReportOptions& o, const LandmarkParams& params, const io::ReadOptions& read,
+                   const std::vector<std::string>& files, std::vector<ScanSummary>& scans) {
   std::vector<ScanExtractor> ex(static_cast<std::size_t>(o.threads));
   for (auto& e : ex) e.setParams(params);
   BatchOptions bo;
@@ -92,8 +76,7 @@ int runReport(const ReportOptions& o) {
   bo.keep_going = o.input.keep_going;
   bo.preprocess = &params.preprocess;
   Progress progress(files);
-  int failures = empty_dirs;
-  failures += runBatch(
+  int failures = runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {
         it.status = extractInput(ex[static_cast<std::size_t>(t)], it.in, it.twist, it.landmarks, it.time_us);
@@ -119,12 +102,12 @@ int runReport(const ReportOptions& o) {
         scans.push_back(sm);
       },
       &progress);
-  if (scans.empty()) {
-    reportError(o.dir, "no scan could be read; no report written");
-    return 2;
-  }
+  return failures;
+}
 
-  // Pass 2: pictures of evenly spaced scans.
+// Pass 2: pictures of evenly spaced scans.
+int renderPictures(const ReportOptions& o, const LandmarkParams& params, const io::ReadOptions& read,
+                   const std::vector<std::string>& files, std::vector<ScanSummary>& scans) {
   std::set<std::size_t> chosen;
   const std::size_t n = scans.size(), k = std::min<std::size_t>(static_cast<std::size_t>(o.images), n);
   for (std::size_t i = 0; i < k; ++i) chosen.insert(k == 1 ? 0 : i * (n - 1) / (k - 1));
@@ -136,6 +119,7 @@ int runReport(const ReportOptions& o) {
   MotionTracker motion;
   std::size_t at = 0;
   bool render_failed = false;
+  int failures = 0;
   std::set<std::string> picture_names;
   io::ReadOptions again = read;
   forEachScan(files, again, true, [&](io::ScanInput& in) {
@@ -163,11 +147,23 @@ int runReport(const ReportOptions& o) {
     scans[idx].image = rel;
   });
 
-  // Charts.
-  std::vector<double> times, x;
+  return failures;
+}
+
+// Per-scan series and totals of the scans that were processed.
+struct ReportStats {
+  std::vector<double> times;
   ChartSeries sl{"lines", {}, {}}, sc{"circles", {}, {}}, sr{"real corners", {}, {}}, sv{"virtual corners", {}, {}},
       se{"edges", {}, {}};
   double tot[6] = {0, 0, 0, 0, 0, 0};
+};
+
+ReportStats reportStats(const std::vector<ScanSummary>& scans) {
+  ReportStats st;
+  std::vector<double>& times = st.times;
+  ChartSeries &sl = st.sl, &sc = st.sc, &sr = st.sr, &sv = st.sv, &se = st.se;
+  double* tot = st.tot;
+  const std::size_t n = scans.size();
   for (std::size_t i = 0; i < n; ++i) {
     const ScanSummary& m = scans[i];
     if (!m.ok) continue;
@@ -180,8 +176,15 @@ int runReport(const ReportOptions& o) {
     se.x.push_back(xi), se.y.push_back(m.edges);
     tot[0] += m.lines, tot[1] += m.circles, tot[2] += m.ellipses, tot[3] += m.real, tot[4] += m.virt, tot[5] += m.edges;
   }
-  const std::size_t good = times.size();
-  std::vector<std::string> chart_errors;
+  return st;
+}
+
+// The charts; the names of those that could not be written go to chart_errors.
+int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n, std::vector<std::string>& chart_errors) {
+  const std::vector<double>& times = st.times;
+  ChartSeries &sl = st.sl, &sc = st.sc, &sr = st.sr, &sv = st.sv, &se = st.se;
+  const double* tot = st.tot;
+  int failures = 0;
   auto chart = [&](const std::string& name, const std::function<Status(const std::string&)>& draw) {
     const Status st = writeReplacing((fs::path(o.dir) / name).string(), draw);
     if (!st.ok()) {
@@ -221,7 +224,16 @@ int runReport(const ReportOptions& o) {
                     {tot[0], tot[1], tot[2], tot[3], tot[4], tot[5]}, co, where);
   });
 
-  // The page.
+  return failures;
+}
+
+// The page itself.
+std::string reportPage(const std::vector<std::string>& files, const std::vector<ScanSummary>& scans,
+                       const ReportStats& st, const std::vector<std::string>& chart_errors,
+                       const LandmarkParams& params) {
+  const std::vector<double>& times = st.times;
+  const double* tot = st.tot;
+  const std::size_t n = scans.size(), good = times.size();
   std::ostringstream f;
   char buf[512];
   f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>scanfeat report</title>\n"
@@ -277,8 +289,39 @@ int runReport(const ReportOptions& o) {
     f << "</td></tr>\n";
   }
   f << "</table>\n</body></html>\n";
+  return f.str();
+}
+
+int runReport(const ReportOptions& o) {
+  LandmarkParams params;
+  io::ReadOptions read;
+  Status s = buildSettings(o.params, o.input, params, read);
+  if (s.ok() && (o.threads < 1 || o.threads > 256)) s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
+  if (s.ok() && o.images < 0) s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
+  if (!s.ok()) return usageError(s);
+  std::error_code ec;
+  fs::create_directories(fs::path(o.dir) / "scans", ec);
+  if (!ec) fs::create_directories(fs::path(o.dir) / "charts", ec);
+  if (ec) {
+    reportError(o.dir, "cannot create directory: " + ec.message());
+    return 2;
+  }
+  std::vector<std::string> files;
+  const int empty_dirs = expandInputs(o.inputs, files);
+
+  std::vector<ScanSummary> scans;
+  int failures = empty_dirs + summarizeScans(o, params, read, files, scans);
+  if (scans.empty()) {
+    reportError(o.dir, "no scan could be read; no report written");
+    return 2;
+  }
+  failures += renderPictures(o, params, read, files, scans);
+  const ReportStats st = reportStats(scans);
+  std::vector<std::string> chart_errors;
+  failures += writeCharts(o, st, scans.size(), chart_errors);
+  const std::size_t n = scans.size();
   const std::string page = (fs::path(o.dir) / "index.html").string();
-  const Status written = replaceFileWith(page, f.str());
+  const Status written = replaceFileWith(page, reportPage(files, scans, st, chart_errors, params));
   if (!written.ok()) {
     reportError(page, written.message);
     return 2;

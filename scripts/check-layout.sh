@@ -5,7 +5,8 @@
 #      core < preprocessing, segmentation < features < fitting < landmarks
 #        < io, simulation, visualization < evaluation
 #    (core: include/scanfeat/*.h, include/scanfeat/impl/, src/core/);
-#  - every source file carries an SPDX licence identifier.
+#  - every source file carries an SPDX licence identifier;
+#  - no function (defined at namespace scope) is 150 lines or longer.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 declare -A rank=([core]=0 [preprocessing]=1 [segmentation]=1 [features]=2 [fitting]=3 [landmarks]=4
@@ -45,6 +46,10 @@ done
 missing=$(git ls-files --cached --others --exclude-standard | grep -E '\.(cpp|h|hpp|sh|py|pyi|cmake|in)$|CMakeLists.txt$|^\.ci/run$' | grep -v '^fuzz/corpus/' |
           while read -r f; do grep -q 'SPDX-License-Identifier: BSD-3-Clause' "$f" || echo "$f"; done)
 if [ -n "$missing" ]; then echo "FAILED: no SPDX licence identifier in:"; echo "$missing"; fail=1; fi
+long=$(git ls-files --cached --others --exclude-standard 'include/*' 'src/*' 'apps/*' | grep -E '\.(h|hpp|cpp)$' |
+       xargs awk '/^[A-Za-z].*\)( const)?( override)? *\{ *$/ { start = FNR; name = $0; next }
+                  /^}/ && start { if (FNR - start + 1 >= 150) printf "%s:%d: %d lines: %s\n", FILENAME, start, FNR - start + 1, substr(name, 1, 80); start = 0 }')
+if [ -n "$long" ]; then echo "FAILED: functions of 150 lines or more:"; echo "$long"; fail=1; fi
 n=$(echo "$files" | wc -l)
-[ $fail -eq 0 ] && echo "layout: $n files follow the module order, every source file has its SPDX identifier"
+[ $fail -eq 0 ] && echo "layout: $n files follow the module order, every source file has its SPDX identifier, no function of 150 lines or more"
 exit $fail

@@ -218,5 +218,16 @@ check "cat ranges.csv | segment /dev/stdin: every scan" "[ $rc -eq 0 ] && [ \$(w
 cat "$src/data/real/intel_0100.pcd" | "$bin" extract /dev/stdin 2> "$work/pipe.err"; rc=$?
 check "a PCD on a pipe: refused with what to do" "[ $rc -eq 2 ] && grep -q '/dev/stdin: a PCD file cannot be read from a pipe' '$work/pipe.err'"
 
+# Ground truth with fields of the wrong type: a message, exit 2, never an abort.
+mkdir -p "$work/badgt"
+cp "$work/sim/scan_0000.pcd" "$work/badgt/"
+for rec in '{"file": 5, "visible": {}}' '{"file": "scan_0000.pcd", "visible": {}, "segments": [["a", "b"]]}' '[1, 2]'; do
+  printf '%s\n' "$rec" > "$work/badgt/ground_truth.jsonl"
+  "$bin" evaluate "$work/badgt" > /dev/null 2> "$work/badgt.err"; rc=$?
+  check "evaluate on ground truth $rec: exit 2, named" "[ $rc -eq 2 ] && grep -q 'ground_truth.jsonl:1: malformed ground-truth record' '$work/badgt.err'"
+done
+"$bin" evaluate "$work/sim" --json "$work/sim/ground_truth.jsonl" > /dev/null 2> "$work/gtjson.err"; rc=$?
+check "evaluate --json naming its ground truth: refused" "[ $rc -eq 2 ] && grep -q 'is one of the inputs' '$work/gtjson.err' && [ \$(wc -l < '$work/sim/ground_truth.jsonl') -eq 3 ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -137,6 +137,15 @@ Eigen::Vector2d LandmarkRenderer::toPixel(const Eigen::Vector2d& p) const {
           options_.height / 2.0 - (p.y() - impl_->centre.y()) * k};
 }
 
+// The scale of the picture being drawn.
+struct LandmarkRenderer::Frame {
+  double px = 0.0;      // metres per pixel
+  double half_w = 0.0;  // half the width of the view [m]
+  double step = 0.0;    // grid step [m]
+  double marker = 0.0;  // half size of the markers [m]
+  double q1 = 0.0, q2 = 0.0;  // chi-square quantiles of the confidence, 1 and 2 degrees of freedom
+};
+
 Status LandmarkRenderer::render(const ScanView& view, const std::string& png_path) {
   const RenderOptions& o = options_;
   if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
@@ -160,7 +169,6 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   }
   im.window->SetSize(o.width, o.height);
   im.renderer->RemoveAllViewProps();
-  const Landmarks& lm = view.landmarks;
 
   // View: the readings and the sensor, with a margin, keeping the aspect ratio.
   Eigen::Vector2d lo(0, 0), hi(0, 0);
@@ -176,10 +184,28 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.scale = std::max(0.5 * (hi.y() - lo.y()), 0.5 * (hi.x() - lo.x()) / aspect);
   const double px = 2.0 * im.scale / o.height;  // metres per pixel
   const double half_w = im.scale * aspect;
+  Frame f;
+  f.px = px;
+  f.half_w = half_w;
+  f.step = niceStep(2 * im.scale, 8);
+  f.marker = 7 * px;
+  f.q1 = chiSquareQuantile(1, 1.0 - o.confidence);
+  f.q2 = chiSquareQuantile(2, 1.0 - o.confidence);
+  if (o.grid) drawGrid(f);
+  drawReadings(view);
+  drawLines(view.landmarks, f);
+  drawCurves(view.landmarks, f);
+  drawPointLandmarks(view.landmarks, f);
+  drawOverlays(view, f);
+  if (o.legend) drawLegend(view);
+  return capture(png_path);
+}
 
-  // Grid and its labels.
-  const double step = niceStep(2 * im.scale, 8);
-  if (o.grid) {
+void LandmarkRenderer::drawGrid(const Frame& f) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  const double half_w = f.half_w, step = f.step;
+  {
     Shape g;
     const double x0 = std::floor((im.centre.x() - half_w) / step) * step, y0 = std::floor((im.centre.y() - im.scale) / step) * step;
     for (double x = x0; x <= im.centre.x() + half_w; x += step)
@@ -205,7 +231,10 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
       label(buf, 4, o.height - toPixel({0, y}).y() + 3);
     }
   }
+}
 
+void LandmarkRenderer::drawReadings(const ScanView& view) {
+  Impl& im = *impl_;
   // Readings coloured by segment.
   {
     vtkNew<vtkPoints> pts;
@@ -236,10 +265,12 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
     a->GetProperty()->SetLighting(false);
     im.renderer->AddActor(a);
   }
+}
 
-  const double q1 = chiSquareQuantile(1, 1.0 - o.confidence), q2 = chiSquareQuantile(2, 1.0 - o.confidence);
-  const double marker = 7 * px;  // half size of the markers [m]
-
+void LandmarkRenderer::drawLines(const Landmarks& lm, const Frame& f) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  const double q1 = f.q1;
   // Lines with end-points and their confidence bands (offset sigma along the normal).
   Shape lines, ends, bands;
   for (const auto& l : lm.lines) {
@@ -266,7 +297,12 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   auto end_actor = ends.actor(LandmarkColors::line(), 1.0, 9.0);
   end_actor->GetProperty()->RenderPointsAsSpheresOn();  // round, unlike the corner squares
   im.renderer->AddActor(end_actor);
+}
 
+void LandmarkRenderer::drawCurves(const Landmarks& lm, const Frame& f) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  const double marker = f.marker, q2 = f.q2;
   // Circles and ellipses, with their centres' confidence ellipses.
   Shape circles, ellipses, cov_c, cov_e;
   double a, b, phi;
@@ -286,10 +322,16 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.renderer->AddActor(cov_c.actor(LandmarkColors::circle(), 1.2));
   im.renderer->AddActor(ellipses.actor(LandmarkColors::ellipse(), 2.5));
   im.renderer->AddActor(cov_e.actor(LandmarkColors::ellipse(), 1.2));
+}
 
+void LandmarkRenderer::drawPointLandmarks(const Landmarks& lm, const Frame& f) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  const double marker = f.marker, q2 = f.q2;
   // Corners: filled squares (real) and hollow diamonds (virtual), with their bisector;
   // edges: filled triangles with the surface normal. Each with its position's ellipse.
   Shape real, virt, edges, cov_r, cov_v, cov_x, dirs_r, dirs_v, dirs_x;
+  double a, b, phi;
   for (const auto& c : lm.corners) {
     const Eigen::Vector2d p(c.x, c.y), d(std::cos(c.alpha), std::sin(c.alpha));
     const bool is_real = c.type == CornerType::real;
@@ -323,7 +365,13 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.renderer->AddActor(dirs_r.actor(LandmarkColors::realCorner(), 1.5));
   im.renderer->AddActor(cov_r.actor(LandmarkColors::realCorner(), 1.2));
   im.renderer->AddActor(real.actor(LandmarkColors::realCorner(), 1.0));
+}
 
+void LandmarkRenderer::drawOverlays(const ScanView& view, const Frame& f) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  const Landmarks& lm = view.landmarks;
+  const double px = f.px, half_w = f.half_w, step = f.step, marker = f.marker;
   // Ghosts: thin black outlines above everything else.
   {
     const Landmarks& g = view.ghosts;
@@ -374,8 +422,12 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
     t->SetDisplayPosition(40, o.height - 12);
     im.renderer->AddActor2D(t);
   }
+}
 
-  if (o.legend) {
+void LandmarkRenderer::drawLegend(const ScanView& view) {
+  const RenderOptions& o = options_;
+  Impl& im = *impl_;
+  {
     struct Entry {
       std::string text;
       Color color;
@@ -436,7 +488,11 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
     legend->GetEntryTextProperty()->SetFontSize(14);
     im.renderer->AddActor2D(legend);
   }
+}
 
+Status LandmarkRenderer::capture(const std::string& png_path) {
+  Impl& im = *impl_;
+  std::error_code ec;
   vtkCamera* cam = im.renderer->GetActiveCamera();
   cam->ParallelProjectionOn();
   cam->SetFocalPoint(im.centre.x(), im.centre.y(), 0);
@@ -458,5 +514,6 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
     return Status::error(StatusCode::io_error, "cannot write " + png_path);
   return Status::success();
 }
+
 
 }  // namespace scanfeat

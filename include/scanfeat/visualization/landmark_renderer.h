@@ -54,6 +54,16 @@ class LandmarkRenderer {
 
  private:
   struct Impl;
+  struct Frame;
+  // The layers of a picture, in drawing order, then the off-screen capture.
+  void drawGrid(const Frame& f);
+  void drawReadings(const ScanView& view);
+  void drawLines(const Landmarks& lm, const Frame& f);
+  void drawCurves(const Landmarks& lm, const Frame& f);
+  void drawPointLandmarks(const Landmarks& lm, const Frame& f);
+  void drawOverlays(const ScanView& view, const Frame& f);
+  void drawLegend(const ScanView& view);
+  Status capture(const std::string& png_path);
   RenderOptions options_;
   std::unique_ptr<Impl> impl_;
 };
