@@ -140,3 +140,24 @@ TEST(AdaptiveCurvatureEstimation, PclInterfaceFillsEveryBeam) {
   EXPECT_FALSE(est.compute(f));
   EXPECT_NE(est.lastStatus().message.find("curvature.k_max"), std::string::npos);
 }
+
+TEST(AdaptiveCurvatureEstimation, IndicesSelectTheReadings) {
+  // A wall at x = 2 over 100 beams; indices keep beams 20-79: the rest are no-returns.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 100; ++i) {
+    const double ph = deg2rad(-25 + 0.5 * i);
+    const double r = 2.0 / std::cos(ph);
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+  }
+  pcl::IndicesPtr idx(new pcl::Indices);
+  for (int i = 20; i < 80; ++i) idx->push_back(i);
+  AdaptiveCurvatureEstimation<pcl::PointXYZ> est;
+  est.setInputCloud(cloud);
+  est.setIndices(idx);
+  CurvatureFeatures f;
+  ASSERT_TRUE(est.compute(f)) << est.lastStatus().message;
+  ASSERT_EQ(f.curvature.size(), 100u);
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(std::isnan(f.curvature[i])) << i;
+  for (int i = 80; i < 100; ++i) EXPECT_TRUE(std::isnan(f.curvature[i])) << i;
+  for (int i = 30; i < 70; ++i) EXPECT_NEAR(f.curvature[i], 0.0, 1e-5) << i;
+}

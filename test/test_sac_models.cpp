@@ -199,3 +199,70 @@ TYPED_TEST(SacModels, RansacRecoversAnEllipseAmongOutliers) {
     for (const auto& p : proj) EXPECT_NEAR(model->distance(p, c), 0.0, 1e-4);
   }
 }
+
+TEST(SacModels, TypesAndCoefficientCountsAreTrue) {
+  const auto cloud = withOutliers<pcl::PointXYZ>(false, 1);
+  SampleConsensusModelLine2D<pcl::PointXYZ> line(cloud);
+  SampleConsensusModelCircleLM<pcl::PointXYZ> circle(cloud);
+  SampleConsensusModelEllipse2D<pcl::PointXYZ> ellipse(cloud);
+  EXPECT_EQ(line.getModelType(), kSacModelLine2D);
+  EXPECT_EQ(line.getModelSize(), 2u);  // (theta, d)
+  EXPECT_EQ(line.getSampleSize(), 2u);
+  EXPECT_EQ(circle.getModelType(), pcl::SACMODEL_CIRCLE2D);
+  EXPECT_EQ(circle.getModelSize(), 3u);  // (x, y, rho), as PCL's circle
+  EXPECT_EQ(ellipse.getModelType(), kSacModelEllipse2D);
+  EXPECT_EQ(ellipse.getModelSize(), 5u);  // (xc, yc, a, b, phi)
+  EXPECT_EQ(ellipse.getSampleSize(), 6u);
+  // No value of PCL's own is reused.
+  for (int t = pcl::SACMODEL_PLANE; t <= pcl::SACMODEL_ELLIPSE3D; ++t) {
+    EXPECT_NE(static_cast<pcl::SacModel>(t), kSacModelLine2D);
+    EXPECT_NE(static_cast<pcl::SacModel>(t), kSacModelEllipse2D);
+  }
+}
+
+TEST(SacModels, ModelCoefficientsRoundTrip) {
+  auto cloud = withOutliers<pcl::PointXYZ>(true, 2);
+  cloud->header.frame_id = "laser";
+  SampleConsensusModelCircleLM<pcl::PointXYZ> circle(cloud);
+  Eigen::VectorXf c(3), back;
+  c << 2.5f, 0.4f, 0.3f;
+  pcl::ModelCoefficients mc;
+  circle.getModelCoefficients(c, mc);
+  EXPECT_EQ(mc.header.frame_id, "laser");
+  ASSERT_EQ(mc.values.size(), 3u);
+  EXPECT_EQ(mc.values[2], 0.3f);
+  ASSERT_TRUE(circle.setModelCoefficients(mc, back));
+  EXPECT_EQ(back, c);
+  mc.values.push_back(1.f);  // a count that is not the model's
+  EXPECT_FALSE(circle.setModelCoefficients(mc, back));
+}
+
+TEST(SacModels, RadiusLimitsAreEnforced) {
+  const auto cloud = withOutliers<pcl::PointXYZ>(true, 3);  // rho 0.3
+  Eigen::VectorXf c(3);
+  c << 2.5f, 0.4f, 0.3f;
+  auto model = std::make_shared<SampleConsensusModelCircleLM<pcl::PointXYZ>>(cloud);
+  EXPECT_GE(model->countWithinDistance(c, 0.02), 60u);
+  model->setRadiusLimits(0.5, 2.0);
+  EXPECT_EQ(model->countWithinDistance(c, 0.02), 0u);
+  pcl::Indices in;
+  model->selectWithinDistance(c, 0.02, in);
+  EXPECT_TRUE(in.empty());
+  // RANSAC then finds no circle of the allowed radii.
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, 0.02);
+  ransac.setMaxIterations(500);
+  Eigen::VectorXf found;
+  if (ransac.computeModel()) {
+    ransac.getModelCoefficients(found);
+    EXPECT_GE(found[2], 0.5f);
+    pcl::Indices inl;
+    ransac.getInliers(inl);
+    EXPECT_LT(inl.size(), 60u);  // not the 70-reading arc of radius 0.3
+  }
+  auto ell = std::make_shared<SampleConsensusModelEllipse2D<pcl::PointXYZ>>(cloud);
+  Eigen::VectorXf e(5);
+  e << 2.5f, 0.4f, 0.3f, 0.3f, 0.f;
+  EXPECT_GE(ell->countWithinDistance(e, 0.02), 60u);
+  ell->setRadiusLimits(0.0, 0.25);
+  EXPECT_EQ(ell->countWithinDistance(e, 0.02), 0u);
+}

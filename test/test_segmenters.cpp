@@ -8,6 +8,7 @@
 
 #include "scanfeat/evaluation/segmentation_evaluator.h"
 #include "scanfeat/math.h"
+#include "scanfeat/segmentation/adaptive_breakpoint_segmentation.h"
 #include "scanfeat/segmentation/method_segmentation.h"
 #include "scanfeat/segmentation/segmenters.h"
 #include "test_helpers.h"
@@ -297,4 +298,27 @@ TEST(SegmentationEvaluation, ScoresAgainstKnownSegmentsAndSplitsThemByRange) {
   EXPECT_NEAR(merged.recovered(), 1.0 / 3, 1e-12);
   EXPECT_NEAR(merged.underSegmented(), 2.0 / 3, 1e-12);
   EXPECT_TRUE(std::isnan(eval::SegmentationEvaluation().recoveredFar()));
+}
+
+TEST(MethodSegmentation, IndicesSelectTheReadings) {
+  // Walls at 2 m (beams 0-59) and 3 m (60-119); indices keep beams 70-119: one segment.
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 120; ++i) {
+    const double ph = deg2rad(-30 + 0.5 * i), r = i < 60 ? 2.0 : 3.0;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+  }
+  pcl::IndicesPtr idx(new pcl::Indices);
+  for (int i = 70; i < 120; ++i) idx->push_back(i);
+  KalmanBreakpointSegmentation<pcl::PointXYZ> kf;
+  AdaptiveBreakpointSegmentation<pcl::PointXYZ> abd;
+  for (ScanSegmentation<pcl::PointXYZ>* s : {static_cast<ScanSegmentation<pcl::PointXYZ>*>(&kf),
+                                              static_cast<ScanSegmentation<pcl::PointXYZ>*>(&abd)}) {
+    s->setInputCloud(cloud);
+    s->setIndices(idx);
+    std::vector<pcl::PointIndices> clusters;
+    ASSERT_TRUE(s->segment(clusters)) << s->lastStatus().message;
+    ASSERT_EQ(clusters.size(), 1u);
+    EXPECT_EQ(clusters[0].indices.front(), 70);
+    EXPECT_EQ(clusters[0].indices.back(), 119);
+  }
 }

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <pcl/point_cloud.h>
+#include <pcl/types.h>
 
 #include "scanfeat/status.h"
 
@@ -92,7 +93,7 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
 /// with the beam index, repeated points (zero angular step) and irregular bearings.
 template <typename PointT>
 Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
-                     const std::vector<int>* indices = nullptr);
+                     const pcl::Indices* indices = nullptr);
 
 /// Lower-level form used by scanFromCloud: n beams with x, y (NaN = no return) and
 /// optional per-beam bearings (null, or NaN entries, to estimate them from x, y).

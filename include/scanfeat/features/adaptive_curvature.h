@@ -45,6 +45,7 @@ struct CurvatureFeatures {
 
 /// pcl::Feature-shaped front end: setInputCloud, compute(output) -> computeFeature.
 /// Clusters come from the adaptive breakpoint detector run with the given parameters.
+/// Indices (setIndices) select the beams that count as readings; the others are no-returns.
 template <typename PointT>
 class AdaptiveCurvatureEstimation : public pcl::PCLBase<PointT> {
  public:
@@ -72,6 +73,9 @@ class AdaptiveCurvatureEstimation : public pcl::PCLBase<PointT> {
   CurvatureProfile profile_;
   Status status_;
   using pcl::PCLBase<PointT>::input_;
+  using pcl::PCLBase<PointT>::indices_;
+  using pcl::PCLBase<PointT>::use_indices_;
+  using pcl::PCLBase<PointT>::fake_indices_;
 };
 
 }  // namespace scanfeat

@@ -11,6 +11,7 @@
 ///   Eigen::VectorXf coefficients;  // (theta, d), refined by the TLS fit
 ///   ransac.getModelCoefficients(coefficients);
 /// \endcode
+#include <pcl/ModelCoefficients.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/sample_consensus/sac_model.h>
 
@@ -21,6 +22,12 @@
 #include "scanfeat/point_types.h"
 
 namespace scanfeat {
+
+/// Model types of the 2D models that PCL has no value for, reported by getModelType(). They lie
+/// above PCL 1.13's last value (SACMODEL_ELLIPSE3D = 18) and within the range of pcl::SacModel.
+/// The circle model is PCL's SACMODEL_CIRCLE2D (x, y, radius).
+constexpr pcl::SacModel kSacModelLine2D = static_cast<pcl::SacModel>(30);     ///< (theta, d)
+constexpr pcl::SacModel kSacModelEllipse2D = static_cast<pcl::SacModel>(31);  ///< (xc, yc, a, b, phi)
 
 /// Shared part of the scan models: selection, counting and verification from the derived
 /// model's point distance (`double distance(const PointT&, const Eigen::VectorXf&) const`).
@@ -33,6 +40,11 @@ class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
   std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, double threshold) const override;
   bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& coefficients,
                             double threshold) const override;
+
+  /// The coefficients as PCL's message type (the input cloud's header, getModelSize() values).
+  void getModelCoefficients(const Eigen::VectorXf& coefficients, pcl::ModelCoefficients& out) const;
+  /// Coefficients from PCL's message type; false when their count is not getModelSize().
+  bool setModelCoefficients(const pcl::ModelCoefficients& in, Eigen::VectorXf& coefficients) const;
 
  protected:
   /// `size` points per sample; `coefficients` model coefficients (default: as many).
@@ -59,7 +71,7 @@ class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, Sam
                                  Eigen::VectorXf& optimized) const override;
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
-  pcl::SacModel getModelType() const override { return pcl::SACMODEL_LINE; }
+  pcl::SacModel getModelType() const override { return kSacModelLine2D; }
   /// The fitter that refines the model and fits the inliers (default TLS).
   void setFitter(LineFitter method) { fitter_ = method; }
   LineFitter getFitter() const { return fitter_; }
@@ -99,6 +111,8 @@ class SampleConsensusModelCircleLM
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
+  /// Also enforces the radius limits (setRadiusLimits).
+  bool isModelValid(const Eigen::VectorXf& coefficients) const override;
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
   CircleFitter fitter_ = CircleFitter::lm;
@@ -121,7 +135,7 @@ class SampleConsensusModelEllipse2D
                                  Eigen::VectorXf& optimized) const override;
   void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
-  pcl::SacModel getModelType() const override { return pcl::SACMODEL_ELLIPSE3D; }
+  pcl::SacModel getModelType() const override { return kSacModelEllipse2D; }
   void setFitter(EllipseFitter method) { fitter_ = method; }
   EllipseFitter getFitter() const { return fitter_; }
   /// The chosen fit of the inliers (in index order) with its covariance under `noise`.
@@ -129,6 +143,8 @@ class SampleConsensusModelEllipse2D
   double distance(const PointT& p, const Eigen::VectorXf& c) const;
 
  protected:
+  /// Also enforces the radius limits (setRadiusLimits) on both semi-axes.
+  bool isModelValid(const Eigen::VectorXf& coefficients) const override;
   bool isSampleGood(const pcl::Indices& samples) const override;
   using Base::input_;
   EllipseFitter fitter_ = EllipseFitter::halir_flusser;

@@ -12,7 +12,7 @@ namespace scanfeat {
 
 template <typename PointT>
 Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
-                     const std::vector<int>* indices) {
+                     const pcl::Indices* indices) {
   // Scratch buffers are reused across calls (no per-scan allocation once warm).
   thread_local std::vector<double> px, py, pb;
   const std::size_t n = cloud.size();

@@ -19,7 +19,8 @@ bool AdaptiveCurvatureEstimation<PointT>::compute(CurvatureFeatures& output) {
   }
   status_ = params_.validate();
   if (status_.ok()) status_ = noise_.validate();
-  if (status_.ok()) status_ = scanFromCloud(*input_, scan_);
+  const pcl::Indices* idx = (use_indices_ && !fake_indices_) ? indices_.get() : nullptr;
+  if (status_.ok()) status_ = scanFromCloud(*input_, scan_, idx);
   if (status_.ok()) status_ = breakpoint_params_.validate(scan_.angle_increment);
   if (status_.ok()) computeFeature(output);
   this->deinitCompute();

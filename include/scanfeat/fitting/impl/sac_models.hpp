@@ -38,8 +38,28 @@ SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(const ty
 }
 
 template <typename PointT, typename Derived>
+void SampleConsensusModelScan2D<PointT, Derived>::getModelCoefficients(const Eigen::VectorXf& c,
+                                                                       pcl::ModelCoefficients& out) const {
+  out.header = input_ ? input_->header : pcl::PCLHeader();
+  out.values.assign(c.data(), c.data() + c.size());
+}
+
+template <typename PointT, typename Derived>
+bool SampleConsensusModelScan2D<PointT, Derived>::setModelCoefficients(const pcl::ModelCoefficients& in,
+                                                                       Eigen::VectorXf& c) const {
+  if (in.values.size() != this->model_size_) return false;
+  c = Eigen::Map<const Eigen::VectorXf>(in.values.data(), static_cast<Eigen::Index>(in.values.size()));
+  return true;
+}
+
+// As PCL's models: an invalid model (wrong size, radius outside the limits) has no inliers.
+template <typename PointT, typename Derived>
 void SampleConsensusModelScan2D<PointT, Derived>::getDistancesToModel(const Eigen::VectorXf& c,
                                                                       std::vector<double>& d) const {
+  if (!this->isModelValid(c)) {
+    d.clear();
+    return;
+  }
   d.resize(indices_->size());
   for (std::size_t k = 0; k < indices_->size(); ++k) d[k] = self().distance((*input_)[(*indices_)[k]], c);
 }
@@ -48,12 +68,14 @@ template <typename PointT, typename Derived>
 void SampleConsensusModelScan2D<PointT, Derived>::selectWithinDistance(const Eigen::VectorXf& c, double t,
                                                                        pcl::Indices& in) {
   in.clear();
+  if (!this->isModelValid(c)) return;
   for (auto i : *indices_)
     if (self().distance((*input_)[i], c) < t) in.push_back(i);
 }
 
 template <typename PointT, typename Derived>
 std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(const Eigen::VectorXf& c, double t) const {
+  if (!this->isModelValid(c)) return 0;
   std::size_t n = 0;
   for (auto i : *indices_) n += self().distance((*input_)[i], c) < t;
   return n;
@@ -62,6 +84,7 @@ std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(con
 template <typename PointT, typename Derived>
 bool SampleConsensusModelScan2D<PointT, Derived>::doSamplesVerifyModel(const std::set<pcl::index_t>& idx,
                                                                        const Eigen::VectorXf& c, double t) const {
+  if (!this->isModelValid(c)) return false;
   for (auto i : idx)
     if (self().distance((*input_)[i], c) > t) return false;
   return true;
@@ -146,6 +169,12 @@ bool SampleConsensusModelCircleLM<PointT>::computeModelCoefficients(const pcl::I
 }
 
 template <typename PointT>
+bool SampleConsensusModelCircleLM<PointT>::isModelValid(const Eigen::VectorXf& c) const {
+  if (!pcl::SampleConsensusModel<PointT>::isModelValid(c)) return false;
+  return c[2] >= this->radius_min_ && c[2] <= this->radius_max_;
+}
+
+template <typename PointT>
 double SampleConsensusModelCircleLM<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
   return std::fabs(std::hypot(p.x - c[0], p.y - c[1]) - c[2]);
 }
@@ -188,6 +217,12 @@ void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inl
 
 // ---- ellipse ----
 
+template <typename PointT>
+bool SampleConsensusModelEllipse2D<PointT>::isModelValid(const Eigen::VectorXf& c) const {
+  if (!pcl::SampleConsensusModel<PointT>::isModelValid(c)) return false;
+  const double lo = this->radius_min_, hi = this->radius_max_;
+  return c[2] >= lo && c[2] <= hi && c[3] >= lo && c[3] <= hi;
+}
 
 template <typename PointT>
 bool SampleConsensusModelEllipse2D<PointT>::isSampleGood(const pcl::Indices& s) const {

@@ -14,7 +14,7 @@ bool ScanSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& clusters)
     status_ = Status::error(StatusCode::invalid_input, "no input cloud");
     return false;
   }
-  const std::vector<int>* idx = (use_indices_ && !fake_indices_) ? indices_.get() : nullptr;
+  const pcl::Indices* idx = (use_indices_ && !fake_indices_) ? indices_.get() : nullptr;
   status_ = scanFromCloud(*input_, scan_, idx);
   if (status_.ok()) status_ = segmentScan(scan_, ranges_);
   if (status_.ok()) {
