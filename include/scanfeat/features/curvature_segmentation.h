@@ -2,7 +2,7 @@
 #pragma once
 /// \file curvature_segmentation.h
 /// Curvature segmentation: corners at curvature peaks (with non-maximum suppression) and the
-/// curvature test that tells curve pieces from straight ones (Nunez et al.; notes 1.8, 1.11).
+/// curvature test that tells curve pieces from straight ones (Nunez et al., section IV).
 #include <vector>
 
 #include "scanfeat/features/adaptive_curvature.h"

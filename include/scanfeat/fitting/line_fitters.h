@@ -39,7 +39,7 @@ struct SplitMergeParams {
 
 /// Recursive end-point fit (IEPF, eq. 23) followed by an optional merge of adjacent segments
 /// whose lines are compatible (Mahalanobis distance of (dtheta, dd) under C1 + C2 below
-/// merge_chi2, notes §8.4), or whose union is one line under the noise model (chi-square test
+/// merge_chi2, by default chi2(2, 0.99) = 9.21), or whose union is one line under the noise model (chi-square test
 /// of the residuals), most compatible pair first. Segments are ranges [first, last] of the input points; each line is
 /// the total-least-squares fit of its range with its covariance.
 void splitAndMerge(const double* x, const double* y, const double* r, const double* phi, int n,
