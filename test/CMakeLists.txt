@@ -2,53 +2,69 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(scanfeat_tests
-  test_scan.cpp
-  test_adaptive_breakpoint.cpp
-  test_adaptive_curvature.cpp
-  test_line_fit.cpp
-  test_circle_fit.cpp
-  test_corners.cpp
-  test_landmark_pipeline.cpp
-  test_io.cpp
-  test_simulator.cpp
-  test_segmenters.cpp
-  test_fitters.cpp
-  test_sac_models.cpp
-  test_preprocess.cpp
-  test_readers.cpp
-  test_repeatability.cpp
-  test_scan_extractor.cpp
-)
-target_link_libraries(scanfeat_tests PRIVATE scanfeat GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(scanfeat_tests PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(scanfeat_tests DISCOVERY_TIMEOUT 60)
+# One test executable per library target, named after it; the sources mirror the modules
+# (test/<module>/). The simulator is the tests' source of scans with known geometry.
+function(scanfeat_add_tests name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENV" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SCANFEAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(T_ENV)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${T_ENV}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+scanfeat_add_tests(scanfeat_core_tests
+  SOURCES
+    core/test_scan.cpp
+    preprocessing/test_preprocess.cpp
+    segmentation/test_adaptive_breakpoint.cpp
+    segmentation/test_segmenters.cpp
+    features/test_adaptive_curvature.cpp
+    fitting/test_line_fit.cpp
+    fitting/test_circle_fit.cpp
+    fitting/test_fitters.cpp
+    fitting/test_sac_models.cpp
+    landmarks/test_corners.cpp
+    landmarks/test_landmark_pipeline.cpp
+    landmarks/test_scan_extractor.cpp
+  LIBS scanfeat_core scanfeat_simulation)
+scanfeat_add_tests(scanfeat_io_tests
+  SOURCES io/test_io.cpp io/test_readers.cpp
+  LIBS scanfeat_io scanfeat_simulation nlohmann_json::nlohmann_json)
+scanfeat_add_tests(scanfeat_simulation_tests
+  SOURCES simulation/test_simulator.cpp evaluation/test_repeatability.cpp
+  LIBS scanfeat_simulation)
 
 # Pictures need VTK and an X display (started by the renderer when there is none).
-add_executable(scanfeat_render_tests test_render.cpp)
-target_link_libraries(scanfeat_render_tests PRIVATE scanfeat_visualization scanfeat_simulation ${VTK_LIBRARIES} GTest::gtest_main)
-vtk_module_autoinit(TARGETS scanfeat_render_tests MODULES ${VTK_LIBRARIES})
 # OpenGL drivers that Mesa loads and unloads leave allocations LeakSanitizer cannot attribute
 # (no frames to suppress by): leak checks are off for the tests that render.
 set(SCANFEAT_RENDER_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-gtest_discover_tests(scanfeat_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${SCANFEAT_RENDER_ENV}")
+scanfeat_add_tests(scanfeat_visualization_tests
+  SOURCES visualization/test_render.cpp
+  LIBS scanfeat_visualization scanfeat_simulation ${VTK_LIBRARIES}
+  ENV "${SCANFEAT_RENDER_ENV}")
+vtk_module_autoinit(TARGETS scanfeat_visualization_tests MODULES ${VTK_LIBRARIES})
 
-add_executable(png_check png_check.cpp)
+add_executable(png_check support/png_check.cpp)
 target_link_libraries(png_check PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS png_check MODULES ${VTK_LIBRARIES})
 
-add_executable(write_test_bag write_test_bag.cpp)
+add_executable(write_test_bag support/write_test_bag.cpp)
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME cli_end_to_end
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:scanfeat_app>
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>)
 endif()
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME malformed_files
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_files_test.sh $<TARGET_FILE:scanfeat_app>
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_files_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad)
   add_test(NAME pictures_and_report
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:scanfeat_app>
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)
   set_tests_properties(pictures_and_report PROPERTIES ENVIRONMENT "${SCANFEAT_RENDER_ENV}")
 endif()
