@@ -96,9 +96,9 @@ struct StopReading {};
 
 }  // namespace
 
-int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read, const BatchOptions& o,
-             const std::function<void(int, BatchItem&)>& work, const std::function<void(BatchItem&)>& emit,
-             Progress* progress) {
+int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
+             const BatchOptions& o, const std::function<void(int, BatchItem&)>& work,
+             const std::function<void(BatchItem&)>& emit, Progress* progress) {
   const PreprocessParams* pre = o.preprocess;
   const bool deskew = pre && pre->deskew;
   // Deferred parsing moves the text parsing onto the pool; odometry-based de-skew needs the
@@ -181,33 +181,33 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
     Status s;
     try {
       s = io::readScans(
-        f, ro,
-        [&](io::ScanInput& in) {
-          if (o.stop && (n_fill & 63) == 0 && o.stop()) throw StopReading{};
-          BatchItem& it = filling[n_fill];
-          // Swap rather than copy the big buffers; the reader refills its own.
-          std::swap(it.in, in);
-          in.path = it.in.path;
-          in.source = it.in.source;
-          in.index = it.in.index;
-          it.file = fi;
-          it.status = Status::success();
-          it.read_error = false;
-          it.text.clear();
-          it.twist.reset();
-          if (deskew && it.in.raw.empty()) it.twist = inputTwist(motion, it.in, *pre);
-          if (++n_fill == chunk) dispatch();
-          if (progress) progress->update(scans, it.in.record.offset);
-        },
-        [&](const std::string& pos, const std::string& why) {
-          reportError(pos, why);
-          ++problems;
-          if (!o.keep_going) {
-            reportError(f, "stopped at the first bad scan (--keep-going reads on)");
-            read_stopped = true;
-          }
-          return o.keep_going;
-        });
+          f, ro,
+          [&](io::ScanInput& in) {
+            if (o.stop && (n_fill & 63) == 0 && o.stop()) throw StopReading{};
+            BatchItem& it = filling[n_fill];
+            // Swap rather than copy the big buffers; the reader refills its own.
+            std::swap(it.in, in);
+            in.path = it.in.path;
+            in.source = it.in.source;
+            in.index = it.in.index;
+            it.file = fi;
+            it.status = Status::success();
+            it.read_error = false;
+            it.text.clear();
+            it.twist.reset();
+            if (deskew && it.in.raw.empty()) it.twist = inputTwist(motion, it.in, *pre);
+            if (++n_fill == chunk) dispatch();
+            if (progress) progress->update(scans, it.in.record.offset);
+          },
+          [&](const std::string& pos, const std::string& why) {
+            reportError(pos, why);
+            ++problems;
+            if (!o.keep_going) {
+              reportError(f, "stopped at the first bad scan (--keep-going reads on)");
+              read_stopped = true;
+            }
+            return o.keep_going;
+          });
     } catch (const StopReading&) {
       break;
     }

@@ -21,14 +21,14 @@ struct BatchItem {
   Status status;
   Landmarks landmarks;
   double time_us = 0.0;
-  std::string text;            ///< output of this scan (complete lines)
-  ScanView view;               ///< when rendering
+  std::string text;  ///< output of this scan (complete lines)
+  ScanView view;     ///< when rendering
 };
 
 struct BatchOptions {
   int threads = 1;
   bool keep_going = false;
-  std::size_t chunk = 256;     ///< scans per hand-over between the reader and the pool
+  std::size_t chunk = 256;  ///< scans per hand-over between the reader and the pool
   const PreprocessParams* preprocess = nullptr;  ///< for the de-skew twist, if any
   /// Asked between chunks: true ends the run early (e.g. the output's reader went away).
   std::function<bool()> stop;
@@ -38,9 +38,9 @@ struct BatchOptions {
 /// call `emit(item)` in input order on the calling thread. Malformed scans are reported here
 /// (a bad scan ends its file unless keep_going); `emit` sees only scans that were read.
 /// Returns the number of reading problems.
-int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read, const BatchOptions& options,
-             const std::function<void(int, BatchItem&)>& work, const std::function<void(BatchItem&)>& emit,
-             Progress* progress = nullptr);
+int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
+             const BatchOptions& options, const std::function<void(int, BatchItem&)>& work,
+             const std::function<void(BatchItem&)>& emit, Progress* progress = nullptr);
 
 }  // namespace app
 }  // namespace scanfeat

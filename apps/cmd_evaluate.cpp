@@ -77,15 +77,19 @@ bool readDetections(const std::string& path, std::map<std::string, Landmarks>& g
 // One ground-truth record; false when it is malformed (a field missing or of the wrong type).
 bool parseTruth(const std::string& line, sim::GroundTruth& truth, std::string& file) {
   const auto j = nlohmann::json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("file") || !j["file"].is_string() || !j.contains("visible") ||
-      !io::landmarksFromJson(j["visible"].dump(), truth.visible).ok() ||
-      !io::landmarksFromJson(j.value("acceptable", nlohmann::json::object()).dump(), truth.acceptable).ok())
+  if (j.is_discarded() || !j.is_object() || !j.contains("file") || !j["file"].is_string() ||
+      !j.contains("visible") || !io::landmarksFromJson(j["visible"].dump(), truth.visible).ok() ||
+      !io::landmarksFromJson(j.value("acceptable", nlohmann::json::object()).dump(),
+                             truth.acceptable)
+           .ok())
     return false;
   if (j.contains("marginal_edges") && j["marginal_edges"].is_array())
-    for (const auto& v : j["marginal_edges"]) truth.marginal_edges.push_back(v.is_number() && v.get<double>() != 0);
+    for (const auto& v : j["marginal_edges"])
+      truth.marginal_edges.push_back(v.is_number() && v.get<double>() != 0);
   if (j.contains("segments") && j["segments"].is_array())
     for (const auto& v : j["segments"]) {
-      if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer()) return false;
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer())
+        return false;
       truth.segments.emplace_back(v[0].get<int>(), v[1].get<int>());
     }
   file = j["file"].get<std::string>();
@@ -96,7 +100,8 @@ bool parseTruth(const std::string& line, sim::GroundTruth& truth, std::string& f
 void printSegmentationTable(const std::vector<SegmenterParams::Kind>& kinds,
                             const std::vector<eval::SegmentationEvaluation>& seg_eval) {
   const double far = seg_eval.empty() ? 15.0 : seg_eval[0].farRange();
-  std::cout << "| segmenter | GT segments | recovered | recovered < " << far << " m | recovered >= " << far
+  std::cout << "| segmenter | GT segments | recovered | recovered < " << far
+            << " m | recovered >= " << far
             << " m | over-segmented | under-segmented | breakpoint precision | "
                "breakpoint recall | segments / scan | time / scan [us] |\n";
   std::cout << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -109,10 +114,13 @@ void printSegmentationTable(const std::vector<SegmenterParams::Kind>& kinds,
   };
   for (std::size_t m = 0; m < kinds.size(); ++m) {
     const auto& e = seg_eval[m];
-    std::snprintf(buf, sizeof(buf), "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
-                  toString(kinds[m]), e.truthSegments(), e.recovered(), share(e.recoveredNear()).c_str(),
-                  share(e.recoveredFar()).c_str(), e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
-                  e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(), e.medianTimeUs());
+    std::snprintf(buf, sizeof(buf),
+                  "| %s | %ld | %.3f | %s | %s (%ld) | %.3f | %.3f | %.3f | %.3f | %.1f | %.2f |\n",
+                  toString(kinds[m]), e.truthSegments(), e.recovered(),
+                  share(e.recoveredNear()).c_str(), share(e.recoveredFar()).c_str(),
+                  e.truthSegmentsFar(), e.overSegmented(), e.underSegmented(),
+                  e.breakpointPrecision(), e.breakpointRecall(), e.segmentsPerScan(),
+                  e.medianTimeUs());
     std::cout << buf;
   }
   std::cout << "\nScans: " << (kinds.empty() ? 0 : seg_eval[0].scans()) << "\n";
@@ -158,17 +166,20 @@ int runEvaluate(const EvaluateOptions& o) {
       return 2;
     }
     if (!kinds.empty()) {
-      failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
-        if (!in.cloud || !scanFromCloud(*in.cloud, scan).ok()) return;
-        for (std::size_t m = 0; m < kinds.size(); ++m) {
-          SegmenterParams sp = params.segmenter;
-          sp.kind = kinds[m];
-          const auto t0 = std::chrono::steady_clock::now();
-          runSegmenter(scan, sp, params.noise, seg);
-          const double t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-          seg_eval[m].add(scan, truth.segments, seg, t);
-        }
-      });
+      failures +=
+          forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
+            if (!in.cloud || !scanFromCloud(*in.cloud, scan).ok()) return;
+            for (std::size_t m = 0; m < kinds.size(); ++m) {
+              SegmenterParams sp = params.segmenter;
+              sp.kind = kinds[m];
+              const auto t0 = std::chrono::steady_clock::now();
+              runSegmenter(scan, sp, params.noise, seg);
+              const double t =
+                  std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                      .count();
+              seg_eval[m].add(scan, truth.segments, seg, t);
+            }
+          });
       continue;
     }
     Landmarks det;
@@ -182,16 +193,17 @@ int runEvaluate(const EvaluateOptions& o) {
       det = it->second;
     } else {
       bool got = false;
-      failures += forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
-        double t_us;
-        Status st = extractInput(ex, in, std::nullopt, det, t_us);
-        if (!st.ok()) {
-          reportError(in.position(), st.message);
-          ++failures;
-          return;
-        }
-        got = true;
-      });
+      failures +=
+          forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
+            double t_us;
+            Status st = extractInput(ex, in, std::nullopt, det, t_us);
+            if (!st.ok()) {
+              reportError(in.position(), st.message);
+              ++failures;
+              return;
+            }
+            got = true;
+          });
       if (!got) continue;
     }
     evaluation.add(truth, det);
@@ -215,13 +227,16 @@ int runEvaluate(const EvaluateOptions& o) {
 
 void setupEvaluate(CLI::App& app) {
   auto o = std::make_shared<EvaluateOptions>();
-  CLI::App* cmd = app.add_subcommand("evaluate", "match landmarks to simulated ground truth and print Table I statistics");
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate", "match landmarks to simulated ground truth and print Table I statistics");
   cmd->add_option("dir", o->dir, "directory written by 'scanfeat simulate'")->required();
-  cmd->add_option("--detections", o->detections, "JSON Lines from 'scanfeat extract' (default: extract here)");
+  cmd->add_option("--detections", o->detections,
+                  "JSON Lines from 'scanfeat extract' (default: extract here)");
   cmd->add_option("--json", o->json_out, "also write the statistics as JSON to this file");
   cmd->add_flag("--misses", o->misses, "list every missed landmark and false positive");
   cmd->add_option("--segmenters", o->segmenters,
-                  "compare segmenters instead (comma list of abd, dietmayer, santos, lee, kf, segments, ada, or all)");
+                  "compare segmenters instead (comma list of abd, dietmayer, santos, lee, kf, "
+                  "segments, ada, or all)");
   o->params.add(*cmd);
   cmd->callback([o]() {
     const int rc = runEvaluate(*o);

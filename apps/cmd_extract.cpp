@@ -42,7 +42,8 @@ int runExtract(const ExtractOptions& opt) {
     s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (s.ok() && (opt.threads < 1 || opt.threads > 256))
     s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
-  if (s.ok() && opt.render_every < 1) s = Status::error(StatusCode::invalid_parameter, "--render-every must be >= 1");
+  if (s.ok() && opt.render_every < 1)
+    s = Status::error(StatusCode::invalid_parameter, "--render-every must be >= 1");
   if (!s.ok()) return usageError(s);
   if (opt.print_config) {
     std::cout << io::paramsToYaml(params);
@@ -103,8 +104,10 @@ int runExtract(const ExtractOptions& opt) {
     }
     out.write(it.text);
     if (render && !render_failed && it.in.index % opt.render_every == 0) {
-      const std::string png = (fs::path(opt.render_dir) / pictureName(it.in, picture_names)).string();
-      Status r = writeReplacing(png, [&](const std::string& where) { return renderer.render(it.view, where); });
+      const std::string png =
+          (fs::path(opt.render_dir) / pictureName(it.in, picture_names)).string();
+      Status r = writeReplacing(
+          png, [&](const std::string& where) { return renderer.render(it.view, where); });
       if (!r.ok()) {
         reportError(png, r.message);
         render_failed = true;  // the same reason would repeat for every scan
@@ -117,8 +120,8 @@ int runExtract(const ExtractOptions& opt) {
   failures += runBatch(files, read, bo, work, emit, &progress);
   if (!out.close()) return 2;
   if (interrupted()) {
-    reportError(out.name(), "interrupted: the output ends with the last complete scan (" + std::to_string(emitted) +
-                                " scans written)");
+    reportError(out.name(), "interrupted: the output ends with the last complete scan (" +
+                                std::to_string(emitted) + " scans written)");
     return 130;
   }
   return failures ? 2 : 0;
@@ -128,16 +131,27 @@ int runExtract(const ExtractOptions& opt) {
 
 void setupExtract(CLI::App& app) {
   auto opt = std::make_shared<ExtractOptions>();
-  CLI::App* cmd = app.add_subcommand("extract", "extract landmarks from scans (files or directories) as JSON Lines");
-  cmd->add_option("inputs", opt->inputs, "PCD files, CARMEN logs, ROS bags, range files, or directories of them");
+  CLI::App* cmd = app.add_subcommand(
+      "extract", "extract landmarks from scans (files or directories) as JSON Lines");
+  cmd->add_option("inputs", opt->inputs,
+                  "PCD files, CARMEN logs, ROS bags, range files, or directories of them");
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
-  cmd->add_flag("--print-config", opt->print_config, "print the effective configuration as YAML and exit");
-  cmd->add_option("--segmenter", opt->segmenter, "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or the config's)");
-  cmd->add_flag("--ellipses", opt->ellipses, "report a curve segment as an ellipse when an ellipse explains it better");
-  cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")->capture_default_str();
-  cmd->add_option("--render", opt->render_dir, "also write a picture of every scan into this directory (<source>-<scan>.png)");
-  cmd->add_option("--render-every", opt->render_every, "with --render: only every n-th scan of each source")->capture_default_str();
-  cmd->add_option("--covariance-scale", opt->covariance_scale, "with --render: draw covariance ellipses this many times larger")
+  cmd->add_flag("--print-config", opt->print_config,
+                "print the effective configuration as YAML and exit");
+  cmd->add_option("--segmenter", opt->segmenter,
+                  "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or "
+                  "the config's)");
+  cmd->add_flag("--ellipses", opt->ellipses,
+                "report a curve segment as an ellipse when an ellipse explains it better");
+  cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")
+      ->capture_default_str();
+  cmd->add_option("--render", opt->render_dir,
+                  "also write a picture of every scan into this directory (<source>-<scan>.png)");
+  cmd->add_option("--render-every", opt->render_every,
+                  "with --render: only every n-th scan of each source")
+      ->capture_default_str();
+  cmd->add_option("--covariance-scale", opt->covariance_scale,
+                  "with --render: draw covariance ellipses this many times larger")
       ->capture_default_str();
   opt->params.add(*cmd);
   opt->input.add(*cmd);

@@ -63,17 +63,19 @@ int runRender(const RenderCmdOptions& o) {
     ScanView view;
     makeScanView(ex.scan(), ex.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);
-    st = writeReplacing(o.output, [&](const std::string& where) { return renderer.render(view, where); });
+    st = writeReplacing(o.output,
+                        [&](const std::string& where) { return renderer.render(view, where); });
     if (!st.ok()) {
       reportError(o.output, st.message);
       ++failures;
       return;
     }
-    std::cerr << "scanfeat: " << o.output << ": " << view.title << ", " << lm.size() << " landmarks\n";
+    std::cerr << "scanfeat: " << o.output << ": " << view.title << ", " << lm.size()
+              << " landmarks\n";
   });
   if (!done) {
-    reportError(o.inputs.front(), "there is no scan " + std::to_string(o.scan) + " (the inputs hold " +
-                                      std::to_string(seen) + ")");
+    reportError(o.inputs.front(), "there is no scan " + std::to_string(o.scan) +
+                                      " (the inputs hold " + std::to_string(seen) + ")");
     return 2;
   }
   return failures ? 2 : 0;
@@ -83,13 +85,18 @@ int runRender(const RenderCmdOptions& o) {
 
 void setupRender(CLI::App& app) {
   auto o = std::make_shared<RenderCmdOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "draw one scan with its landmarks into a PNG (off-screen)");
-  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, range files, or directories")->required();
+  CLI::App* cmd =
+      app.add_subcommand("render", "draw one scan with its landmarks into a PNG (off-screen)");
+  cmd->add_option("inputs", o->inputs,
+                  "PCD files, CARMEN logs, ROS bags, range files, or directories")
+      ->required();
   cmd->add_option("-o,--output", o->output, "PNG file to write")->required();
-  cmd->add_option("--scan", o->scan, "which scan, counting from 0 over all inputs in order")->capture_default_str();
+  cmd->add_option("--scan", o->scan, "which scan, counting from 0 over all inputs in order")
+      ->capture_default_str();
   cmd->add_option("--width", o->width, "picture width [px]")->capture_default_str();
   cmd->add_option("--height", o->height, "picture height [px]")->capture_default_str();
-  cmd->add_option("--covariance-scale", o->covariance_scale, "draw covariance ellipses this many times larger")
+  cmd->add_option("--covariance-scale", o->covariance_scale,
+                  "draw covariance ellipses this many times larger")
       ->capture_default_str();
   cmd->add_flag("--no-legend", o->no_legend, "leave the legend out");
   o->params.add(*cmd);

@@ -37,7 +37,8 @@ int runRepeat(const RepeatOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
   Status s = buildSettings(o.params, o.input, params, read);
-  if (s.ok() && o.max_failures < 0) s = Status::error(StatusCode::invalid_parameter, "--max-failures must be >= 0");
+  if (s.ok() && o.max_failures < 0)
+    s = Status::error(StatusCode::invalid_parameter, "--max-failures must be >= 0");
   if (!s.ok()) return usageError(s);
   eval::Tolerances tol = eval::repeatabilityTolerances();
   if (o.tol_line_distance > 0) tol.line_distance = o.tol_line_distance;
@@ -90,16 +91,19 @@ int runRepeat(const RepeatOptions& o) {
       for (const auto& c : missed.corners) missed_real += c.type == CornerType::real;
       const double score = static_cast<double>(missed.lines.size() + missed_real);
       if (!o.failures_dir.empty() && o.max_failures > 0 && score > 0 &&
-          (worst.size() < static_cast<std::size_t>(o.max_failures) || score > worst.back().misses)) {
+          (worst.size() < static_cast<std::size_t>(o.max_failures) ||
+           score > worst.back().misses)) {
         Failure f;
         f.misses = score;
         makeScanView(ex.scan(), ex.pipeline().segmentation(), lm, f.view);
         f.view.ghosts = missed;
         f.view.ghost_label = "previous scan: sampled, not found";
-        f.view.title = in.source + "  scan " + std::to_string(in.index) + " (black: landmarks of scan " +
-                       std::to_string(in.index - 1) + " that this scan samples but did not find)";
+        f.view.title = in.source + "  scan " + std::to_string(in.index) +
+                       " (black: landmarks of scan " + std::to_string(in.index - 1) +
+                       " that this scan samples but did not find)";
         worst.push_back(std::move(f));
-        std::sort(worst.begin(), worst.end(), [](const Failure& a, const Failure& b) { return a.misses > b.misses; });
+        std::sort(worst.begin(), worst.end(),
+                  [](const Failure& a, const Failure& b) { return a.misses > b.misses; });
         if (worst.size() > static_cast<std::size_t>(o.max_failures)) worst.pop_back();
       }
     }
@@ -107,8 +111,10 @@ int runRepeat(const RepeatOptions& o) {
     prev_pose = pose;
     have_prev = true;
   });
-  const char* names[eval::kTypes] = {"lines", "circles", "real corners", "virtual corners", "edges"};
-  std::cout << "Found again in the next scan: among the landmarks the next scan samples (and among all).\n\n";
+  const char* names[eval::kTypes] = {"lines", "circles", "real corners", "virtual corners",
+                                     "edges"};
+  std::cout << "Found again in the next scan: among the landmarks the next scan samples (and among "
+               "all).\n\n";
   std::cout << "| source | scan pairs | ";
   for (const char* n : names) std::cout << n << " | ";
   std::cout << "\n|---|---:|";
@@ -120,8 +126,8 @@ int runRepeat(const RepeatOptions& o) {
     std::cout << "| " << name << " | " << st.pairs << " | ";
     for (int t = 0; t < eval::kTypes; ++t) {
       if (st.seen[t])
-        std::snprintf(buf, sizeof buf, "%.3f of %ld (all: %.3f of %ld) | ", st.sampledShare(t), st.sampled[t],
-                      st.share(t), st.seen[t]);
+        std::snprintf(buf, sizeof buf, "%.3f of %ld (all: %.3f of %ld) | ", st.sampledShare(t),
+                      st.sampled[t], st.share(t), st.seen[t]);
       else
         std::snprintf(buf, sizeof buf, "- | ");
       std::cout << buf;
@@ -131,7 +137,8 @@ int runRepeat(const RepeatOptions& o) {
   for (const auto& src : order) {
     const auto& st = per_source[src];
     if (without_pose.count(src)) {
-      std::cout << "| " << src << " | - | (no poses in the input: " << without_pose[src] << " scans) |\n";
+      std::cout << "| " << src << " | - | (no poses in the input: " << without_pose[src]
+                << " scans) |\n";
       continue;
     }
     row(src, st);
@@ -146,12 +153,13 @@ int runRepeat(const RepeatOptions& o) {
   }
   if (order.size() > 1) row("all", all);
   std::cout << "\nSampled real corners not found again, by reason:\n\n"
-               "| source | a wall not found again | both walls found, corner called virtual | other |\n|---|---:|---:|---:|\n";
+               "| source | a wall not found again | both walls found, corner called virtual | "
+               "other |\n|---|---:|---:|---:|\n";
   for (const auto& src : order) {
     const auto& st = per_source[src];
     if (!without_pose.count(src))
-      std::cout << "| " << src << " | " << st.corner_walls_missed << " | " << st.corner_called_virtual << " | "
-                << st.corner_other << " |\n";
+      std::cout << "| " << src << " | " << st.corner_walls_missed << " | "
+                << st.corner_called_virtual << " | " << st.corner_other << " |\n";
   }
   if (!o.failures_dir.empty()) {
     std::error_code ec;
@@ -159,7 +167,8 @@ int runRepeat(const RepeatOptions& o) {
     LandmarkRenderer renderer;
     int k = 0;
     for (const auto& f : worst) {
-      const std::string png = (fs::path(o.failures_dir) / ("failure-" + std::to_string(++k) + ".png")).string();
+      const std::string png =
+          (fs::path(o.failures_dir) / ("failure-" + std::to_string(++k) + ".png")).string();
       Status r = renderer.render(f.view, png);
       if (!r.ok()) {
         reportError(png, r.message);
@@ -177,12 +186,18 @@ int runRepeat(const RepeatOptions& o) {
 void setupRepeatability(CLI::App& app) {
   auto o = std::make_shared<RepeatOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "repeatability", "share of landmarks found again in the next scan (logs with corrected poses), as a table");
-  cmd->add_option("inputs", o->inputs, "CARMEN logs (or other inputs with poses), or directories")->required();
-  cmd->add_option("--failures", o->failures_dir, "write pictures of the scans with the most landmarks not found again");
-  cmd->add_option("--max-failures", o->max_failures, "how many such pictures")->capture_default_str();
-  cmd->add_option("--line-distance", o->tol_line_distance, "line tolerance on d [m] (default 0.10)");
-  cmd->add_option("--point-distance", o->tol_point, "real corner and edge tolerance [m] (default 0.15)");
+      "repeatability",
+      "share of landmarks found again in the next scan (logs with corrected poses), as a table");
+  cmd->add_option("inputs", o->inputs, "CARMEN logs (or other inputs with poses), or directories")
+      ->required();
+  cmd->add_option("--failures", o->failures_dir,
+                  "write pictures of the scans with the most landmarks not found again");
+  cmd->add_option("--max-failures", o->max_failures, "how many such pictures")
+      ->capture_default_str();
+  cmd->add_option("--line-distance", o->tol_line_distance,
+                  "line tolerance on d [m] (default 0.10)");
+  cmd->add_option("--point-distance", o->tol_point,
+                  "real corner and edge tolerance [m] (default 0.15)");
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

@@ -67,8 +67,9 @@ double quantile(std::vector<double> v, double q) {
 }
 
 // Pass 1: every scan's landmark counts and time.
-int summarizeScans(const ReportOptions& o, const LandmarkParams& params, const io::ReadOptions& read,
-                   const std::vector<std::string>& files, std::vector<ScanSummary>& scans) {
+int summarizeScans(const ReportOptions& o, const LandmarkParams& params,
+                   const io::ReadOptions& read, const std::vector<std::string>& files,
+                   std::vector<ScanSummary>& scans) {
   std::vector<ScanExtractor> ex(static_cast<std::size_t>(o.threads));
   for (auto& e : ex) e.setParams(params);
   BatchOptions bo;
@@ -79,7 +80,8 @@ int summarizeScans(const ReportOptions& o, const LandmarkParams& params, const i
   int failures = runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {
-        it.status = extractInput(ex[static_cast<std::size_t>(t)], it.in, it.twist, it.landmarks, it.time_us);
+        it.status = extractInput(ex[static_cast<std::size_t>(t)], it.in, it.twist, it.landmarks,
+                                 it.time_us);
       },
       [&](BatchItem& it) {
         ScanSummary sm;
@@ -106,10 +108,12 @@ int summarizeScans(const ReportOptions& o, const LandmarkParams& params, const i
 }
 
 // Pass 2: pictures of evenly spaced scans.
-int renderPictures(const ReportOptions& o, const LandmarkParams& params, const io::ReadOptions& read,
-                   const std::vector<std::string>& files, std::vector<ScanSummary>& scans) {
+int renderPictures(const ReportOptions& o, const LandmarkParams& params,
+                   const io::ReadOptions& read, const std::vector<std::string>& files,
+                   std::vector<ScanSummary>& scans) {
   std::set<std::size_t> chosen;
-  const std::size_t n = scans.size(), k = std::min<std::size_t>(static_cast<std::size_t>(o.images), n);
+  const std::size_t n = scans.size(),
+                    k = std::min<std::size_t>(static_cast<std::size_t>(o.images), n);
   for (std::size_t i = 0; i < k; ++i) chosen.insert(k == 1 ? 0 : i * (n - 1) / (k - 1));
   RenderOptions ro;
   ro.covariance_scale = o.covariance_scale;
@@ -136,8 +140,9 @@ int renderPictures(const ReportOptions& o, const LandmarkParams& params, const i
     makeScanView(one.scan(), one.pipeline().segmentation(), lm, view);
     view.title = in.source + "  scan " + std::to_string(in.index);
     const std::string rel = "scans/" + pictureName(in, picture_names);
-    Status r = writeReplacing((fs::path(o.dir) / rel).string(),
-                              [&](const std::string& where) { return renderer.render(view, where); });
+    Status r = writeReplacing((fs::path(o.dir) / rel).string(), [&](const std::string& where) {
+      return renderer.render(view, where);
+    });
     if (!r.ok()) {
       reportError((fs::path(o.dir) / rel).string(), r.message);
       render_failed = true;
@@ -153,8 +158,8 @@ int renderPictures(const ReportOptions& o, const LandmarkParams& params, const i
 // Per-scan series and totals of the scans that were processed.
 struct ReportStats {
   std::vector<double> times;
-  ChartSeries sl{"lines", {}, {}}, sc{"circles", {}, {}}, sr{"real corners", {}, {}}, sv{"virtual corners", {}, {}},
-      se{"edges", {}, {}};
+  ChartSeries sl{"lines", {}, {}}, sc{"circles", {}, {}}, sr{"real corners", {}, {}},
+      sv{"virtual corners", {}, {}}, se{"edges", {}, {}};
   double tot[6] = {0, 0, 0, 0, 0, 0};
 };
 
@@ -174,13 +179,15 @@ ReportStats reportStats(const std::vector<ScanSummary>& scans) {
     sr.x.push_back(xi), sr.y.push_back(m.real);
     sv.x.push_back(xi), sv.y.push_back(m.virt);
     se.x.push_back(xi), se.y.push_back(m.edges);
-    tot[0] += m.lines, tot[1] += m.circles, tot[2] += m.ellipses, tot[3] += m.real, tot[4] += m.virt, tot[5] += m.edges;
+    tot[0] += m.lines, tot[1] += m.circles, tot[2] += m.ellipses, tot[3] += m.real,
+        tot[4] += m.virt, tot[5] += m.edges;
   }
   return st;
 }
 
 // The charts; the names of those that could not be written go to chart_errors.
-int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n, std::vector<std::string>& chart_errors) {
+int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n,
+                std::vector<std::string>& chart_errors) {
   const std::vector<double>& times = st.times;
   ChartSeries &sl = st.sl, &sc = st.sc, &sr = st.sr, &sv = st.sv, &se = st.se;
   const double* tot = st.tot;
@@ -210,12 +217,15 @@ int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n, std::vect
   co.x_label = "scan (in input order)";
   co.y_label = "count";
   co.width = 1000;
-  chart("charts/counts.png", [&](const std::string& where) { return lineChart({sl, sc, sr, sv, se}, co, where); });
+  chart("charts/counts.png", [&](const std::string& where) {
+    return lineChart({sl, sc, sr, sv, se}, co, where);
+  });
   co = ChartOptions();
   co.title = "Extraction time per scan";
   co.x_label = "time [us]";
   co.y_label = "scans";
-  chart("charts/time.png", [&](const std::string& where) { return histogramChart(times, 40, co, where); });
+  chart("charts/time.png",
+        [&](const std::string& where) { return histogramChart(times, 40, co, where); });
   co.title = "Landmarks in all scans";
   co.x_label = "";
   co.y_label = "count";
@@ -236,32 +246,37 @@ std::string reportPage(const std::vector<std::string>& files, const std::vector<
   const std::size_t n = scans.size(), good = times.size();
   std::ostringstream f;
   char buf[512];
-  f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>scanfeat report</title>\n"
+  f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>scanfeat "
+       "report</title>\n"
        "<style>body{font-family:sans-serif;margin:2em;color:#222;max-width:1300px}"
-       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
+       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px "
+       "8px;text-align:right}"
        "th{background:#f0f0f0}td.l,th.l{text-align:left}img{border:1px solid #ddd}"
        ".gallery a{display:inline-block;margin:4px}pre{background:#f7f7f7;padding:1em;columns:3}"
        "tr.bad td{background:#fdd}</style></head><body>\n";
   f << "<h1>scanfeat report</h1>\n<p>Inputs:";
   for (const auto& in : files) f << " <code>" << html(in) << "</code>";
-  std::snprintf(buf, sizeof buf, "</p>\n<p>%zu scans read, %zu processed, %zu failed.</p>\n", n, good, n - good);
+  std::snprintf(buf, sizeof buf, "</p>\n<p>%zu scans read, %zu processed, %zu failed.</p>\n", n,
+                good, n - good);
   f << buf;
   f << "<h2>Landmarks</h2>\n<table><tr><th class=l>type</th><th>total</th><th>per scan</th></tr>\n";
-  const char* names[6] = {"lines", "circles", "ellipses", "real corners", "virtual corners", "edges"};
+  const char* names[6] = {"lines",        "circles",         "ellipses",
+                          "real corners", "virtual corners", "edges"};
   for (int t = 0; t < 6; ++t) {
-    std::snprintf(buf, sizeof buf, "<tr><td class=l>%s</td><td>%.0f</td><td>%.2f</td></tr>\n", names[t], tot[t],
-                  good ? tot[t] / good : 0.0);
+    std::snprintf(buf, sizeof buf, "<tr><td class=l>%s</td><td>%.0f</td><td>%.2f</td></tr>\n",
+                  names[t], tot[t], good ? tot[t] / good : 0.0);
     f << buf;
   }
   f << "</table>\n<h2>Time per scan</h2>\n";
   double mean = 0;
   for (double t : times) mean += t;
   mean = good ? mean / good : 0.0;
-  std::snprintf(buf, sizeof buf,
-                "<table><tr><th>median [us]</th><th>p99 [us]</th><th>mean [us]</th><th>max [us]</th></tr>"
-                "<tr><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr></table>\n"
-                "<p>Building the scan (with any pre-processing) and the pipeline; reading excluded.</p>\n",
-                quantile(times, 0.5), quantile(times, 0.99), mean, quantile(times, 1.0));
+  std::snprintf(
+      buf, sizeof buf,
+      "<table><tr><th>median [us]</th><th>p99 [us]</th><th>mean [us]</th><th>max [us]</th></tr>"
+      "<tr><td>%.1f</td><td>%.1f</td><td>%.1f</td><td>%.1f</td></tr></table>\n"
+      "<p>Building the scan (with any pre-processing) and the pipeline; reading excluded.</p>\n",
+      quantile(times, 0.5), quantile(times, 0.99), mean, quantile(times, 1.0));
   f << buf;
   f << "<h2>Charts</h2>\n";
   for (const char* c : {"charts/counts.png", "charts/time.png", "charts/totals.png"})
@@ -270,19 +285,23 @@ std::string reportPage(const std::vector<std::string>& files, const std::vector<
   f << "<h2>Pictures</h2>\n<div class=gallery>\n";
   for (const auto& m : scans)
     if (!m.image.empty())
-      f << "<a href=\"" << html(m.image) << "\"><img src=\"" << html(m.image) << "\" width=\"400\" alt=\""
-        << html(m.source) << " scan " << m.index << "\"></a>\n";
+      f << "<a href=\"" << html(m.image) << "\"><img src=\"" << html(m.image)
+        << "\" width=\"400\" alt=\"" << html(m.source) << " scan " << m.index << "\"></a>\n";
   f << "</div>\n<h2>Parameters</h2>\n<pre>" << html(io::paramsToYaml(params)) << "</pre>\n";
-  f << "<h2>All scans</h2>\n<table><tr><th class=l>source</th><th>scan</th><th>lines</th><th>circles</th>"
-       "<th>ellipses</th><th>real corners</th><th>virtual corners</th><th>edges</th><th>time [us]</th>"
+  f << "<h2>All scans</h2>\n<table><tr><th "
+       "class=l>source</th><th>scan</th><th>lines</th><th>circles</th>"
+       "<th>ellipses</th><th>real corners</th><th>virtual corners</th><th>edges</th><th>time "
+       "[us]</th>"
        "<th class=l>picture</th></tr>\n";
   for (const auto& m : scans) {
     if (!m.ok) {
-      f << "<tr class=bad><td class=l>" << html(m.source) << "</td><td>" << m.index << "</td><td class=l colspan=8>"
-        << html(m.error) << "</td></tr>\n";
+      f << "<tr class=bad><td class=l>" << html(m.source) << "</td><td>" << m.index
+        << "</td><td class=l colspan=8>" << html(m.error) << "</td></tr>\n";
       continue;
     }
-    std::snprintf(buf, sizeof buf, "<td>%d</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%.1f</td>",
+    std::snprintf(buf, sizeof buf,
+                  "<td>%d</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</td><td>%zu</"
+                  "td><td>%.1f</td>",
                   m.index, m.lines, m.circles, m.ellipses, m.real, m.virt, m.edges, m.time_us);
     f << "<tr><td class=l>" << html(m.source) << "</td>" << buf << "<td class=l>";
     if (!m.image.empty()) f << "<a href=\"" << html(m.image) << "\">picture</a>";
@@ -296,8 +315,10 @@ int runReport(const ReportOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
   Status s = buildSettings(o.params, o.input, params, read);
-  if (s.ok() && (o.threads < 1 || o.threads > 256)) s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
-  if (s.ok() && o.images < 0) s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
+  if (s.ok() && (o.threads < 1 || o.threads > 256))
+    s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
+  if (s.ok() && o.images < 0)
+    s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
   if (!s.ok()) return usageError(s);
   std::error_code ec;
   fs::create_directories(fs::path(o.dir) / "scans", ec);
@@ -326,7 +347,8 @@ int runReport(const ReportOptions& o) {
     reportError(page, written.message);
     return 2;
   }
-  std::cerr << "scanfeat: report of " << n << " scans in " << (fs::path(o.dir) / "index.html").string() << "\n";
+  std::cerr << "scanfeat: report of " << n << " scans in "
+            << (fs::path(o.dir) / "index.html").string() << "\n";
   return failures ? 2 : 0;
 }
 
@@ -334,12 +356,17 @@ int runReport(const ReportOptions& o) {
 
 void setupReport(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
-  CLI::App* cmd = app.add_subcommand("report", "write a static HTML report (DIR/index.html with its pictures and charts)");
-  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, range files, or directories")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "write a static HTML report (DIR/index.html with its pictures and charts)");
+  cmd->add_option("inputs", o->inputs,
+                  "PCD files, CARMEN logs, ROS bags, range files, or directories")
+      ->required();
   cmd->add_option("-o,--output", o->dir, "report directory")->required();
-  cmd->add_option("--images", o->images, "pictures of this many evenly spaced scans")->capture_default_str();
+  cmd->add_option("--images", o->images, "pictures of this many evenly spaced scans")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "scans processed in parallel")->capture_default_str();
-  cmd->add_option("--covariance-scale", o->covariance_scale, "draw covariance ellipses this many times larger")
+  cmd->add_option("--covariance-scale", o->covariance_scale,
+                  "draw covariance ellipses this many times larger")
       ->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);

@@ -66,7 +66,8 @@ int runSegment(const SegmentOptions& o) {
       if (!st.ok()) break;
       const auto t0 = std::chrono::steady_clock::now();
       runSegmenter(scan, sp, params.noise, seg);
-      const double t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      const double t =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       MethodSummary& ms = sum[m];
       ++ms.scans;
       ms.segments += static_cast<long>(seg.clusters.size());
@@ -89,15 +90,18 @@ int runSegment(const SegmentOptions& o) {
     }
   });
   if (o.summary) {
-    out.write("| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / scan [us]: median | p99 |\n");
+    out.write(
+        "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / "
+        "scan [us]: median | p99 |\n");
     out.write("|---|---:|---:|---:|---:|---:|---:|---:|\n");
     char buf[512];
     for (std::size_t m = 0; m < kinds.size(); ++m) {
       const MethodSummary& ms = sum[m];
       std::vector<double> len(ms.lengths.begin(), ms.lengths.end());
-      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", toString(kinds[m]),
-                    ms.scans, ms.scans ? double(ms.segments) / ms.scans : 0.0, percentile(len, 0.5),
-                    percentile(len, 0.1), percentile(len, 0.9), percentile(ms.times, 0.5), percentile(ms.times, 0.99));
+      std::snprintf(buf, sizeof(buf), "| %s | %ld | %.1f | %.0f | %.0f | %.0f | %.2f | %.2f |\n",
+                    toString(kinds[m]), ms.scans, ms.scans ? double(ms.segments) / ms.scans : 0.0,
+                    percentile(len, 0.5), percentile(len, 0.1), percentile(len, 0.9),
+                    percentile(ms.times, 0.5), percentile(ms.times, 0.99));
       out.write(buf);
     }
   }
@@ -109,12 +113,16 @@ int runSegment(const SegmentOptions& o) {
 
 void setupSegment(CLI::App& app) {
   auto o = std::make_shared<SegmentOptions>();
-  CLI::App* cmd = app.add_subcommand("segment", "run a scan segmenter alone; JSON Lines {source, scan, time_us, segments}");
-  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, or directories of them")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "segment", "run a scan segmenter alone; JSON Lines {source, scan, time_us, segments}");
+  cmd->add_option("inputs", o->inputs, "PCD files, CARMEN logs, ROS bags, or directories of them")
+      ->required();
   cmd->add_option("-o,--output", o->output, "output file; stdout if omitted");
-  cmd->add_option("--segmenter", o->segmenter, "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
+  cmd->add_option("--segmenter", o->segmenter,
+                  "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
       ->capture_default_str();
-  cmd->add_flag("--summary", o->summary, "print a table per segmenter (segments per scan, lengths, time) instead");
+  cmd->add_flag("--summary", o->summary,
+                "print a table per segmenter (segments per scan, lengths, time) instead");
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

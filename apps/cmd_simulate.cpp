@@ -92,7 +92,8 @@ int runSimulate(const SimulateOptions& o) {
     j["segments"] = s.truth.segments;
     gt << j.dump() << '\n';
   }
-  std::cerr << "scanfeat: wrote " << n << " scans of scene '" << scene.name << "' to " << o.out_dir << "\n";
+  std::cerr << "scanfeat: wrote " << n << " scans of scene '" << scene.name << "' to " << o.out_dir
+            << "\n";
   return gt ? 0 : 2;
 }
 
@@ -100,17 +101,36 @@ int runSimulate(const SimulateOptions& o) {
 
 void setupSimulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
-  cmd->add_option("--scene", o->scene, "laboratory, corridor, hall, street, wall, circle, corner or virtual-corner")->capture_default_str();
-  cmd->add_option("-o,--output", o->out_dir, "output directory (scan_NNNN.pcd + ground_truth.jsonl)")->required();
+  CLI::App* cmd =
+      app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
+  cmd->add_option("--scene", o->scene,
+                  "laboratory, corridor, hall, street, wall, circle, corner or virtual-corner")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->out_dir,
+                  "output directory (scan_NNNN.pcd + ground_truth.jsonl)")
+      ->required();
   cmd->add_option("--scans", o->scans, "number of scans (default: one per trajectory pose)");
-  cmd->add_option("--beams", o->beams, "beams per scan")->capture_default_str()->check(CLI::Range(3, 1000000));
-  cmd->add_option("--fov-deg", o->fov_deg, "field of view [deg]")->capture_default_str()->check(CLI::Range(1.0, 360.0));
-  cmd->add_option("--max-range", o->max_range, "maximum range [m] (default: the scene's, 8 m indoors, 30 m on the street)")->check(CLI::PositiveNumber);
-  cmd->add_option("--sigma-range", o->sigma_range, "range noise [m]")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--sigma-bearing", o->sigma_bearing, "bearing jitter [rad]")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--dropout", o->dropout, "probability that a return is lost")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--mixed-pixels", o->mixed, "probability of a mixed pixel at a depth jump")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--beams", o->beams, "beams per scan")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000000));
+  cmd->add_option("--fov-deg", o->fov_deg, "field of view [deg]")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 360.0));
+  cmd->add_option("--max-range", o->max_range,
+                  "maximum range [m] (default: the scene's, 8 m indoors, 30 m on the street)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--sigma-range", o->sigma_range, "range noise [m]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--sigma-bearing", o->sigma_bearing, "bearing jitter [rad]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--dropout", o->dropout, "probability that a return is lost")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--mixed-pixels", o->mixed, "probability of a mixed pixel at a depth jump")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
   cmd->callback([o]() {
     const int rc = runSimulate(*o);

@@ -25,13 +25,18 @@ namespace app {
 void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--config", config, "YAML configuration file (keys in docs/configuration.md)");
   cmd.add_option("--sigma-range", sigma_range, "range noise standard deviation [m] (default 0.01)");
-  cmd.add_option("--sigma-bearing", sigma_bearing, "bearing noise standard deviation [rad] (default 0)");
+  cmd.add_option("--sigma-bearing", sigma_bearing,
+                 "bearing noise standard deviation [rad] (default 0)");
   cmd.add_option("--line-fit", line_fit, "line fitter: tls (default), lrm, siadat, svd, qr");
-  cmd.add_option("--classifier", classifier, "line/curve classifier: fit (default), curvature, iav");
+  cmd.add_option("--classifier", classifier,
+                 "line/curve classifier: fit (default), curvature, iav");
   cmd.add_option("--circle-fit", circle_fit,
-                 "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, guivant, guivant-mean");
-  cmd.add_option("--median", median, "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
-  cmd.add_flag("--deskew", deskew, "correct the robot's motion during each scan (log velocities or odometry)");
+                 "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, "
+                 "guivant, guivant-mean");
+  cmd.add_option("--median", median,
+                 "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
+  cmd.add_flag("--deskew", deskew,
+               "correct the robot's motion during each scan (log velocities or odometry)");
 }
 
 namespace {
@@ -39,8 +44,9 @@ namespace {
 template <typename Kind>
 Status kindOption(const char* option, const char* key, const std::string& name, Kind& value) {
   if (name.empty() || fromString(name, value)) return Status::success();
-  return Status::error(StatusCode::invalid_parameter, std::string(option) + ": unknown " + key + " '" + name +
-                                                          "': must be one of: " + kindNames<Kind>());
+  return Status::error(StatusCode::invalid_parameter,
+                       std::string(option) + ": unknown " + key + " '" + name +
+                           "': must be one of: " + kindNames<Kind>());
 }
 }  // namespace
 
@@ -55,7 +61,9 @@ Status ParamOptions::build(LandmarkParams& params) const {
   // The names are those of kinds.h, as in the configuration; the values are set in the
   // parameter structs directly.
   Status s = kindOption("--line-fit", "lines.method", line_fit, params.lines.method);
-  if (s.ok()) s = kindOption("--classifier", "segmentation.classifier", classifier, params.segmentation.classifier);
+  if (s.ok())
+    s = kindOption("--classifier", "segmentation.classifier", classifier,
+                   params.segmentation.classifier);
   if (s.ok()) s = kindOption("--circle-fit", "circles.method", circle_fit, params.circles.method);
   if (!s.ok()) return s;
   if (median) params.preprocess.median_window = *median;
@@ -67,13 +75,16 @@ Status ParamOptions::build(LandmarkParams& params) const {
 }
 
 void InputOptions::add(CLI::App& cmd) {
-  cmd.add_option("--format", format, "input format: auto (default: from extension and content), pcd, carmen, bag, csv");
-  cmd.add_option("--topic", topic, "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
-  cmd.add_flag("--keep-going", keep_going, "skip bad scans and read on (default: a bad scan ends its file)");
+  cmd.add_option("--format", format,
+                 "input format: auto (default: from extension and content), pcd, carmen, bag, csv");
+  cmd.add_option("--topic", topic,
+                 "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
+  cmd.add_flag("--keep-going", keep_going,
+               "skip bad scans and read on (default: a bad scan ends its file)");
 }
 
-Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options, LandmarkParams& params,
-                     io::ReadOptions& read) {
+Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options,
+                     LandmarkParams& params, io::ReadOptions& read) {
   Status s = param_options.build(params);
   if (s.ok()) s = input_options.build(read);
   return s;
@@ -101,7 +112,8 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(in, ec)) {
         const std::string ext = e.path().extension().string();
-        if (e.is_regular_file() && (ext == ".pcd" || ext == ".log" || ext == ".clf" || ext == ".bag" || ext == ".csv"))
+        if (e.is_regular_file() &&
+            (ext == ".pcd" || ext == ".log" || ext == ".clf" || ext == ".bag" || ext == ".csv"))
           found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
@@ -142,14 +154,15 @@ int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& re
   return problems;
 }
 
-Status extractInput(ScanExtractor& ex, const io::ScanInput& in, const std::optional<Twist>& twist, Landmarks& out,
-                    double& time_us) {
+Status extractInput(ScanExtractor& ex, const io::ScanInput& in, const std::optional<Twist>& twist,
+                    Landmarks& out, double& time_us) {
   Status s = in.polar() ? ex.extract(in.record, twist, out) : ex.extract(*in.cloud, twist, out);
   time_us = ex.lastTimeUs();
   return s;
 }
 
-Status buildInputScan(ScanExtractor& ex, const io::ScanInput& in, const std::optional<Twist>& twist) {
+Status buildInputScan(ScanExtractor& ex, const io::ScanInput& in,
+                      const std::optional<Twist>& twist) {
   return in.polar() ? ex.buildScan(in.record, twist) : ex.buildScan(*in.cloud, twist);
 }
 
@@ -181,11 +194,12 @@ void Progress::update(long scans, long offset) {
   const double t = nowSeconds();
   if (last_ >= 0 && t - last_ < 0.1) return;
   last_ = t;
-  const double el = t - t0_, frac = total_ > 0 ? std::min(1.0, (done_before_ + offset) / total_) : 0.0;
+  const double el = t - t0_,
+               frac = total_ > 0 ? std::min(1.0, (done_before_ + offset) / total_) : 0.0;
   const double rate = el > 0 ? scans / el : 0.0;
   if (frac > 0.01)
-    std::fprintf(stderr, "\r%ld scans  %.0f scans/s  %3.0f %%  ETA %.0f s   ", scans, rate, 100 * frac,
-                 el * (1 - frac) / frac);
+    std::fprintf(stderr, "\r%ld scans  %.0f scans/s  %3.0f %%  ETA %.0f s   ", scans, rate,
+                 100 * frac, el * (1 - frac) / frac);
   else
     std::fprintf(stderr, "\r%ld scans  %.0f scans/s   ", scans, rate);
 }
@@ -193,7 +207,8 @@ void Progress::update(long scans, long offset) {
 void Progress::finish() {
   if (!enabled_ || last_ < 0) return;
   const double el = nowSeconds() - t0_;
-  std::fprintf(stderr, "\r%ld scans in %.1f s (%.0f scans/s)            \n", scans_, el, el > 0 ? scans_ / el : 0.0);
+  std::fprintf(stderr, "\r%ld scans in %.1f s (%.0f scans/s)            \n", scans_, el,
+               el > 0 ? scans_ / el : 0.0);
 }
 
 Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds) {
@@ -209,7 +224,8 @@ Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::
     if (!fromString(name, k)) {
       std::string allowed;
       allowed = kindNames<SegmenterKind>();
-      return Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + name + "' (known: " + allowed + ", all)");
+      return Status::error(StatusCode::invalid_parameter,
+                           "unknown segmenter '" + name + "' (known: " + allowed + ", all)");
     }
     kinds.push_back(k);
   }

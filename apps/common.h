@@ -43,8 +43,8 @@ struct InputOptions {
 };
 
 /// A command's landmark parameters and read options from its options.
-Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options, LandmarkParams& params,
-                     io::ReadOptions& read);
+Status buildSettings(const ParamOptions& param_options, const InputOptions& input_options,
+                     LandmarkParams& params, io::ReadOptions& read);
 
 /// Prints "scanfeat: <reason>" on stderr and returns 2, the exit status of a usage error.
 int usageError(const Status& s);
@@ -61,12 +61,14 @@ int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& re
 
 /// The library's extraction path (landmarks/scan_extractor.h) on a scan as read: its record or
 /// its cloud. time_us covers building the scan and the pipeline, not reading.
-Status extractInput(ScanExtractor& extractor, const io::ScanInput& in, const std::optional<Twist>& twist,
-                    Landmarks& out, double& time_us);
+Status extractInput(ScanExtractor& extractor, const io::ScanInput& in,
+                    const std::optional<Twist>& twist, Landmarks& out, double& time_us);
 /// Only build the scan of an input (with pre-processing), for the segmenters alone.
-Status buildInputScan(ScanExtractor& extractor, const io::ScanInput& in, const std::optional<Twist>& twist);
+Status buildInputScan(ScanExtractor& extractor, const io::ScanInput& in,
+                      const std::optional<Twist>& twist);
 /// The twist of a read scan for de-skew (MotionTracker of preprocessing/motion.h, per source).
-inline std::optional<Twist> inputTwist(MotionTracker& motion, const io::ScanInput& in, const PreprocessParams& p) {
+inline std::optional<Twist> inputTwist(MotionTracker& motion, const io::ScanInput& in,
+                                       const PreprocessParams& p) {
   return motion.update(in.source, in.record, p);
 }
 

@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);  // output goes through std::cout only
   // A closed output pipe is an error to report (EPIPE), not a reason to die mid-line.
   std::signal(SIGPIPE, SIG_IGN);
-  CLI::App app{"scanfeat: natural landmarks (lines, circles, corners, edges) with covariances from 2D laser scans"};
+  CLI::App app{
+      "scanfeat: natural landmarks (lines, circles, corners, edges) with covariances from 2D laser "
+      "scans"};
   app.require_subcommand(1);
   scanfeat::app::setupExtract(app);
   scanfeat::app::setupSimulate(app);

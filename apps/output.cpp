@@ -45,8 +45,9 @@ Status refuseInput(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0) return Status::success();  // not there: not an input
   std::lock_guard<std::mutex> l(g_inputs_mutex);
   if (g_inputs.count({st.st_dev, st.st_ino}))
-    return Status::error(StatusCode::invalid_parameter,
-                         "is one of the inputs (or a link to one); refusing to overwrite it: choose another output");
+    return Status::error(
+        StatusCode::invalid_parameter,
+        "is one of the inputs (or a link to one); refusing to overwrite it: choose another output");
   return Status::success();
 }
 
@@ -75,7 +76,9 @@ Status ReplacingFile::begin(const std::string& path) {
   const fs::path dir = fs::path(dest_).parent_path();
   if (!dir.empty() && !fs::is_directory(dir, ec))
     return Status::error(StatusCode::io_error, "directory " + dir.string() + " does not exist");
-  std::string tmpl = ((dir.empty() ? fs::path(".") : dir) / ("." + fs::path(dest_).filename().string() + ".XXXXXX")).string();
+  std::string tmpl = ((dir.empty() ? fs::path(".") : dir) /
+                      ("." + fs::path(dest_).filename().string() + ".XXXXXX"))
+                         .string();
   fd_ = ::mkostemp(tmpl.data(), O_CLOEXEC);
   if (fd_ < 0) return ioError("cannot open for writing");
   write_path_ = tmpl;
@@ -128,13 +131,15 @@ Status replaceFileWith(const std::string& path, const std::string& text) {
   while (done < text.size()) {
     const ssize_t n = ::write(f.fd(), text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return n < 0 ? ioError("write failed") : Status::error(StatusCode::io_error, "write failed");
+    if (n <= 0)
+      return n < 0 ? ioError("write failed") : Status::error(StatusCode::io_error, "write failed");
     done += static_cast<std::size_t>(n);
   }
   return f.commit();
 }
 
-Status writeReplacing(const std::string& path, const std::function<Status(const std::string& where)>& write) {
+Status writeReplacing(const std::string& path,
+                      const std::function<Status(const std::string& where)>& write) {
   ReplacingFile f;
   Status s = f.begin(path);
   if (!s.ok()) return s;
@@ -251,8 +256,9 @@ bool OutputFile::close() {
   }
   if (!ok && !reported_) {
     reported_ = true;
-    reportError(name_, error_ == EPIPE ? std::string("output closed by its reader (broken pipe); stopped")
-                                       : std::string("write failed: ") + std::strerror(error_));
+    reportError(name_, error_ == EPIPE
+                           ? std::string("output closed by its reader (broken pipe); stopped")
+                           : std::string("write failed: ") + std::strerror(error_));
   }
   return ok;
 }

@@ -51,7 +51,8 @@ class ReplacingFile {
 
 /// Writes `path` through `write(where)` (for writers that take a file name, as VTK's) and puts
 /// it in place only when that succeeds.
-Status writeReplacing(const std::string& path, const std::function<Status(const std::string& where)>& write);
+Status writeReplacing(const std::string& path,
+                      const std::function<Status(const std::string& where)>& write);
 
 /// Replaces `path` (as ReplacingFile) with `text`.
 Status replaceFileWith(const std::string& path, const std::string& text);

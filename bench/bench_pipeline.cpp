@@ -46,7 +46,9 @@ void BM_Pipeline(benchmark::State& state) {
     benchmark::DoNotOptimize(lm.lines.data());
   }
   state.counters["beams"] = beams;
-  state.counters["ns_per_beam"] = benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_beam"] =
+      benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
   state.counters["landmarks"] = static_cast<double>(lm.size());
 }
 BENCHMARK(BM_Pipeline)->Arg(361)->Arg(1081)->Arg(4000)->Unit(benchmark::kMicrosecond);
@@ -84,7 +86,8 @@ void BM_ExtractorFromCloud(benchmark::State& state) {
   const Scan scan = labScan(361);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->resize(scan.beams());
-  for (std::size_t i = 0; i < scan.beams(); ++i) (*cloud)[i].x = (*cloud)[i].y = (*cloud)[i].z = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < scan.beams(); ++i)
+    (*cloud)[i].x = (*cloud)[i].y = (*cloud)[i].z = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t k = 0; k < scan.readings(); ++k) {
     auto& q = (*cloud)[scan.beam[k]];
     q.x = static_cast<float>(scan.x[k]);
@@ -131,13 +134,15 @@ void BM_SegmenterRealScans(benchmark::State& state) {
   static const std::vector<Scan> scans = [] {
     std::vector<Scan> out;
     for (const char* log : {"csail-corrected-excerpt.log", "mit-csail-robotlaser1-excerpt.log"})
-      io::readScans(std::string(SCANFEAT_DATA_DIR "/carmen/") + log, io::ReadOptions(),
-                    [&](io::ScanInput& in) {
-                      Scan s;
-                      if (scanFromRanges(in.record.ranges, in.record.angle_min, in.record.angle_increment, s).ok())
-                        out.push_back(std::move(s));
-                    },
-                    [](const std::string&, const std::string&) { return true; });
+      io::readScans(
+          std::string(SCANFEAT_DATA_DIR "/carmen/") + log, io::ReadOptions(),
+          [&](io::ScanInput& in) {
+            Scan s;
+            if (scanFromRanges(in.record.ranges, in.record.angle_min, in.record.angle_increment, s)
+                    .ok())
+              out.push_back(std::move(s));
+          },
+          [](const std::string&, const std::string&) { return true; });
     return out;
   }();
   if (scans.empty()) {
@@ -183,7 +188,9 @@ void BM_CircleFit50(benchmark::State& state) {
     r.push_back(std::hypot(x.back(), y.back()));
     phi.push_back(std::atan2(y.back(), x.back()));
   }
-  for (auto _ : state) benchmark::DoNotOptimize(fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 50, NoiseModel()));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        fitCircleLM(x.data(), y.data(), r.data(), phi.data(), 50, NoiseModel()));
 }
 BENCHMARK(BM_CircleFit50)->Unit(benchmark::kNanosecond);
 
@@ -207,15 +214,34 @@ void fitterBench(benchmark::State& state, bool arc, F fn) {
   const Fifty p(arc);
   for (auto _ : state) benchmark::DoNotOptimize(fn(p));
 }
-BENCHMARK_CAPTURE(fitterBench, line_tls, false, [](const Fifty& p) { return fitLineTLS(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, line_lrm, false, [](const Fifty& p) { return fitLineLRM(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, line_siadat, false, [](const Fifty& p) { return fitLineSiadat(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, line_svd, false, [](const Fifty& p) { return fitLineSVD(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, line_qr, false, [](const Fifty& p) { return fitLineQR(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, circle_vandorpe, true, [](const Fifty& p) { return fitCircleVandorpe(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, circle_gander_algebraic, true, [](const Fifty& p) { return fitCircleGanderAlgebraic(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p) { return fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel()); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, ellipse_halir_flusser, true, [](const Fifty& p) { return fitEllipseHalirFlusser(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_tls, false, [](const Fifty& p) {
+  return fitLineTLS(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50, NoiseModel());
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_lrm, false, [](const Fifty& p) {
+  return fitLineLRM(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_siadat, false, [](const Fifty& p) {
+  return fitLineSiadat(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_svd, false, [](const Fifty& p) {
+  return fitLineSVD(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, line_qr, false, [](const Fifty& p) {
+  return fitLineQR(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_vandorpe, true, [](const Fifty& p) {
+  return fitCircleVandorpe(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_gander_algebraic, true, [](const Fifty& p) {
+  return fitCircleGanderAlgebraic(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_gander_geometric, true, [](const Fifty& p) {
+  return fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 50,
+                                  NoiseModel());
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, ellipse_halir_flusser, true, [](const Fifty& p) {
+  return fitEllipseHalirFlusser(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
 // The geometric ellipse fit on 50 readings of a real ellipse (semi-axes 0.5 and 0.3 m, 216 deg of
 // arc): on the circle arc above it is ill-posed (a = b leaves the orientation free) and slow.
 struct EllipseArc {
@@ -233,18 +259,24 @@ struct EllipseArc {
 };
 static void BM_EllipseGanderGeometric(benchmark::State& state) {
   const EllipseArc e;
-  for (auto _ : state) benchmark::DoNotOptimize(fitEllipseGanderGeometric(e.x.data(), e.y.data(), 50));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(fitEllipseGanderGeometric(e.x.data(), e.y.data(), 50));
 }
 BENCHMARK(BM_EllipseGanderGeometric)->Unit(benchmark::kNanosecond);
 // The range-residual ellipse fit with its covariance, on the same arc.
 static void BM_EllipseRange(benchmark::State& state) {
   const EllipseArc e;
   for (auto _ : state)
-    benchmark::DoNotOptimize(fitEllipseRange(e.x.data(), e.y.data(), e.r.data(), e.phi.data(), 50, NoiseModel()));
+    benchmark::DoNotOptimize(
+        fitEllipseRange(e.x.data(), e.y.data(), e.r.data(), e.phi.data(), 50, NoiseModel()));
 }
 BENCHMARK(BM_EllipseRange)->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, inscribed_angle, true, [](const Fifty& p) { return inscribedAngleVariance(p.x.data(), p.y.data(), 50); })->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(fitterBench, circle_guivant, true, [](const Fifty& p) { return fitCircleGuivant(p.r.data(), p.phi.data(), 50, GuivantCentre::nearest); })->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, inscribed_angle, true, [](const Fifty& p) {
+  return inscribedAngleVariance(p.x.data(), p.y.data(), 50);
+})->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(fitterBench, circle_guivant, true, [](const Fifty& p) {
+  return fitCircleGuivant(p.r.data(), p.phi.data(), 50, GuivantCentre::nearest);
+})->Unit(benchmark::kNanosecond);
 
 }  // namespace
 

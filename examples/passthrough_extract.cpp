@@ -41,11 +41,14 @@ int main(int argc, char** argv) {
     std::cerr << argv[1] << ": " << extractor.lastStatus().message << "\n";
     return 2;
   }
-  std::cout << lm.lines.size() << " lines, " << lm.circles.size() << " circles, " << lm.corners.size()
-            << " corners, " << lm.edges.size() << " edges within |x| <= " << max_range << " m\n";
+  std::cout << lm.lines.size() << " lines, " << lm.circles.size() << " circles, "
+            << lm.corners.size() << " corners, " << lm.edges.size()
+            << " edges within |x| <= " << max_range << " m\n";
   for (const auto& l : lm.lines)
-    std::cout << "  line theta=" << l.theta << " rad d=" << l.d << " m, sigma_theta=" << std::sqrt(l.cov(0, 0))
-              << " rad, sigma_d=" << std::sqrt(l.cov(1, 1)) << " m, beams " << l.first << "-" << l.last << "\n";
+    std::cout << "  line theta=" << l.theta << " rad d=" << l.d
+              << " m, sigma_theta=" << std::sqrt(l.cov(0, 0))
+              << " rad, sigma_d=" << std::sqrt(l.cov(1, 1)) << " m, beams " << l.first << "-"
+              << l.last << "\n";
   if (argc > 3) {
     // The extractor keeps its scan and segmentation: a ScanView is all the renderer needs.
     scanfeat::ScanView view;

@@ -8,7 +8,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace scanfeat;
   const std::string path = fuzz::asFile(data, size, ".log");
   io::readCarmenLog(
-      path, [](const io::LaserScanRecord& r) { fuzz::extract(r.ranges, r.angle_min, r.angle_increment); },
+      path,
+      [](const io::LaserScanRecord& r) { fuzz::extract(r.ranges, r.angle_min, r.angle_increment); },
       [](int, const std::string&) { return true; });
   io::ReadOptions o;
   o.defer_parsing = true;

@@ -28,11 +28,13 @@ inline std::string asFile(const std::uint8_t* data, std::size_t size, const char
 /// covariance that is not symmetric: the pipeline must fail cleanly instead.
 inline void checkLandmarks(const Landmarks& lm) {
   auto cov = [](const auto& c) {
-    if (!c.allFinite() || (c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1 + c.cwiseAbs().maxCoeff()))
+    if (!c.allFinite() ||
+        (c - c.transpose()).cwiseAbs().maxCoeff() > 1e-9 * (1 + c.cwiseAbs().maxCoeff()))
       __builtin_trap();
   };
   for (const auto& l : lm.lines) {
-    if (!std::isfinite(l.theta) || !std::isfinite(l.d) || l.d < 0 || !l.p0.allFinite() || !l.p1.allFinite())
+    if (!std::isfinite(l.theta) || !std::isfinite(l.d) || l.d < 0 || !l.p0.allFinite() ||
+        !l.p1.allFinite())
       __builtin_trap();
     cov(l.cov);
   }
@@ -56,7 +58,8 @@ inline void checkLandmarks(const Landmarks& lm) {
 
 /// Run the pipeline on polar readings; scans larger than `max_beams` are skipped (the readers
 /// bound them; the fuzzer's time is better spent elsewhere).
-inline void extract(const std::vector<double>& ranges, double angle_min, double inc, std::size_t max_beams = 20000) {
+inline void extract(const std::vector<double>& ranges, double angle_min, double inc,
+                    std::size_t max_beams = 20000) {
   if (ranges.size() > max_beams) return;
   static LandmarkPipeline pipeline;
   Scan scan;

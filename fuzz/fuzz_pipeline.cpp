@@ -56,7 +56,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (sp.validate(use->angle_increment).ok()) {
     runSegmenter(*use, sp, params.noise, out);
     for (const auto& c : out.clusters)
-      if (c.first < 0 || c.last < c.first || c.last >= static_cast<int>(use->readings())) __builtin_trap();
+      if (c.first < 0 || c.last < c.first || c.last >= static_cast<int>(use->readings()))
+        __builtin_trap();
   }
   return 0;
 }

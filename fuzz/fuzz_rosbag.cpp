@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace scanfeat;
   const std::string path = fuzz::asFile(data, size, ".bag");
   io::readRosbag(
-      path, "", [](const io::LaserScanRecord& r) { fuzz::extract(r.ranges, r.angle_min, r.angle_increment); },
+      path, "",
+      [](const io::LaserScanRecord& r) { fuzz::extract(r.ranges, r.angle_min, r.angle_increment); },
       [](long, const std::string&) { return true; });
   return 0;
 }

@@ -26,8 +26,8 @@ inline double lineDirectionDifference(double a, double b) {
 
 /// The unit beam directions (c, s) = (x, y) / r of n readings, without trigonometry (zero for a
 /// reading at range 0).
-inline void beamDirections(const double* x, const double* y, const double* r, int n, std::vector<double>& c,
-                           std::vector<double>& s) {
+inline void beamDirections(const double* x, const double* y, const double* r, int n,
+                           std::vector<double>& c, std::vector<double>& s) {
   c.resize(n), s.resize(n);
   for (int i = 0; i < n; ++i) {
     const double ir = r[i] > 0 ? 1.0 / r[i] : 0.0;

@@ -8,13 +8,13 @@ namespace scanfeat {
 
 enum class StatusCode {
   ok = 0,
-  too_few_points,   ///< fewer readings than the method needs
-  degenerate,       ///< geometry does not define the model (collinear points, parallel lines, ...)
-  not_converged,    ///< an iterative fit stopped without converging
-  rejected,         ///< fitted, but failed an acceptance test
-  invalid_input,    ///< the input scan itself is unusable (empty, all NaN, bad bearings, ...)
-  invalid_parameter,///< a parameter is out of its allowed range
-  io_error          ///< a file could not be read or parsed
+  too_few_points,  ///< fewer readings than the method needs
+  degenerate,      ///< geometry does not define the model (collinear points, parallel lines, ...)
+  not_converged,   ///< an iterative fit stopped without converging
+  rejected,        ///< fitted, but failed an acceptance test
+  invalid_input,   ///< the input scan itself is unusable (empty, all NaN, bad bearings, ...)
+  invalid_parameter,  ///< a parameter is out of its allowed range
+  io_error            ///< a file could not be read or parsed
 };
 
 /// Human-readable name of a status code ("ok", "too_few_points", ...).

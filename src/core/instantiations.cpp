@@ -7,8 +7,9 @@
 #include "scanfeat/impl/scan.hpp"
 #include "scanfeat/point_types.h"
 
-#define PCL_INSTANTIATE_scanFromCloud(T) \
-  template scanfeat::Status scanfeat::scanFromCloud<T>(const pcl::PointCloud<T>&, Scan&, const pcl::Indices*);
+#define PCL_INSTANTIATE_scanFromCloud(T)                                                 \
+  template scanfeat::Status scanfeat::scanFromCloud<T>(const pcl::PointCloud<T>&, Scan&, \
+                                                       const pcl::Indices*);
 PCL_INSTANTIATE(scanFromCloud, SCANFEAT_POINT_TYPES)
 
 // PCL ships PCLBase compiled for its own point types only.

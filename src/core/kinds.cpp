@@ -17,15 +17,17 @@ const Names<Kind>& names();
 template <>
 const Names<SegmenterKind>& names() {
   using K = SegmenterKind;
-  static const Names<K> n = {{K::abd, "abd"}, {K::dietmayer, "dietmayer"}, {K::santos, "santos"}, {K::lee, "lee"},
-                             {K::kf, "kf"},   {K::segments, "segments"},   {K::ada, "ada"}};
+  static const Names<K> n = {
+      {K::abd, "abd"}, {K::dietmayer, "dietmayer"}, {K::santos, "santos"}, {K::lee, "lee"},
+      {K::kf, "kf"},   {K::segments, "segments"},   {K::ada, "ada"}};
   return n;
 }
 
 template <>
 const Names<LineFitter>& names() {
   using K = LineFitter;
-  static const Names<K> n = {{K::tls, "tls"}, {K::lrm, "lrm"}, {K::siadat, "siadat"}, {K::svd, "svd"}, {K::qr, "qr"}};
+  static const Names<K> n = {
+      {K::tls, "tls"}, {K::lrm, "lrm"}, {K::siadat, "siadat"}, {K::svd, "svd"}, {K::qr, "qr"}};
   return n;
 }
 
@@ -44,8 +46,9 @@ const Names<CircleFitter>& names() {
 template <>
 const Names<EllipseFitter>& names() {
   using K = EllipseFitter;
-  static const Names<K> n = {
-      {K::halir_flusser, "halir-flusser"}, {K::gander_geometric, "gander-geometric"}, {K::range, "range"}};
+  static const Names<K> n = {{K::halir_flusser, "halir-flusser"},
+                             {K::gander_geometric, "gander-geometric"},
+                             {K::range, "range"}};
   return n;
 }
 
@@ -82,13 +85,13 @@ std::vector<Kind> valuesOf() {
 
 }  // namespace
 
-#define SCANFEAT_KIND(Kind)                                                            \
-  const char* toString(Kind k) { return nameOf(k); }                                   \
-  bool fromString(const std::string& name, Kind& k) { return kindOf(name, k); }        \
-  template <>                                                                          \
-  const std::vector<Kind>& allKinds<Kind>() {                                          \
-    static const std::vector<Kind> v = valuesOf<Kind>();                               \
-    return v;                                                                          \
+#define SCANFEAT_KIND(Kind)                                                     \
+  const char* toString(Kind k) { return nameOf(k); }                            \
+  bool fromString(const std::string& name, Kind& k) { return kindOf(name, k); } \
+  template <>                                                                   \
+  const std::vector<Kind>& allKinds<Kind>() {                                   \
+    static const std::vector<Kind> v = valuesOf<Kind>();                        \
+    return v;                                                                   \
   }
 SCANFEAT_KIND(SegmenterKind)
 SCANFEAT_KIND(LineFitter)

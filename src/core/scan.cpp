@@ -61,7 +61,8 @@ void Scan::addReading(int b, double range, double bearing) {
 
 void Scan::finalize() {
   const std::size_t m = r.size();
-  for (auto* v : {&sx, &sy, &sxx, &sxy, &syy, &scc, &scs, &sss, &sz, &szx, &szy, &szz}) v->resize(m + 1);
+  for (auto* v : {&sx, &sy, &sxx, &sxy, &syy, &scc, &scs, &sss, &sz, &szx, &szy, &szz})
+    v->resize(m + 1);
   sx[0] = sy[0] = sxx[0] = sxy[0] = syy[0] = scc[0] = scs[0] = sss[0] = 0.0;
   sz[0] = szx[0] = szy[0] = szz[0] = 0.0;
   for (std::size_t k = 0; k < m; ++k) {
@@ -93,7 +94,8 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     const double rr = ranges[i];
     if (usableRange(rr))
-      scan.addReading(static_cast<int>(i), rr, angle_min + angle_increment * static_cast<double>(i));
+      scan.addReading(static_cast<int>(i), rr,
+                      angle_min + angle_increment * static_cast<double>(i));
   }
   if (scan.readings() == 0)
     return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
@@ -127,8 +129,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
       if (!given_bearings && ph < prev_phi - kPi) ph += 2.0 * kPi;  // unwrap past +-pi
       if (!(ph > prev_phi)) {
         std::ostringstream os;
-        os << "non-monotonic bearings: beam " << i << " (" << rad2deg(ph) << " deg) does not follow beam "
-           << prev << " (" << rad2deg(prev_phi) << " deg)";
+        os << "non-monotonic bearings: beam " << i << " (" << rad2deg(ph)
+           << " deg) does not follow beam " << prev << " (" << rad2deg(prev_phi) << " deg)";
         return Status::error(StatusCode::invalid_input, os.str());
       }
     }
@@ -142,7 +144,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     prev_phi = ph;
   }
   const std::size_t m = scan.readings();
-  if (m == 0) return Status::error(StatusCode::invalid_input, "no valid readings (all points are NaN)");
+  if (m == 0)
+    return Status::error(StatusCode::invalid_input, "no valid readings (all points are NaN)");
 
   // Angular geometry.
   if (given_bearings && n >= 2) {
@@ -162,7 +165,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     thread_local std::vector<double> steps;
     steps.clear();
     for (std::size_t k = 1; k < m; ++k)
-      steps.push_back((scan.phi[k] - scan.phi[k - 1]) / static_cast<double>(scan.beam[k] - scan.beam[k - 1]));
+      steps.push_back((scan.phi[k] - scan.phi[k - 1]) /
+                      static_cast<double>(scan.beam[k] - scan.beam[k - 1]));
     std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
     scan.angle_increment = steps[steps.size() / 2];
     scan.angle_min = scan.phi[0] - scan.angle_increment * scan.beam[0];

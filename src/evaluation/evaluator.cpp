@@ -13,7 +13,8 @@ namespace scanfeat {
 namespace eval {
 
 const char* typeName(int t) {
-  static const char* names[] = {"line segments", "circle segments", "real corners", "virtual corners", "edges"};
+  static const char* names[] = {"line segments", "circle segments", "real corners",
+                                "virtual corners", "edges"};
   return t >= 0 && t < kTypes ? names[t] : "?";
 }
 
@@ -94,7 +95,8 @@ bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Toler
 }
 bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t) {
   return a.type == b.type &&
-         matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, a.type == CornerType::real ? t.real_corner : t.virtual_corner)
+         matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha,
+                    a.type == CornerType::real ? t.real_corner : t.virtual_corner)
                  .score < kInf;
 }
 bool withinTolerance(const Edge& a, const Edge& b, const Tolerances& t) {
@@ -129,12 +131,14 @@ std::string describe(const LineSegment& l) {
 }
 std::string describe(const CircleSegment& c) {
   std::ostringstream os;
-  os << "circle (" << c.xc << ", " << c.yc << ") rho=" << c.rho << " beams " << c.first << "-" << c.last;
+  os << "circle (" << c.xc << ", " << c.yc << ") rho=" << c.rho << " beams " << c.first << "-"
+     << c.last;
   return os.str();
 }
 std::string describe(const Corner& c) {
   std::ostringstream os;
-  os << (c.type == CornerType::real ? "real" : "virtual") << " corner (" << c.x << ", " << c.y << ")";
+  os << (c.type == CornerType::real ? "real" : "virtual") << " corner (" << c.x << ", " << c.y
+     << ")";
   return os.str();
 }
 std::string describe(const Edge& e) {
@@ -145,20 +149,27 @@ std::string describe(const Edge& e) {
 
 // Largest standard deviation of the position block (or of a parameter pair) of a covariance.
 double maxSigma(const Eigen::Matrix2d& C) {
-  return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff()));
+  return std::sqrt(
+      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff()));
 }
 
 bool observable(const LineSegment& g, const Tolerances& t) {
-  return 3 * std::sqrt(g.cov(0, 0)) <= t.line_angle && 3 * std::sqrt(g.cov(1, 1)) <= t.line_distance;
+  return 3 * std::sqrt(g.cov(0, 0)) <= t.line_angle &&
+         3 * std::sqrt(g.cov(1, 1)) <= t.line_distance;
 }
 bool observable(const CircleSegment& g, const Tolerances& t) {
-  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= std::max(t.circle_centre_min, t.circle_centre_factor * g.rho) &&
-         3 * std::sqrt(g.cov(2, 2)) <= std::max(t.circle_radius_min, t.circle_radius_factor * g.rho);
+  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <=
+             std::max(t.circle_centre_min, t.circle_centre_factor * g.rho) &&
+         3 * std::sqrt(g.cov(2, 2)) <=
+             std::max(t.circle_radius_min, t.circle_radius_factor * g.rho);
 }
 bool observable(const Corner& g, const Tolerances& t) {
-  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= (g.type == CornerType::real ? t.real_corner : t.virtual_corner);
+  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <=
+         (g.type == CornerType::real ? t.real_corner : t.virtual_corner);
 }
-bool observable(const Edge& g, const Tolerances& t) { return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= t.edge; }
+bool observable(const Edge& g, const Tolerances& t) {
+  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= t.edge;
+}
 
 // Tolerances widened to k predicted standard deviations of the truth g.
 Tolerances widened(const LineSegment& g, Tolerances t) {
@@ -185,9 +196,9 @@ Tolerances widened(const Edge& g, Tolerances t) {
 }
 
 template <typename G, typename D, typename F, typename CovOf>
-void score(const std::vector<G>& visible, const std::vector<G>& acceptable, const std::vector<D>& det,
-           F match, CovOf cov_of, bool (*nees_ok)(const G&, const D&), TypeStats& st,
-           std::vector<std::string>* log, long scan, const Tolerances& tol,
+void score(const std::vector<G>& visible, const std::vector<G>& acceptable,
+           const std::vector<D>& det, F match, CovOf cov_of, bool (*nees_ok)(const G&, const D&),
+           TypeStats& st, std::vector<std::string>* log, long scan, const Tolerances& tol,
            const std::vector<std::uint8_t>* marginal = nullptr) {
   st.visible += static_cast<long>(visible.size());
   st.detections += static_cast<long>(det.size());
@@ -217,11 +228,13 @@ void score(const std::vector<G>& visible, const std::vector<G>& acceptable, cons
       for (const G& a : *set) ok = ok || match(a, det[j], widened(a, tol)).score < kInf;
     if (!ok) {
       ++st.false_positives;
-      if (log) log->push_back("scan " + std::to_string(scan) + ": false positive " + describe(det[j]));
+      if (log)
+        log->push_back("scan " + std::to_string(scan) + ": false positive " + describe(det[j]));
     }
   }
   for (std::size_t i = 0; i < visible.size(); ++i) {
-    const bool obs = observable(visible[i], tol) && !(marginal && i < marginal->size() && (*marginal)[i]);
+    const bool obs =
+        observable(visible[i], tol) && !(marginal && i < marginal->size() && (*marginal)[i]);
     st.observable += obs;
     st.detected_observable += obs && count[i] > 0;
     if (count[i] == 0) {
@@ -245,7 +258,9 @@ void score(const std::vector<G>& visible, const std::vector<G>& acceptable, cons
 }
 
 template <typename T>
-bool always(const T&, const T&) { return true; }
+bool always(const T&, const T&) {
+  return true;
+}
 bool sameBeam(const Edge& g, const Edge& d) { return g.index == d.index; }
 
 std::vector<Corner> ofType(const std::vector<Corner>& v, CornerType t) {
@@ -262,31 +277,47 @@ void Evaluation::add(const sim::GroundTruth& truth, const Landmarks& det) {
   landmarks_ += static_cast<long>(det.size());
   const Tolerances& t = tol_;
   std::vector<std::string>* lg = logging_ ? &log_ : nullptr;
-  score(truth.visible.lines, truth.acceptable.lines, det.lines,
-        [](const LineSegment& g, const LineSegment& d, const Tolerances& tt) { return matchLine(g, d, tt); },
-        [](const LineSegment& d) { return Eigen::MatrixXd(d.cov); }, always<LineSegment>, stats_[kLine], lg, scans_ - 1, t);
-  score(truth.visible.circles, truth.acceptable.circles, det.circles,
-        [](const CircleSegment& g, const CircleSegment& d, const Tolerances& tt) { return matchCircle(g, d, tt); },
-        [](const CircleSegment& d) { return Eigen::MatrixXd(d.cov); }, always<CircleSegment>, stats_[kCircle], lg, scans_ - 1, t);
+  score(
+      truth.visible.lines, truth.acceptable.lines, det.lines,
+      [](const LineSegment& g, const LineSegment& d, const Tolerances& tt) {
+        return matchLine(g, d, tt);
+      },
+      [](const LineSegment& d) { return Eigen::MatrixXd(d.cov); }, always<LineSegment>,
+      stats_[kLine], lg, scans_ - 1, t);
+  score(
+      truth.visible.circles, truth.acceptable.circles, det.circles,
+      [](const CircleSegment& g, const CircleSegment& d, const Tolerances& tt) {
+        return matchCircle(g, d, tt);
+      },
+      [](const CircleSegment& d) { return Eigen::MatrixXd(d.cov); }, always<CircleSegment>,
+      stats_[kCircle], lg, scans_ - 1, t);
   for (int type : {kRealCorner, kVirtualCorner}) {
     const CornerType ct = type == kRealCorner ? CornerType::real : CornerType::virtual_corner;
-    score(ofType(truth.visible.corners, ct), ofType(truth.acceptable.corners, ct), ofType(det.corners, ct),
-          [type](const Corner& g, const Corner& d, const Tolerances& tt) {
-            return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, type == kRealCorner ? tt.real_corner : tt.virtual_corner);
-          },
-          [](const Corner& d) { return Eigen::MatrixXd(d.cov); }, always<Corner>, stats_[type], lg, scans_ - 1, t);
+    score(
+        ofType(truth.visible.corners, ct), ofType(truth.acceptable.corners, ct),
+        ofType(det.corners, ct),
+        [type](const Corner& g, const Corner& d, const Tolerances& tt) {
+          return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha,
+                            type == kRealCorner ? tt.real_corner : tt.virtual_corner);
+        },
+        [](const Corner& d) { return Eigen::MatrixXd(d.cov); }, always<Corner>, stats_[type], lg,
+        scans_ - 1, t);
   }
   // Edge NEES only where the detection is the same reading as the truth: otherwise the error
   // is the beam spacing, which no reading covariance describes.
-  score(truth.visible.edges, truth.acceptable.edges, det.edges,
-        [](const Edge& g, const Edge& d, const Tolerances& tt) { return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, tt.edge); },
-        [](const Edge& d) { return Eigen::MatrixXd(d.cov); }, sameBeam, stats_[kEdge], lg, scans_ - 1, t,
-        &truth.marginal_edges);
+  score(
+      truth.visible.edges, truth.acceptable.edges, det.edges,
+      [](const Edge& g, const Edge& d, const Tolerances& tt) {
+        return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, tt.edge);
+      },
+      [](const Edge& d) { return Eigen::MatrixXd(d.cov); }, sameBeam, stats_[kEdge], lg, scans_ - 1,
+      t, &truth.marginal_edges);
 }
 
 double Evaluation::robustness(int type) const {
   const auto& s = stats_[type];
-  return s.visible ? static_cast<double>(s.detected) / s.visible : std::numeric_limits<double>::quiet_NaN();
+  return s.visible ? static_cast<double>(s.detected) / s.visible
+                   : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Evaluation::observableRobustness(int type) const {
@@ -302,7 +333,8 @@ double Evaluation::falsePositiveShare(int type) const {
 
 double Evaluation::rmse(int type, int param) const {
   const auto& s = stats_[type];
-  return s.matched ? std::sqrt(s.sq_error[param] / s.matched) : std::numeric_limits<double>::quiet_NaN();
+  return s.matched ? std::sqrt(s.sq_error[param] / s.matched)
+                   : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Evaluation::meanNees(int type) const {
@@ -313,19 +345,22 @@ double Evaluation::meanNees(int type) const {
 std::string Evaluation::table() const {
   std::ostringstream os;
   os << std::fixed;
-  os << "| type | visible | detected | r | observable | r_obs | k | k_m | false pos. | RMSE | NEES/dof |\n";
+  os << "| type | visible | detected | r | observable | r_obs | k | k_m | false pos. | RMSE | "
+        "NEES/dof |\n";
   os << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
   for (int t = 0; t < kTypes; ++t) {
     const auto& s = stats_[t];
     const auto names = parameterNames(t);
-    os << "| " << typeName(t) << " | " << s.visible << " | " << s.detected << " | " << std::setprecision(3)
-       << robustness(t) << " | " << s.observable << " | " << observableRobustness(t) << " | "
-       << std::setprecision(2) << perScan(s.detections) << " | " << std::setprecision(3)
-       << perScan(s.multiple) << " | " << std::setprecision(1) << 100.0 * falsePositiveShare(t) << " % | "
-       << std::setprecision(4) << names[0] << " " << rmse(t, 0) << ", " << names[1] << " " << rmse(t, 1)
-       << " | " << std::setprecision(2) << meanNees(t) << " |\n";
+    os << "| " << typeName(t) << " | " << s.visible << " | " << s.detected << " | "
+       << std::setprecision(3) << robustness(t) << " | " << s.observable << " | "
+       << observableRobustness(t) << " | " << std::setprecision(2) << perScan(s.detections) << " | "
+       << std::setprecision(3) << perScan(s.multiple) << " | " << std::setprecision(1)
+       << 100.0 * falsePositiveShare(t) << " % | " << std::setprecision(4) << names[0] << " "
+       << rmse(t, 0) << ", " << names[1] << " " << rmse(t, 1) << " | " << std::setprecision(2)
+       << meanNees(t) << " |\n";
   }
-  os << "\nScans: " << scans_ << "; landmarks per scan k = " << std::setprecision(1) << perScan(landmarks_) << "\n";
+  os << "\nScans: " << scans_ << "; landmarks per scan k = " << std::setprecision(1)
+     << perScan(landmarks_) << "\n";
   return os.str();
 }
 
@@ -336,12 +371,20 @@ std::string Evaluation::json() const {
   static const char* keys[] = {"lines", "circles", "real_corners", "virtual_corners", "edges"};
   for (int t = 0; t < kTypes; ++t) {
     const auto& s = stats_[t];
-    auto nan0 = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    j[keys[t]] = {{"visible", s.visible}, {"detected", s.detected}, {"r", nan0(robustness(t))},
-                  {"observable", s.observable}, {"r_observable", nan0(observableRobustness(t))},
-                  {"k", perScan(s.detections)}, {"k_m", perScan(s.multiple)},
-                  {"false_positive_share", falsePositiveShare(t)}, {"rmse", {nan0(rmse(t, 0)), nan0(rmse(t, 1))}},
-                  {"nees_per_dof", nan0(meanNees(t))}, {"nees_samples", s.nees_count}};
+    auto nan0 = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    j[keys[t]] = {{"visible", s.visible},
+                  {"detected", s.detected},
+                  {"r", nan0(robustness(t))},
+                  {"observable", s.observable},
+                  {"r_observable", nan0(observableRobustness(t))},
+                  {"k", perScan(s.detections)},
+                  {"k_m", perScan(s.multiple)},
+                  {"false_positive_share", falsePositiveShare(t)},
+                  {"rmse", {nan0(rmse(t, 0)), nan0(rmse(t, 1))}},
+                  {"nees_per_dof", nan0(meanNees(t))},
+                  {"nees_samples", s.nees_count}};
   }
   return j.dump(2);
 }

@@ -118,7 +118,8 @@ int nearPoint(const T& q, const std::vector<Eigen::Vector2d>& pts, double dist) 
 bool sampled(const LineSegment& l, const std::vector<Eigen::Vector2d>& pts, const SamplingRule& r) {
   return near(l, pts, r.distance) >= r.line_min_points;
 }
-bool sampled(const CircleSegment& c, const std::vector<Eigen::Vector2d>& pts, const SamplingRule& r) {
+bool sampled(const CircleSegment& c, const std::vector<Eigen::Vector2d>& pts,
+             const SamplingRule& r) {
   return near(c, pts, r.distance) >= r.circle_min_points;
 }
 // Readings within `dist` of line l and within `reach` of point q along it.
@@ -127,7 +128,8 @@ int nearLineAround(const LineSegment& l, const Eigen::Vector2d& q, double reach,
   const Eigen::Vector2d n(std::cos(l.theta), std::sin(l.theta)), t(-n.y(), n.x());
   const double sq = t.dot(q);
   int k = 0;
-  for (const auto& p : pts) k += std::fabs(n.dot(p) - l.d) <= dist && std::fabs(t.dot(p) - sq) <= reach;
+  for (const auto& p : pts)
+    k += std::fabs(n.dot(p) - l.d) <= dist && std::fabs(t.dot(p) - sq) <= reach;
   return k;
 }
 // A corner is sampled when the next scan sees both of its walls near it well enough for the
@@ -138,7 +140,8 @@ bool sampled(const Corner& c, const std::vector<Eigen::Vector2d>& pts, const Sam
   const Eigen::Vector2d q(c.x, c.y);
   for (int li : {c.line_a, c.line_b}) {
     if (li < 0 || li >= static_cast<int>(lines.size())) return false;
-    if (nearLineAround(lines[li], q, r.line_reach, pts, r.distance) < r.line_min_points) return false;
+    if (nearLineAround(lines[li], q, r.line_reach, pts, r.distance) < r.line_min_points)
+      return false;
   }
   return true;
 }
@@ -147,7 +150,8 @@ bool sampled(const Edge& e, const std::vector<Eigen::Vector2d>& pts, const Sampl
              const std::vector<LineSegment>& lines) {
   if (nearPoint(e, pts, r.distance) == 0) return false;
   if (e.line < 0 || e.line >= static_cast<int>(lines.size())) return false;
-  return nearLineAround(lines[e.line], Eigen::Vector2d(e.x, e.y), r.line_reach, pts, r.distance) >= r.line_min_points;
+  return nearLineAround(lines[e.line], Eigen::Vector2d(e.x, e.y), r.line_reach, pts, r.distance) >=
+         r.line_min_points;
 }
 bool sampled(const LineSegment& l, const std::vector<Eigen::Vector2d>& pts, const SamplingRule& r,
              const std::vector<LineSegment>&) {
@@ -185,10 +189,11 @@ void explainCornerMiss(const Corner& c, const std::vector<LineSegment>& prev_lin
 }
 
 template <typename T>
-void countType(const std::vector<T>& prev, const std::vector<T>& next, const std::vector<Eigen::Vector2d>& pts,
-               const std::vector<LineSegment>& prev_lines, const std::vector<LineSegment>& next_lines,
-               const Tolerances& tol, const SamplingRule& rule,
-               RepeatabilityStats& s, int type, std::vector<T>* missed, int only = -1) {
+void countType(const std::vector<T>& prev, const std::vector<T>& next,
+               const std::vector<Eigen::Vector2d>& pts, const std::vector<LineSegment>& prev_lines,
+               const std::vector<LineSegment>& next_lines, const Tolerances& tol,
+               const SamplingRule& rule, RepeatabilityStats& s, int type, std::vector<T>* missed,
+               int only = -1) {
   for (const auto& p : prev) {
     if constexpr (std::is_same_v<T, Corner>)
       if (only >= 0 && static_cast<int>(p.type) != only) continue;
@@ -205,21 +210,26 @@ void countType(const std::vector<T>& prev, const std::vector<T>& next, const std
     s.sampled_again[type] += in_view && found;
     if (in_view && !found && missed) missed->push_back(p);
     if constexpr (std::is_same_v<T, Corner>)
-      if (in_view && !found && p.type == CornerType::real) explainCornerMiss(p, prev_lines, next_lines, next, tol, s);
+      if (in_view && !found && p.type == CornerType::real)
+        explainCornerMiss(p, prev_lines, next_lines, next, tol, s);
   }
 }
 }  // namespace
 
-void countRepeated(const Landmarks& prev, const Landmarks& next, const std::vector<Eigen::Vector2d>& pts,
-                   const Tolerances& tol, RepeatabilityStats& s, Landmarks* missed, const SamplingRule& rule) {
+void countRepeated(const Landmarks& prev, const Landmarks& next,
+                   const std::vector<Eigen::Vector2d>& pts, const Tolerances& tol,
+                   RepeatabilityStats& s, Landmarks* missed, const SamplingRule& rule) {
   ++s.pairs;
-  countType(prev.lines, next.lines, pts, prev.lines, next.lines, tol, rule, s, kLine, missed ? &missed->lines : nullptr);
-  countType(prev.circles, next.circles, pts, prev.lines, next.lines, tol, rule, s, kCircle, missed ? &missed->circles : nullptr);
-  countType(prev.corners, next.corners, pts, prev.lines, next.lines, tol, rule, s, kRealCorner, missed ? &missed->corners : nullptr,
-            static_cast<int>(CornerType::real));
-  countType(prev.corners, next.corners, pts, prev.lines, next.lines, tol, rule, s, kVirtualCorner, missed ? &missed->corners : nullptr,
-            static_cast<int>(CornerType::virtual_corner));
-  countType(prev.edges, next.edges, pts, prev.lines, next.lines, tol, rule, s, kEdge, missed ? &missed->edges : nullptr);
+  countType(prev.lines, next.lines, pts, prev.lines, next.lines, tol, rule, s, kLine,
+            missed ? &missed->lines : nullptr);
+  countType(prev.circles, next.circles, pts, prev.lines, next.lines, tol, rule, s, kCircle,
+            missed ? &missed->circles : nullptr);
+  countType(prev.corners, next.corners, pts, prev.lines, next.lines, tol, rule, s, kRealCorner,
+            missed ? &missed->corners : nullptr, static_cast<int>(CornerType::real));
+  countType(prev.corners, next.corners, pts, prev.lines, next.lines, tol, rule, s, kVirtualCorner,
+            missed ? &missed->corners : nullptr, static_cast<int>(CornerType::virtual_corner));
+  countType(prev.edges, next.edges, pts, prev.lines, next.lines, tol, rule, s, kEdge,
+            missed ? &missed->edges : nullptr);
 }
 
 }  // namespace eval

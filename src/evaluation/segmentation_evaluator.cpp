@@ -57,7 +57,8 @@ void SegmentationEvaluation::add(const Scan& scan, const std::vector<std::pair<i
     // A cluster that takes a substantial part of two or more segments merges them.
     std::vector<int> taken;
     for (const auto& [g, c] : by_det[d])
-      if (gt_size[g] >= min_points_ && c >= std::max(std::min(min_points_, gt_size[g]), (gt_size[g] + 1) / 2))
+      if (gt_size[g] >= min_points_ &&
+          c >= std::max(std::min(min_points_, gt_size[g]), (gt_size[g] + 1) / 2))
         taken.push_back(g);
     if (taken.size() >= 2)
       for (int g : taken) under[g] = 1;

@@ -9,23 +9,31 @@
 namespace scanfeat {
 
 Status CurvatureParams::validate() const {
-  if (k_min < 1) return Status::error(StatusCode::invalid_parameter, "curvature.k_min must be >= 1");
+  if (k_min < 1)
+    return Status::error(StatusCode::invalid_parameter, "curvature.k_min must be >= 1");
   if (k_max < k_min)
-    return Status::error(StatusCode::invalid_parameter, "curvature.k_max must be >= curvature.k_min");
-  if (k_max > 200) return Status::error(StatusCode::invalid_parameter, "curvature.k_max must be <= 200");
+    return Status::error(StatusCode::invalid_parameter,
+                         "curvature.k_max must be >= curvature.k_min");
+  if (k_max > 200)
+    return Status::error(StatusCode::invalid_parameter, "curvature.k_max must be <= 200");
   if (!(u_k >= 0.0) || !std::isfinite(u_k))
-    return Status::error(StatusCode::invalid_parameter, "curvature.u_k must be a finite value >= 0 (m)");
+    return Status::error(StatusCode::invalid_parameter,
+                         "curvature.u_k must be a finite value >= 0 (m)");
   if (!(smoothing_sigma >= 0.0) || smoothing_sigma > 10.0)
-    return Status::error(StatusCode::invalid_parameter, "curvature.smoothing_sigma must lie in [0, 10] readings");
+    return Status::error(StatusCode::invalid_parameter,
+                         "curvature.smoothing_sigma must lie in [0, 10] readings");
   return Status::success();
 }
 
 Status CurvatureSegmentationParams::validate() const {
   if (!(corner_threshold > 0.0 && corner_threshold < 1.0))
-    return Status::error(StatusCode::invalid_parameter, "segmentation.corner_threshold must lie in (0, 1)");
-  if (nms_radius < 0) return Status::error(StatusCode::invalid_parameter, "segmentation.nms_radius must be >= 0");
+    return Status::error(StatusCode::invalid_parameter,
+                         "segmentation.corner_threshold must lie in (0, 1)");
+  if (nms_radius < 0)
+    return Status::error(StatusCode::invalid_parameter, "segmentation.nms_radius must be >= 0");
   if (!(curve_mean_min >= 0.0) || !(curve_ss_max >= 0.0) || !(curve_ratio_min >= 0.0))
-    return Status::error(StatusCode::invalid_parameter, "segmentation.curve_* thresholds must be >= 0");
+    return Status::error(StatusCode::invalid_parameter,
+                         "segmentation.curve_* thresholds must be >= 0");
   return Status::success();
 }
 
@@ -59,11 +67,13 @@ void computeAdaptiveCurvature(const Scan& scan, const std::vector<Cluster>& clus
     int end = c.first;    // last accepted window end
     int start = c.first;  // first window start not yet known to fail
     for (int i = c.first; i <= c.last; ++i) {
-      const int fmin = std::min(params.k_min, c.last - i), fmax = std::min(params.k_max, c.last - i);
+      const int fmin = std::min(params.k_min, c.last - i),
+                fmax = std::min(params.k_max, c.last - i);
       end = std::max(end, i + fmin);
       while (end + 1 <= i + fmax && !exceeds(i, end + 1)) ++end;
       const int kf = std::max(end - i, fmin);
-      const int bmin = std::min(params.k_min, i - c.first), bmax = std::min(params.k_max, i - c.first);
+      const int bmin = std::min(params.k_min, i - c.first),
+                bmax = std::min(params.k_max, i - c.first);
       start = std::max(start, i - bmax);
       while (start < i - bmin && exceeds(start, i)) ++start;
       const int kb = std::max(i - start, bmin);

@@ -6,5 +6,6 @@
 #include "scanfeat/features/impl/adaptive_curvature.hpp"
 #include "scanfeat/point_types.h"
 
-#define PCL_INSTANTIATE_AdaptiveCurvatureEstimation(T) template class scanfeat::AdaptiveCurvatureEstimation<T>;
+#define PCL_INSTANTIATE_AdaptiveCurvatureEstimation(T) \
+  template class scanfeat::AdaptiveCurvatureEstimation<T>;
 PCL_INSTANTIATE(AdaptiveCurvatureEstimation, SCANFEAT_POINT_TYPES)

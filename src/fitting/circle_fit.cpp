@@ -27,15 +27,16 @@ bool circleThroughThreePoints(const Eigen::Vector2d& p1, const Eigen::Vector2d& 
   return std::isfinite(xc) && std::isfinite(yc) && std::isfinite(rho);
 }
 
-bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy, double sz,
-                       double szx, double szy, double szz, double& xc, double& yc, double& rho,
-                       double& rss_geometric) {
+bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy,
+                       double sz, double szx, double szy, double szz, double& xc, double& yc,
+                       double& rho, double& rss_geometric) {
   if (n < 3) return false;
   Eigen::Matrix3d A;
   A << sxx, sxy, sx, sxy, syy, sy, sx, sy, n;
   const Eigen::Vector3d b(szx, szy, sz);
   Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-12 * A.diagonal().maxCoeff()))
+  if (ldlt.info() != Eigen::Success ||
+      !(ldlt.vectorD().cwiseAbs().minCoeff() > 1e-12 * A.diagonal().maxCoeff()))
     return false;
   const Eigen::Vector3d u = ldlt.solve(-b);  // (D, E, F)
   xc = -u[0] / 2;
@@ -51,9 +52,10 @@ bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, d
 bool circleFromScan(const Scan& s, int first, int last, double& xc, double& yc, double& rho,
                     double& rss_geometric) {
   const int a = first, b = last + 1;
-  return circleFromMoments(b - a, s.sx[b] - s.sx[a], s.sy[b] - s.sy[a], s.sxx[b] - s.sxx[a], s.sxy[b] - s.sxy[a],
-                           s.syy[b] - s.syy[a], s.sz[b] - s.sz[a], s.szx[b] - s.szx[a], s.szy[b] - s.szy[a],
-                           s.szz[b] - s.szz[a], xc, yc, rho, rss_geometric);
+  return circleFromMoments(b - a, s.sx[b] - s.sx[a], s.sy[b] - s.sy[a], s.sxx[b] - s.sxx[a],
+                           s.sxy[b] - s.sxy[a], s.syy[b] - s.syy[a], s.sz[b] - s.sz[a],
+                           s.szx[b] - s.szx[a], s.szy[b] - s.szy[a], s.szz[b] - s.szz[a], xc, yc,
+                           rho, rss_geometric);
 }
 
 namespace {
@@ -77,7 +79,6 @@ struct Residuals {
   }
 };
 
-
 // Range residual of a reading (range r, bearing cosine c and sine s) at u = (xc, yc, rho):
 // e = r - rm with rm the range at which the beam meets the circle (the nearer crossing, or
 // the farther one for a reading beyond the beam's closest approach to the centre, which a
@@ -88,7 +89,8 @@ struct Residuals {
 struct RangeResidual {
   double e, jx, jy, jr;
   // k = |c|^2 - rho^2, shared by the readings of one pass.
-  RangeResidual(double px, double py, double r, double c, double s, const Eigen::Vector3d& u, double k) {
+  RangeResidual(double px, double py, double r, double c, double s, const Eigen::Vector3d& u,
+                double k) {
     constexpr double kCos = kRangeResidualMinCos;
     const double cu = u[0] * c + u[1] * s, disc = cu * cu - k, lim = kCos * u[2];
     const double sq = disc > 0 ? std::sqrt(disc) : 0.0;
@@ -118,9 +120,12 @@ struct RangeResidual {
 // Solves the symmetric 3 x 3 system A h = -b by cofactors (Eigen's LDLT costs more than a
 // pass over 50 readings); h is not finite when A is singular, which rejects the step.
 Eigen::Vector3d solveSymmetric3(const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
-  const double c00 = A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2), c01 = A(0, 2) * A(1, 2) - A(0, 1) * A(2, 2);
-  const double c02 = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1), c11 = A(0, 0) * A(2, 2) - A(0, 2) * A(0, 2);
-  const double c12 = A(0, 1) * A(0, 2) - A(0, 0) * A(1, 2), c22 = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1);
+  const double c00 = A(1, 1) * A(2, 2) - A(1, 2) * A(1, 2),
+               c01 = A(0, 2) * A(1, 2) - A(0, 1) * A(2, 2);
+  const double c02 = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1),
+               c11 = A(0, 0) * A(2, 2) - A(0, 2) * A(0, 2);
+  const double c12 = A(0, 1) * A(0, 2) - A(0, 0) * A(1, 2),
+               c22 = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1);
   const double det = A(0, 0) * c00 + A(0, 1) * c01 + A(0, 2) * c02;
   const double k = -1.0 / det;
   return {k * (c00 * b[0] + c01 * b[1] + c02 * b[2]), k * (c01 * b[0] + c11 * b[1] + c12 * b[2]),
@@ -278,7 +283,8 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     // A = J^T J is the last accepted normal matrix (at u, or one negligible step before it);
     // B in scalar form. The residual's gradient with respect to the point is g = (dx, dy) / d,
     // and var_i = g^T Sigma_i g with Sigma_i = vr (c, s)(c, s)^T + r^2 vp (-s, c)(-s, c)^T.
-    const double vr = noise.sigma_range * noise.sigma_range, vb = noise.sigma_bearing * noise.sigma_bearing;
+    const double vr = noise.sigma_range * noise.sigma_range,
+                 vb = noise.sigma_bearing * noise.sigma_bearing;
     double bxx = 0, bxy = 0, byy = 0, bx = 0, by = 0, b1 = 0;
     for (int i = 0; i < n; ++i) {
       const double dx = x[i] - u[0], dy = y[i] - u[1];
@@ -287,7 +293,8 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       const double radial = gx * c + gy * sn, tangential = -gx * sn + gy * c;
       const double var = vr * radial * radial + r[i] * r[i] * vb * tangential * tangential;
       // J = (-gx, -gy, -1)
-      bxx += var * gx * gx, bxy += var * gx * gy, byy += var * gy * gy, bx += var * gx, by += var * gy, b1 += var;
+      bxx += var * gx * gx, bxy += var * gx * gy, byy += var * gy * gy, bx += var * gx,
+          by += var * gy, b1 += var;
       const double e = d - u[2];
       rss += e * e;
     }
@@ -322,7 +329,8 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   // against the matrix's scale (collinear points, or all points on the centre).
   const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
   if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) {
-    f.status = Status::error(StatusCode::degenerate, "circle parameters are not determined by the points");
+    f.status =
+        Status::error(StatusCode::degenerate, "circle parameters are not determined by the points");
     return f;
   }
   if (options.covariance == CircleFitOptions::Covariance::three_point) {

@@ -33,7 +33,8 @@ CircleFit make(double xc, double yc, double rho, const double* x, const double* 
 CircleFit tooFew(int n, int need) {
   CircleFit f;
   f.n = n;
-  f.status = Status::error(StatusCode::too_few_points, "this circle fit needs at least " + std::to_string(need) + " points");
+  f.status = Status::error(StatusCode::too_few_points,
+                           "this circle fit needs at least " + std::to_string(need) + " points");
   return f;
 }
 
@@ -79,8 +80,8 @@ CircleFit fitCircleGanderAlgebraic(const double* x, const double* y, int n) {
   return make(xc, yc, r2 > 0 ? std::sqrt(r2) : -1.0, x, y, n);
 }
 
-CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
-                                   const NoiseModel& noise) {
+CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r,
+                                   const double* phi, int n, const NoiseModel& noise) {
   CircleFitOptions o;
   o.residual = CircleFitOptions::Residual::geometric;
   return fitCircleLM(x, y, r, phi, n, noise, o);
@@ -98,14 +99,16 @@ CircleFit fitCircleGuivant(const double* r, const double* phi, int n, GuivantCen
     }
   }
   const double rmean = sr / n, pmean = sp / n;
-  const double rho = 0.5 * std::fabs(phi[n - 1] - phi[0]) * rmean;  // eq. 31: 2 rho = width x mean range
+  const double rho =
+      0.5 * std::fabs(phi[n - 1] - phi[0]) * rmean;  // eq. 31: 2 rho = width x mean range
   const double dist = centre == GuivantCentre::nearest ? rmin + rho : rmean + rho / 2;
   const double bearing = centre == GuivantCentre::nearest ? pmin : pmean;
   CircleFit f = make(dist * std::cos(bearing), dist * std::sin(bearing), rho, nullptr, nullptr, n);
   if (f.status.ok()) {
     double rss = 0;
     for (int i = 0; i < n; ++i) {
-      const double e = std::hypot(r[i] * std::cos(phi[i]) - f.xc, r[i] * std::sin(phi[i]) - f.yc) - rho;
+      const double e =
+          std::hypot(r[i] * std::cos(phi[i]) - f.xc, r[i] * std::sin(phi[i]) - f.yc) - rho;
       rss += e * e;
     }
     f.rms = std::sqrt(rss / n);

@@ -28,10 +28,12 @@ EllipseFit ellipseFromConic(const Eigen::Matrix<double, 6, 1>& q) {
   Eigen::Matrix2d Mq;
   Mq << A, B / 2, B / 2, C;
   const Eigen::Vector2d c = (2 * Mq).ldlt().solve(Eigen::Vector2d(-D, -E));
-  const double F0 = A * c.x() * c.x() + B * c.x() * c.y() + C * c.y() * c.y() + D * c.x() + E * c.y() + F;
+  const double F0 =
+      A * c.x() * c.x() + B * c.x() * c.y() + C * c.y() * c.y() + D * c.x() + E * c.y() + F;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Mq);
   const Eigen::Vector2d lam = es.eigenvalues();
-  // Semi-axes sqrt(-F0 / lambda_k): real for both iff the conic is a real ellipse, whatever its sign.
+  // Semi-axes sqrt(-F0 / lambda_k): real for both iff the conic is a real ellipse, whatever its
+  // sign.
   const double s0 = -F0 / lam[0], s1 = -F0 / lam[1];
   if (!(s0 > 0 && s1 > 0) || !std::isfinite(s0) || !std::isfinite(s1))
     return failure(StatusCode::degenerate, "not a real ellipse (imaginary axes)", 0);
@@ -74,15 +76,16 @@ int cubicRoots(double a, double b, double c, double* roots) {
 // M - lambda I.
 bool ellipseEigenvector(const Eigen::Matrix3d& M, Eigen::Vector3d& best_v) {
   const double tr = M.trace();
-  const double minors = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) - M(0, 2) * M(2, 0) +
-                        M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
+  const double minors = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) + M(0, 0) * M(2, 2) -
+                        M(0, 2) * M(2, 0) + M(1, 1) * M(2, 2) - M(1, 2) * M(2, 1);
   double roots[3];
   const int k = cubicRoots(-tr, minors, -M.determinant(), roots);
   double best = 0;
   bool found = false;
   for (int i = 0; i < k; ++i) {
     const Eigen::Matrix3d D = M - roots[i] * Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d c0 = D.row(0).cross(D.row(1)), c1 = D.row(0).cross(D.row(2)), c2 = D.row(1).cross(D.row(2));
+    const Eigen::Vector3d c0 = D.row(0).cross(D.row(1)), c1 = D.row(0).cross(D.row(2)),
+                          c2 = D.row(1).cross(D.row(2));
     Eigen::Vector3d v = c0;
     if (c1.squaredNorm() > v.squaredNorm()) v = c1;
     if (c2.squaredNorm() > v.squaredNorm()) v = c2;
@@ -107,7 +110,8 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
   double mx = 0, my = 0;
   for (int i = 0; i < n; ++i) mx += x[i] / n, my += y[i] / n;
   double vx = 0, vy = 0;
-  for (int i = 0; i < n; ++i) vx += (x[i] - mx) * (x[i] - mx) / n, vy += (y[i] - my) * (y[i] - my) / n;
+  for (int i = 0; i < n; ++i)
+    vx += (x[i] - mx) * (x[i] - mx) / n, vy += (y[i] - my) * (y[i] - my) / n;
   const double s = std::sqrt(std::max(vx, vy));
   if (!(s > 0)) return failure(StatusCode::degenerate, "the points coincide", n);
   // The scatter matrices hold only the 14 moments sum u^a w^b (a + b <= 4) of the data.
@@ -121,7 +125,8 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
     m30 += uu * u, m21 += uu * w, m12 += u * ww, m03 += ww * w;
     m20 += uu, m11 += uw, m02 += ww, m10 += u, m01 += w;
   }
-  Eigen::Matrix3d S1, S2, S3;  // sums of d1 d1^T, d1 d2^T, d2 d2^T; d1 = (u^2, uw, w^2), d2 = (u, w, 1)
+  Eigen::Matrix3d S1, S2,
+      S3;  // sums of d1 d1^T, d1 d2^T, d2 d2^T; d1 = (u^2, uw, w^2), d2 = (u, w, 1)
   S1 << m40, m31, m22, m31, m22, m13, m22, m13, m04;
   S2 << m30, m21, m20, m21, m12, m11, m12, m03, m02;
   S3 << m20, m11, m10, m11, m02, m01, m10, m01, static_cast<double>(n);
@@ -154,8 +159,10 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
   double rss = 0;
   for (int i = 0; i < n; ++i) {
     const double u = (x[i] - mx) / s, w = (y[i] - my) / s;
-    const double Q = conic[0] * u * u + conic[1] * u * w + conic[2] * w * w + conic[3] * u + conic[4] * w + conic[5];
-    const double gx = 2 * conic[0] * u + conic[1] * w + conic[3], gy = conic[1] * u + 2 * conic[2] * w + conic[4];
+    const double Q = conic[0] * u * u + conic[1] * u * w + conic[2] * w * w + conic[3] * u +
+                     conic[4] * w + conic[5];
+    const double gx = 2 * conic[0] * u + conic[1] * w + conic[3],
+                 gy = conic[1] * u + 2 * conic[2] * w + conic[4];
     const double g2 = gx * gx + gy * gy;
     if (g2 > 0) rss += Q * Q / g2;
   }
@@ -216,10 +223,12 @@ bool sandwich(const Mat5& A, const Mat5& B, const char* fit, EllipseFit& f) {
   const Mat5 Si = l.solve(Mat5::Identity());
   f.cov = Si * B * Si;
   f.cov = 0.5 * (f.cov + f.cov.transpose()).eval();
-  if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * f.a) || !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * f.b)) {
-    f.status = Status::error(StatusCode::rejected, "ellipse not determined: a semi-axis is uncertain by more than " +
-                                                       std::to_string(static_cast<int>(kEllipseMaxAxisSigma * 100 + 0.5)) +
-                                                       " %");
+  if (!(std::sqrt(f.cov(2, 2)) <= kEllipseMaxAxisSigma * f.a) ||
+      !(std::sqrt(f.cov(3, 3)) <= kEllipseMaxAxisSigma * f.b)) {
+    f.status = Status::error(
+        StatusCode::rejected,
+        "ellipse not determined: a semi-axis is uncertain by more than " +
+            std::to_string(static_cast<int>(kEllipseMaxAxisSigma * 100 + 0.5)) + " %");
     f.cov.setZero();
     normalise(f);
     return false;
@@ -257,7 +266,8 @@ inline void rotate(double& c, double& s, double d) {
   double cd, sd;
   if (std::fabs(d) < 0.1) {
     // Multiplications by constant reciprocals: the compiler keeps a division by 12 as one.
-    constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42;
+    constexpr double k2 = 1.0 / 2, k12 = 1.0 / 12, k30 = 1.0 / 30, k6 = 1.0 / 6, k20 = 1.0 / 20,
+                     k42 = 1.0 / 42;
     const double d2 = d * d;
     cd = 1 - d2 * k2 * (1 - d2 * k12 * (1 - d2 * k30));
     sd = d * (1 - d2 * k6 * (1 - d2 * k20 * (1 - d2 * k42)));
@@ -272,8 +282,8 @@ inline void rotate(double& c, double& s, double d) {
 }
 
 // The geometric fit; with a noise model (r, phi, noise not null) also its first-order covariance.
-EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_iterations, const double* r,
-                            const double* phi, const NoiseModel* noise) {
+EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_iterations,
+                            const double* r, const double* phi, const NoiseModel* noise) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   // Parameters p = (xc, yc, a, b, alpha) and one angle t_i per point, kept as its cosine and
@@ -292,15 +302,16 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
     const double ca = std::cos(p(4)), sa = std::sin(p(4));
     for (int i = 0; i < n; ++i) {
       const double dx = x[i] - p(0), dy = y[i] - p(1);
-      const double u = (ca * dx + sa * dy) / p(2), v = (-sa * dx + ca * dy) / p(3), h = std::sqrt(u * u + v * v);
+      const double u = (ca * dx + sa * dy) / p(2), v = (-sa * dx + ca * dy) / p(3),
+                   h = std::sqrt(u * u + v * v);
       ct[i] = h > 0 ? u / h : 1.0;
       st[i] = h > 0 ? v / h : 0.0;
     }
   }
   // One pass at (q, angles): the cost and the normal equations, and per point T . r, T^T A and
   // 1 / |T|^2 for the angle steps.
-  auto linearise = [&](const Vec5& q, const std::vector<double>& c, const std::vector<double>& s, Mat5& S, Vec5& g,
-                       double* Tr, double* ATt, double* iTT) {
+  auto linearise = [&](const Vec5& q, const std::vector<double>& c, const std::vector<double>& s,
+                       Mat5& S, Vec5& g, double* Tr, double* ATt, double* iTT) {
     const double ca = std::cos(q(4)), sa = std::sin(q(4));
     double cost = 0;
     // Per point first, then S and g as dot products over the points: accumulating 20 sums
@@ -360,7 +371,8 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
         break;
       }
       // The trial point's cost comes with its normal equations, used if the step is taken.
-      const double next = linearise(q, ct_new, st_new, S_new, g_new, tr_new.data(), tA_new.data(), tt_new.data());
+      const double next =
+          linearise(q, ct_new, st_new, S_new, g_new, tr_new.data(), tA_new.data(), tt_new.data());
       if (next <= current && q(2) > 0 && q(3) > 0) {
         converged = tiny || current - next <= 1e-12 * current;
         p = q;
@@ -393,8 +405,9 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
       if (!(tn > 0)) continue;
       const Vec5 v = e.normalColumns() / tn;
       Sv.noalias() += v * v.transpose();
-      B.noalias() += noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), -e.ty / tn, e.tx / tn) * v *
-                     v.transpose();
+      B.noalias() +=
+          noise->varianceAlongCS(r[i], std::cos(phi[i]), std::sin(phi[i]), -e.ty / tn, e.tx / tn) *
+          v * v.transpose();
     }
     if (!sandwich(Sv, B, "geometric ellipse fit", f)) return f;
   }
@@ -408,8 +421,14 @@ EllipseFit geometricEllipse(const double* x, const double* y, int n, int max_ite
 struct EllipseFrame {
   double ca, sa, ia, ib, ia2, ib2, o1, o2;
   explicit EllipseFrame(const Vec5& p)
-      : ca(std::cos(p(4))), sa(std::sin(p(4))), ia(1.0 / p(2)), ib(1.0 / p(3)), ia2(ia * ia), ib2(ib * ib),
-        o1(-(p(0) * ca + p(1) * sa)), o2(p(0) * sa - p(1) * ca) {}
+      : ca(std::cos(p(4))),
+        sa(std::sin(p(4))),
+        ia(1.0 / p(2)),
+        ib(1.0 / p(3)),
+        ia2(ia * ia),
+        ib2(ib * ib),
+        o1(-(p(0) * ca + p(1) * sa)),
+        o2(p(0) * sa - p(1) * ca) {}
 };
 
 // Range residual of a reading (range r, bearing cosine c and sine s) at the ellipse p: e = r - t
@@ -420,8 +439,8 @@ struct EllipseFrame {
 // Sampson distance F / |grad F| over that cosine. var: e's variance from the reading's noise.
 struct EllipseRangeResidual {
   double e, J[5], var = 0.0, sampson = 0.0;
-  EllipseRangeResidual(const Vec5& p, const EllipseFrame& q, double px, double py, double r, double c, double s,
-                       const NoiseModel* noise, bool want_sampson) {
+  EllipseRangeResidual(const Vec5& p, const EllipseFrame& q, double px, double py, double r,
+                       double c, double s, const NoiseModel* noise, bool want_sampson) {
     constexpr double kCos = kRangeResidualMinCos;
     const double ca = q.ca, sa = q.sa, ia2 = q.ia2, ib2 = q.ib2;
     // The beam o + t d in the ellipse's frame, o the sensor: A t^2 + 2 B t + C = 0.
@@ -457,7 +476,8 @@ struct EllipseRangeResidual {
       if (noise) {
         // A bearing error turns the beam: dt/dphi = -t (grad F . u') / F_t.
         const double dt = -t * (g1 * (-s * ca + c * sa) + g2 * (s * sa + c * ca)) * iFt;
-        var = noise->sigma_range * noise->sigma_range + noise->sigma_bearing * noise->sigma_bearing * dt * dt;
+        var = noise->sigma_range * noise->sigma_range +
+              noise->sigma_bearing * noise->sigma_bearing * dt * dt;
       }
     } else {
       const double wx = px - p(0), wy = py - p(1);
@@ -472,30 +492,36 @@ struct EllipseRangeResidual {
       const double dg2[5] = {2 * sa * ib2, -2 * ca * ib2, 0.0, -2 * g2 * q.ib, -2 * u1 * ib2};
       for (int m = 0; m < 5; ++m) J[m] = k * (Fp[m] - F * (g1 * dg1[m] + g2 * dg2[m]) * ign * ign);
       if (noise && gn > 0)
-        var = noise->varianceAlongCS(r, c, s, (g1 * ca - g2 * sa) * ign, (g1 * sa + g2 * ca) * ign) / (kCos * kCos);
+        var =
+            noise->varianceAlongCS(r, c, s, (g1 * ca - g2 * sa) * ign, (g1 * sa + g2 * ca) * ign) /
+            (kCos * kCos);
     }
   }
 };
 
 // The range-residual fit; with a noise model (noise not null) also its covariance.
-EllipseFit rangeEllipse(const double* x, const double* y, const double* r, int n, const NoiseModel* noise,
-                        int max_iterations) {
+EllipseFit rangeEllipse(const double* x, const double* y, const double* r, int n,
+                        const NoiseModel* noise, int max_iterations) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   thread_local std::vector<double> bc, bs;
   beamDirections(x, y, r, n, bc, bs);
-  auto pass = [&](const Vec5& q, Mat5& A, Vec5& g, const NoiseModel* nm, Mat5* B, double* sampson_ss) {
+  auto pass = [&](const Vec5& q, Mat5& A, Vec5& g, const NoiseModel* nm, Mat5* B,
+                  double* sampson_ss) {
     const EllipseFrame frame(q);
     double a[15] = {0}, gs[5] = {0}, cost = 0;  // upper triangle of J^T J, J^T e
     A.setZero();
     for (int i = 0; i < n; ++i) {
-      const EllipseRangeResidual e(q, frame, x[i], y[i], r[i], bc[i], bs[i], nm, sampson_ss != nullptr);
+      const EllipseRangeResidual e(q, frame, x[i], y[i], r[i], bc[i], bs[i], nm,
+                                   sampson_ss != nullptr);
       for (int j = 0, m = 0; j < 5; ++j) {
         gs[j] += e.J[j] * e.e;
         for (int k = j; k < 5; ++k) a[m++] += e.J[j] * e.J[k];
       }
       cost += e.e * e.e;
-      if (B) B->noalias() += e.var * Eigen::Map<const Vec5>(e.J) * Eigen::Map<const Vec5>(e.J).transpose();
+      if (B)
+        B->noalias() +=
+            e.var * Eigen::Map<const Vec5>(e.J) * Eigen::Map<const Vec5>(e.J).transpose();
       if (sampson_ss) *sampson_ss += e.sampson * e.sampson;
     }
     for (int j = 0, m = 0; j < 5; ++j) {
@@ -522,7 +548,8 @@ EllipseFit rangeEllipse(const double* x, const double* y, const double* r, int n
         converged = true;
         break;
       }
-      const double next = dp.allFinite() && q(2) > 0 && q(3) > 0 ? pass(q, An, gn, nullptr, nullptr, nullptr) : NAN;
+      const double next =
+          dp.allFinite() && q(2) > 0 && q(3) > 0 ? pass(q, An, gn, nullptr, nullptr, nullptr) : NAN;
       if (std::isfinite(next) && next <= current) {
         converged = tiny || current - next <= 1e-12 * current;
         p = q, A = An, g = gn, current = next;
@@ -566,13 +593,13 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, in
   return geometricEllipse(x, y, n, max_iterations, nullptr, nullptr, nullptr);
 }
 
-EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
-                                     const NoiseModel& noise) {
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r,
+                                     const double* phi, int n, const NoiseModel& noise) {
   return geometricEllipse(x, y, n, 50, r, phi, &noise);
 }
 
-EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
-                                  const NoiseModel& noise) {
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r,
+                                  const double* phi, int n, const NoiseModel& noise) {
   EllipseFit f = fitEllipseHalirFlusser(x, y, n);
   if (!f.status.ok()) return f;
   // The direct fit is biased on arcs short of half the ellipse, so the covariance of its noise

@@ -8,8 +8,8 @@
 
 namespace scanfeat {
 
-LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* r, const double* phi, int n,
-                  const NoiseModel& noise) {
+LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* r,
+                  const double* phi, int n, const NoiseModel& noise) {
   switch (m) {
     case LineFitter::tls: return fitLineTLS(x, y, r, phi, n, noise);
     case LineFitter::lrm: return fitLineLRM(x, y, n);
@@ -20,8 +20,9 @@ LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* 
   return {};
 }
 
-CircleFit fitCircleBy(CircleFitter m, const double* x, const double* y, const double* r, const double* phi,
-                      int n, const NoiseModel& noise, const CircleFitOptions& o) {
+CircleFit fitCircleBy(CircleFitter m, const double* x, const double* y, const double* r,
+                      const double* phi, int n, const NoiseModel& noise,
+                      const CircleFitOptions& o) {
   switch (m) {
     case CircleFitter::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
     case CircleFitter::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
@@ -42,19 +43,23 @@ LineFit fitLineWithCovariance(LineFitter m, const double* x, const double* y, co
   Eigen::Matrix2d C;
   const bool ok = propagateCovariance<2>(
       x, y, r, phi, n, noise,
-      [&](const double* a, const double* b, const double* c, const double* d, int k, Eigen::Vector2d& out) {
+      [&](const double* a, const double* b, const double* c, const double* d, int k,
+          Eigen::Vector2d& out) {
         const LineFit g = fitLineBy(m, a, b, c, d, k, noise);
         out << theta0 + wrapAngle(g.theta - theta0), g.d;
         return g.status.ok();
       },
       C);
-  if (!ok) f.status = Status::error(StatusCode::degenerate, "covariance propagation failed");
-  else f.cov = C;
+  if (!ok)
+    f.status = Status::error(StatusCode::degenerate, "covariance propagation failed");
+  else
+    f.cov = C;
   return f;
 }
 
 CircleFit fitCircleWithCovariance(CircleFitter m, const double* x, const double* y, const double* r,
-                                  const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& o) {
+                                  const double* phi, int n, const NoiseModel& noise,
+                                  const CircleFitOptions& o) {
   CircleFit f = fitCircleBy(m, x, y, r, phi, n, noise, o);
   if (!f.status.ok() || m == CircleFitter::lm) return f;
   // The other fitters are biased: Vandorpe, Guivant and the algebraic fit shrink arcs or
@@ -85,8 +90,9 @@ EllipseFit fitEllipseBy(EllipseFitter m, const double* x, const double* y, const
   return {};
 }
 
-EllipseFit fitEllipseWithCovariance(EllipseFitter m, const double* x, const double* y, const double* r,
-                                    const double* phi, int n, const NoiseModel& noise) {
+EllipseFit fitEllipseWithCovariance(EllipseFitter m, const double* x, const double* y,
+                                    const double* r, const double* phi, int n,
+                                    const NoiseModel& noise) {
   switch (m) {
     case EllipseFitter::halir_flusser: return fitEllipseHalirFlusser(x, y, r, phi, n, noise);
     case EllipseFitter::gander_geometric: return fitEllipseGanderGeometric(x, y, r, phi, n, noise);

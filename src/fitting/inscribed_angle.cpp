@@ -5,10 +5,12 @@
 
 namespace scanfeat {
 
-InscribedAngleResult inscribedAngleVariance(const double* x, const double* y, int n, const InscribedAngleParams& p) {
+InscribedAngleResult inscribedAngleVariance(const double* x, const double* y, int n,
+                                            const InscribedAngleParams& p) {
   InscribedAngleResult r;
   if (n < 4) {
-    r.status = Status::error(StatusCode::too_few_points, "the inscribed-angle test needs at least 4 points");
+    r.status = Status::error(StatusCode::too_few_points,
+                             "the inscribed-angle test needs at least 4 points");
     return r;
   }
   const double chord = std::hypot(x[n - 1] - x[0], y[n - 1] - y[0]);
@@ -29,7 +31,8 @@ InscribedAngleResult inscribedAngleVariance(const double* x, const double* y, in
     ++m;
   }
   if (m < 2) {
-    r.status = Status::error(StatusCode::degenerate, "fewer than two interior points away from the end-points");
+    r.status = Status::error(StatusCode::degenerate,
+                             "fewer than two interior points away from the end-points");
     return r;
   }
   r.mean = sum / m;

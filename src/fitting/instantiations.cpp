@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Explicit instantiations of the sample consensus models for the supported point types (compiled once).
+// Explicit instantiations of the sample consensus models for the supported point types (compiled
+// once).
 #include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/impl/lmeds.hpp>
@@ -8,12 +9,14 @@
 #include "scanfeat/fitting/impl/sac_models.hpp"
 #include "scanfeat/point_types.h"
 
-#define PCL_INSTANTIATE_SampleConsensusModels2D(T)                                                        \
-  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelLine2D<T>>;       \
-  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelCircleLM<T>>;     \
-  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelEllipse2D<T>>;    \
-  template class scanfeat::SampleConsensusModelLine2D<T>;                                                 \
-  template class scanfeat::SampleConsensusModelCircleLM<T>;                                               \
+#define PCL_INSTANTIATE_SampleConsensusModels2D(T)                                                 \
+  template class scanfeat::SampleConsensusModelScan2D<T, scanfeat::SampleConsensusModelLine2D<T>>; \
+  template class scanfeat::SampleConsensusModelScan2D<T,                                           \
+                                                      scanfeat::SampleConsensusModelCircleLM<T>>;  \
+  template class scanfeat::SampleConsensusModelScan2D<T,                                           \
+                                                      scanfeat::SampleConsensusModelEllipse2D<T>>; \
+  template class scanfeat::SampleConsensusModelLine2D<T>;                                          \
+  template class scanfeat::SampleConsensusModelCircleLM<T>;                                        \
   template class scanfeat::SampleConsensusModelEllipse2D<T>;
 PCL_INSTANTIATE(SampleConsensusModels2D, SCANFEAT_POINT_TYPES)
 

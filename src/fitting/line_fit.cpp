@@ -64,8 +64,8 @@ Eigen::Vector2d projectOntoLine(double theta, double d, double px, double py) {
   return {px - off * c, py - off * s};
 }
 
-LineFit fitLineTLS(const double* x, const double* y, const double* r, [[maybe_unused]] const double* phi,
-                   int n, const NoiseModel& noise) {
+LineFit fitLineTLS(const double* x, const double* y, const double* r,
+                   [[maybe_unused]] const double* phi, int n, const NoiseModel& noise) {
   LineFit f;
   f.n = n;
   if (n < 2) {

@@ -75,9 +75,11 @@ LineFit fitLineLRM(const double* x, const double* y, int n) {
 LineFit fitLineSiadat(const double* x, const double* y, int n) {
   if (n < 2) return tooFew(n);
   const Sums s(x, y, n);
-  const double a = s.sx * s.syy - s.sy * s.sxy, b = s.sy * s.sxx - s.sx * s.sxy, c = s.sxy * s.sxy - s.sxx * s.syy;
+  const double a = s.sx * s.syy - s.sy * s.sxy, b = s.sy * s.sxx - s.sx * s.sxy,
+               c = s.sxy * s.sxy - s.sxx * s.syy;
   // a and b scale like n^2 L^3 for points at distance L: compare with that.
-  const double q = s.sxx + s.syy, scale = (std::fabs(s.sx) + std::fabs(s.sy) + std::sqrt(s.n * q)) * q;
+  const double q = s.sxx + s.syy,
+               scale = (std::fabs(s.sx) + std::fabs(s.sy) + std::sqrt(s.n * q)) * q;
   if (!(std::hypot(a, b) > 1e-9 * scale))
     return fromGeneral(0, 0, 0, x, y, n);  // a line through the origin: eq. 21 is 0 = 0
   return fromGeneral(a, b, c, x, y, n);
@@ -113,7 +115,8 @@ LineFit fitLineQR(const double* x, const double* y, int n) {
 
 namespace {
 
-void iepf(const double* x, const double* y, int a, int b, double split, std::vector<std::pair<int, int>>& out) {
+void iepf(const double* x, const double* y, int a, int b, double split,
+          std::vector<std::pair<int, int>>& out) {
   // Distance of each point to the chord (eq. 23 with the chord as the line).
   const double dx = x[b] - x[a], dy = y[b] - y[a], len = std::hypot(dx, dy);
   int far = -1;
@@ -137,8 +140,8 @@ void iepf(const double* x, const double* y, int a, int b, double split, std::vec
 }  // namespace
 
 void splitAndMerge(const double* x, const double* y, const double* r, const double* phi, int n,
-                   const NoiseModel& noise, const SplitMergeParams& p, std::vector<std::pair<int, int>>& segments,
-                   std::vector<LineFit>& lines) {
+                   const NoiseModel& noise, const SplitMergeParams& p,
+                   std::vector<std::pair<int, int>>& segments, std::vector<LineFit>& lines) {
   segments.clear();
   lines.clear();
   if (n < 2) return;
@@ -146,7 +149,9 @@ void splitAndMerge(const double* x, const double* y, const double* r, const doub
   iepf(x, y, 0, n - 1, p.split_distance, raw);
   // The split point is shared by both halves; give it to the left one.
   for (std::size_t k = 1; k < raw.size(); ++k) raw[k].first = raw[k - 1].second + 1;
-  auto fit = [&](int a, int b) { return fitLineTLS(x + a, y + a, r + a, phi + a, b - a + 1, noise); };
+  auto fit = [&](int a, int b) {
+    return fitLineTLS(x + a, y + a, r + a, phi + a, b - a + 1, noise);
+  };
   for (const auto& [a, b] : raw) {
     if (b - a + 1 < 2) continue;
     LineFit f = fit(a, b);
@@ -176,9 +181,11 @@ void splitAndMerge(const double* x, const double* y, const double* r, const doub
     for (std::size_t k = 1; k < segments.size(); ++k) {
       const int l = segments[k - 1].second, f = segments[k].first;
       if (std::hypot(x[f] - x[l], y[f] - y[l]) >= p.max_gap) continue;
-      const Eigen::Vector2d e(wrapAngle(lines[k].theta - lines[k - 1].theta), lines[k].d - lines[k - 1].d);
+      const Eigen::Vector2d e(wrapAngle(lines[k].theta - lines[k - 1].theta),
+                              lines[k].d - lines[k - 1].d);
       const Eigen::Matrix2d C = lines[k].cov + lines[k - 1].cov;
-      double chi2 = C.determinant() > 0 ? e.dot(C.inverse() * e) : std::numeric_limits<double>::infinity();
+      double chi2 =
+          C.determinant() > 0 ? e.dot(C.inverse() * e) : std::numeric_limits<double>::infinity();
       if (!(chi2 < p.merge_chi2)) {
         const LineFit u = fit(segments[k - 1].first, segments[k].second);
         if (!unionIsLine(segments[k - 1].first, segments[k].second, u)) continue;

@@ -203,8 +203,10 @@ enum class Kind { none, flaser, rawlaser, robotlaser };
 
 Kind kindOf(std::string_view w) {
   if (w == "FLASER" || w == "RLASER") return Kind::flaser;
-  if (w.size() == 9 && w.substr(0, 8) == "RAWLASER" && w[8] >= '1' && w[8] <= '4') return Kind::rawlaser;
-  if (w.size() == 11 && w.substr(0, 10) == "ROBOTLASER" && (w[10] == '1' || w[10] == '2')) return Kind::robotlaser;
+  if (w.size() == 9 && w.substr(0, 8) == "RAWLASER" && w[8] >= '1' && w[8] <= '4')
+    return Kind::rawlaser;
+  if (w.size() == 11 && w.substr(0, 10) == "ROBOTLASER" && (w[10] == '1' || w[10] == '2'))
+    return Kind::robotlaser;
   return Kind::none;
 }
 
@@ -218,8 +220,8 @@ bool isCarmenLaserLine(std::string_view line) {
   return kindOf(line.substr(i, e - i)) != Kind::none;
 }
 
-CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, LaserScanRecord& rec,
-                           std::string& why) {
+CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options,
+                           LaserScanRecord& rec, std::string& why) {
   thread_local std::vector<std::string_view> tok;
   if (line.empty() || line[0] == '#') return CarmenLine::other;
   tokenize(line, tok);
@@ -240,15 +242,18 @@ CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, 
   return CarmenLine::laser;
 }
 
-Status readCarmenLog(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
-                     const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
+Status readCarmenLog(const std::string& path,
+                     const std::function<void(const LaserScanRecord&)>& on_scan,
+                     const std::function<bool(int, const std::string&)>& on_error,
+                     const CarmenOptions& options) {
   LineReader f;
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   return readCarmenLines(f, on_scan, on_error, options);
 }
 
 Status readCarmenLines(LineReader& f, const std::function<void(const LaserScanRecord&)>& on_scan,
-                       const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options) {
+                       const std::function<bool(int, const std::string&)>& on_error,
+                       const CarmenOptions& options) {
   std::string why;
   std::string_view line;
   bool too_long;
@@ -268,10 +273,13 @@ Status readCarmenLines(LineReader& f, const std::function<void(const LaserScanRe
     on_scan(rec);
     ++scans;
   }
-  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(f.lineNumber()));
-  if (scans == 0 && bad == 0)
+  if (f.error())
     return Status::error(StatusCode::io_error,
-                         "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
+                         "read error after line " + std::to_string(f.lineNumber()));
+  if (scans == 0 && bad == 0)
+    return Status::error(
+        StatusCode::io_error,
+        "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
   return Status::success();
 }
 
@@ -288,7 +296,8 @@ void recordToCloud(const LaserScanRecord& rec, pcl::PointCloud<PointLaser>& clou
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) {
     PointLaser& p = cloud[i];
-    const double ph = rec.angle_min + rec.angle_increment * static_cast<double>(i), r = rec.ranges[i];
+    const double ph = rec.angle_min + rec.angle_increment * static_cast<double>(i),
+                 r = rec.ranges[i];
     p.bearing = static_cast<float>(ph);
     p.intensity = 0.f;
     if (std::isfinite(r)) {

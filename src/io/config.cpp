@@ -75,7 +75,8 @@ Key kindChoice(Ref ref) {
 template <typename Ref>
 Key numbers(Ref ref) {
   return {[ref](const YAML::Node& n, LandmarkParams& p) {
-            if (!n.IsSequence()) throw std::invalid_argument("must be a list of numbers, e.g. [0.01, -0.002]");
+            if (!n.IsSequence())
+              throw std::invalid_argument("must be a list of numbers, e.g. [0.01, -0.002]");
             ref(p) = n.as<std::vector<double>>();
           },
           [ref](const LandmarkParams& p) {
@@ -96,27 +97,36 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
       {"preprocess",
        {{"median_window", plain<int>([](P& p) -> int& { return p.preprocess.median_window; })},
-        {"range_bias", numbers([](P& p) -> std::vector<double>& { return p.preprocess.range_bias; })},
+        {"range_bias",
+         numbers([](P& p) -> std::vector<double>& { return p.preprocess.range_bias; })},
         {"deskew", plain<bool>([](P& p) -> bool& { return p.preprocess.deskew; })},
-        {"motion", choice<PreprocessParams::Motion>([](P& p) -> PreprocessParams::Motion& { return p.preprocess.motion; },
-                                                    {{"auto", PreprocessParams::Motion::automatic},
-                                                     {"velocity", PreprocessParams::Motion::velocity},
-                                                     {"odometry", PreprocessParams::Motion::odometry}})},
+        {"motion", choice<PreprocessParams::Motion>(
+                       [](P& p) -> PreprocessParams::Motion& { return p.preprocess.motion; },
+                       {{"auto", PreprocessParams::Motion::automatic},
+                        {"velocity", PreprocessParams::Motion::velocity},
+                        {"odometry", PreprocessParams::Motion::odometry}})},
         {"beam_time", plain<double>([](P& p) -> double& { return p.preprocess.beam_time; })},
-        {"rotation_period", plain<double>([](P& p) -> double& { return p.preprocess.rotation_period; })},
-        {"reference", choice<PreprocessParams::Reference>([](P& p) -> PreprocessParams::Reference& { return p.preprocess.reference; },
-                                                          {{"first", PreprocessParams::Reference::first},
-                                                           {"middle", PreprocessParams::Reference::middle},
-                                                           {"last", PreprocessParams::Reference::last}})}}},
+        {"rotation_period",
+         plain<double>([](P& p) -> double& { return p.preprocess.rotation_period; })},
+        {"reference",
+         choice<PreprocessParams::Reference>(
+             [](P& p) -> PreprocessParams::Reference& { return p.preprocess.reference; },
+             {{"first", PreprocessParams::Reference::first},
+              {"middle", PreprocessParams::Reference::middle},
+              {"last", PreprocessParams::Reference::last}})}}},
       {"breakpoints",
        {{"lambda_deg", degrees([](P& p) -> double& { return p.segmenter.breakpoints.lambda; })},
-        {"min_cluster_points", plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.min_cluster_points; })},
-        {"max_gap_beams", plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.max_gap_beams; })}}},
-      {"dietmayer", {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.dietmayer.c0; })}}},
+        {"min_cluster_points",
+         plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.min_cluster_points; })},
+        {"max_gap_beams",
+         plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.max_gap_beams; })}}},
+      {"dietmayer",
+       {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.dietmayer.c0; })}}},
       {"santos",
        {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.santos.c0; })},
         {"beta_deg", degrees([](P& p) -> double& { return p.segmenter.santos.beta; })}}},
-      {"lee", {{"threshold", plain<double>([](P& p) -> double& { return p.segmenter.lee.threshold; })}}},
+      {"lee",
+       {{"threshold", plain<double>([](P& p) -> double& { return p.segmenter.lee.threshold; })}}},
       {"kf",
        {{"q", plain<double>([](P& p) -> double& { return p.segmenter.kf.q; })},
         {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.kf.alpha; })}}},
@@ -131,14 +141,20 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
        {{"k_min", plain<int>([](P& p) -> int& { return p.curvature.k_min; })},
         {"k_max", plain<int>([](P& p) -> int& { return p.curvature.k_max; })},
         {"u_k", plain<double>([](P& p) -> double& { return p.curvature.u_k; })},
-        {"smoothing_sigma", plain<double>([](P& p) -> double& { return p.curvature.smoothing_sigma; })}}},
+        {"smoothing_sigma",
+         plain<double>([](P& p) -> double& { return p.curvature.smoothing_sigma; })}}},
       {"segmentation",
-       {{"classifier", kindChoice<PieceClassifier>([](P& p) -> PieceClassifier& { return p.segmentation.classifier; })},
-        {"corner_threshold", plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
+       {{"classifier", kindChoice<PieceClassifier>(
+                           [](P& p) -> PieceClassifier& { return p.segmentation.classifier; })},
+        {"corner_threshold",
+         plain<double>([](P& p) -> double& { return p.segmentation.corner_threshold; })},
         {"nms_radius", plain<int>([](P& p) -> int& { return p.segmentation.nms_radius; })},
-        {"curve_mean_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_mean_min; })},
-        {"curve_ss_max", plain<double>([](P& p) -> double& { return p.segmentation.curve_ss_max; })},
-        {"curve_ratio_min", plain<double>([](P& p) -> double& { return p.segmentation.curve_ratio_min; })}}},
+        {"curve_mean_min",
+         plain<double>([](P& p) -> double& { return p.segmentation.curve_mean_min; })},
+        {"curve_ss_max",
+         plain<double>([](P& p) -> double& { return p.segmentation.curve_ss_max; })},
+        {"curve_ratio_min",
+         plain<double>([](P& p) -> double& { return p.segmentation.curve_ratio_min; })}}},
       {"lines",
        {{"method", kindChoice<LineFitter>([](P& p) -> LineFitter& { return p.lines.method; })},
         {"min_points", plain<int>([](P& p) -> int& { return p.lines.min_points; })},
@@ -150,33 +166,44 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
         {"max_split_depth", plain<int>([](P& p) -> int& { return p.lines.max_split_depth; })},
         {"max_end_outliers", plain<int>([](P& p) -> int& { return p.lines.max_end_outliers; })}}},
       {"circles",
-       {{"method", kindChoice<CircleFitter>([](P& p) -> CircleFitter& { return p.circles.method; })},
+       {{"method",
+         kindChoice<CircleFitter>([](P& p) -> CircleFitter& { return p.circles.method; })},
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
-        {"ellipse_method", kindChoice<EllipseFitter>([](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
+        {"ellipse_method", kindChoice<EllipseFitter>(
+                               [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},
         {"max_radius", plain<double>([](P& p) -> double& { return p.circles.max_radius; })},
         {"max_iterations", plain<int>([](P& p) -> int& { return p.circles.fit.max_iterations; })},
-        {"residual", choice<CircleFitOptions::Residual>([](P& p) -> CircleFitOptions::Residual& { return p.circles.fit.residual; },
-                                                        {{"range", CircleFitOptions::Residual::range},
-                                                         {"geometric", CircleFitOptions::Residual::geometric},
-                                                         {"algebraic", CircleFitOptions::Residual::algebraic}})},
-        {"covariance", choice<CircleFitOptions::Covariance>([](P& p) -> CircleFitOptions::Covariance& { return p.circles.fit.covariance; },
-                                                            {{"propagated", CircleFitOptions::Covariance::propagated},
-                                                             {"three_point", CircleFitOptions::Covariance::three_point}})},
-        {"initial_guess", choice<CircleFitOptions::Initial>([](P& p) -> CircleFitOptions::Initial& { return p.circles.fit.initial; },
-                                                            {{"three_point", CircleFitOptions::Initial::three_point},
-                                                             {"algebraic", CircleFitOptions::Initial::algebraic}})}}},
+        {"residual", choice<CircleFitOptions::Residual>(
+                         [](P& p) -> CircleFitOptions::Residual& { return p.circles.fit.residual; },
+                         {{"range", CircleFitOptions::Residual::range},
+                          {"geometric", CircleFitOptions::Residual::geometric},
+                          {"algebraic", CircleFitOptions::Residual::algebraic}})},
+        {"covariance",
+         choice<CircleFitOptions::Covariance>(
+             [](P& p) -> CircleFitOptions::Covariance& { return p.circles.fit.covariance; },
+             {{"propagated", CircleFitOptions::Covariance::propagated},
+              {"three_point", CircleFitOptions::Covariance::three_point}})},
+        {"initial_guess",
+         choice<CircleFitOptions::Initial>(
+             [](P& p) -> CircleFitOptions::Initial& { return p.circles.fit.initial; },
+             {{"three_point", CircleFitOptions::Initial::three_point},
+              {"algebraic", CircleFitOptions::Initial::algebraic}})}}},
       {"corners",
        {{"min_angle_deg", degrees([](P& p) -> double& { return p.corners.min_angle; })},
         {"max_angle_deg", degrees([](P& p) -> double& { return p.corners.max_angle; })},
-        {"real_max_distance", plain<double>([](P& p) -> double& { return p.corners.real_max_distance; })},
+        {"real_max_distance",
+         plain<double>([](P& p) -> double& { return p.corners.real_max_distance; })},
         {"virtual_corners", plain<bool>([](P& p) -> bool& { return p.corners.virtual_corners; })},
-        {"virtual_max_distance", plain<double>([](P& p) -> double& { return p.corners.virtual_max_distance; })},
-        {"dedup_distance", plain<double>([](P& p) -> double& { return p.corners.dedup_distance; })}}},
+        {"virtual_max_distance",
+         plain<double>([](P& p) -> double& { return p.corners.virtual_max_distance; })},
+        {"dedup_distance",
+         plain<double>([](P& p) -> double& { return p.corners.dedup_distance; })}}},
       {"edges",
        {{"enabled", plain<bool>([](P& p) -> bool& { return p.edges.enabled; })},
-        {"same_line_distance", plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })}}},
+        {"same_line_distance",
+         plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })}}},
   };
   return k;
 }
@@ -188,10 +215,12 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    return Status::error(StatusCode::invalid_parameter, std::string("YAML syntax error: ") + e.what());
+    return Status::error(StatusCode::invalid_parameter,
+                         std::string("YAML syntax error: ") + e.what());
   }
   if (root.IsNull()) return Status::success();
-  if (!root.IsMap()) return Status::error(StatusCode::invalid_parameter, "the configuration must be a YAML mapping");
+  if (!root.IsMap())
+    return Status::error(StatusCode::invalid_parameter, "the configuration must be a YAML mapping");
   LandmarkParams p = params;
   // Keys that are not plain names (YAML allows maps and lists as keys) throw on conversion.
   try {
@@ -200,26 +229,31 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
       if (name == "segmenter") {  // the one top-level scalar: which segmenter runs first
         const std::string v = sec.second.IsScalar() ? sec.second.as<std::string>() : "";
         if (!fromString(v, p.segmenter.kind)) {
-          return Status::error(StatusCode::invalid_parameter,
-                               "configuration key 'segmenter' must be one of: " + kindNames<SegmenterKind>());
+          return Status::error(
+              StatusCode::invalid_parameter,
+              "configuration key 'segmenter' must be one of: " + kindNames<SegmenterKind>());
         }
         continue;
       }
       auto it = keys().find(name);
       if (it == keys().end())
-        return Status::error(StatusCode::invalid_parameter, "unknown configuration section '" + name + "'");
+        return Status::error(StatusCode::invalid_parameter,
+                             "unknown configuration section '" + name + "'");
       if (!sec.second.IsMap())
-        return Status::error(StatusCode::invalid_parameter, "section '" + name + "' must be a mapping");
+        return Status::error(StatusCode::invalid_parameter,
+                             "section '" + name + "' must be a mapping");
       for (const auto& kv : sec.second) {
         const std::string key = kv.first.as<std::string>();
         auto k = it->second.find(key);
         if (k == it->second.end())
-          return Status::error(StatusCode::invalid_parameter, "unknown configuration key '" + name + "." + key + "'");
+          return Status::error(StatusCode::invalid_parameter,
+                               "unknown configuration key '" + name + "." + key + "'");
         try {
           k->second.set(kv.second, p);
         } catch (const YAML::Exception&) {
-          return Status::error(StatusCode::invalid_parameter,
-                               "configuration key '" + name + "." + key + "' has a value of the wrong type");
+          return Status::error(
+              StatusCode::invalid_parameter,
+              "configuration key '" + name + "." + key + "' has a value of the wrong type");
         } catch (const std::invalid_argument& e) {
           return Status::error(StatusCode::invalid_parameter,
                                "configuration key '" + name + "." + key + "' " + e.what());
@@ -227,7 +261,8 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
       }
     }
   } catch (const YAML::Exception& e) {
-    return Status::error(StatusCode::invalid_parameter, std::string("malformed configuration: ") + e.what());
+    return Status::error(StatusCode::invalid_parameter,
+                         std::string("malformed configuration: ") + e.what());
   }
   Status s = p.validate();
   if (!s.ok()) return s;

@@ -68,7 +68,8 @@ bool header(std::string_view line, Geometry& g, std::string& why) {
 
 }  // namespace
 
-Status readRangeFile(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
+Status readRangeFile(const std::string& path,
+                     const std::function<void(const LaserScanRecord&)>& on_scan,
                      const std::function<bool(int, const std::string&)>& on_error) {
   LineReader f;
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
@@ -115,7 +116,8 @@ Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRec
       if (!field.empty() && field != "nan" && field != "NaN" && field != "inf" && field != "-") {
         if (!parseDouble(field, v)) {
           ok = false;
-          why = "field " + std::to_string(column) + " ('" + std::string(field.substr(0, 20)) + "') is not a number";
+          why = "field " + std::to_string(column) + " ('" + std::string(field.substr(0, 20)) +
+                "') is not a number";
           break;
         }
       }
@@ -149,14 +151,17 @@ Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRec
     }
     const std::size_t n = rec.ranges.size();
     rec.angle_min = g.has_min ? g.angle_min : -kPi / 2;
-    rec.angle_increment = g.has_inc ? g.angle_increment : ((n % 2 == 1 && n > 1) ? kPi / (n - 1) : kPi / n);
+    rec.angle_increment =
+        g.has_inc ? g.angle_increment : ((n % 2 == 1 && n > 1) ? kPi / (n - 1) : kPi / n);
     rec.line = lineno;
     rec.offset = f.offset();
     on_scan(rec);
     ++scans;
   }
-  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
-  if (scans == 0 && bad == 0) return Status::error(StatusCode::io_error, "no scans (no line of ranges)");
+  if (f.error())
+    return Status::error(StatusCode::io_error, "read error after line " + std::to_string(lineno));
+  if (scans == 0 && bad == 0)
+    return Status::error(StatusCode::io_error, "no scans (no line of ranges)");
   return Status::success();
 }
 

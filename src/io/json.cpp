@@ -54,7 +54,8 @@ class Writer {
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     out_.append(buf, r.ptr);
     // Keep integral doubles recognisable as floating point ("2.0", not "2").
-    if (std::find_if(buf, r.ptr, [](char c) { return c == '.' || c == 'e'; }) == r.ptr) out_ += ".0";
+    if (std::find_if(buf, r.ptr, [](char c) { return c == '.' || c == 'e'; }) == r.ptr)
+      out_ += ".0";
   }
   void integer(long v) {
     sep();
@@ -191,7 +192,9 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
 
 Status getLandmarks(const json& j, Landmarks& lm) {
   lm.clear();
-  auto err = [](const std::string& what) { return Status::error(StatusCode::io_error, "bad or missing " + what); };
+  auto err = [](const std::string& what) {
+    return Status::error(StatusCode::io_error, "bad or missing " + what);
+  };
   try {
     for (const auto& o : j.value("lines", json::array())) {
       LineSegment l;
@@ -228,7 +231,8 @@ Status getLandmarks(const json& j, Landmarks& lm) {
     }
     for (const auto& o : j.value("corners", json::array())) {
       Corner c;
-      c.type = o.at("type").get<std::string>() == "real" ? CornerType::real : CornerType::virtual_corner;
+      c.type =
+          o.at("type").get<std::string>() == "real" ? CornerType::real : CornerType::virtual_corner;
       c.x = o.at("x").get<double>();
       c.y = o.at("y").get<double>();
       c.alpha = o.at("alpha").get<double>();
@@ -245,7 +249,8 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       lm.edges.push_back(e);
     }
   } catch (const json::exception& e) {
-    return Status::error(StatusCode::io_error, std::string("malformed landmark record: ") + e.what());
+    return Status::error(StatusCode::io_error,
+                         std::string("malformed landmark record: ") + e.what());
   }
   return Status::success();
 }
@@ -266,8 +271,10 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
   w.key("scan"), w.integer(rec.scan);
   w.key("source"), w.string(rec.source);
   w.key("stamp");
-  if (rec.stamp) w.number(*rec.stamp);
-  else w.null();
+  if (rec.stamp)
+    w.number(*rec.stamp);
+  else
+    w.null();
   w.key("time_us"), w.number(rec.time_us);
   w.close('}');
 }
@@ -289,18 +296,22 @@ std::string landmarksToJson(const Landmarks& lm) {
 
 Status fromJsonLine(const std::string& line, ScanRecord& rec, Landmarks& lm) {
   json j = json::parse(line, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Status::error(StatusCode::io_error, "not a JSON object");
+  if (j.is_discarded() || !j.is_object())
+    return Status::error(StatusCode::io_error, "not a JSON object");
   try {
     rec.source = j.value("source", std::string());
     rec.scan = j.value("scan", 0);
     rec.beams = j.value("beams", 0);
     rec.time_us = j.value("time_us", 0.0);
-    if (j.contains("stamp") && j["stamp"].is_number()) rec.stamp = j["stamp"].get<double>();
-    else rec.stamp.reset();
+    if (j.contains("stamp") && j["stamp"].is_number())
+      rec.stamp = j["stamp"].get<double>();
+    else
+      rec.stamp.reset();
     rec.pose.reset();
     if (j.contains("pose")) {
       const json& p = j["pose"];
-      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number())
         return Status::error(StatusCode::io_error, "bad pose (expected [x, y, theta])");
       rec.pose = std::array<double, 3>{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
     }
@@ -312,7 +323,8 @@ Status fromJsonLine(const std::string& line, ScanRecord& rec, Landmarks& lm) {
 
 Status landmarksFromJson(const std::string& text, Landmarks& lm) {
   json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Status::error(StatusCode::io_error, "not a JSON object");
+  if (j.is_discarded() || !j.is_object())
+    return Status::error(StatusCode::io_error, "not a JSON object");
   return getLandmarks(j, lm);
 }
 

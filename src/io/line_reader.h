@@ -73,7 +73,8 @@ class LineReader {
       pos_ += n;
       if (nl) {
         ++pos_;
-        return finish(too_long ? std::string_view() : std::string_view(carry_), line_bytes + 1, line);
+        return finish(too_long ? std::string_view() : std::string_view(carry_), line_bytes + 1,
+                      line);
       }
     }
     if (line_bytes == 0) return false;  // nothing after the last newline

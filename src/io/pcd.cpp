@@ -25,14 +25,46 @@ struct FieldReader {
   double read(const std::uint8_t* p) const {
     using F = pcl::PCLPointField;
     switch (type) {
-      case F::FLOAT32: { float v; std::memcpy(&v, p + offset, 4); return v; }
-      case F::FLOAT64: { double v; std::memcpy(&v, p + offset, 8); return v; }
-      case F::INT8: { std::int8_t v; std::memcpy(&v, p + offset, 1); return v; }
-      case F::UINT8: { std::uint8_t v; std::memcpy(&v, p + offset, 1); return v; }
-      case F::INT16: { std::int16_t v; std::memcpy(&v, p + offset, 2); return v; }
-      case F::UINT16: { std::uint16_t v; std::memcpy(&v, p + offset, 2); return v; }
-      case F::INT32: { std::int32_t v; std::memcpy(&v, p + offset, 4); return v; }
-      case F::UINT32: { std::uint32_t v; std::memcpy(&v, p + offset, 4); return v; }
+      case F::FLOAT32: {
+        float v;
+        std::memcpy(&v, p + offset, 4);
+        return v;
+      }
+      case F::FLOAT64: {
+        double v;
+        std::memcpy(&v, p + offset, 8);
+        return v;
+      }
+      case F::INT8: {
+        std::int8_t v;
+        std::memcpy(&v, p + offset, 1);
+        return v;
+      }
+      case F::UINT8: {
+        std::uint8_t v;
+        std::memcpy(&v, p + offset, 1);
+        return v;
+      }
+      case F::INT16: {
+        std::int16_t v;
+        std::memcpy(&v, p + offset, 2);
+        return v;
+      }
+      case F::UINT16: {
+        std::uint16_t v;
+        std::memcpy(&v, p + offset, 2);
+        return v;
+      }
+      case F::INT32: {
+        std::int32_t v;
+        std::memcpy(&v, p + offset, 4);
+        return v;
+      }
+      case F::UINT32: {
+        std::uint32_t v;
+        std::memcpy(&v, p + offset, 4);
+        return v;
+      }
       default: return std::numeric_limits<double>::quiet_NaN();
     }
   }
@@ -41,9 +73,13 @@ struct FieldReader {
 int typeSize(std::uint8_t t) {
   using F = pcl::PCLPointField;
   switch (t) {
-    case F::INT8: case F::UINT8: return 1;
-    case F::INT16: case F::UINT16: return 2;
-    case F::INT32: case F::UINT32: case F::FLOAT32: return 4;
+    case F::INT8:
+    case F::UINT8: return 1;
+    case F::INT16:
+    case F::UINT16: return 2;
+    case F::INT32:
+    case F::UINT32:
+    case F::FLOAT32: return 4;
     case F::FLOAT64: return 8;
     default: return 0;
   }
@@ -53,7 +89,8 @@ int typeSize(std::uint8_t t) {
 // or allocate without bound), so the header is checked here first.
 Status checkHeader(const std::string& path) {
   auto bad = [](int line, const std::string& why) {
-    return Status::error(StatusCode::io_error, "PCD header line " + std::to_string(line) + ": " + why);
+    return Status::error(StatusCode::io_error,
+                         "PCD header line " + std::to_string(line) + ": " + why);
   };
   LineReader f(65536);
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
@@ -65,7 +102,8 @@ Status checkHeader(const std::string& path) {
   std::uint64_t width = 0, height = 0, points = 0;
   std::vector<std::string> types, sizes;
   auto integer = [](const std::string& v, std::uint64_t& out) {
-    if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos) return false;
+    if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
+      return false;
     out = std::stoull(v);
     return true;
   };
@@ -80,27 +118,34 @@ Status checkHeader(const std::string& path) {
     std::vector<std::string> vals;
     while (is >> v) vals.push_back(v);
     if (key == "VERSION" || key == "VIEWPOINT") continue;
-    if (key == "FIELDS") nfields = vals.size();
-    else if (key == "SIZE") nsize = vals.size(), sizes = vals;
-    else if (key == "TYPE") ntype = vals.size(), types = vals;
+    if (key == "FIELDS")
+      nfields = vals.size();
+    else if (key == "SIZE")
+      nsize = vals.size(), sizes = vals;
+    else if (key == "TYPE")
+      ntype = vals.size(), types = vals;
     else if (key == "COUNT") {
       ncount = vals.size();
       for (const auto& c : vals) {
         std::uint64_t k;
-        if (!integer(c, k) || k < 1 || k > 1024) return bad(lineno, "COUNT values must be integers in [1, 1024]");
+        if (!integer(c, k) || k < 1 || k > 1024)
+          return bad(lineno, "COUNT values must be integers in [1, 1024]");
       }
-    }
-    else if (key == "WIDTH") {
-      if (vals.size() != 1 || !integer(vals[0], width)) return bad(lineno, "WIDTH must be one non-negative integer");
+    } else if (key == "WIDTH") {
+      if (vals.size() != 1 || !integer(vals[0], width))
+        return bad(lineno, "WIDTH must be one non-negative integer");
       has_width = true;
     } else if (key == "HEIGHT") {
-      if (vals.size() != 1 || !integer(vals[0], height)) return bad(lineno, "HEIGHT must be one non-negative integer");
+      if (vals.size() != 1 || !integer(vals[0], height))
+        return bad(lineno, "HEIGHT must be one non-negative integer");
       has_height = true;
     } else if (key == "POINTS") {
-      if (vals.size() != 1 || !integer(vals[0], points)) return bad(lineno, "POINTS must be one non-negative integer");
+      if (vals.size() != 1 || !integer(vals[0], points))
+        return bad(lineno, "POINTS must be one non-negative integer");
       has_points = true;
     } else if (key == "DATA") {
-      if (vals.size() != 1 || (vals[0] != "ascii" && vals[0] != "binary" && vals[0] != "binary_compressed"))
+      if (vals.size() != 1 ||
+          (vals[0] != "ascii" && vals[0] != "binary" && vals[0] != "binary_compressed"))
         return bad(lineno, "DATA must be ascii, binary or binary_compressed");
       if (nfields == 0) return bad(lineno, "no FIELDS line before DATA");
       if (nsize != nfields || ntype != nfields || (ncount != 0 && ncount != nfields))
@@ -110,18 +155,22 @@ Status checkHeader(const std::string& path) {
         const std::string& z = sizes[i];
         const bool ok = (t == "F" && (z == "4" || z == "8")) ||
                         ((t == "I" || t == "U") && (z == "1" || z == "2" || z == "4" || z == "8"));
-        if (!ok) return bad(lineno, "field " + std::to_string(i + 1) + " has TYPE " + t + " with SIZE " + z);
+        if (!ok)
+          return bad(lineno,
+                     "field " + std::to_string(i + 1) + " has TYPE " + t + " with SIZE " + z);
       }
       if (!has_width || !has_height) return bad(lineno, "no WIDTH or HEIGHT line before DATA");
       if (!has_points) points = width * height;
       if (height != 0 && width > kMaxScanPoints / height)
         return bad(lineno, "claims " + std::to_string(width) + " x " + std::to_string(height) +
-                               " points, more than a scan may have (" + std::to_string(kMaxScanPoints) + ")");
+                               " points, more than a scan may have (" +
+                               std::to_string(kMaxScanPoints) + ")");
       if (width * height != points)
         return bad(lineno, "POINTS (" + std::to_string(points) + ") is not WIDTH x HEIGHT (" +
                                std::to_string(width * height) + ")");
       if (points > kMaxScanPoints)
-        return bad(lineno, "claims " + std::to_string(points) + " points, more than a scan may have (" +
+        return bad(lineno, "claims " + std::to_string(points) +
+                               " points, more than a scan may have (" +
                                std::to_string(kMaxScanPoints) + ")");
       // PCL's header parser goes on past DATA while lines start with a header keyword or '#',
       // and would read a keyword there (say a POINTS line with a huge count) as part of the
@@ -137,8 +186,8 @@ Status checkHeader(const std::string& path) {
         if (b == view.size()) continue;  // PCL skips blank lines too
         const std::string_view w = view.substr(b);
         if (binary && w[0] == '#') continue;
-        for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
-                              "VIEWPOINT", "POINTS", "DATA"})
+        for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                              "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
           if (w.substr(0, std::strlen(k)) == k)
             return bad(lineno, "the data after DATA (line " + std::to_string(data_line) +
                                    ") starts with the header keyword " + k);
@@ -182,7 +231,8 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
     if (reader.readHeader(path, blob, origin, orientation, version, data_type, data_idx) < 0)
       return Status::error(StatusCode::io_error, "malformed PCD header");
   } catch (const std::exception& e) {
-    return Status::error(StatusCode::io_error, std::string("malformed PCD header (") + e.what() + ")");
+    return Status::error(StatusCode::io_error,
+                         std::string("malformed PCD header (") + e.what() + ")");
   }
   const std::uint64_t npts = static_cast<std::uint64_t>(blob.width) * blob.height;
   std::ifstream sz(path, std::ios::binary | std::ios::ate);
@@ -195,31 +245,41 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
   }
   if (data_type == 0 && npts > file_size) {
     std::ostringstream os;
-    os << "truncated PCD: header declares " << npts << " points but the file has only " << file_size << " bytes";
+    os << "truncated PCD: header declares " << npts << " points but the file has only " << file_size
+       << " bytes";
     return Status::error(StatusCode::io_error, os.str());
   }
   try {
-    if (reader.read(path, blob) < 0) return Status::error(StatusCode::io_error, "malformed or truncated PCD data");
+    if (reader.read(path, blob) < 0)
+      return Status::error(StatusCode::io_error, "malformed or truncated PCD data");
   } catch (const std::exception& e) {
-    return Status::error(StatusCode::io_error, std::string("malformed PCD data (") + e.what() + ")");
+    return Status::error(StatusCode::io_error,
+                         std::string("malformed PCD data (") + e.what() + ")");
   }
   if (blob.data.size() < npts * blob.point_step)
     return Status::error(StatusCode::io_error, "truncated PCD data");
   FieldReader fx, fy, fr, fb, fi;
   for (const auto& f : blob.fields) {
     FieldReader* t = nullptr;
-    if (f.name == "x") t = &fx;
-    else if (f.name == "y") t = &fy;
-    else if (f.name == "range") t = &fr;
-    else if (f.name == "bearing") t = &fb;
-    else if (f.name == "intensity") t = &fi;
+    if (f.name == "x")
+      t = &fx;
+    else if (f.name == "y")
+      t = &fy;
+    else if (f.name == "range")
+      t = &fr;
+    else if (f.name == "bearing")
+      t = &fb;
+    else if (f.name == "intensity")
+      t = &fi;
     if (!t) continue;
     if (typeSize(f.datatype) == 0 || f.offset + typeSize(f.datatype) > blob.point_step)
-      return Status::error(StatusCode::io_error, "field '" + f.name + "' has an unsupported type or layout");
+      return Status::error(StatusCode::io_error,
+                           "field '" + f.name + "' has an unsupported type or layout");
     t->offset = static_cast<int>(f.offset);
     t->type = f.datatype;
   }
-  if (!fx.present() || !fy.present()) return Status::error(StatusCode::io_error, "PCD has no x and y fields");
+  if (!fx.present() || !fy.present())
+    return Status::error(StatusCode::io_error, "PCD has no x and y fields");
   cloud.resize(npts);
   cloud.width = static_cast<std::uint32_t>(npts);
   cloud.height = 1;
@@ -242,7 +302,8 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
   return Status::success();
 }
 
-Status writeScanPcd(const std::string& path, const pcl::PointCloud<PointLaser>& cloud, bool binary) {
+Status writeScanPcd(const std::string& path, const pcl::PointCloud<PointLaser>& cloud,
+                    bool binary) {
   pcl::PCDWriter w;
   const int rc = binary ? w.writeBinary(path, cloud) : w.writeASCII(path, cloud, 8);
   if (rc != 0) return Status::error(StatusCode::io_error, "cannot write " + path);

@@ -27,7 +27,8 @@ bool get(const std::string& bytes, T& v) {
 }
 
 // Parse the record at `pos` in buf[0, end); false (with a reason) if it does not fit.
-bool readRecord(const std::vector<char>& buf, std::size_t pos, std::size_t end, Record& r, std::string& why) {
+bool readRecord(const std::vector<char>& buf, std::size_t pos, std::size_t end, Record& r,
+                std::string& why) {
   auto u32 = [&](std::size_t at, std::uint32_t& v) {
     if (at + 4 > end) return false;
     std::memcpy(&v, buf.data() + at, 4);
@@ -176,7 +177,8 @@ Status readRosbag(const std::string& path, const std::string& topic,
         std::uint32_t id;
         if (get(r.fields["conn"], id)) {
           auto it = conns.find(id);
-          if (it != conns.end() && it->second.second && (topic.empty() || topic == it->second.first)) {
+          if (it != conns.end() && it->second.second &&
+              (topic.empty() || topic == it->second.first)) {
             if (parseLaserScan(buf.data() + r.data, r.size, rec, why)) {
               rec.type = it->second.first;
               rec.line = 0;
@@ -195,9 +197,12 @@ Status readRosbag(const std::string& path, const std::string& topic,
   };
   walk(13, buf.size());
   if (scans == 0 && !stopped) {
-    if (compressed) return Status::error(StatusCode::io_error, "compressed bag: no uncompressed LaserScan message");
-    return Status::error(StatusCode::io_error, topic.empty() ? "no sensor_msgs/LaserScan messages in the bag"
-                                                            : "no sensor_msgs/LaserScan messages on topic " + topic);
+    if (compressed)
+      return Status::error(StatusCode::io_error,
+                           "compressed bag: no uncompressed LaserScan message");
+    return Status::error(StatusCode::io_error,
+                         topic.empty() ? "no sensor_msgs/LaserScan messages in the bag"
+                                       : "no sensor_msgs/LaserScan messages on topic " + topic);
   }
   return Status::success();
 }

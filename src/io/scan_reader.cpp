@@ -20,12 +20,18 @@ namespace scanfeat {
 namespace io {
 
 bool formatFromName(const std::string& name, InputFormat& f) {
-  if (name == "auto") f = InputFormat::automatic;
-  else if (name == "pcd") f = InputFormat::pcd;
-  else if (name == "carmen" || name == "log" || name == "clf") f = InputFormat::carmen;
-  else if (name == "bag" || name == "rosbag") f = InputFormat::rosbag;
-  else if (name == "csv" || name == "ranges" || name == "txt") f = InputFormat::ranges;
-  else return false;
+  if (name == "auto")
+    f = InputFormat::automatic;
+  else if (name == "pcd")
+    f = InputFormat::pcd;
+  else if (name == "carmen" || name == "log" || name == "clf")
+    f = InputFormat::carmen;
+  else if (name == "bag" || name == "rosbag")
+    f = InputFormat::rosbag;
+  else if (name == "csv" || name == "ranges" || name == "txt")
+    f = InputFormat::ranges;
+  else
+    return false;
   return true;
 }
 
@@ -69,7 +75,8 @@ std::string readHead(std::FILE* f) {
 
 Status formatFromHead(const std::string& h, InputFormat& format) {
   format = InputFormat::automatic;
-  if (h.compare(0, 13, "#ROSBAG V2.0\n") == 0) format = InputFormat::rosbag;
+  if (h.compare(0, 13, "#ROSBAG V2.0\n") == 0)
+    format = InputFormat::rosbag;
   else if (h.find("\nVERSION") != std::string::npos || h.compare(0, 7, "VERSION") == 0 ||
            h.compare(0, 5, "# .PC") == 0)
     format = InputFormat::pcd;
@@ -83,9 +90,10 @@ Status formatFromHead(const std::string& h, InputFormat& format) {
       p = e + 1;
       std::size_t b = line.find_first_not_of(" \t\r");
       if (b == std::string::npos || line[b] == '#') continue;
-      if (std::isupper(static_cast<unsigned char>(line[b]))) format = InputFormat::carmen;
-      else if (std::isdigit(static_cast<unsigned char>(line[b])) || line[b] == '.' || line[b] == '-' || line[b] == '+' ||
-               line[b] == 'n' || line[b] == 'i')
+      if (std::isupper(static_cast<unsigned char>(line[b])))
+        format = InputFormat::carmen;
+      else if (std::isdigit(static_cast<unsigned char>(line[b])) || line[b] == '.' ||
+               line[b] == '-' || line[b] == '+' || line[b] == 'n' || line[b] == 'i')
         format = InputFormat::ranges;
       break;
     }
@@ -94,7 +102,8 @@ Status formatFromHead(const std::string& h, InputFormat& format) {
   }
   if (format == InputFormat::automatic)
     return Status::error(StatusCode::io_error,
-                         "unrecognised format (expected PCD, a CARMEN log, a ROS bag or a range file; see --format)");
+                         "unrecognised format (expected PCD, a CARMEN log, a ROS bag or a range "
+                         "file; see --format)");
   return Status::success();
 }
 
@@ -128,7 +137,8 @@ Status completeScan(ScanInput& in, const ReadOptions& o) {
   std::string why;
   const CarmenLine k = parseCarmenLine(in.raw, o.carmen, in.record, why);
   in.raw.clear();
-  if (k != CarmenLine::laser) return Status::error(StatusCode::io_error, k == CarmenLine::bad ? why : "not a laser message");
+  if (k != CarmenLine::laser)
+    return Status::error(StatusCode::io_error, k == CarmenLine::bad ? why : "not a laser message");
   in.record.line = in.line;
   return Status::success();
 }
@@ -137,16 +147,18 @@ namespace {
 
 // CARMEN logs with deferral: only the keyword is looked at here, so the reading thread stays
 // far ahead of the parsing ones.
-Status readCarmenDeferred(LineReader& f, const std::string& path, ScanInput& in,
-                          const std::function<void(ScanInput&)>& on_scan,
-                          const std::function<bool(const std::string&, const std::string&)>& on_error) {
+Status readCarmenDeferred(
+    LineReader& f, const std::string& path, ScanInput& in,
+    const std::function<void(ScanInput&)>& on_scan,
+    const std::function<bool(const std::string&, const std::string&)>& on_error) {
   std::string_view line;
   bool too_long;
   int scans = 0, bad = 0;
   while (f.next(line, too_long)) {
     if (too_long) {
       ++bad;
-      if (!on_error(path + ":" + std::to_string(f.lineNumber()), tooLongMessage())) return Status::success();
+      if (!on_error(path + ":" + std::to_string(f.lineNumber()), tooLongMessage()))
+        return Status::success();
       continue;
     }
     if (!isCarmenLaserLine(line)) continue;
@@ -158,16 +170,20 @@ Status readCarmenDeferred(LineReader& f, const std::string& path, ScanInput& in,
     ++scans;
   }
   in.raw.clear();
-  if (f.error()) return Status::error(StatusCode::io_error, "read error after line " + std::to_string(f.lineNumber()));
-  if (scans == 0 && bad == 0)
+  if (f.error())
     return Status::error(StatusCode::io_error,
-                         "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
+                         "read error after line " + std::to_string(f.lineNumber()));
+  if (scans == 0 && bad == 0)
+    return Status::error(
+        StatusCode::io_error,
+        "no laser messages (FLASER, RLASER, RAWLASER1-4, ROBOTLASER1-2) in the log");
   return Status::success();
 }
 
 }  // namespace
 
-Status readScans(const std::string& path, const ReadOptions& o, const std::function<void(ScanInput&)>& on_scan,
+Status readScans(const std::string& path, const ReadOptions& o,
+                 const std::function<void(ScanInput&)>& on_scan,
                  const std::function<bool(const std::string&, const std::string&)>& on_error) {
   InputFormat format = o.format;
   // A pipe, a terminal or a device can be read once only: detection peeks at the one open
@@ -197,14 +213,17 @@ Status readScans(const std::string& path, const ReadOptions& o, const std::funct
   if (!regular && (format == InputFormat::pcd || format == InputFormat::rosbag))
     return Status::error(StatusCode::io_error,
                          std::string(format == InputFormat::pcd ? "a PCD file" : "a ROS bag") +
-                             " cannot be read from a pipe or a device (it is read in several passes): give the file itself");
+                             " cannot be read from a pipe or a device (it is read in several "
+                             "passes): give the file itself");
   if (!opened && (format == InputFormat::carmen || format == InputFormat::ranges)) {
     if (!once.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   }
   ScanInput in;
   in.path = path;
   in.source = fs::path(path).filename().string();
-  auto line_error = [&](int line, const std::string& why) { return on_error(path + ":" + std::to_string(line), why); };
+  auto line_error = [&](int line, const std::string& why) {
+    return on_error(path + ":" + std::to_string(line), why);
+  };
   auto polar = [&](const LaserScanRecord& rec) {
     in.record = rec;
     in.line = rec.line;

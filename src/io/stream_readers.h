@@ -14,7 +14,8 @@ namespace scanfeat {
 namespace io {
 
 Status readCarmenLines(LineReader& f, const std::function<void(const LaserScanRecord&)>& on_scan,
-                       const std::function<bool(int, const std::string&)>& on_error, const CarmenOptions& options);
+                       const std::function<bool(int, const std::string&)>& on_error,
+                       const CarmenOptions& options);
 Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRecord&)>& on_scan,
                       const std::function<bool(int, const std::string&)>& on_error);
 

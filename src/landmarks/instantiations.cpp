@@ -7,12 +7,11 @@
 #include "scanfeat/landmarks/impl/scan_extractor.hpp"
 #include "scanfeat/point_types.h"
 
-#define PCL_INSTANTIATE_LandmarkExtractor(T)                                                                    \
-  template class scanfeat::LandmarkExtractor<T>;                                                               \
-  template scanfeat::Status scanfeat::ScanExtractor::extract<T>(const pcl::PointCloud<T>&,                      \
-                                                                const std::optional<scanfeat::Twist>&,          \
-                                                                scanfeat::Landmarks&, const pcl::Indices*);     \
-  template scanfeat::Status scanfeat::ScanExtractor::buildScan<T>(const pcl::PointCloud<T>&,                    \
-                                                                  const std::optional<scanfeat::Twist>&,        \
-                                                                  const pcl::Indices*);
+#define PCL_INSTANTIATE_LandmarkExtractor(T)                                                  \
+  template class scanfeat::LandmarkExtractor<T>;                                              \
+  template scanfeat::Status scanfeat::ScanExtractor::extract<T>(                              \
+      const pcl::PointCloud<T>&, const std::optional<scanfeat::Twist>&, scanfeat::Landmarks&, \
+      const pcl::Indices*);                                                                   \
+  template scanfeat::Status scanfeat::ScanExtractor::buildScan<T>(                            \
+      const pcl::PointCloud<T>&, const std::optional<scanfeat::Twist>&, const pcl::Indices*);
 PCL_INSTANTIATE(LandmarkExtractor, SCANFEAT_POINT_TYPES)

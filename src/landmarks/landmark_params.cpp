@@ -24,13 +24,20 @@ Status LandmarkParams::validate() const {
   if (!(s = curvature.validate()).ok()) return s;
   if (!(s = segmentation.validate()).ok()) return s;
   if (lines.min_points < 2) return bad("lines.min_points must be >= 2");
-  if (!(lines.min_length >= 0) || !std::isfinite(lines.min_length)) return bad("lines.min_length must be >= 0 (m)");
-  if (!(lines.model_sigma >= 0) || !std::isfinite(lines.model_sigma)) return bad("lines.model_sigma must be >= 0 (m)");
-  if (!(lines.significance > 0 && lines.significance < 0.5)) return bad("lines.significance must lie in (0, 0.5)");
-  if (lines.corner_margin < 0 || lines.corner_margin > 10) return bad("lines.corner_margin must lie in [0, 10]");
-  if (lines.refine_radius < 0 || lines.refine_radius > 50) return bad("lines.refine_radius must lie in [0, 50]");
-  if (lines.max_split_depth < 0 || lines.max_split_depth > 30) return bad("lines.max_split_depth must lie in [0, 30]");
-  if (lines.max_end_outliers < 0 || lines.max_end_outliers > 5) return bad("lines.max_end_outliers must lie in [0, 5]");
+  if (!(lines.min_length >= 0) || !std::isfinite(lines.min_length))
+    return bad("lines.min_length must be >= 0 (m)");
+  if (!(lines.model_sigma >= 0) || !std::isfinite(lines.model_sigma))
+    return bad("lines.model_sigma must be >= 0 (m)");
+  if (!(lines.significance > 0 && lines.significance < 0.5))
+    return bad("lines.significance must lie in (0, 0.5)");
+  if (lines.corner_margin < 0 || lines.corner_margin > 10)
+    return bad("lines.corner_margin must lie in [0, 10]");
+  if (lines.refine_radius < 0 || lines.refine_radius > 50)
+    return bad("lines.refine_radius must lie in [0, 50]");
+  if (lines.max_split_depth < 0 || lines.max_split_depth > 30)
+    return bad("lines.max_split_depth must lie in [0, 30]");
+  if (lines.max_end_outliers < 0 || lines.max_end_outliers > 5)
+    return bad("lines.max_end_outliers must lie in [0, 5]");
   if (circles.min_points < 3) return bad("circles.min_points must be >= 3");
   if (!finitePos(circles.min_radius)) return bad("circles.min_radius must be > 0 (m)");
   if (!(circles.max_radius > circles.min_radius) || !std::isfinite(circles.max_radius))
@@ -38,10 +45,14 @@ Status LandmarkParams::validate() const {
   if (circles.fit.max_iterations < 1) return bad("circles.max_iterations must be >= 1");
   if (!(corners.min_angle > 0 && corners.min_angle < corners.max_angle && corners.max_angle < kPi))
     return bad("corners.min_angle and corners.max_angle must satisfy 0 < min < max < 180 deg");
-  if (!finitePos(corners.real_max_distance)) return bad("corners.real_max_distance must be > 0 (m)");
-  if (!finitePos(corners.virtual_max_distance)) return bad("corners.virtual_max_distance must be > 0 (m)");
-  if (!(corners.dedup_distance >= 0) || !std::isfinite(corners.dedup_distance)) return bad("corners.dedup_distance must be >= 0 (m)");
-  if (!(edges.same_line_distance >= 0) || !std::isfinite(edges.same_line_distance)) return bad("edges.same_line_distance must be >= 0 (m)");
+  if (!finitePos(corners.real_max_distance))
+    return bad("corners.real_max_distance must be > 0 (m)");
+  if (!finitePos(corners.virtual_max_distance))
+    return bad("corners.virtual_max_distance must be > 0 (m)");
+  if (!(corners.dedup_distance >= 0) || !std::isfinite(corners.dedup_distance))
+    return bad("corners.dedup_distance must be >= 0 (m)");
+  if (!(edges.same_line_distance >= 0) || !std::isfinite(edges.same_line_distance))
+    return bad("edges.same_line_distance must be >= 0 (m)");
   return Status::success();
 }
 

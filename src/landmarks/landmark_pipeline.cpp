@@ -53,14 +53,17 @@ double LandmarkPipeline::chi2(int dof) const {
 
 // Mean noise variance along a line's normal (given by cos^2, sin cos, sin^2 of its angle)
 // over readings [first, last], plus the model variance, in O(1) from the prefix sums.
-double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double cs, double ss) const {
+double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double cs,
+                                          double ss) const {
   const Scan& s = *scan_;
   const int a = first, b = last + 1;
-  const double radial = cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * (s.sss[b] - s.sss[a]);
+  const double radial =
+      cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * (s.sss[b] - s.sss[a]);
   const NoiseModel& nm = params_.noise;
   double var = nm.sigma_range * nm.sigma_range * radial;
   if (nm.sigma_bearing > 0) {
-    const double tang = ss * (s.sxx[b] - s.sxx[a]) - 2 * cs * (s.sxy[b] - s.sxy[a]) + cc * (s.syy[b] - s.syy[a]);
+    const double tang =
+        ss * (s.sxx[b] - s.sxx[a]) - 2 * cs * (s.sxy[b] - s.sxy[a]) + cc * (s.syy[b] - s.syy[a]);
     var += nm.sigma_bearing * nm.sigma_bearing * tang;
   }
   const double ms = params_.lines.model_sigma;
@@ -88,7 +91,8 @@ double LandmarkPipeline::bestTwoLineSplit(int first, int last, int& split) const
   double best = std::numeric_limits<double>::infinity();
   split = -1;
   for (int k = first + 2; k <= last - 3; ++k) {
-    const double rss = lineResidualFromScan(*scan_, first, k).rss + lineResidualFromScan(*scan_, k + 1, last).rss;
+    const double rss =
+        lineResidualFromScan(*scan_, first, k).rss + lineResidualFromScan(*scan_, k + 1, last).rss;
     if (rss < best) {
       best = rss;
       split = k;
@@ -118,12 +122,14 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   if (n < 3) return false;
   const Scan& s = *scan_;
   CircleFit f = fitCircleLM(s, first, last, params_.noise, params_.circles.fit);
-  bool ok = f.status.ok() && f.rho >= params_.circles.min_radius && f.rho <= params_.circles.max_radius;
+  bool ok =
+      f.status.ok() && f.rho >= params_.circles.min_radius && f.rho <= params_.circles.max_radius;
   if (ok) {
     double var = 0;
     for (int k = first; k <= last; ++k) {
       const double dx = s.x[k] - f.xc, dy = s.y[k] - f.yc, inv = 1.0 / std::sqrt(dx * dx + dy * dy);
-      var += params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], dx * inv, dy * inv);
+      var += params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], dx * inv,
+                                           dy * inv);
     }
     const double ms = params_.lines.model_sigma;
     const double rss = f.rms * f.rms * n;
@@ -139,9 +145,11 @@ bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
   const int n = last - first + 1;
   if (n < std::max(6, params_.circles.min_points)) return false;
   const Scan& s = *scan_;
-  const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first,
-                                    s.r.data() + first, s.phi.data() + first, n);
-  if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius) return false;
+  const EllipseFit e =
+      fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first,
+                   s.r.data() + first, s.phi.data() + first, n);
+  if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius)
+    return false;
   const double rss = e.rms * e.rms * n;
   int split;
   return rss <= rangeVariance() * chi2(n - 5) && rss <= bestTwoLineSplit(first, last, split);
@@ -153,11 +161,13 @@ bool LandmarkPipeline::curveCandidate(int first, int last) const {
   switch (params_.segmentation.classifier) {
     case C::fit: return circleBeatsTwoLines(first, last);
     case C::curvature:
-      return last - first + 1 >= params_.circles.min_points && isCurvePiece(profile_, first, last, params_.segmentation);
+      return last - first + 1 >= params_.circles.min_points &&
+             isCurvePiece(profile_, first, last, params_.segmentation);
     case C::iav: {
       if (last - first + 1 < std::max(4, params_.circles.min_points)) return false;
       const Scan& s = *scan_;
-      const InscribedAngleResult r = inscribedAngleVariance(s.x.data() + first, s.y.data() + first, last - first + 1);
+      const InscribedAngleResult r =
+          inscribedAngleVariance(s.x.data() + first, s.y.data() + first, last - first + 1);
       return r.status.ok() && r.shape == InscribedAngleResult::Shape::arc;
     }
   }
@@ -171,7 +181,8 @@ bool LandmarkPipeline::trimEnds(int first, int last, int cluster, int depth) {
   const int n = last - first + 1;
   const Cluster& c = segmentation_.clusters[cluster];
   const bool at_start = first == c.first, at_end = last == c.last;
-  for (int drop = 1; drop <= params_.lines.max_end_outliers && n - drop >= params_.lines.min_points; ++drop) {
+  for (int drop = 1; drop <= params_.lines.max_end_outliers && n - drop >= params_.lines.min_points;
+       ++drop) {
     if (at_start && lineConsistent(first + drop, last)) {
       classify(first + drop, last, cluster, depth + 1);
       return true;
@@ -191,8 +202,9 @@ double LandmarkPipeline::endResidual(int k, int a, int b) const {
   const LineEstimate e = lineFromScan(s, a, b);
   if (!e.ok) return 0.0;
   const double c = std::cos(e.theta), sn = std::sin(e.theta);
-  const double var = params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], c, sn) +
-                     params_.lines.model_sigma * params_.lines.model_sigma;
+  const double var =
+      params_.noise.varianceAlongCS(s.r[k], s.x[k] / s.r[k], s.y[k] / s.r[k], c, sn) +
+      params_.lines.model_sigma * params_.lines.model_sigma;
   return std::fabs(s.x[k] * c + s.y[k] * sn - e.d) / std::sqrt(var);
 }
 
@@ -211,8 +223,12 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     const Cluster& c = segmentation_.clusters[cluster];
     const int m = params_.lines.max_end_outliers, need = params_.lines.min_points;
     int f = first, l = last;
-    while (f == c.first && f - first < m && l - f >= need && endResidual(f, f + 1, l) > kOutlierSigmas) ++f;
-    while (l == c.last && last - l < m && l - f >= need && endResidual(l, f, l - 1) > kOutlierSigmas) --l;
+    while (f == c.first && f - first < m && l - f >= need &&
+           endResidual(f, f + 1, l) > kOutlierSigmas)
+      ++f;
+    while (l == c.last && last - l < m && l - f >= need &&
+           endResidual(l, f, l - 1) > kOutlierSigmas)
+      --l;
     if (f != first || l != last) {
       classify(f, l, cluster, depth + 1);
       return;
@@ -280,14 +296,16 @@ void LandmarkPipeline::refineJunctions(std::size_t begin) {
   for (std::size_t j = begin; j + 1 < pieces_.size(); ++j) {
     Piece& a = pieces_[j];
     Piece& b = pieces_[j + 1];
-    if (a.type != Piece::Type::line || b.type != Piece::Type::line || b.first != a.last + 1) continue;
+    if (a.type != Piece::Type::line || b.type != Piece::Type::line || b.first != a.last + 1)
+      continue;
     const int lo = std::max(a.first + 1, a.last - radius);
     const int hi = std::min(b.last - 2, a.last + radius);
     int best = a.last;
-    double best_rss =
-        lineResidualFromScan(*scan_, a.first, a.last).rss + lineResidualFromScan(*scan_, b.first, b.last).rss;
+    double best_rss = lineResidualFromScan(*scan_, a.first, a.last).rss +
+                      lineResidualFromScan(*scan_, b.first, b.last).rss;
     for (int k = lo; k <= hi; ++k) {
-      const double rss = lineResidualFromScan(*scan_, a.first, k).rss + lineResidualFromScan(*scan_, k + 1, b.last).rss;
+      const double rss = lineResidualFromScan(*scan_, a.first, k).rss +
+                         lineResidualFromScan(*scan_, k + 1, b.last).rss;
       if (rss < best_rss) {
         best_rss = rss;
         best = k;
@@ -310,15 +328,17 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
         return pieces_[o].type == Piece::Type::line && pieces_[o].cluster == p.cluster;
       };
       const bool join_left = j > 0 && joined(j - 1) && pieces_[j - 1].last + 1 == p.first;
-      const bool join_right = j + 1 < pieces_.size() && joined(j + 1) && pieces_[j + 1].first == p.last + 1;
+      const bool join_right =
+          j + 1 < pieces_.size() && joined(j + 1) && pieces_[j + 1].first == p.last + 1;
       int first = p.first + (join_left ? margin : 0), last = p.last - (join_right ? margin : 0);
       auto accept = [&](const LineFit& f) {
-        return f.status.ok() && f.n >= params_.lines.min_points && f.length() >= params_.lines.min_length;
+        return f.status.ok() && f.n >= params_.lines.min_points &&
+               f.length() >= params_.lines.min_length;
       };
       const auto method = params_.lines.method;
       auto lineFit = [&](int a, int b) {
-        return fitLineBy(method, s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a, b - a + 1,
-                           params_.noise);
+        return fitLineBy(method, s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a,
+                         b - a + 1, params_.noise);
       };
       LineFit f;
       if (last - first + 1 >= 2) f = lineFit(first, last);
@@ -331,8 +351,9 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       if (!accept(f)) continue;
       if (method != LineRules::Method::tls) {
         // The covariance through the chosen fitter itself.
-        f = fitLineWithCovariance(method, s.x.data() + first, s.y.data() + first, s.r.data() + first,
-                                  s.phi.data() + first, last - first + 1, params_.noise);
+        f = fitLineWithCovariance(method, s.x.data() + first, s.y.data() + first,
+                                  s.r.data() + first, s.phi.data() + first, last - first + 1,
+                                  params_.noise);
         if (!f.status.ok()) continue;
       }
       const int n = last - first + 1;
@@ -355,26 +376,29 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       CircleFit f;  // no circle fit: the piece is an ellipse (the BIC test below then takes it)
       f.status = Status::error(StatusCode::rejected, "no circle");
       f.rms = std::numeric_limits<double>::infinity();
-      if (p.fit >= 0) f = circle_fits_[p.fit];
-      else if (!params_.circles.ellipses) continue;
+      if (p.fit >= 0)
+        f = circle_fits_[p.fit];
+      else if (!params_.circles.ellipses)
+        continue;
       const auto cm = params_.circles.method;
       if (cm != CircleRules::Method::lm && p.fit >= 0) {
-        const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
-        const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
+        const double *x = s.x.data() + p.first, *y = s.y.data() + p.first;
+        const double *r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
         f = fitCircleWithCovariance(cm, x, y, r, ph, n, params_.noise, params_.circles.fit);
         if (!f.status.ok()) continue;
       }
       if (params_.circles.ellipses && n >= 6) {
         // An ellipse has two more parameters: it must lower the residual sum of squares by more
         // than the BIC penalty 2 ln(n) sigma^2.
-        const double* x = s.x.data() + p.first, *y = s.y.data() + p.first;
-        const double* r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
+        const double *x = s.x.data() + p.first, *y = s.y.data() + p.first;
+        const double *r = s.r.data() + p.first, *ph = s.phi.data() + p.first;
         const auto em = params_.circles.ellipse_method;
         const double var = rangeVariance();
         // The covariance (a geometric fit) only for an ellipse that wins the test.
         EllipseFit e = fitEllipseBy(em, x, y, r, ph, n);
         const bool better =
-            e.status.ok() && e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n;
+            e.status.ok() &&
+            e.rms * e.rms * n + 2.0 * std::log(static_cast<double>(n)) * var < f.rms * f.rms * n;
         if (better) e = fitEllipseWithCovariance(em, x, y, r, ph, n, params_.noise);
         if (better && e.status.ok() && e.cov.allFinite()) {
           EllipseSegment es;
@@ -416,7 +440,8 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     const Piece& a = pieces_[j];
     const Piece& b = pieces_[j + 1];
     if (a.type != Piece::Type::line || b.type != Piece::Type::line) continue;
-    if (a.landmark < 0 || b.landmark < 0 || a.cluster != b.cluster || b.first != a.last + 1) continue;
+    if (a.landmark < 0 || b.landmark < 0 || a.cluster != b.cluster || b.first != a.last + 1)
+      continue;
     const LineSegment& la = out.lines[a.landmark];
     const LineSegment& lb = out.lines[b.landmark];
     const double delta = lineDirectionDifference(la.theta, lb.theta);
@@ -443,7 +468,8 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
     return std::min((l.p0 - q).squaredNorm(), (l.p1 - q).squaredNorm()) <= vmax2;
   };
   line_cs_.resize(nl);
-  for (int i = 0; i < nl; ++i) line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
+  for (int i = 0; i < nl; ++i)
+    line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
   for (int i = 0; i < nl; ++i)
     for (int j = i + 1; j < nl; ++j) {
       bool is_real = false;
@@ -502,7 +528,8 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
       } else {
         const bool gap = std::abs(s.beam[other] - beam) > 1;
         edge = gap || s.r[k] < s.r[other];
-        const double off = std::fabs(s.x[other] * std::cos(line.theta) + s.y[other] * std::sin(line.theta) - line.d);
+        const double off = std::fabs(s.x[other] * std::cos(line.theta) +
+                                     s.y[other] * std::sin(line.theta) - line.d);
         if (off <= params_.edges.same_line_distance) edge = false;
       }
       if (!edge) continue;
@@ -522,7 +549,8 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
   const int need = std::min(params_.lines.min_points, params_.circles.min_points);
   if (static_cast<int>(scan.readings()) < need) {
     std::ostringstream os;
-    os << "too few valid readings (" << scan.readings() << ") for any landmark (at least " << need << " needed)";
+    os << "too few valid readings (" << scan.readings() << ") for any landmark (at least " << need
+       << " needed)";
     return Status::error(StatusCode::invalid_input, os.str());
   }
   Status st = params_.segmenter.validate(scan.angle_increment);

@@ -11,7 +11,9 @@ namespace scanfeat {
 
 namespace detail {
 double steadyMicroseconds() {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 }  // namespace detail
 
@@ -28,7 +30,8 @@ Status ScanExtractor::setParams(const LandmarkParams& p) {
   return s;
 }
 
-Status ScanExtractor::preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist) {
+Status ScanExtractor::preprocess(const Status& built, double input_beam_time,
+                                 const std::optional<Twist>& twist) {
   current_ = &raw_;
   if (!built.ok() || !params_.preprocess.enabled()) return built;
   const PreprocessParams& p = params_.preprocess;
@@ -41,7 +44,8 @@ Status ScanExtractor::preprocess(const Status& built, double input_beam_time, co
 }
 
 Status ScanExtractor::buildScan(const LaserScanRecord& rec, const std::optional<Twist>& twist) {
-  return preprocess(scanFromRanges(rec.ranges, rec.angle_min, rec.angle_increment, raw_), rec.time_increment, twist);
+  return preprocess(scanFromRanges(rec.ranges, rec.angle_min, rec.angle_increment, raw_),
+                    rec.time_increment, twist);
 }
 
 Status ScanExtractor::run(Landmarks& out, double t0) {
@@ -50,7 +54,8 @@ Status ScanExtractor::run(Landmarks& out, double t0) {
   return s;
 }
 
-Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist, Landmarks& out) {
+Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist,
+                              Landmarks& out) {
   out.clear();
   const double t0 = detail::steadyMicroseconds();
   Status s = buildScan(rec, twist);

@@ -16,7 +16,8 @@ Status PreprocessParams::validate() const {
   for (double c : range_bias)
     if (!std::isfinite(c)) return bad("preprocess.range_bias coefficients must be finite");
   if (!(beam_time >= 0) || beam_time > 1.0) return bad("preprocess.beam_time must lie in [0, 1] s");
-  if (!(rotation_period > 0) || rotation_period > 10.0) return bad("preprocess.rotation_period must lie in (0, 10] s");
+  if (!(rotation_period > 0) || rotation_period > 10.0)
+    return bad("preprocess.rotation_period must lie in (0, 10] s");
   return Status::success();
 }
 
@@ -27,13 +28,15 @@ Twist sensorTwist(double tv, double rv, const std::array<double, 3>& mount) {
   return {c * vx + s * vy, -s * vx + c * vy, rv};
 }
 
-std::optional<Twist> twistFromOdometry(const std::array<double, 3>& a, const std::array<double, 3>& b, double dt) {
+std::optional<Twist> twistFromOdometry(const std::array<double, 3>& a,
+                                       const std::array<double, 3>& b, double dt) {
   if (!(dt > 0) || !std::isfinite(dt)) return std::nullopt;
   const double dth = wrapAngle(b[2] - a[2]);
   // The displacement in the frame of the earlier pose, then the exact inverse of
   // integrateTwist for a constant twist (a chord of the arc, not its tangent).
   const double c = std::cos(a[2]), s = std::sin(a[2]);
-  const double dx = c * (b[0] - a[0]) + s * (b[1] - a[1]), dy = -s * (b[0] - a[0]) + c * (b[1] - a[1]);
+  const double dx = c * (b[0] - a[0]) + s * (b[1] - a[1]),
+               dy = -s * (b[0] - a[0]) + c * (b[1] - a[1]);
   double ax, ay;
   if (std::fabs(dth) < 1e-9) {
     ax = dx;
@@ -60,8 +63,8 @@ std::array<double, 3> integrateTwist(const Twist& t, double dt) {
   return {sa * ux - ca * uy, ca * ux + sa * uy, th};
 }
 
-Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::optional<Twist>& twist, double beam_time,
-                      Scan& out) {
+Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::optional<Twist>& twist,
+                      double beam_time, Scan& out) {
   Status s = p.validate();
   if (!s.ok()) return s;
   const std::size_t m = in.readings();
@@ -83,8 +86,11 @@ Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::opti
     // Contiguous runs: readings k-1, k are neighbours when their beams are adjacent.
     for (std::size_t k = 0; k < m; ++k) {
       std::size_t lo = k, hi = k;
-      while (lo > 0 && k - lo < static_cast<std::size_t>(h) && in.beam[lo - 1] + 1 == in.beam[lo]) --lo;
-      while (hi + 1 < m && hi - k < static_cast<std::size_t>(h) && in.beam[hi] + 1 == in.beam[hi + 1]) ++hi;
+      while (lo > 0 && k - lo < static_cast<std::size_t>(h) && in.beam[lo - 1] + 1 == in.beam[lo])
+        --lo;
+      while (hi + 1 < m && hi - k < static_cast<std::size_t>(h) &&
+             in.beam[hi] + 1 == in.beam[hi + 1])
+        ++hi;
       // Symmetric about k so that a ramp is not shifted near the end of a run.
       const std::size_t half = std::min(k - lo, hi - k);
       w.assign(r.begin() + (k - half), r.begin() + (k + half + 1));
@@ -120,7 +126,8 @@ Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::opti
     last_phi = ph;
     out.addReading(in.beam[k], rr, ph);
   }
-  if (out.readings() == 0) return Status::error(StatusCode::invalid_input, "no valid readings after pre-processing");
+  if (out.readings() == 0)
+    return Status::error(StatusCode::invalid_input, "no valid readings after pre-processing");
   out.finalize();
   return Status::success();
 }

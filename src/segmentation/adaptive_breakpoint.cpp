@@ -14,7 +14,8 @@ Status BreakpointParams::validate(double angle_increment) const {
   if (!(lambda > max_bridge) || !(lambda < kPi / 2)) {
     std::ostringstream os;
     os << "breakpoints.lambda must lie in (" << rad2deg(max_bridge)
-       << ", 90) deg: above the angular separation the detector bridges (angular step x (max_gap_beams + 1)); got "
+       << ", 90) deg: above the angular separation the detector bridges (angular step x "
+          "(max_gap_beams + 1)); got "
        << rad2deg(lambda) << " deg";
     return Status::error(StatusCode::invalid_parameter, os.str());
   }
@@ -23,9 +24,11 @@ Status BreakpointParams::validate(double angle_increment) const {
 
 Status BreakpointParams::validateShared() const {
   if (min_cluster_points < 1)
-    return Status::error(StatusCode::invalid_parameter, "breakpoints.min_cluster_points must be >= 1");
+    return Status::error(StatusCode::invalid_parameter,
+                         "breakpoints.min_cluster_points must be >= 1");
   if (max_gap_beams < 0 || max_gap_beams > 10)
-    return Status::error(StatusCode::invalid_parameter, "breakpoints.max_gap_beams must lie in [0, 10]");
+    return Status::error(StatusCode::invalid_parameter,
+                         "breakpoints.max_gap_beams must lie in [0, 10]");
   return Status::success();
 }
 
@@ -42,10 +45,13 @@ void segmentAdaptiveBreakpoints(const Scan& scan, const BreakpointParams& params
     factor[k] = std::sin(a) / std::sin(params.lambda - a);
   }
   const double noise_term = 3.0 * noise.sigma_range;
-  detail::segmentByPairs(scan, params, [&](int j, int k, int apart) {
-    const double dmax = scan.r[j] * factor[apart] + noise_term;
-    return detail::gap2(scan, j, k) > dmax * dmax;
-  }, out);
+  detail::segmentByPairs(
+      scan, params,
+      [&](int j, int k, int apart) {
+        const double dmax = scan.r[j] * factor[apart] + noise_term;
+        return detail::gap2(scan, j, k) > dmax * dmax;
+      },
+      out);
 }
 
 }  // namespace scanfeat

@@ -10,7 +10,8 @@ namespace detail {
 /// j and k = j + 1 (compact indices) lie across a discontinuity; gaps of more than max_gap_beams
 /// no-returns always split.
 template <typename Split>
-void segmentByPairs(const Scan& scan, const BreakpointParams& common, Split split, BreakpointSegmentation& out) {
+void segmentByPairs(const Scan& scan, const BreakpointParams& common, Split split,
+                    BreakpointSegmentation& out) {
   out.clear();
   const int m = static_cast<int>(scan.readings());
   if (m == 0) return;

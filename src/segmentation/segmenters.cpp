@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-
 #include "pair_segmentation.h"
 
 namespace scanfeat {
@@ -44,38 +43,48 @@ double santosThreshold(double ri, double rj, double dphi, const SantosParams& p)
 }
 
 Status LeeParams::validate(double) const {
-  if (!(threshold > 0 && threshold < 1)) return bad("lee.threshold must lie in (0, 1) (dimensionless)");
+  if (!(threshold > 0 && threshold < 1))
+    return bad("lee.threshold must lie in (0, 1) (dimensionless)");
   return Status::success();
 }
 
 double leeRatio(double ri, double rj) { return std::fabs(ri - rj) / (ri + rj); }
 
-void segmentDietmayer(const Scan& s, const DietmayerParams& p, const BreakpointParams& common, const NoiseModel&,
-                      BreakpointSegmentation& out) {
+void segmentDietmayer(const Scan& s, const DietmayerParams& p, const BreakpointParams& common,
+                      const NoiseModel&, BreakpointSegmentation& out) {
   double c1[12];
-  for (int k = 1; k <= common.max_gap_beams + 1; ++k) c1[k] = std::sqrt(2.0 * (1.0 - std::cos(k * s.angle_increment)));
-  detail::segmentByPairs(s, common, [&](int j, int k, int apart) {
-    const double thr = p.c0 + c1[apart] * std::min(s.r[j], s.r[k]);
-    return detail::gap2(s, j, k) > thr * thr;
-  }, out);
+  for (int k = 1; k <= common.max_gap_beams + 1; ++k)
+    c1[k] = std::sqrt(2.0 * (1.0 - std::cos(k * s.angle_increment)));
+  detail::segmentByPairs(
+      s, common,
+      [&](int j, int k, int apart) {
+        const double thr = p.c0 + c1[apart] * std::min(s.r[j], s.r[k]);
+        return detail::gap2(s, j, k) > thr * thr;
+      },
+      out);
 }
 
-void segmentSantos(const Scan& s, const SantosParams& p, const BreakpointParams& common, const NoiseModel&,
-                   BreakpointSegmentation& out) {
+void segmentSantos(const Scan& s, const SantosParams& p, const BreakpointParams& common,
+                   const NoiseModel&, BreakpointSegmentation& out) {
   double f[12];
   for (int k = 1; k <= common.max_gap_beams + 1; ++k) {
     const double a = k * s.angle_increment;
-    f[k] = std::sqrt(2.0 * (1.0 - std::cos(a))) / ((1.0 / std::tan(p.beta)) * (std::cos(a / 2) - std::sin(a / 2)));
+    f[k] = std::sqrt(2.0 * (1.0 - std::cos(a))) /
+           ((1.0 / std::tan(p.beta)) * (std::cos(a / 2) - std::sin(a / 2)));
   }
-  detail::segmentByPairs(s, common, [&](int j, int k, int apart) {
-    const double thr = p.c0 + f[apart] * std::min(s.r[j], s.r[k]);
-    return detail::gap2(s, j, k) > thr * thr;
-  }, out);
+  detail::segmentByPairs(
+      s, common,
+      [&](int j, int k, int apart) {
+        const double thr = p.c0 + f[apart] * std::min(s.r[j], s.r[k]);
+        return detail::gap2(s, j, k) > thr * thr;
+      },
+      out);
 }
 
-void segmentLee(const Scan& s, const LeeParams& p, const BreakpointParams& common, const NoiseModel&,
-                BreakpointSegmentation& out) {
-  detail::segmentByPairs(s, common, [&](int j, int k, int) { return leeRatio(s.r[j], s.r[k]) > p.threshold; }, out);
+void segmentLee(const Scan& s, const LeeParams& p, const BreakpointParams& common,
+                const NoiseModel&, BreakpointSegmentation& out) {
+  detail::segmentByPairs(
+      s, common, [&](int j, int k, int) { return leeRatio(s.r[j], s.r[k]) > p.threshold; }, out);
 }
 
 // ---- Kalman-based ----
@@ -90,7 +99,8 @@ Status SegmentsParams::validate(double) const {
   return checkAlpha("segments", alpha);
 }
 Status AdaParams::validate(double) const {
-  if (!finiteNonNeg(q_slope)) return bad("ada.q_slope must be a finite value >= 0 (relative to u^2)");
+  if (!finiteNonNeg(q_slope))
+    return bad("ada.q_slope must be a finite value >= 0 (relative to u^2)");
   return checkAlpha("ada", alpha);
 }
 
@@ -140,7 +150,8 @@ struct GatePass {
   int start = 0, count = 1;
   int k = 1;  // the next reading to test
 
-  GatePass(const Scan& scan, const BreakpointParams& c, double g, const Filter& model, BreakpointSegmentation& o)
+  GatePass(const Scan& scan, const BreakpointParams& c, double g, const Filter& model,
+           BreakpointSegmentation& o)
       : s(scan), common(c), gate(g), f(model), out(o) {}
 
   void begin(int first) {
@@ -215,8 +226,8 @@ struct GatePass {
 thread_local bool interleaved_passes = true;
 
 template <typename Filter>
-void segmentSequential(const Scan& s, const BreakpointParams& common, double alpha, const Filter& model,
-                       BreakpointSegmentation& out) {
+void segmentSequential(const Scan& s, const BreakpointParams& common, double alpha,
+                       const Filter& model, BreakpointSegmentation& out) {
   out.clear();
   const int m = static_cast<int>(s.readings());
   if (m == 0) return;
@@ -241,7 +252,8 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, double alp
   const int h = m / 2;
   b.begin(h);
   auto stepB = [&] {
-    if (b.step()) restarts.push_back({b.k, b.start, b.count, tail.breakpoints.size(), tail.clusters.size()});
+    if (b.step())
+      restarts.push_back({b.k, b.start, b.count, tail.breakpoints.size(), tail.clusters.size()});
   };
   while (a.k < h && b.k < m) {
     a.step();
@@ -257,9 +269,11 @@ void segmentSequential(const Scan& s, const BreakpointParams& common, double alp
     if (e == restarts.size()) continue;
     const Restart& r = restarts[e];
     if (r.k == a.k && r.start == a.start && r.count == a.count) {
-      out.breakpoints.insert(out.breakpoints.end(), tail.breakpoints.begin() + static_cast<std::ptrdiff_t>(r.breakpoints),
+      out.breakpoints.insert(out.breakpoints.end(),
+                             tail.breakpoints.begin() + static_cast<std::ptrdiff_t>(r.breakpoints),
                              tail.breakpoints.end());
-      out.clusters.insert(out.clusters.end(), tail.clusters.begin() + static_cast<std::ptrdiff_t>(r.clusters),
+      out.clusters.insert(out.clusters.end(),
+                          tail.clusters.begin() + static_cast<std::ptrdiff_t>(r.clusters),
                           tail.clusters.end());
       return;
     }
@@ -416,8 +430,8 @@ void segmentSegments(const Scan& s, const SegmentsParams& p, const BreakpointPar
   SegmentsModel f(p, noise, s.angle_increment);
   segmentSequential(s, common, p.alpha, f, out);
 }
-void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common, const NoiseModel& noise,
-                BreakpointSegmentation& out) {
+void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& common,
+                const NoiseModel& noise, BreakpointSegmentation& out) {
   AdaModel f{p, noise, std::cos(s.angle_increment)};
   segmentSequential(s, common, p.alpha, f, out);
 }
@@ -439,7 +453,8 @@ Status SegmenterParams::validate(double inc) const {
   return Status::success();
 }
 
-void runSegmenter(const Scan& s, const SegmenterParams& p, const NoiseModel& noise, BreakpointSegmentation& out) {
+void runSegmenter(const Scan& s, const SegmenterParams& p, const NoiseModel& noise,
+                  BreakpointSegmentation& out) {
   using K = SegmenterParams::Kind;
   switch (p.kind) {
     case K::abd: segmentAdaptiveBreakpoints(s, p.breakpoints, noise, out); break;

@@ -12,7 +12,8 @@ void Scene::addBox(double cx, double cy, double w, double h, double angle) {
   p.closed = true;
   const double c = std::cos(angle), s = std::sin(angle);
   const double hx[4] = {-w / 2, w / 2, w / 2, -w / 2}, hy[4] = {-h / 2, -h / 2, h / 2, h / 2};
-  for (int k = 0; k < 4; ++k) p.points.emplace_back(cx + c * hx[k] - s * hy[k], cy + s * hx[k] + c * hy[k]);
+  for (int k = 0; k < 4; ++k)
+    p.points.emplace_back(cx + c * hx[k] - s * hy[k], cy + s * hx[k] + c * hy[k]);
   polylines.push_back(p);
 }
 

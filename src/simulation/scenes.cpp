@@ -19,7 +19,8 @@ Polyline chain(std::initializer_list<std::pair<double, double>> pts, bool closed
 void ellipseTrajectory(Scene& s, double cx, double cy, double a, double b, int n) {
   for (int k = 0; k < n; ++k) {
     const double t = 2 * kPi * k / n;
-    s.trajectory.push_back({cx + a * std::cos(t), cy + b * std::sin(t), std::atan2(b * std::cos(t), -a * std::sin(t))});
+    s.trajectory.push_back({cx + a * std::cos(t), cy + b * std::sin(t),
+                            std::atan2(b * std::cos(t), -a * std::sin(t))});
   }
 }
 }  // namespace
@@ -29,8 +30,16 @@ Scene laboratoryScene() {
   s.name = "laboratory";
   // Outer walls (10 x 7 m) with an alcove in the south wall and a doorway in the east wall
   // that opens onto a hallway.
-  s.polylines.push_back(chain({{10, 4}, {10, 7}, {0, 7}, {0, 0}, {4, 0}, {4, -0.8}, {5.5, -0.8}, {5.5, 0},
-                               {10, 0}, {10, 3}}));
+  s.polylines.push_back(chain({{10, 4},
+                               {10, 7},
+                               {0, 7},
+                               {0, 0},
+                               {4, 0},
+                               {4, -0.8},
+                               {5.5, -0.8},
+                               {5.5, 0},
+                               {10, 0},
+                               {10, 3}}));
   s.polylines.push_back(chain({{12.5, 0.5}, {12.5, 6.5}}));  // hallway wall behind the door
   // Cabinets against the walls (three faces each), desks and a rotated box.
   s.polylines.push_back(chain({{0, 4.5}, {0.6, 4.5}, {0.6, 6.0}, {0, 6.0}}));
@@ -122,7 +131,8 @@ Scene streetScene() {
   s.max_range = 30.0;
   // Building fronts 9 m either side of the road, one with an alley and a recessed entrance.
   s.polylines.push_back(chain({{-10, -9}, {18, -9}, {18, -14}}));
-  s.polylines.push_back(chain({{22, -14}, {22, -9}, {35, -9}, {35, -10.5}, {38, -10.5}, {38, -9}, {70, -9}}));
+  s.polylines.push_back(
+      chain({{22, -14}, {22, -9}, {35, -9}, {35, -10.5}, {38, -10.5}, {38, -9}, {70, -9}}));
   s.polylines.push_back(chain({{-10, 9}, {70, 9}}));
   // Parked cars (4.5 x 1.8 m) along both kerbs, trees on the pavements, pedestrians.
   for (double x : {2.0, 8.0, 14.5, 27.0, 33.0, 46.0}) s.addBox(x, -5.0, 4.5, 1.8);
@@ -184,15 +194,24 @@ std::vector<std::string> sceneNames() {
 }
 
 bool sceneByName(const std::string& name, Scene& out) {
-  if (name == "laboratory" || name == "lab") out = laboratoryScene();
-  else if (name == "corridor") out = corridorScene();
-  else if (name == "hall") out = hallScene();
-  else if (name == "street") out = streetScene();
-  else if (name == "wall") out = wallScene();
-  else if (name == "circle") out = circleScene();
-  else if (name == "corner") out = cornerScene();
-  else if (name == "virtual-corner") out = virtualCornerScene();
-  else return false;
+  if (name == "laboratory" || name == "lab")
+    out = laboratoryScene();
+  else if (name == "corridor")
+    out = corridorScene();
+  else if (name == "hall")
+    out = hallScene();
+  else if (name == "street")
+    out = streetScene();
+  else if (name == "wall")
+    out = wallScene();
+  else if (name == "circle")
+    out = circleScene();
+  else if (name == "corner")
+    out = cornerScene();
+  else if (name == "virtual-corner")
+    out = virtualCornerScene();
+  else
+    return false;
   return true;
 }
 

@@ -62,8 +62,9 @@ Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned see
     }
 }
 
-void Simulator::groundTruthSegments(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
-                                    const Pose2& pose, double angle_min, double inc,
+void Simulator::groundTruthSegments(const std::vector<RayHit>& hits,
+                                    const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
+                                    double angle_min, double inc,
                                     std::vector<std::pair<int, int>>& out) const {
   out.clear();
   const Eigen::Vector2d o(pose.x, pose.y);
@@ -90,9 +91,12 @@ void Simulator::groundTruthSegments(const std::vector<RayHit>& hits, const std::
     const int p = hits[i].primitive;
     bool goes_on = last >= 0 && i - last - 1 <= rules_.max_gap_beams;
     if (goes_on)
-      goes_on = p == prim || (p < cbase && prim < cbase && touching_[p][prim] && seenBetween(p, prim, last, i));
-    if (goes_on) out.back().second = i;
-    else out.emplace_back(i, i);
+      goes_on = p == prim ||
+                (p < cbase && prim < cbase && touching_[p][prim] && seenBetween(p, prim, last, i));
+    if (goes_on)
+      out.back().second = i;
+    else
+      out.emplace_back(i, i);
     last = i;
     prim = p;
   }
@@ -106,7 +110,8 @@ struct SegmentIndex {
   std::vector<std::pair<int, int>> where;  // (polyline, segment) per segment primitive
   explicit SegmentIndex(const Scene& s) {
     for (std::size_t p = 0; p < s.polylines.size(); ++p)
-      for (std::size_t k = 0; k < s.polylines[p].segments(); ++k) where.emplace_back(int(p), int(k));
+      for (std::size_t k = 0; k < s.polylines[p].segments(); ++k)
+        where.emplace_back(int(p), int(k));
   }
 };
 
@@ -125,9 +130,10 @@ void normalForm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double& thet
 
 }  // namespace
 
-void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
-                            const Pose2& pose, double amin, double inc, int min_line, double min_len,
-                            int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal) const {
+void Simulator::groundTruth(const std::vector<RayHit>& hits,
+                            const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
+                            double amin, double inc, int min_line, double min_len, int min_circle,
+                            Landmarks& out, std::vector<std::uint8_t>* marginal) const {
   out.clear();
   if (marginal) marginal->clear();
   const int n = static_cast<int>(hits.size());
@@ -141,12 +147,16 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
   // when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
   auto margin = [&](int j, int k) {
     if (k - j - 1 > rules_.max_gap_beams) return -std::numeric_limits<double>::infinity();
-    const double dmax = adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules_.lambda, sensor_.sigma_range);
+    const double dmax = adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules_.lambda,
+                                                    sensor_.sigma_range);
     return dmax - (point(k) - point(j)).norm();
   };
   auto continuous = [&](int j, int k) { return margin(j, k) >= 0; };
-  const double noise_margin = 3.0 * std::sqrt(2.0) * sensor_.sigma_range;  // of the gap between two readings
-  struct Run { int prim, first, last, count; };
+  const double noise_margin =
+      3.0 * std::sqrt(2.0) * sensor_.sigma_range;  // of the gap between two readings
+  struct Run {
+    int prim, first, last, count;
+  };
   std::vector<Run> runs;
   for (int i = 0; i < n; ++i) {
     if (!on_surface[i]) continue;
@@ -226,7 +236,8 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
     const auto [pa, sa] = seg.where[runs[k].prim];
     const auto [pb, sb] = seg.where[runs[k + 1].prim];
     const Polyline &qa = scene_.polylines[pa], &qb = scene_.polylines[pb];
-    auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                            const Eigen::Vector2d& b) {
       const Eigen::Vector2d ab = b - a;
       const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
       return (a + t * ab - p).norm();
@@ -264,10 +275,13 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
       Corner c;
       if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
       const Eigen::Vector2d p(c.x, c.y);
-      auto near = [&](const LineSegment& l) { return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax; };
+      auto near = [&](const LineSegment& l) {
+        return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax;
+      };
       if (!near(a) || !near(b)) continue;
       bool dup = false;
-      for (const Corner& o : out.corners) dup = dup || std::hypot(o.x - c.x, o.y - c.y) < rules_.dedup_distance;
+      for (const Corner& o : out.corners)
+        dup = dup || std::hypot(o.x - c.x, o.y - c.y) < rules_.dedup_distance;
       if (dup) continue;
       c.line_a = i;
       c.line_b = j;
@@ -290,13 +304,16 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
       // few readings for the line), or join it to the other side.
       bool is_marginal = false;
       int prev = e, seen = 1;
-      for (int q = e - step; q >= runs[k].first && q <= runs[k].last && seen < min_line; q -= step) {
+      for (int q = e - step; q >= runs[k].first && q <= runs[k].last && seen < min_line;
+           q -= step) {
         if (!on_surface[q]) continue;
         is_marginal = is_marginal || margin(std::min(prev, q), std::max(prev, q)) < noise_margin;
         prev = q;
         ++seen;
       }
-      if (o >= 0 && o < n) is_marginal = is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
+      if (o >= 0 && o < n)
+        is_marginal =
+            is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
       bool edge = true;
       if (o >= 0 && o < n) {
         const int j = std::min(e, o), kk = std::max(e, o);
@@ -305,7 +322,8 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<s
         const bool goes_on = mixed == 0 && continuous(j, kk);  // no discontinuity
         edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
         const Eigen::Vector2d q = point(o);
-        if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05) edge = false;
+        if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05)
+          edge = false;
       }
       if (!edge) continue;
       Edge ed = edgeAtReading(hits[e].range, amin + inc * e, l, noise);
@@ -344,7 +362,8 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
         // continuous surface at grazing incidence also has large range steps.
         if (hits[nb].hit && hits[nb].primitive == hits[i].primitive) continue;
         const double far = hits[nb].hit ? hits[nb].range : sensor_.max_range;
-        if (far - hits[i].range > sensor_.mixed_pixel_jump && uni(rng_) < sensor_.mixed_pixel_probability) {
+        if (far - hits[i].range > sensor_.mixed_pixel_jump &&
+            uni(rng_) < sensor_.mixed_pixel_probability) {
           // The footprint straddles the jump: a range between the two surfaces.
           returned[i].range = hits[i].range + uni(rng_) * (far - hits[i].range);
           returned[i].primitive = -1;
@@ -363,7 +382,8 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
       continue;
     }
     const double r = returned[i].range + sensor_.sigma_range * gauss(rng_);
-    if (r > 0 && r < sensor_.max_range) out.ranges[i] = r;
+    if (r > 0 && r < sensor_.max_range)
+      out.ranges[i] = r;
     else {
       returned[i].hit = false;
       on_surface[i] = 0;

@@ -28,8 +28,9 @@ namespace scanfeat {
 
 namespace {
 
-const unsigned char kColors[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
-                                    {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127}};
+const unsigned char kColors[][3] = {{31, 119, 180},  {255, 127, 14},  {44, 160, 44},
+                                    {214, 39, 40},   {148, 103, 189}, {140, 86, 75},
+                                    {227, 119, 194}, {127, 127, 127}};
 
 Status check(const ChartOptions& o, const std::string& path) {
   if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
@@ -42,8 +43,8 @@ Status check(const ChartOptions& o, const std::string& path) {
 }
 
 // A two-column table (x, y) for a plot.
-vtkSmartPointer<vtkTable> xyTable(const char* x_name, const char* y_name, const std::vector<double>& x,
-                                  const std::vector<double>& y) {
+vtkSmartPointer<vtkTable> xyTable(const char* x_name, const char* y_name,
+                                  const std::vector<double>& x, const std::vector<double>& y) {
   auto t = vtkSmartPointer<vtkTable>::New();
   vtkNew<vtkDoubleArray> xs, ys;
   xs->SetName(x_name);
@@ -59,7 +60,8 @@ vtkSmartPointer<vtkTable> xyTable(const char* x_name, const char* y_name, const 
 }
 
 // Draw the chart off-screen and write it.
-Status write(vtkContextView* view, vtkChartXY* chart, const ChartOptions& o, const std::string& path) {
+Status write(vtkContextView* view, vtkChartXY* chart, const ChartOptions& o,
+             const std::string& path) {
   chart->SetTitle(o.title);
   chart->GetTitleProperties()->SetFontSize(16);
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(o.x_label);
@@ -84,7 +86,8 @@ Status write(vtkContextView* view, vtkChartXY* chart, const ChartOptions& o, con
 
 }  // namespace
 
-Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& o, const std::string& path) {
+Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& o,
+                 const std::string& path) {
   Status s = check(o, path);
   if (!s.ok()) return s;
   vtkNew<vtkContextView> view;
@@ -106,8 +109,10 @@ Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& o, 
   return write(view, chart, o, path);
 }
 
-Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& o, const std::string& path) {
-  if (bins < 1 || bins > 1000) return Status::error(StatusCode::invalid_parameter, "bins must lie in [1, 1000]");
+Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& o,
+                      const std::string& path) {
+  if (bins < 1 || bins > 1000)
+    return Status::error(StatusCode::invalid_parameter, "bins must lie in [1, 1000]");
   std::vector<double> v;
   for (double x : values)
     if (std::isfinite(x)) v.push_back(x);
@@ -134,8 +139,8 @@ Status histogramChart(const std::vector<double>& values, int bins, const ChartOp
   return write(view, chart, o, path);
 }
 
-Status barChart(const std::vector<std::string>& labels, const std::vector<double>& values, const ChartOptions& o,
-                const std::string& path) {
+Status barChart(const std::vector<std::string>& labels, const std::vector<double>& values,
+                const ChartOptions& o, const std::string& path) {
   if (labels.size() != values.size() || labels.empty())
     return Status::error(StatusCode::invalid_parameter, "bar chart needs one value per label");
   Status s = check(o, path);

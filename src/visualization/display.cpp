@@ -55,14 +55,17 @@ bool onPath(const char* program) {
 // for a display number; it dies with this process (PR_SET_PDEATHSIG, atexit).
 Status startXvfb() {
   if (!onPath("Xvfb"))
-    return Status::error(StatusCode::io_error,
-                         "no X display for off-screen rendering: DISPLAY is not set or not reachable, and Xvfb is "
-                         "not installed (apt-get install xvfb libgl1-mesa-dri, or run under xvfb-run)");
+    return Status::error(
+        StatusCode::io_error,
+        "no X display for off-screen rendering: DISPLAY is not set or not reachable, and Xvfb is "
+        "not installed (apt-get install xvfb libgl1-mesa-dri, or run under xvfb-run)");
   int fds[2];
-  if (pipe(fds) != 0) return Status::error(StatusCode::io_error, std::string("pipe: ") + std::strerror(errno));
+  if (pipe(fds) != 0)
+    return Status::error(StatusCode::io_error, std::string("pipe: ") + std::strerror(errno));
   const pid_t parent = getpid();
   const pid_t pid = fork();
-  if (pid < 0) return Status::error(StatusCode::io_error, std::string("fork: ") + std::strerror(errno));
+  if (pid < 0)
+    return Status::error(StatusCode::io_error, std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);
@@ -74,8 +77,8 @@ Status startXvfb() {
       dup2(null, 2);
     }
     const std::string fd = std::to_string(fds[1]);
-    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "2048x2048x24", "-nolisten", "tcp",
-           "-noreset", static_cast<char*>(nullptr));
+    execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "2048x2048x24", "-nolisten",
+           "tcp", "-noreset", static_cast<char*>(nullptr));
     _exit(127);
   }
   close(fds[1]);
@@ -99,14 +102,16 @@ Status startXvfb() {
   if (num.empty()) {
     kill(pid, SIGTERM);
     waitpid(pid, nullptr, 0);
-    return Status::error(StatusCode::io_error, "Xvfb did not start (is it installed and working? try xvfb-run)");
+    return Status::error(StatusCode::io_error,
+                         "Xvfb did not start (is it installed and working? try xvfb-run)");
   }
   g_xvfb = pid;
   std::atexit(stopXvfb);
   const std::string name = ":" + num;
   setenv("DISPLAY", name.c_str(), 1);
   if (!reachable(name.c_str()))
-    return Status::error(StatusCode::io_error, "started Xvfb on " + name + " but cannot connect to it");
+    return Status::error(StatusCode::io_error,
+                         "started Xvfb on " + name + " but cannot connect to it");
   return Status::success();
 }
 

@@ -37,15 +37,18 @@ namespace {
 using Color = Eigen::Vector3d;
 
 // Segment colours: distinct, mid-tone, and none of them a landmark colour.
-const Color kPalette[] = {{0.55, 0.55, 0.80}, {0.85, 0.60, 0.35}, {0.45, 0.70, 0.55}, {0.80, 0.50, 0.65},
-                          {0.55, 0.70, 0.85}, {0.70, 0.65, 0.40}, {0.60, 0.45, 0.75}, {0.45, 0.65, 0.65}};
+const Color kPalette[] = {{0.55, 0.55, 0.80}, {0.85, 0.60, 0.35}, {0.45, 0.70, 0.55},
+                          {0.80, 0.50, 0.65}, {0.55, 0.70, 0.85}, {0.70, 0.65, 0.40},
+                          {0.60, 0.45, 0.75}, {0.45, 0.65, 0.65}};
 const Color kUnsegmented(0.6, 0.6, 0.6);
 
 // Polylines, polygons and vertices of one colour and style, gathered and drawn as one actor.
 struct Shape {
   vtkNew<vtkPoints> pts;
   vtkNew<vtkCellArray> lines, polys, verts;
-  vtkIdType add(const Eigen::Vector2d& p, double z) { return pts->InsertNextPoint(p.x(), p.y(), z); }
+  vtkIdType add(const Eigen::Vector2d& p, double z) {
+    return pts->InsertNextPoint(p.x(), p.y(), z);
+  }
   void polyline(const std::vector<Eigen::Vector2d>& ps, double z, bool closed = false) {
     if (ps.size() < 2) return;
     std::vector<vtkIdType> ids;
@@ -62,7 +65,8 @@ struct Shape {
     const vtkIdType id = add(p, z);
     verts->InsertNextCell(1, &id);
   }
-  vtkSmartPointer<vtkActor> actor(const Color& c, double line_width, double point_size = 1.0, double opacity = 1.0) {
+  vtkSmartPointer<vtkActor> actor(const Color& c, double line_width, double point_size = 1.0,
+                                  double opacity = 1.0) {
     vtkNew<vtkPolyData> pd;
     pd->SetPoints(pts);
     pd->SetLines(lines);
@@ -81,7 +85,8 @@ struct Shape {
   }
 };
 
-std::vector<Eigen::Vector2d> circlePoints(const Eigen::Vector2d& c, double a, double b, double phi, int n = 72) {
+std::vector<Eigen::Vector2d> circlePoints(const Eigen::Vector2d& c, double a, double b, double phi,
+                                          int n = 72) {
   std::vector<Eigen::Vector2d> ps;
   const double cp = std::cos(phi), sp = std::sin(phi);
   for (int i = 0; i < n; ++i) {
@@ -113,8 +118,10 @@ double niceStep(double span, double target) {
 
 std::string metres(double v) {
   char buf[32];
-  if (std::fabs(v) >= 1 || v == 0) std::snprintf(buf, sizeof buf, "%g m", v);
-  else std::snprintf(buf, sizeof buf, "%g cm", v * 100);
+  if (std::fabs(v) >= 1 || v == 0)
+    std::snprintf(buf, sizeof buf, "%g m", v);
+  else
+    std::snprintf(buf, sizeof buf, "%g cm", v * 100);
   return buf;
 }
 
@@ -128,7 +135,8 @@ struct LandmarkRenderer::Impl {
   double scale = 1.0;  // parallel scale: half the picture's height [m]
 };
 
-LandmarkRenderer::LandmarkRenderer(const RenderOptions& o) : options_(o), impl_(std::make_unique<Impl>()) {}
+LandmarkRenderer::LandmarkRenderer(const RenderOptions& o)
+    : options_(o), impl_(std::make_unique<Impl>()) {}
 LandmarkRenderer::~LandmarkRenderer() = default;
 
 Eigen::Vector2d LandmarkRenderer::toPixel(const Eigen::Vector2d& p) const {
@@ -139,18 +147,20 @@ Eigen::Vector2d LandmarkRenderer::toPixel(const Eigen::Vector2d& p) const {
 
 // The scale of the picture being drawn.
 struct LandmarkRenderer::Frame {
-  double px = 0.0;      // metres per pixel
-  double half_w = 0.0;  // half the width of the view [m]
-  double step = 0.0;    // grid step [m]
-  double marker = 0.0;  // half size of the markers [m]
+  double px = 0.0;            // metres per pixel
+  double half_w = 0.0;        // half the width of the view [m]
+  double step = 0.0;          // grid step [m]
+  double marker = 0.0;        // half size of the markers [m]
   double q1 = 0.0, q2 = 0.0;  // chi-square quantiles of the confidence, 1 and 2 degrees of freedom
 };
 
 Status LandmarkRenderer::render(const ScanView& view, const std::string& png_path) {
   const RenderOptions& o = options_;
   if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
-    return Status::error(StatusCode::invalid_parameter, "picture size must lie in [64, 8192] pixels");
-  if (!(o.confidence > 0 && o.confidence < 1)) return Status::error(StatusCode::invalid_parameter, "confidence must lie in (0, 1)");
+    return Status::error(StatusCode::invalid_parameter,
+                         "picture size must lie in [64, 8192] pixels");
+  if (!(o.confidence > 0 && o.confidence < 1))
+    return Status::error(StatusCode::invalid_parameter, "confidence must lie in (0, 1)");
   if (!(o.covariance_scale > 0) || !std::isfinite(o.covariance_scale))
     return Status::error(StatusCode::invalid_parameter, "covariance scale must be > 0");
   const std::filesystem::path dir = std::filesystem::path(png_path).parent_path();
@@ -207,7 +217,8 @@ void LandmarkRenderer::drawGrid(const Frame& f) {
   const double half_w = f.half_w, step = f.step;
   {
     Shape g;
-    const double x0 = std::floor((im.centre.x() - half_w) / step) * step, y0 = std::floor((im.centre.y() - im.scale) / step) * step;
+    const double x0 = std::floor((im.centre.x() - half_w) / step) * step,
+                 y0 = std::floor((im.centre.y() - im.scale) / step) * step;
     for (double x = x0; x <= im.centre.x() + half_w; x += step)
       g.polyline({{x, im.centre.y() - im.scale}, {x, im.centre.y() + im.scale}}, -0.5);
     for (double y = y0; y <= im.centre.y() + im.scale; y += step)
@@ -249,7 +260,8 @@ void LandmarkRenderer::drawReadings(const ScanView& view) {
       verts->InsertNextCell(1, &id);
       const int seg = k < view.segment.size() ? view.segment[k] : -1;
       const Color c = seg >= 0 ? kPalette[seg % 8] : kUnsegmented;
-      const unsigned char rgb[3] = {static_cast<unsigned char>(255 * c.x()), static_cast<unsigned char>(255 * c.y()),
+      const unsigned char rgb[3] = {static_cast<unsigned char>(255 * c.x()),
+                                    static_cast<unsigned char>(255 * c.y()),
                                     static_cast<unsigned char>(255 * c.z())};
       colors->InsertNextTypedTuple(rgb);
     }
@@ -311,12 +323,16 @@ void LandmarkRenderer::drawCurves(const Landmarks& lm, const Frame& f) {
     circles.polyline({{c.xc - marker / 2, c.yc}, {c.xc + marker / 2, c.yc}}, 0.0);
     circles.polyline({{c.xc, c.yc - marker / 2}, {c.xc, c.yc + marker / 2}}, 0.0);
     if (o.covariances && covEllipse(c.cov.topLeftCorner<2, 2>(), q2, a, b, phi))
-      cov_c.polyline(circlePoints({c.xc, c.yc}, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.05, true);
+      cov_c.polyline(
+          circlePoints({c.xc, c.yc}, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.05,
+          true);
   }
   for (const auto& e : lm.ellipses) {
     ellipses.polyline(circlePoints({e.xc, e.yc}, e.a, e.b, e.phi), 0.0, true);
     if (o.covariances && covEllipse(e.cov.topLeftCorner<2, 2>(), q2, a, b, phi))
-      cov_e.polyline(circlePoints({e.xc, e.yc}, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.05, true);
+      cov_e.polyline(
+          circlePoints({e.xc, e.yc}, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.05,
+          true);
   }
   im.renderer->AddActor(circles.actor(LandmarkColors::circle(), 2.5));
   im.renderer->AddActor(cov_c.actor(LandmarkColors::circle(), 1.2));
@@ -345,16 +361,20 @@ void LandmarkRenderer::drawPointLandmarks(const Landmarks& lm, const Frame& f) {
                     0.2, true);
     (is_real ? dirs_r : dirs_v).polyline({p, p + 4 * marker * d}, 0.15);
     if (o.covariances && covEllipse(c.cov.topLeftCorner<2, 2>(), q2, a, b, phi))
-      (is_real ? cov_r : cov_v).polyline(circlePoints(p, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.15, true);
+      (is_real ? cov_r : cov_v)
+          .polyline(circlePoints(p, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.15,
+                    true);
   }
   for (const auto& e : lm.edges) {
     const Eigen::Vector2d p(e.x, e.y), d(std::cos(e.alpha), std::sin(e.alpha));
-    edges.polygon({p + Eigen::Vector2d(0, 1.2 * marker), p + Eigen::Vector2d(-1.05 * marker, -0.6 * marker),
-                   p + Eigen::Vector2d(1.05 * marker, -0.6 * marker)},
-                  0.18);
+    edges.polygon(
+        {p + Eigen::Vector2d(0, 1.2 * marker), p + Eigen::Vector2d(-1.05 * marker, -0.6 * marker),
+         p + Eigen::Vector2d(1.05 * marker, -0.6 * marker)},
+        0.18);
     dirs_x.polyline({p, p - 3 * marker * d}, 0.14);  // towards the sensor side of the surface
     if (o.covariances && covEllipse(e.cov.topLeftCorner<2, 2>(), q2, a, b, phi))
-      cov_x.polyline(circlePoints(p, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.14, true);
+      cov_x.polyline(circlePoints(p, a * o.covariance_scale, b * o.covariance_scale, phi, 48), 0.14,
+                     true);
   }
   im.renderer->AddActor(dirs_x.actor(LandmarkColors::edge(), 1.5));
   im.renderer->AddActor(cov_x.actor(LandmarkColors::edge(), 1.2));
@@ -377,10 +397,14 @@ void LandmarkRenderer::drawOverlays(const ScanView& view, const Frame& f) {
     const Landmarks& g = view.ghosts;
     Shape gh;
     for (const auto& l : g.lines) gh.polyline({l.p0, l.p1}, 0.4);
-    for (const auto& c : g.circles) gh.polyline(circlePoints({c.xc, c.yc}, c.rho, c.rho, 0.0), 0.4, true);
-    for (const auto& e : g.ellipses) gh.polyline(circlePoints({e.xc, e.yc}, e.a, e.b, e.phi), 0.4, true);
-    for (const auto& c : g.corners) gh.polyline(circlePoints({c.x, c.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
-    for (const auto& e : g.edges) gh.polyline(circlePoints({e.x, e.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
+    for (const auto& c : g.circles)
+      gh.polyline(circlePoints({c.xc, c.yc}, c.rho, c.rho, 0.0), 0.4, true);
+    for (const auto& e : g.ellipses)
+      gh.polyline(circlePoints({e.xc, e.yc}, e.a, e.b, e.phi), 0.4, true);
+    for (const auto& c : g.corners)
+      gh.polyline(circlePoints({c.x, c.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
+    for (const auto& e : g.edges)
+      gh.polyline(circlePoints({e.x, e.y}, 1.6 * marker, 1.6 * marker, 0.0, 24), 0.4, true);
     im.renderer->AddActor(gh.actor({0, 0, 0}, 1.5));
   }
 
@@ -392,10 +416,12 @@ void LandmarkRenderer::drawOverlays(const ScanView& view, const Frame& f) {
   // Scale bar at the bottom right.
   {
     const double len = step;
-    const Eigen::Vector2d right(im.centre.x() + half_w - 30 * px, im.centre.y() - im.scale + 30 * px);
+    const Eigen::Vector2d right(im.centre.x() + half_w - 30 * px,
+                                im.centre.y() - im.scale + 30 * px);
     Shape bar;
     bar.polyline({right - Eigen::Vector2d(len, 0), right}, 0.3);
-    bar.polyline({right - Eigen::Vector2d(len, -4 * px), right - Eigen::Vector2d(len, 4 * px)}, 0.3);
+    bar.polyline({right - Eigen::Vector2d(len, -4 * px), right - Eigen::Vector2d(len, 4 * px)},
+                 0.3);
     bar.polyline({right - Eigen::Vector2d(0, -4 * px), right - Eigen::Vector2d(0, 4 * px)}, 0.3);
     im.renderer->AddActor(bar.actor({0, 0, 0}, 2.0));
     vtkNew<vtkTextActor> t;
@@ -411,9 +437,10 @@ void LandmarkRenderer::drawOverlays(const ScanView& view, const Frame& f) {
   // Title and counts.
   {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s\n%zu lines, %zu circles, %zu ellipses, %zu corners, %zu edges",
-                  view.title.c_str(), lm.lines.size(), lm.circles.size(), lm.ellipses.size(), lm.corners.size(),
-                  lm.edges.size());
+    std::snprintf(buf, sizeof buf,
+                  "%s\n%zu lines, %zu circles, %zu ellipses, %zu corners, %zu edges",
+                  view.title.c_str(), lm.lines.size(), lm.circles.size(), lm.ellipses.size(),
+                  lm.corners.size(), lm.edges.size());
     vtkNew<vtkTextActor> t;
     t->SetInput(buf);
     t->GetTextProperty()->SetFontSize(16);
@@ -444,7 +471,8 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
     if (o.covariances) {
       char buf[64];
       if (o.covariance_scale != 1.0)
-        std::snprintf(buf, sizeof buf, "%.0f %% confidence (x%g)", 100 * o.confidence, o.covariance_scale);
+        std::snprintf(buf, sizeof buf, "%.0f %% confidence (x%g)", 100 * o.confidence,
+                      o.covariance_scale);
       else
         std::snprintf(buf, sizeof buf, "%.0f %% confidence", 100 * o.confidence);
       entries.push_back({buf, {0.4, 0.4, 0.4}, 1});
@@ -469,8 +497,10 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
       cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
       sym->SetPoints(pts);
       const int k = entries[i].kind;
-      if (k == 2 || k == 4 || k == 5) sym->SetPolys(cells);
-      else sym->SetLines(cells);
+      if (k == 2 || k == 4 || k == 5)
+        sym->SetPolys(cells);
+      else
+        sym->SetLines(cells);
       const Color& c = entries[i].color;
       double rgb[3] = {c.x(), c.y(), c.z()};
       legend->SetEntry(static_cast<int>(i), sym, entries[i].text.c_str(), rgb);
@@ -514,6 +544,5 @@ Status LandmarkRenderer::capture(const std::string& png_path) {
     return Status::error(StatusCode::io_error, "cannot write " + png_path);
   return Status::success();
 }
-
 
 }  // namespace scanfeat

@@ -3,7 +3,8 @@
 
 namespace scanfeat {
 
-void makeScanView(const Scan& scan, const BreakpointSegmentation& seg, const Landmarks& lm, ScanView& view) {
+void makeScanView(const Scan& scan, const BreakpointSegmentation& seg, const Landmarks& lm,
+                  ScanView& view) {
   const std::size_t m = scan.readings();
   view.points.resize(m);
   view.segment.assign(m, -1);

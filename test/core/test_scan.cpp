@@ -19,7 +19,8 @@ TEST(NoiseModel, PointCovarianceMatchesJacobianFormula) {
   const double r = 3.0, phi = 0.7;
   Eigen::Matrix2d J;
   J << std::cos(phi), -r * std::sin(phi), std::sin(phi), r * std::cos(phi);
-  const Eigen::Matrix2d expect = J * Eigen::Vector2d(0.02 * 0.02, 0.01 * 0.01).asDiagonal() * J.transpose();
+  const Eigen::Matrix2d expect =
+      J * Eigen::Vector2d(0.02 * 0.02, 0.01 * 0.01).asDiagonal() * J.transpose();
   EXPECT_TRUE(n.pointCovariance(r, phi).isApprox(expect, 1e-12));
   // Variance along a unit direction is the quadratic form.
   const Eigen::Vector2d u(std::cos(0.3), std::sin(0.3));
@@ -60,10 +61,13 @@ TEST(Scan, RejectsUnusableInput) {
   EXPECT_NE(nm.message.find("non-monotonic"), std::string::npos);
   std::vector<double> b = {0.0, 0.2, 0.1};
   std::vector<double> xc = {1, 0.98, 0.99}, yc = {0.0, 0.2, 0.1};
-  EXPECT_NE(scanFromPoints(xc.data(), yc.data(), b.data(), 3, s).message.find("non-monotonic"), std::string::npos);
+  EXPECT_NE(scanFromPoints(xc.data(), yc.data(), b.data(), 3, s).message.find("non-monotonic"),
+            std::string::npos);
   // Beams 0, 1 and 3 at 0, 0.1 and 0.5 rad: 0.5 is not on the grid of step 0.1.
-  std::vector<double> xi = {1, std::cos(0.1), kNaN, std::cos(0.5)}, yi = {0, std::sin(0.1), kNaN, std::sin(0.5)};
-  EXPECT_NE(scanFromPoints(xi.data(), yi.data(), nullptr, 4, s).message.find("irregular"), std::string::npos);
+  std::vector<double> xi = {1, std::cos(0.1), kNaN, std::cos(0.5)},
+                      yi = {0, std::sin(0.1), kNaN, std::sin(0.5)};
+  EXPECT_NE(scanFromPoints(xi.data(), yi.data(), nullptr, 4, s).message.find("irregular"),
+            std::string::npos);
   EXPECT_EQ(scanFromRanges({1.0, 1.0}, 0, -0.01, s).code, StatusCode::invalid_input);
 }
 

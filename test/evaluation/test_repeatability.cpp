@@ -29,10 +29,12 @@ TEST(Repeatability, FrameChangeMovesEveryParameterAndComesBack) {
   // The line's end-points still lie on it in the new frame.
   const LineSegment& m = ab.lines[0];
   EXPECT_GE(m.d, 0.0);
-  for (const auto& p : {m.p0, m.p1}) EXPECT_NEAR(p.x() * std::cos(m.theta) + p.y() * std::sin(m.theta), m.d, 1e-12);
+  for (const auto& p : {m.p0, m.p1})
+    EXPECT_NEAR(p.x() * std::cos(m.theta) + p.y() * std::sin(m.theta), m.d, 1e-12);
   // The same world point: corner of `a` in the world equals corner of `b` in the world.
   auto world = [](const eval::Pose& p, double x, double y) {
-    return Eigen::Vector2d(p[0] + std::cos(p[2]) * x - std::sin(p[2]) * y, p[1] + std::sin(p[2]) * x + std::cos(p[2]) * y);
+    return Eigen::Vector2d(p[0] + std::cos(p[2]) * x - std::sin(p[2]) * y,
+                           p[1] + std::sin(p[2]) * x + std::cos(p[2]) * y);
   };
   EXPECT_NEAR((world(a, c.x, c.y) - world(b, ab.corners[0].x, ab.corners[0].y)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(wrapAngle(ab.corners[0].alpha - (c.alpha + a[2] - b[2])), 0.0, 1e-12);
@@ -64,7 +66,8 @@ TEST(Repeatability, ConsecutiveSimulatedScansFindTheirLandmarksAgain) {
     if (k > 0) {
       std::vector<Eigen::Vector2d> pts;
       for (std::size_t i = 0; i < scan.readings(); ++i) pts.emplace_back(scan.x[i], scan.y[i]);
-      eval::countRepeated(eval::transformLandmarks(prev, prev_pose, pose), lm, pts, eval::repeatabilityTolerances(), st);
+      eval::countRepeated(eval::transformLandmarks(prev, prev_pose, pose), lm, pts,
+                          eval::repeatabilityTolerances(), st);
     }
     prev = lm;
     prev_pose = pose;

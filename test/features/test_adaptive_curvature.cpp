@@ -125,7 +125,8 @@ TEST(AdaptiveCurvatureEstimation, PclInterfaceFillsEveryBeam) {
   for (int i = 0; i < 100; ++i) {
     const double ph = deg2rad(-25 + 0.5 * i);
     const double r = 2.0 / std::cos(ph);
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   AdaptiveCurvatureEstimation<pcl::PointXYZ> est;
   est.setInputCloud(cloud);
@@ -147,7 +148,8 @@ TEST(AdaptiveCurvatureEstimation, IndicesSelectTheReadings) {
   for (int i = 0; i < 100; ++i) {
     const double ph = deg2rad(-25 + 0.5 * i);
     const double r = 2.0 / std::cos(ph);
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   pcl::IndicesPtr idx(new pcl::Indices);
   for (int i = 20; i < 80; ++i) idx->push_back(i);

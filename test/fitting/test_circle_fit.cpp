@@ -17,7 +17,8 @@ struct Readings {
 Readings arc(double xc, double yc, double rho, double step, double sr, std::mt19937& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   Readings o;
-  const double dist = std::hypot(xc, yc), half = std::asin(rho / dist) * 0.98, mid = std::atan2(yc, xc);
+  const double dist = std::hypot(xc, yc), half = std::asin(rho / dist) * 0.98,
+               mid = std::atan2(yc, xc);
   for (double ph = mid - half; ph <= mid + half; ph += step) {
     const Eigen::Vector2d u(std::cos(ph), std::sin(ph)), w(-xc, -yc);
     const double b = u.dot(w), c = w.squaredNorm() - rho * rho;
@@ -30,7 +31,8 @@ Readings arc(double xc, double yc, double rho, double step, double sr, std::mt19
   return o;
 }
 CircleFit fit(const Readings& a, const NoiseModel& n, const CircleFitOptions& o = {}) {
-  return fitCircleLM(a.x.data(), a.y.data(), a.r.data(), a.phi.data(), static_cast<int>(a.x.size()), n, o);
+  return fitCircleLM(a.x.data(), a.y.data(), a.r.data(), a.phi.data(), static_cast<int>(a.x.size()),
+                     n, o);
 }
 }  // namespace
 
@@ -108,11 +110,13 @@ TEST(CircleFit, RangeResidualIsUnbiasedUnderRangeNoiseWhereOrthogonalDistanceIsN
       const double th = kPi - kPi / 4 + kPi / 2 * i / (n - 1);
       const double px = 3.0 + 0.3 * std::cos(th), py = 0.3 * std::sin(th);
       const double ph = std::atan2(py, px), rr = std::hypot(px, py) + noise.sigma_range * g(rng);
-      a.r.push_back(rr), a.phi.push_back(ph), a.x.push_back(rr * std::cos(ph)), a.y.push_back(rr * std::sin(ph));
+      a.r.push_back(rr), a.phi.push_back(ph), a.x.push_back(rr * std::cos(ph)),
+          a.y.push_back(rr * std::sin(ph));
     }
     for (int k = 0; k < 2; ++k) {
       CircleFitOptions o;
-      o.residual = k == 0 ? CircleFitOptions::Residual::range : CircleFitOptions::Residual::geometric;
+      o.residual =
+          k == 0 ? CircleFitOptions::Residual::range : CircleFitOptions::Residual::geometric;
       const CircleFit f = fit(a, noise, o);
       if (!f.status.ok()) continue;
       const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
@@ -168,11 +172,13 @@ TEST(CircleFit, AlgebraicMomentsFitIsExactWithoutNoise) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, szx = 0, szy = 0, szz = 0;
   for (std::size_t i = 0; i < a.x.size(); ++i) {
     const double z = a.x[i] * a.x[i] + a.y[i] * a.y[i];
-    sx += a.x[i], sy += a.y[i], sxx += a.x[i] * a.x[i], sxy += a.x[i] * a.y[i], syy += a.y[i] * a.y[i];
+    sx += a.x[i], sy += a.y[i], sxx += a.x[i] * a.x[i], sxy += a.x[i] * a.y[i],
+        syy += a.y[i] * a.y[i];
     sz += z, szx += z * a.x[i], szy += z * a.y[i], szz += z * z;
   }
   double xc, yc, rho, rss;
-  ASSERT_TRUE(circleFromMoments(a.x.size(), sx, sy, sxx, sxy, syy, sz, szx, szy, szz, xc, yc, rho, rss));
+  ASSERT_TRUE(
+      circleFromMoments(a.x.size(), sx, sy, sxx, sxy, syy, sz, szx, szy, szz, xc, yc, rho, rss));
   EXPECT_NEAR(xc, 3.0, 1e-6);
   EXPECT_NEAR(yc, -1.0, 1e-6);
   EXPECT_NEAR(rho, 0.4, 1e-6);

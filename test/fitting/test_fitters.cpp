@@ -26,15 +26,16 @@ struct Pts {
 // Points of the line (theta, d) around its foot, spanning `half` on either side.
 Pts linePoints(double theta, double d, int n, double half = 1.0) {
   Pts p;
-  const double fx = d * std::cos(theta), fy = d * std::sin(theta), tx = -std::sin(theta), ty = std::cos(theta);
+  const double fx = d * std::cos(theta), fy = d * std::sin(theta), tx = -std::sin(theta),
+               ty = std::cos(theta);
   for (int i = 0; i < n; ++i) {
     const double t = -half + 2 * half * i / (n - 1);
     p.add(fx + t * tx, fy + t * ty);
   }
   return p;
 }
-Pts arcPoints(double xc, double yc, double rho, double from_deg, double span_deg, int n, double sigma = 0,
-              std::mt19937* rng = nullptr) {
+Pts arcPoints(double xc, double yc, double rho, double from_deg, double span_deg, int n,
+              double sigma = 0, std::mt19937* rng = nullptr) {
   Pts p;
   std::normal_distribution<double> g(0, 1);
   for (int i = 0; i < n; ++i) {
@@ -77,11 +78,12 @@ TEST(LineFitters, DegenerateInputGivesAStatus) {
 
 TEST(LineFitters, SplitAndMergeFindsTheTwoWallsOfACorner) {
   Pts p;
-  for (int i = 0; i <= 40; ++i) p.add(3.0, -2.0 + 3.0 * i / 40);                 // x = 3
-  for (int i = 1; i <= 40; ++i) p.add(3.0 - 2.5 * i / 40, 1.0 + 1.5 * i / 40);   // to (0.5, 2.5)
+  for (int i = 0; i <= 40; ++i) p.add(3.0, -2.0 + 3.0 * i / 40);                // x = 3
+  for (int i = 1; i <= 40; ++i) p.add(3.0 - 2.5 * i / 40, 1.0 + 1.5 * i / 40);  // to (0.5, 2.5)
   std::vector<std::pair<int, int>> seg;
   std::vector<LineFit> lines;
-  splitAndMerge(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel(), SplitMergeParams(), seg, lines);
+  splitAndMerge(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel(),
+                SplitMergeParams(), seg, lines);
   ASSERT_EQ(seg.size(), 2u);
   EXPECT_EQ(seg[0].second, 40);
   EXPECT_NEAR(lines[0].theta, 0.0, 1e-9);
@@ -96,11 +98,13 @@ TEST(LineFitters, SplitAndMergeFindsTheTwoWallsOfACorner) {
   }
   SplitMergeParams sp;
   sp.split_distance = 0.02;
-  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg, lines);
+  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg,
+                lines);
   ASSERT_EQ(seg.size(), 1u);
   EXPECT_NEAR(lines[0].d, 2.0, 0.01);
   sp.merge = false;
-  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg, lines);
+  splitAndMerge(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), w.n(), NoiseModel(), sp, seg,
+                lines);
   EXPECT_GT(seg.size(), 1u);  // without the merge the noise splits it
 }
 
@@ -115,7 +119,8 @@ TEST(CircleFitters, GanderSixPointExample) {
   EXPECT_NEAR(a.xc, 5.3794, 1e-4);
   EXPECT_NEAR(a.yc, 7.2532, 1e-4);
   EXPECT_NEAR(a.rho, 3.0370, 1e-4);
-  const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 6, NoiseModel());
+  const CircleFit g =
+      fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), 6, NoiseModel());
   ASSERT_TRUE(g.status.ok());
   EXPECT_NEAR(g.xc, 4.7398, 1e-4);
   EXPECT_NEAR(g.yc, 2.9835, 1e-4);
@@ -126,7 +131,8 @@ TEST(CircleFitters, ExactRecoveryOnShortArcsAndFullCircles) {
   for (double span : {30.0, 90.0, 360.0}) {
     const Pts p = arcPoints(2.0, -1.0, 0.4, 100, span, 40);
     const CircleFit a = fitCircleGanderAlgebraic(p.x.data(), p.y.data(), p.n());
-    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(),
+                                                 p.n(), NoiseModel());
     for (const CircleFit* f : {&a, &g}) {
       ASSERT_TRUE(f->status.ok()) << span;
       EXPECT_NEAR(f->xc, 2.0, 1e-6) << span;
@@ -171,8 +177,10 @@ TEST(CircleFitters, GuivantFollowsEquations31To33) {
 
 TEST(CircleFitters, DegenerateInputGivesAStatus) {
   const Pts line = linePoints(0.3, 2.0, 10);
-  EXPECT_EQ(fitCircleGanderAlgebraic(line.x.data(), line.y.data(), line.n()).status.code, StatusCode::degenerate);
-  EXPECT_EQ(fitCircleVandorpe(line.x.data(), line.y.data(), 2).status.code, StatusCode::too_few_points);
+  EXPECT_EQ(fitCircleGanderAlgebraic(line.x.data(), line.y.data(), line.n()).status.code,
+            StatusCode::degenerate);
+  EXPECT_EQ(fitCircleVandorpe(line.x.data(), line.y.data(), 2).status.code,
+            StatusCode::too_few_points);
   EXPECT_EQ(fitCircleGuivant(line.r.data(), line.phi.data(), 1, GuivantCentre::mean).status.code,
             StatusCode::too_few_points);
 }
@@ -184,14 +192,16 @@ TEST(CircleFitters, GeometricFitIsUnbiasedWhereAlgebraicFitsShrink) {
   const int trials = 500;
   for (int t = 0; t < trials; ++t) {
     const Pts p = arcPoints(2.0, 0.0, 0.3, 150, 60, 40, 0.005, &rng);
-    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    const CircleFit g = fitCircleGanderGeometric(p.x.data(), p.y.data(), p.r.data(), p.phi.data(),
+                                                 p.n(), NoiseModel());
     const CircleFit a = fitCircleGanderAlgebraic(p.x.data(), p.y.data(), p.n());
     ASSERT_TRUE(g.status.ok());
     ASSERT_TRUE(a.status.ok());
     bias_geo += (g.rho - 0.3) / trials;
     bias_alg += (a.rho - 0.3) / trials;
   }
-  std::cout << "60 deg arc, sigma 5 mm: radius bias geometric " << bias_geo << " m, algebraic " << bias_alg << " m\n";
+  std::cout << "60 deg arc, sigma 5 mm: radius bias geometric " << bias_geo << " m, algebraic "
+            << bias_alg << " m\n";
   EXPECT_LT(std::fabs(bias_geo), 0.002);
   EXPECT_LT(bias_alg, -0.002);  // the algebraic fit's known shrinking
 }
@@ -208,43 +218,45 @@ TEST(CircleFitters, BiasedFittersOfferTheirMeanSquaredError) {
   // 1.20-1.26 for every fitter.)
   NoiseModel noise;
   for (double sigma : {0.005, 0.01})
-  for (double span : {90.0, 180.0})
-    for (auto m : {CircleFitter::lm, CircleFitter::gander_geometric, CircleFitter::gander_algebraic,
-                   CircleFitter::vandorpe, CircleFitter::guivant, CircleFitter::guivant_mean}) {
-      noise.sigma_range = sigma;
-      std::mt19937 rng(21);
-      std::normal_distribution<double> g(0, noise.sigma_range);
-      double nees = 0;
-      const int trials = 400;
-      for (int t = 0; t < trials; ++t) {
-        // The side of a 0.3 m post 3 m ahead that faces the sensor, in bearing order.
-        const Pts clean = arcPoints(3.0, 0.0, 0.3, 180 + span / 2, -span, 20);
-        Pts p;
-        for (int i = 0; i < clean.n(); ++i) {
-          const double rr = clean.r[i] + g(rng);
-          p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
+    for (double span : {90.0, 180.0})
+      for (auto m :
+           {CircleFitter::lm, CircleFitter::gander_geometric, CircleFitter::gander_algebraic,
+            CircleFitter::vandorpe, CircleFitter::guivant, CircleFitter::guivant_mean}) {
+        noise.sigma_range = sigma;
+        std::mt19937 rng(21);
+        std::normal_distribution<double> g(0, noise.sigma_range);
+        double nees = 0;
+        const int trials = 400;
+        for (int t = 0; t < trials; ++t) {
+          // The side of a 0.3 m post 3 m ahead that faces the sensor, in bearing order.
+          const Pts clean = arcPoints(3.0, 0.0, 0.3, 180 + span / 2, -span, 20);
+          Pts p;
+          for (int i = 0; i < clean.n(); ++i) {
+            const double rr = clean.r[i] + g(rng);
+            p.add(rr * std::cos(clean.phi[i]), rr * std::sin(clean.phi[i]));
+          }
+          const CircleFit f = fitCircleWithCovariance(m, p.x.data(), p.y.data(), p.r.data(),
+                                                      p.phi.data(), p.n(), noise);
+          ASSERT_TRUE(f.status.ok()) << f.status.message;
+          const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
+          nees += e.dot(f.cov.ldlt().solve(e)) / 3 / trials;
         }
-        const CircleFit f =
-            fitCircleWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
-        ASSERT_TRUE(f.status.ok()) << f.status.message;
-        const Eigen::Vector3d e(f.xc - 3.0, f.yc, f.rho - 0.3);
-        nees += e.dot(f.cov.ldlt().solve(e)) / 3 / trials;
+        std::cout << "method " << static_cast<int>(m) << " on " << span << " deg, sigma " << sigma
+                  << ": mean NEES/dof " << nees << "\n";
+        EXPECT_GE(nees, 0.8);
+        EXPECT_LE(nees, 1.25);
       }
-      std::cout << "method " << static_cast<int>(m) << " on " << span << " deg, sigma " << sigma
-                << ": mean NEES/dof " << nees << "\n";
-      EXPECT_GE(nees, 0.8);
-      EXPECT_LE(nees, 1.25);
-    }
 }
 
-Pts ellipsePoints(double xc, double yc, double a, double b, double phi, double from_deg, double span_deg, int n,
-                  double sigma = 0, std::mt19937* rng = nullptr) {
+Pts ellipsePoints(double xc, double yc, double a, double b, double phi, double from_deg,
+                  double span_deg, int n, double sigma = 0, std::mt19937* rng = nullptr) {
   Pts p;
   std::normal_distribution<double> g(0, 1);
   for (int i = 0; i < n; ++i) {
     const double t = deg2rad(from_deg + span_deg * i / (n - 1));
     const double ex = a * std::cos(t), ey = b * std::sin(t);
-    double px = xc + ex * std::cos(phi) - ey * std::sin(phi), py = yc + ex * std::sin(phi) + ey * std::cos(phi);
+    double px = xc + ex * std::cos(phi) - ey * std::sin(phi),
+           py = yc + ex * std::sin(phi) + ey * std::cos(phi);
     if (rng) {
       px += sigma * g(*rng);
       py += sigma * g(*rng);
@@ -295,7 +307,8 @@ TEST(EllipseFit, WithinOnePercentOnSixtyNoisyPointsOver216Degrees) {
 TEST(EllipseFit, DegenerateInputGivesAStatus) {
   const Pts line = linePoints(0.3, 2.0, 10);
   EXPECT_FALSE(fitEllipseHalirFlusser(line.x.data(), line.y.data(), line.n()).status.ok());
-  EXPECT_EQ(fitEllipseHalirFlusser(line.x.data(), line.y.data(), 5).status.code, StatusCode::too_few_points);
+  EXPECT_EQ(fitEllipseHalirFlusser(line.x.data(), line.y.data(), 5).status.code,
+            StatusCode::too_few_points);
   // The direct fit is ellipse-specific: points of a hyperbola (x y = 1) still give the best
   // ellipse, and its residual is what tells that it is not one.
   Pts hyp;
@@ -322,16 +335,19 @@ Pts rangeNoise(const Pts& clean, double sigma, std::mt19937& rng) {
 
 // Mean NEES/dof of an ellipse fitter's covariance on 60 readings of the 1 x 0.6 m ellipse
 // (the range-residual fit if range is set).
-double ellipseNees(EllipseFitter m, double from_deg, double span_deg, int trials, bool range = false) {
+double ellipseNees(EllipseFitter m, double from_deg, double span_deg, int trials,
+                   bool range = false) {
   std::mt19937 rng(5);
   NoiseModel noise;
   noise.sigma_range = 0.005;
   double nees = 0;
   for (int t = 0; t < trials; ++t) {
-    const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, from_deg, span_deg, 60), 0.005, rng);
+    const Pts p =
+        rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, from_deg, span_deg, 60), 0.005, rng);
     const EllipseFit f =
         range ? fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise)
-              : fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+              : fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(),
+                                         noise);
     EXPECT_TRUE(f.status.ok()) << f.status.message;
     if (!f.status.ok()) return NAN;
     Eigen::Matrix<double, 5, 1> e;
@@ -349,7 +365,9 @@ TEST(EllipseFit, CovariancesAreCalibratedWhereTheDirectFitIsBiasedAndWhereItIsNo
   for (double span : {150.0, 216.0})
     for (auto m : {EM::halir_flusser, EM::gander_geometric, EM::range}) {
       const double nees = ellipseNees(m, 90 - span / 2, span, 300);
-      std::cout << (m == EM::halir_flusser ? "Halir-Flusser" : m == EM::gander_geometric ? "geometric" : "range")
+      std::cout << (m == EM::halir_flusser      ? "Halir-Flusser"
+                    : m == EM::gander_geometric ? "geometric"
+                                                : "range")
                 << " on " << span << " deg: mean NEES/dof " << nees << "\n";
       EXPECT_GE(nees, 0.8);
       EXPECT_LE(nees, 1.25);
@@ -361,7 +379,8 @@ TEST(EllipseFit, RangeResidualFitIsExactAndItsCovarianceHolds) {
   // their farther crossing), grazing beams included.
   for (double span : {216.0, 359.0}) {
     const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, span, 60);
-    const EllipseFit f = fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
+    const EllipseFit f =
+        fitEllipseRange(p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), NoiseModel());
     ASSERT_TRUE(f.status.ok()) << f.status.message;
     expectTestEllipse(f, 1e-7);
   }
@@ -370,7 +389,8 @@ TEST(EllipseFit, RangeResidualFitIsExactAndItsCovarianceHolds) {
   for (double span : {150.0, 216.0, 359.0}) {
     const double own = ellipseNees(EllipseFitter::halir_flusser, 90 - span / 2, span, 300, true);
     const double direct = ellipseNees(EllipseFitter::halir_flusser, 90 - span / 2, span, 300);
-    std::cout << "range-residual fit on " << span << " deg: mean NEES/dof " << own << ", direct fit " << direct << "\n";
+    std::cout << "range-residual fit on " << span << " deg: mean NEES/dof " << own
+              << ", direct fit " << direct << "\n";
     EXPECT_GE(own, 0.8);
     EXPECT_LE(own, 1.25);
     EXPECT_GE(direct, 0.8);
@@ -390,13 +410,15 @@ TEST(EllipseFit, GeometricCovarianceEqualsPropagationThroughTheFit) {
   Eigen::Matrix<double, 5, 5> C;
   ASSERT_TRUE(propagateCovariance<5>(
       p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise,
-      [&](const double* x, const double* y, const double*, const double*, int m, Eigen::Matrix<double, 5, 1>& out) {
+      [&](const double* x, const double* y, const double*, const double*, int m,
+          Eigen::Matrix<double, 5, 1>& out) {
         const EllipseFit g = fitEllipseGanderGeometric(x, y, m, 200);
         out << g.xc, g.yc, g.a, g.b, g.phi;
         return g.status.ok();
       },
       C));
-  for (int k = 0; k < 5; ++k) EXPECT_NEAR(f.cov(k, k), C(k, k), 0.02 * C(k, k)) << "parameter " << k;
+  for (int k = 0; k < 5; ++k)
+    EXPECT_NEAR(f.cov(k, k), C(k, k), 0.02 * C(k, k)) << "parameter " << k;
 }
 
 TEST(EllipseFit, AnEllipseNotDeterminedOffersNoCovariance) {
@@ -405,9 +427,10 @@ TEST(EllipseFit, AnEllipseNotDeterminedOffersNoCovariance) {
   NoiseModel noise;
   noise.sigma_range = 0.005;
   const Pts p = rangeNoise(ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, 45, 90, 60), 0.005, rng);
-  for (auto m : {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric,
-                 EllipseFitter::range}) {
-    const EllipseFit f = fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
+  for (auto m :
+       {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric, EllipseFitter::range}) {
+    const EllipseFit f =
+        fitEllipseWithCovariance(m, p.x.data(), p.y.data(), p.r.data(), p.phi.data(), p.n(), noise);
     EXPECT_EQ(f.status.code, StatusCode::rejected) << f.status.message;
     EXPECT_NE(f.status.message.find("not determined"), std::string::npos) << f.status.message;
   }
@@ -435,7 +458,8 @@ TEST(EllipseFit, GanderGeometricIsExactAndRemovesTheDirectFitsBias) {
   ASSERT_GE(used, 190);
   bias_hf /= used;
   bias_g /= used;
-  std::cout << "semi-major bias on 120 deg: direct " << bias_hf << " m, geometric " << bias_g << " m\n";
+  std::cout << "semi-major bias on 120 deg: direct " << bias_hf << " m, geometric " << bias_g
+            << " m\n";
   EXPECT_LT(bias_hf, -0.02);
   EXPECT_LT(std::fabs(bias_g), 0.5 * std::fabs(bias_hf));
   const Pts line = linePoints(0.3, 2.0, 10);
@@ -458,5 +482,6 @@ TEST(InscribedAngle, ArcsAndLines) {
   r = inscribedAngleVariance(line.x.data(), line.y.data(), line.n());
   EXPECT_NEAR(r.mean, kPi, 1e-9);
   EXPECT_EQ(r.shape, InscribedAngleResult::Shape::line);
-  EXPECT_EQ(inscribedAngleVariance(line.x.data(), line.y.data(), 3).status.code, StatusCode::too_few_points);
+  EXPECT_EQ(inscribedAngleVariance(line.x.data(), line.y.data(), 3).status.code,
+            StatusCode::too_few_points);
 }

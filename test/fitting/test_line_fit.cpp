@@ -15,7 +15,8 @@ struct Readings {
   std::vector<double> x, y, r, phi;
 };
 // n readings of the line (theta, d) between bearings phi0, phi1 with polar noise.
-Readings wall(double theta, double d, int n, double phi0, double phi1, double sr, double sp, std::mt19937& rng) {
+Readings wall(double theta, double d, int n, double phi0, double phi1, double sr, double sp,
+              std::mt19937& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
   Readings o;
   for (int i = 0; i < n; ++i) {
@@ -30,7 +31,8 @@ Readings wall(double theta, double d, int n, double phi0, double phi1, double sr
   return o;
 }
 LineFit fit(const Readings& w, const NoiseModel& n) {
-  return fitLineTLS(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), static_cast<int>(w.x.size()), n);
+  return fitLineTLS(w.x.data(), w.y.data(), w.r.data(), w.phi.data(), static_cast<int>(w.x.size()),
+                    n);
 }
 }  // namespace
 
@@ -68,7 +70,8 @@ TEST(LineFit, MomentsAgreeWithTheFullFit) {
   const Readings w = wall(0.3, 3.0, 60, -0.2, 0.9, 0.01, 0, rng);
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
   for (std::size_t i = 0; i < w.x.size(); ++i) {
-    sx += w.x[i], sy += w.y[i], sxx += w.x[i] * w.x[i], sxy += w.x[i] * w.y[i], syy += w.y[i] * w.y[i];
+    sx += w.x[i], sy += w.y[i], sxx += w.x[i] * w.x[i], sxy += w.x[i] * w.y[i],
+        syy += w.y[i] * w.y[i];
   }
   const LineEstimate e = lineFromMoments(60, sx, sy, sxx, sxy, syy);
   const LineFit f = fit(w, NoiseModel());
@@ -79,8 +82,10 @@ TEST(LineFit, MomentsAgreeWithTheFullFit) {
 
 TEST(LineFit, DegenerateInputHasAStatus) {
   std::vector<double> x = {1, 1, 1}, y = {2, 2, 2}, r(3, std::sqrt(5.0)), phi(3, std::atan2(2, 1));
-  EXPECT_EQ(fitLineTLS(x.data(), y.data(), r.data(), phi.data(), 3, NoiseModel()).status.code, StatusCode::degenerate);
-  EXPECT_EQ(fitLineTLS(x.data(), y.data(), r.data(), phi.data(), 1, NoiseModel()).status.code, StatusCode::too_few_points);
+  EXPECT_EQ(fitLineTLS(x.data(), y.data(), r.data(), phi.data(), 3, NoiseModel()).status.code,
+            StatusCode::degenerate);
+  EXPECT_EQ(fitLineTLS(x.data(), y.data(), r.data(), phi.data(), 1, NoiseModel()).status.code,
+            StatusCode::too_few_points);
 }
 
 TEST(LineFit, CovarianceMatchesFiniteDifferencePropagation) {
@@ -108,7 +113,10 @@ TEST(LineFit, CovarianceMatchesFiniteDifferencePropagation) {
         J(0, k) = wrapAngle(fp.theta - fm.theta) / (2 * h);
         J(1, k) = (fp.d - fm.d) / (2 * h);
       }
-      C += J * Eigen::Vector2d(n.sigma_range * n.sigma_range, n.sigma_bearing * n.sigma_bearing).asDiagonal() * J.transpose();
+      C += J *
+           Eigen::Vector2d(n.sigma_range * n.sigma_range, n.sigma_bearing * n.sigma_bearing)
+               .asDiagonal() *
+           J.transpose();
     }
     EXPECT_TRUE(f.cov.isApprox(C, 1e-5)) << "theta " << th << "\n" << f.cov << "\n" << C;
   }

@@ -112,8 +112,8 @@ TYPED_TEST(SacModels, RansacAndLmedsRecoverACircleAmongOutliers) {
 // see a 160 deg arc as a smaller circle).
 TYPED_TEST(SacModels, EveryFitterRefinesTheConsensus) {
   const auto lines = withOutliers<TypeParam>(false, 3);
-  for (LineFitter m : {LineFitter::tls, LineFitter::lrm, LineFitter::siadat,
-                              LineFitter::svd, LineFitter::qr}) {
+  for (LineFitter m :
+       {LineFitter::tls, LineFitter::lrm, LineFitter::siadat, LineFitter::svd, LineFitter::qr}) {
     auto model = std::make_shared<SampleConsensusModelLine2D<TypeParam>>(lines);
     model->setFitter(m);
     pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.02);
@@ -130,10 +130,12 @@ TYPED_TEST(SacModels, EveryFitterRefinesTheConsensus) {
     EXPECT_GT(f.cov(1, 1), 0.0);  // propagated through the fitter where it has no closed form
   }
   const auto circle = withOutliers<TypeParam>(true, 4);
-  const std::pair<CircleFitter, double> circles[] = {
-      {CircleFitter::lm, 0.005},       {CircleFitter::gander_geometric, 0.005},
-      {CircleFitter::gander_algebraic, 0.005}, {CircleFitter::vandorpe, 0.12},
-      {CircleFitter::guivant, 0.08},   {CircleFitter::guivant_mean, 0.08}};
+  const std::pair<CircleFitter, double> circles[] = {{CircleFitter::lm, 0.005},
+                                                     {CircleFitter::gander_geometric, 0.005},
+                                                     {CircleFitter::gander_algebraic, 0.005},
+                                                     {CircleFitter::vandorpe, 0.12},
+                                                     {CircleFitter::guivant, 0.08},
+                                                     {CircleFitter::guivant_mean, 0.08}};
   for (const auto& [m, tol] : circles) {
     auto model = std::make_shared<SampleConsensusModelCircleLM<TypeParam>>(circle);
     model->setFitter(m);
@@ -171,8 +173,8 @@ TYPED_TEST(SacModels, RansacRecoversAnEllipseAmongOutliers) {
     p.z = 0;
     cloud->push_back(p);
   }
-  for (auto m : {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric,
-                 EllipseFitter::range}) {
+  for (auto m :
+       {EllipseFitter::halir_flusser, EllipseFitter::gander_geometric, EllipseFitter::range}) {
     auto model = std::make_shared<SampleConsensusModelEllipse2D<TypeParam>>(cloud);
     model->setFitter(m);
     pcl::RandomSampleConsensus<TypeParam> ransac(model, 0.015);

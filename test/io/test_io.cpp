@@ -18,7 +18,9 @@ using namespace scanfeat;
 namespace fs = std::filesystem;
 
 namespace {
-std::string tmp(const std::string& name) { return (fs::temp_directory_path() / ("scanfeat_test_" + name)).string(); }
+std::string tmp(const std::string& name) {
+  return (fs::temp_directory_path() / ("scanfeat_test_" + name)).string();
+}
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 }  // namespace
 
@@ -74,7 +76,9 @@ TEST(Pcd, BinaryDataMayBeginWithAnyByte) {
 
 TEST(Pcd, ReadsAnyCloudWithXY) {
   const std::string f = tmp("xy.pcd");
-  write(f, "VERSION 0.7\nFIELDS x y\nSIZE 8 8\nTYPE F F\nCOUNT 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 0\n1 0.1\nnan nan\n");
+  write(f,
+        "VERSION 0.7\nFIELDS x y\nSIZE 8 8\nTYPE F F\nCOUNT 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA "
+        "ascii\n1 0\n1 0.1\nnan nan\n");
   pcl::PointCloud<PointLaser> d;
   ASSERT_TRUE(io::readScanPcd(f, d).ok());
   ASSERT_EQ(d.size(), 3u);
@@ -84,19 +88,27 @@ TEST(Pcd, ReadsAnyCloudWithXY) {
 
 TEST(Pcd, BadFilesGiveReasons) {
   pcl::PointCloud<PointLaser> d;
-  EXPECT_NE(io::readScanPcd(tmp("does_not_exist.pcd"), d).message.find("cannot open"), std::string::npos);
+  EXPECT_NE(io::readScanPcd(tmp("does_not_exist.pcd"), d).message.find("cannot open"),
+            std::string::npos);
   const std::string a = tmp("not_pcd.pcd");
   write(a, "hello world\n");
   EXPECT_NE(io::readScanPcd(a, d).message.find("not a PCD"), std::string::npos);
   const std::string b = tmp("no_xy.pcd");
-  write(b, "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  write(b,
+        "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+        "ascii\n1 2\n");
   EXPECT_NE(io::readScanPcd(b, d).message.find("no x and y"), std::string::npos);
   const std::string c = tmp("trunc.pcd");
-  write(c, "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n1234");
+  write(c,
+        "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000\nHEIGHT 1\nPOINTS "
+        "1000\nDATA binary\n1234");
   EXPECT_NE(io::readScanPcd(c, d).message.find("truncated"), std::string::npos);
   const std::string h = tmp("huge.pcd");
-  write(h, "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000000000000\nHEIGHT 1\nPOINTS 1000000000000\nDATA ascii\n1 2\n");
-  EXPECT_NE(io::readScanPcd(h, d).message.find("claims 1000000000000 x 1 points, more than a scan may have"),
+  write(h,
+        "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1000000000000\nHEIGHT "
+        "1\nPOINTS 1000000000000\nDATA ascii\n1 2\n");
+  EXPECT_NE(io::readScanPcd(h, d).message.find(
+                "claims 1000000000000 x 1 points, more than a scan may have"),
             std::string::npos);
   const auto reason = [&](const std::string& text) {
     const std::string f = tmp("header.pcd");
@@ -106,18 +118,23 @@ TEST(Pcd, BadFilesGiveReasons) {
   // Headers PCL's own reader would crash on or misread.
   EXPECT_NE(reason("# only a comment\n1 2 3\n").find("line 2: unexpected '1'"), std::string::npos);
   EXPECT_NE(reason("# c\nVERSION 0.7\n").find("no DATA line"), std::string::npos);
-  EXPECT_NE(reason("VERSION 0.7\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("no FIELDS line"), std::string::npos);
-  EXPECT_NE(reason("FIELDS x y\nSIZE 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("same number of fields"),
+  EXPECT_NE(reason("VERSION 0.7\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("no FIELDS line"),
             std::string::npos);
-  EXPECT_NE(reason("FIELDS x y\nSIZE 4 3\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n").find("TYPE F with SIZE 3"),
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n")
+                .find("same number of fields"),
             std::string::npos);
-  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2\n").find(
-                "POINTS (3) is not WIDTH x HEIGHT (2)"),
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 3\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2\n")
+                .find("TYPE F with SIZE 3"),
             std::string::npos);
-  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH -2\nHEIGHT 1\nDATA ascii\n").find("WIDTH must be"),
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2\n")
+                .find("POINTS (3) is not WIDTH x HEIGHT (2)"),
             std::string::npos);
-  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA lzma\n").find("DATA must be"),
+  EXPECT_NE(reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH -2\nHEIGHT 1\nDATA ascii\n")
+                .find("WIDTH must be"),
             std::string::npos);
+  EXPECT_NE(
+      reason("FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nDATA lzma\n").find("DATA must be"),
+      std::string::npos);
 }
 
 TEST(Json, RoundTrip) {
@@ -199,7 +216,8 @@ TEST(Json, WriterRoundTripsExactlyAndEscapes) {
 
 TEST(Config, YamlOverlaysAndValidatesByKey) {
   LandmarkParams p;
-  ASSERT_TRUE(io::parseParamsYaml("noise:\n  sigma_range: 0.02\nbreakpoints:\n  lambda_deg: 12\n", p).ok());
+  ASSERT_TRUE(
+      io::parseParamsYaml("noise:\n  sigma_range: 0.02\nbreakpoints:\n  lambda_deg: 12\n", p).ok());
   EXPECT_DOUBLE_EQ(p.noise.sigma_range, 0.02);
   EXPECT_NEAR(p.segmenter.breakpoints.lambda, deg2rad(12), 1e-12);
   EXPECT_EQ(p.lines.min_points, 6);  // untouched defaults stay

@@ -27,8 +27,9 @@ TEST(Carmen, ParsesEveryLaserMessageType) {
   io::LaserScanRecord r;
   std::string why;
   // Old format: FLASER with laser and odometry poses; 81.83 is the no-return code.
-  ASSERT_EQ(io::parseCarmenLine("FLASER 3 1.0 81.83 2.5 1 2 0.5 1.1 2.1 0.6 12.5 host 12.6", o, r, why),
-            io::CarmenLine::laser)
+  ASSERT_EQ(
+      io::parseCarmenLine("FLASER 3 1.0 81.83 2.5 1 2 0.5 1.1 2.1 0.6 12.5 host 12.6", o, r, why),
+      io::CarmenLine::laser)
       << why;
   EXPECT_EQ(r.ranges.size(), 3u);
   EXPECT_TRUE(std::isnan(r.ranges[1]));
@@ -37,8 +38,10 @@ TEST(Carmen, ParsesEveryLaserMessageType) {
   EXPECT_DOUBLE_EQ(*r.stamp, 12.5);
   EXPECT_NEAR(r.angle_increment, kPi / 3, 1e-12);
   // New format: RAWLASER3 (no pose) and ROBOTLASER2 (poses and velocities).
-  ASSERT_EQ(io::parseCarmenLine("RAWLASER3 0 -1.5708 3.14159 0.0174533 30 0.01 0 2 1.5 40 0 7.25 host 7.3", o, r, why),
-            io::CarmenLine::laser)
+  ASSERT_EQ(
+      io::parseCarmenLine(
+          "RAWLASER3 0 -1.5708 3.14159 0.0174533 30 0.01 0 2 1.5 40 0 7.25 host 7.3", o, r, why),
+      io::CarmenLine::laser)
       << why;
   EXPECT_EQ(r.type, "RAWLASER3");
   EXPECT_FALSE(r.pose.has_value());
@@ -56,20 +59,24 @@ TEST(Carmen, ParsesEveryLaserMessageType) {
   EXPECT_EQ(io::parseCarmenLine("# comment", o, r, why), io::CarmenLine::other);
   EXPECT_EQ(io::parseCarmenLine("FLASER 3 1.0 2.0", o, r, why), io::CarmenLine::bad);
   EXPECT_NE(why.find("FLASER: line ends before"), std::string::npos);
-  EXPECT_EQ(io::parseCarmenLine("FLASER 2 1.0 abc 1 2 0.5 1.1 2.1 0.6 12.5", o, r, why), io::CarmenLine::bad);
+  EXPECT_EQ(io::parseCarmenLine("FLASER 2 1.0 abc 1 2 0.5 1.1 2.1 0.6 12.5", o, r, why),
+            io::CarmenLine::bad);
   EXPECT_NE(why.find("range 1 is not a number"), std::string::npos);
-  ASSERT_EQ(io::parseCarmenLine("RAWLASER1 0 -1.5 3.1 0 30 0.01 0 2 1.5 2.5 0 5.0", o, r, why), io::CarmenLine::laser);
+  ASSERT_EQ(io::parseCarmenLine("RAWLASER1 0 -1.5 3.1 0 30 0.01 0 2 1.5 2.5 0 5.0", o, r, why),
+            io::CarmenLine::laser);
   EXPECT_NEAR(r.angle_increment, 3.1, 1e-12);  // no resolution given: the field of view over n - 1
-  EXPECT_EQ(io::parseCarmenLine("RAWLASER1 0 -1.5 3.1 -1 30 0.01 0 2 1.5 2 0 5.0", o, r, why), io::CarmenLine::bad);
+  EXPECT_EQ(io::parseCarmenLine("RAWLASER1 0 -1.5 3.1 -1 30 0.01 0 2 1.5 2 0 5.0", o, r, why),
+            io::CarmenLine::bad);
   EXPECT_NE(why.find("angular resolution"), std::string::npos);
 }
 
 TEST(RangeFile, HeaderStampsAndNoReturns) {
-  const std::string path = writeFile("a.csv",
-                                     "# angle_min_deg = -45\n# angle_increment_deg: 45\n# stamp = first\n"
-                                     "10.5, 1.0, nan, 2.0\n"
-                                     "11.5 1.5  0  3.0\n"
-                                     "12.5, 1.0, x, 2.0\n");
+  const std::string path =
+      writeFile("a.csv",
+                "# angle_min_deg = -45\n# angle_increment_deg: 45\n# stamp = first\n"
+                "10.5, 1.0, nan, 2.0\n"
+                "11.5 1.5  0  3.0\n"
+                "12.5, 1.0, x, 2.0\n");
   std::vector<io::LaserScanRecord> got;
   std::vector<std::string> errors;
   Status s = io::readRangeFile(
@@ -92,24 +99,29 @@ TEST(RangeFile, HeaderStampsAndNoReturns) {
   // Without a header: 180 degrees from -90, like FLASER.
   const std::string plain = writeFile("b.txt", "1 2 3 4 5\n");
   got.clear();
-  ASSERT_TRUE(io::readRangeFile(plain, [&](const io::LaserScanRecord& r) { got.push_back(r); },
-                                [](int, const std::string&) { return true; })
+  ASSERT_TRUE(io::readRangeFile(
+                  plain, [&](const io::LaserScanRecord& r) { got.push_back(r); },
+                  [](int, const std::string&) { return true; })
                   .ok());
   EXPECT_NEAR(got[0].angle_min, -kPi / 2, 1e-12);
   EXPECT_NEAR(got[0].angle_increment, kPi / 4, 1e-12);
   const std::string bad = writeFile("c.csv", "# angle_increment = -1\n1 2\n");
   errors.clear();
-  io::readRangeFile(bad, [](const io::LaserScanRecord&) {}, [&](int line, const std::string& why) {
-    errors.push_back(std::to_string(line) + ": " + why);
-    return false;
-  });
+  io::readRangeFile(
+      bad, [](const io::LaserScanRecord&) {},
+      [&](int line, const std::string& why) {
+        errors.push_back(std::to_string(line) + ": " + why);
+        return false;
+      });
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("1: angle_increment must be in (0, 2 pi]"), std::string::npos);
 }
 
 TEST(ScanReader, RecognisesFormatsByExtensionAndContent) {
   io::InputFormat f;
-  ASSERT_TRUE(io::detectFormat(writeFile("noext1", "# CARMEN log\nFLASER 1 1.0 0 0 0 0 0 0 1.0\n"), f).ok());
+  ASSERT_TRUE(
+      io::detectFormat(writeFile("noext1", "# CARMEN log\nFLASER 1 1.0 0 0 0 0 0 0 1.0\n"), f)
+          .ok());
   EXPECT_EQ(f, io::InputFormat::carmen);
   ASSERT_TRUE(io::detectFormat(writeFile("noext2", "1.0, 2.0, 3.0\n"), f).ok());
   EXPECT_EQ(f, io::InputFormat::ranges);
@@ -119,22 +131,30 @@ TEST(ScanReader, RecognisesFormatsByExtensionAndContent) {
   EXPECT_EQ(f, io::InputFormat::pcd);
   ASSERT_TRUE(io::detectFormat(writeFile("x.clf", "anything"), f).ok());
   EXPECT_EQ(f, io::InputFormat::carmen);
-  EXPECT_NE(io::detectFormat(writeFile("noext5", "\x01\x02\x03 binary"), f).message.find("unrecognised format"),
+  EXPECT_NE(io::detectFormat(writeFile("noext5", "\x01\x02\x03 binary"), f)
+                .message.find("unrecognised format"),
             std::string::npos);
-  EXPECT_NE(io::detectFormat(writeFile("noext6", ""), f).message.find("empty file"), std::string::npos);
-  EXPECT_NE(io::detectFormat("/nonexistent/scan", f).message.find("no such file"), std::string::npos);
+  EXPECT_NE(io::detectFormat(writeFile("noext6", ""), f).message.find("empty file"),
+            std::string::npos);
+  EXPECT_NE(io::detectFormat("/nonexistent/scan", f).message.find("no such file"),
+            std::string::npos);
 }
 
 TEST(ScanReader, DeferredCarmenScansMatchParsedOnes) {
-  const std::string path = writeFile("d.log",
-                                     "PARAM robot x\nFLASER 3 1 2 3 0 0 0 0 0 0 1.0 h 1.0\n"
-                                     "ODOM 0 0 0 0 0 0 1.5 h 1.5\nFLASER 3 4 5 6 0 0 0 0 0 0 2.0 h 2.0");  // no final newline
+  const std::string path = writeFile(
+      "d.log",
+      "PARAM robot x\nFLASER 3 1 2 3 0 0 0 0 0 0 1.0 h 1.0\n"
+      "ODOM 0 0 0 0 0 0 1.5 h 1.5\nFLASER 3 4 5 6 0 0 0 0 0 0 2.0 h 2.0");  // no final newline
   io::ReadOptions o;
   std::vector<io::ScanInput> direct, deferred;
   auto fail = [](const std::string&, const std::string&) { return true; };
-  ASSERT_TRUE(io::readScans(path, o, [&](io::ScanInput& s) { direct.push_back(s); }, fail).ok());
+  ASSERT_TRUE(io::readScans(
+                  path, o, [&](io::ScanInput& s) { direct.push_back(s); }, fail)
+                  .ok());
   o.defer_parsing = true;
-  ASSERT_TRUE(io::readScans(path, o, [&](io::ScanInput& s) { deferred.push_back(s); }, fail).ok());
+  ASSERT_TRUE(io::readScans(
+                  path, o, [&](io::ScanInput& s) { deferred.push_back(s); }, fail)
+                  .ok());
   ASSERT_EQ(direct.size(), 2u);
   ASSERT_EQ(deferred.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {

@@ -138,12 +138,14 @@ TEST_P(PipelineMonteCarlo, MeanNeesPerDofIsCalibrated) {
     } else if (std::string(c.name) == "circle") {
       ASSERT_EQ(lm.circles.size(), 1u);
       const auto& g = s.truth.visible.circles.at(0);
-      e = Eigen::Vector3d(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc, lm.circles[0].rho - g.rho);
+      e = Eigen::Vector3d(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc,
+                          lm.circles[0].rho - g.rho);
       C = lm.circles[0].cov;
       bias += e[2];
     } else {
       const auto& g = s.truth.visible.corners.at(0);
-      const Corner* d = nearest(lm.corners, [&](const Corner& x) { return std::hypot(x.x - g.x, x.y - g.y); }, 0.1);
+      const Corner* d = nearest(
+          lm.corners, [&](const Corner& x) { return std::hypot(x.x - g.x, x.y - g.y); }, 0.1);
       ASSERT_NE(d, nullptr);
       ASSERT_EQ(d->type, g.type);
       e = Eigen::Vector3d(d->x - g.x, d->y - g.y, wrapAngle(d->alpha - g.alpha));
@@ -162,7 +164,8 @@ TEST_P(PipelineMonteCarlo, MeanNeesPerDofIsCalibrated) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Landmarks, PipelineMonteCarlo,
-                         ::testing::Values(NeesCase{"wall", sim::wallScene, 2}, NeesCase{"circle", sim::circleScene, 3},
+                         ::testing::Values(NeesCase{"wall", sim::wallScene, 2},
+                                           NeesCase{"circle", sim::circleScene, 3},
                                            NeesCase{"corner", sim::cornerScene, 3},
                                            NeesCase{"virtual", sim::virtualCornerScene, 3}),
                          [](const auto& info) { return std::string(info.param.name); });
@@ -281,7 +284,8 @@ TEST(LandmarkPipeline, OtherFittersCarryPropagatedCovariances) {
       } else {
         ASSERT_EQ(lm.circles.size(), 1u);
         const auto& g = s.truth.visible.circles.at(0);
-        const Eigen::Vector3d e(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc, lm.circles[0].rho - g.rho);
+        const Eigen::Vector3d e(lm.circles[0].xc - g.xc, lm.circles[0].yc - g.yc,
+                                lm.circles[0].rho - g.rho);
         nees += e.dot(lm.circles[0].cov.inverse() * e) / 3 / trials;
       }
     }
@@ -318,8 +322,10 @@ TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
     const double t = deg2rad(-90 + 0.5 * i), ux = std::cos(t), uy = std::sin(t);
     // Ray o + s u in the ellipse's frame: ((s ux' - cx')/a)^2 + ((s uy' - cy')/b)^2 = 1.
     const double c = std::cos(ph), sn = std::sin(ph);
-    const double dx = c * ux + sn * uy, dy = -sn * ux + c * uy, ox = -(c * xc + sn * yc), oy = -(-sn * xc + c * yc);
-    const double A = dx * dx / (a * a) + dy * dy / (b * b), B = 2 * (ox * dx / (a * a) + oy * dy / (b * b));
+    const double dx = c * ux + sn * uy, dy = -sn * ux + c * uy, ox = -(c * xc + sn * yc),
+                 oy = -(-sn * xc + c * yc);
+    const double A = dx * dx / (a * a) + dy * dy / (b * b),
+                 B = 2 * (ox * dx / (a * a) + oy * dy / (b * b));
     const double C = ox * ox / (a * a) + oy * oy / (b * b) - 1, disc = B * B - 4 * A * C;
     if (disc > 0) ranges[i] = (-B - std::sqrt(disc)) / (2 * A) + g(rng);
   }

@@ -27,7 +27,8 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr cloudOf(const LaserScanRecord& rec) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   for (std::size_t i = 0; i < rec.ranges.size(); ++i) {
     const double ph = rec.angle_min + rec.angle_increment * i, r = rec.ranges[i];
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   return cloud;
 }

@@ -70,7 +70,8 @@ TEST(Preprocess, TwistFromOdometryInvertsIntegration) {
   const auto d = integrateTwist(t, 0.5);
   const std::array<double, 3> a{1.0, 2.0, 0.3};
   const double c = std::cos(a[2]), s = std::sin(a[2]);
-  const std::array<double, 3> b{a[0] + c * d[0] - s * d[1], a[1] + s * d[0] + c * d[1], a[2] + d[2]};
+  const std::array<double, 3> b{a[0] + c * d[0] - s * d[1], a[1] + s * d[0] + c * d[1],
+                                a[2] + d[2]};
   const auto back = twistFromOdometry(a, b, 0.5);
   ASSERT_TRUE(back.has_value());
   EXPECT_NEAR(back->vx, t.vx, 1e-12);
@@ -94,7 +95,8 @@ TEST(Preprocess, DeskewPutsAMovingRobotsCornerWhereAStillRobotSeesIt) {
   std::vector<double> ranges(n, kNaN);
   for (int i = 0; i < n; ++i) {
     const auto d = integrateTwist(twist, i * beam_time);
-    const sim::RayHit h = sim::castRay(scene, Eigen::Vector2d(d[0], d[1]), d[2] + amin + i * inc, 8.0);
+    const sim::RayHit h =
+        sim::castRay(scene, Eigen::Vector2d(d[0], d[1]), d[2] + amin + i * inc, 8.0);
     if (h.hit) ranges[i] = h.range;
   }
   Scan raw, fixed;

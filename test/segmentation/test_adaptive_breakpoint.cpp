@@ -98,7 +98,8 @@ TEST(AdaptiveBreakpointSegmentation, PclInterfaceReturnsBeamIndices) {
   const int n = 120;
   for (int i = 0; i < n; ++i) {
     const double ph = deg2rad(-30 + 0.5 * i), r = i < 60 ? 2.0 : 3.0;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   (*cloud)[10].x = (*cloud)[10].y = std::numeric_limits<float>::quiet_NaN();
   AdaptiveBreakpointSegmentation<pcl::PointXYZ> abd;

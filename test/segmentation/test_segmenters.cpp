@@ -47,13 +47,15 @@ TEST(Segmenters, ThresholdsMatchTheirFormulas) {
   DietmayerParams dp;
   dp.c0 = 0.05;
   EXPECT_NEAR(std::sqrt(2 * (1 - std::cos(d))), 0.00873, 1e-5);  // C1 at 0.5 deg
-  EXPECT_NEAR(dietmayerThreshold(2.0, 3.0, d, dp), 0.05 + std::sqrt(2 * (1 - std::cos(d))) * 2.0, 1e-15);
+  EXPECT_NEAR(dietmayerThreshold(2.0, 3.0, d, dp), 0.05 + std::sqrt(2 * (1 - std::cos(d))) * 2.0,
+              1e-15);
   SantosParams sp;
   sp.c0 = 0.05;
   sp.beta = deg2rad(30);
   const double c1 = std::sqrt(2 * (1 - std::cos(d)));
   EXPECT_NEAR(santosThreshold(4.0, 5.0, d, sp),
-              0.05 + c1 * 4.0 / ((1 / std::tan(deg2rad(30))) * (std::cos(d / 2) - std::sin(d / 2))), 1e-15);
+              0.05 + c1 * 4.0 / ((1 / std::tan(deg2rad(30))) * (std::cos(d / 2) - std::sin(d / 2))),
+              1e-15);
   EXPECT_NEAR(leeRatio(2.0, 3.0), 0.2, 1e-15);  // |2 - 3| / (2 + 3): dimensionless
   EXPECT_NEAR(leeRatio(3.0, 2.0), 0.2, 1e-15);
 }
@@ -83,7 +85,8 @@ TEST(Segmenters, EveryMethodSplitsTwoWallsAtDifferentDepths) {
 TEST(Segmenters, WallAtSixtyDegreesIsNotSplitByTheAdaptiveAndKalmanMethods) {
   const auto r = scanfeat::testing::wallRanges(0.0, 2.0, 41, deg2rad(50), deg2rad(70), 0.01, 3);
   const Scan s = fromRanges(r, deg2rad(50), deg2rad(0.5));
-  for (K k : {K::abd, K::kf, K::segments, K::ada}) EXPECT_EQ(run(k, s).clusters.size(), 1u) << toString(k);
+  for (K k : {K::abd, K::kf, K::segments, K::ada})
+    EXPECT_EQ(run(k, s).clusters.size(), 1u) << toString(k);
 }
 
 TEST(Segmenters, ExactPlanarPredictionFollowsAWallAtGrazingIncidence) {
@@ -128,7 +131,8 @@ TEST(Segmenters, KalmanGateFalseAlarmRateIsCloseToAlpha) {
   NoiseModel n;
   long alarms = 0, tests = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
-    const auto r = scanfeat::testing::wallRanges(0.0, 3.0, 2001, deg2rad(-30), deg2rad(30), 0.01, seed);
+    const auto r =
+        scanfeat::testing::wallRanges(0.0, 3.0, 2001, deg2rad(-30), deg2rad(30), 0.01, seed);
     const Scan s = fromRanges(r, deg2rad(-30), deg2rad(60) / 2000);
     BreakpointSegmentation out;
     runSegmenter(s, p, n, out);
@@ -171,7 +175,8 @@ TEST(MethodSegmentation, PclInterface) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   for (int i = 0; i < 120; ++i) {
     const double ph = deg2rad(-30 + 0.5 * i), r = i < 60 ? 2.0 : 3.0;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   KalmanBreakpointSegmentation<pcl::PointXYZ> kf;
   kf.setInputCloud(cloud);
@@ -198,10 +203,11 @@ TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
     std::vector<K> methods;
     bool near_only;
   };
-  const std::vector<Case> cases = {{sim::laboratoryScene(), {K::abd, K::kf, K::segments, K::ada}, false},
-                                   {sim::hallScene(), {K::abd, K::kf, K::segments, K::ada}, false},
-                                   {sim::corridorScene(), {K::kf, K::segments, K::ada}, false},
-                                   {sim::streetScene(), {K::abd, K::kf, K::segments, K::ada}, true}};
+  const std::vector<Case> cases = {
+      {sim::laboratoryScene(), {K::abd, K::kf, K::segments, K::ada}, false},
+      {sim::hallScene(), {K::abd, K::kf, K::segments, K::ada}, false},
+      {sim::corridorScene(), {K::kf, K::segments, K::ada}, false},
+      {sim::streetScene(), {K::abd, K::kf, K::segments, K::ada}, true}};
   for (const Case& c : cases) {
     sim::SensorModel sensor;
     sensor.max_range = c.scene.max_range;
@@ -210,7 +216,8 @@ TEST(Segmenters, SimulatedScenesAtOneCentimetre) {
     for (const auto& pose : c.scene.trajectory) {
       const auto sc = simulator.scan(pose);
       const Scan s = fromRanges(sc.ranges, sc.angle_min, sc.angle_increment);
-      for (std::size_t m = 0; m < ev.size(); ++m) ev[m].add(s, sc.truth.segments, run(c.methods[m], s), 0.0);
+      for (std::size_t m = 0; m < ev.size(); ++m)
+        ev[m].add(s, sc.truth.segments, run(c.methods[m], s), 0.0);
     }
     for (std::size_t m = 0; m < ev.size(); ++m) {
       const double recovered = c.near_only ? ev[m].recoveredNear() : ev[m].recovered();
@@ -224,7 +231,8 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
   // Every pose of the four scenes at two noise levels, a round room (one segment: the passes
   // never meet) and random clutter with dropouts and isolated readings.
   std::vector<Scan> scans;
-  for (const sim::Scene& scene : {sim::laboratoryScene(), sim::corridorScene(), sim::hallScene(), sim::streetScene()})
+  for (const sim::Scene& scene :
+       {sim::laboratoryScene(), sim::corridorScene(), sim::hallScene(), sim::streetScene()})
     for (double sigma : {0.01, 0.03}) {
       sim::SensorModel sensor;
       sensor.sigma_range = sigma;
@@ -240,7 +248,8 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
   std::mt19937 rng(4);
   std::normal_distribution<double> g(0, 0.005);
   std::vector<double> round(361);
-  for (auto& v : round) v = 3.0 + g(rng);  // inside a round room: one segment, no restart to meet at
+  for (auto& v : round)
+    v = 3.0 + g(rng);  // inside a round room: one segment, no restart to meet at
   scans.push_back(fromRanges(round, -kPi / 2, kPi / 360));
   std::uniform_real_distribution<double> u(0.5, 8.0), coin(0, 1);
   for (int t = 0; t < 50; ++t) {
@@ -248,16 +257,20 @@ TEST(Segmenters, InterleavedKalmanPassesGiveTheSegmentsOfOnePass) {
     double level = u(rng);
     for (auto& v : r) {
       if (coin(rng) < 0.05) level = u(rng);
-      v = coin(rng) < 0.05 ? std::numeric_limits<double>::quiet_NaN() : level + 0.01 * (coin(rng) - 0.5);
+      v = coin(rng) < 0.05 ? std::numeric_limits<double>::quiet_NaN()
+                           : level + 0.01 * (coin(rng) - 0.5);
     }
     scans.push_back(fromRanges(r, -kPi / 2, kPi / 360));
   }
   auto same = [](const BreakpointSegmentation& a, const BreakpointSegmentation& b) {
-    if (a.clusters.size() != b.clusters.size() || a.breakpoints.size() != b.breakpoints.size()) return false;
+    if (a.clusters.size() != b.clusters.size() || a.breakpoints.size() != b.breakpoints.size())
+      return false;
     for (std::size_t i = 0; i < a.clusters.size(); ++i)
-      if (a.clusters[i].first != b.clusters[i].first || a.clusters[i].last != b.clusters[i].last) return false;
+      if (a.clusters[i].first != b.clusters[i].first || a.clusters[i].last != b.clusters[i].last)
+        return false;
     for (std::size_t i = 0; i < a.breakpoints.size(); ++i)
-      if (a.breakpoints[i].left != b.breakpoints[i].left || a.breakpoints[i].gap_beams != b.breakpoints[i].gap_beams ||
+      if (a.breakpoints[i].left != b.breakpoints[i].left ||
+          a.breakpoints[i].gap_beams != b.breakpoints[i].gap_beams ||
           a.breakpoints[i].nearer != b.breakpoints[i].nearer)
         return false;
     return true;
@@ -305,14 +318,15 @@ TEST(MethodSegmentation, IndicesSelectTheReadings) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   for (int i = 0; i < 120; ++i) {
     const double ph = deg2rad(-30 + 0.5 * i), r = i < 60 ? 2.0 : 3.0;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)), static_cast<float>(r * std::sin(ph)), 0.f));
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(r * std::cos(ph)),
+                                   static_cast<float>(r * std::sin(ph)), 0.f));
   }
   pcl::IndicesPtr idx(new pcl::Indices);
   for (int i = 70; i < 120; ++i) idx->push_back(i);
   KalmanBreakpointSegmentation<pcl::PointXYZ> kf;
   AdaptiveBreakpointSegmentation<pcl::PointXYZ> abd;
   for (ScanSegmentation<pcl::PointXYZ>* s : {static_cast<ScanSegmentation<pcl::PointXYZ>*>(&kf),
-                                              static_cast<ScanSegmentation<pcl::PointXYZ>*>(&abd)}) {
+                                             static_cast<ScanSegmentation<pcl::PointXYZ>*>(&abd)}) {
     s->setInputCloud(cloud);
     s->setIndices(idx);
     std::vector<pcl::PointIndices> clusters;

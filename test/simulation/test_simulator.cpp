@@ -56,10 +56,11 @@ TEST(Simulator, GroundTruthSegmentsBreakWhereTouchingWallsMeetOutOfView) {
   EXPECT_EQ(behind[0].second, 180);  // bearing 0 is the last reading on x = 2
   EXPECT_EQ(behind[1].first, 181);
   Scene c;
-  c.polylines.push_back({{Eigen::Vector2d(2, -2), Eigen::Vector2d(2, 0), Eigen::Vector2d(4, 1)}, false});
+  c.polylines.push_back(
+      {{Eigen::Vector2d(2, -2), Eigen::Vector2d(2, 0), Eigen::Vector2d(4, 1)}, false});
   const auto corner = segmentsOf(c);
   ASSERT_EQ(corner.size(), 1u);
-  EXPECT_EQ(corner[0].first, 90);  // bearing -45 deg: (2, -2)
+  EXPECT_EQ(corner[0].first, 90);         // bearing -45 deg: (2, -2)
   EXPECT_EQ(corner[0].second, 180 + 28);  // (4, 1): atan(1 / 4) = 14.04 deg
 }
 

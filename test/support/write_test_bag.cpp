@@ -33,7 +33,8 @@ Bytes record(const Bytes& header, const Bytes& data) {
 }
 Bytes connection(std::uint32_t id, const std::string& topic, const std::string& type) {
   const Bytes h = field("op", Bytes(1, '\x07')) + field("conn", le32(id)) + field("topic", topic);
-  const Bytes d = field("topic", topic) + field("type", type) + field("md5sum", "0") + field("message_definition", "");
+  const Bytes d = field("topic", topic) + field("type", type) + field("md5sum", "0") +
+                  field("message_definition", "");
   return record(h, d);
 }
 Bytes laserScan(std::uint32_t seq) {
@@ -49,13 +50,16 @@ Bytes laserScan(std::uint32_t seq) {
   u32(m, n);
   for (int i = 0; i < n; ++i) {
     const double ph = amin + inc * i, c = std::cos(ph);
-    f32(m, i == 90 ? 0.0f : c > 0.25 ? static_cast<float>(2.0 / c) : 100.0f);  // 0 and 100: no return
+    f32(m, i == 90    ? 0.0f
+           : c > 0.25 ? static_cast<float>(2.0 / c)
+                      : 100.0f);  // 0 and 100: no return
   }
   u32(m, 0);  // no intensities
   return m;
 }
 Bytes message(std::uint32_t conn, std::uint32_t sec, const Bytes& data) {
-  const Bytes h = field("op", Bytes(1, '\x02')) + field("conn", le32(conn)) + field("time", le32(sec) + le32(0));
+  const Bytes h = field("op", Bytes(1, '\x02')) + field("conn", le32(conn)) +
+                  field("time", le32(sec) + le32(0));
   return record(h, data);
 }
 }  // namespace
@@ -65,17 +69,20 @@ int main(int argc, char** argv) {
     std::cerr << "usage: write_test_bag OUT.bag\n";
     return 2;
   }
-  Bytes chunk = connection(0, "/front_scan", "sensor_msgs/LaserScan") + connection(1, "/odom", "nav_msgs/Odometry");
+  Bytes chunk = connection(0, "/front_scan", "sensor_msgs/LaserScan") +
+                connection(1, "/odom", "nav_msgs/Odometry");
   for (std::uint32_t k = 0; k < 5; ++k) {
     chunk += message(0, 1000 + k, laserScan(k));
     if (k < 2) chunk += message(1, 1000 + k, Bytes(16, '\0'));
   }
-  const Bytes bag_header = record(field("op", Bytes(1, '\x03')) + field("conn_count", le32(2)) + field("chunk_count", le32(1)),
-                                  Bytes(100, ' '));
+  const Bytes bag_header = record(
+      field("op", Bytes(1, '\x03')) + field("conn_count", le32(2)) + field("chunk_count", le32(1)),
+      Bytes(100, ' '));
   const Bytes chunk_rec = record(field("op", Bytes(1, '\x05')) + field("compression", "none") +
                                      field("size", le32(static_cast<std::uint32_t>(chunk.size()))),
                                  chunk);
   std::ofstream f(argv[1], std::ios::binary);
-  f << "#ROSBAG V2.0\n" << bag_header << chunk_rec << connection(0, "/front_scan", "sensor_msgs/LaserScan");
+  f << "#ROSBAG V2.0\n"
+    << bag_header << chunk_rec << connection(0, "/front_scan", "sensor_msgs/LaserScan");
   return f ? 0 : 1;
 }

@@ -29,10 +29,12 @@ struct Image {
     return Eigen::Vector3d(p[0], p[1], p[2]) / 255.0;
   }
   // True if a pixel within `radius` of (col, row) has colour c (each channel within tol).
-  bool near(const Eigen::Vector2d& px, const Eigen::Vector3d& c, int radius = 3, double tol = 0.12) const {
+  bool near(const Eigen::Vector2d& px, const Eigen::Vector3d& c, int radius = 3,
+            double tol = 0.12) const {
     for (int dr = -radius; dr <= radius; ++dr)
       for (int dc = -radius; dc <= radius; ++dc) {
-        const int col = static_cast<int>(std::lround(px.x())) + dc, row = static_cast<int>(std::lround(px.y())) + dr;
+        const int col = static_cast<int>(std::lround(px.x())) + dc,
+                  row = static_cast<int>(std::lround(px.y())) + dr;
         if (col < 0 || row < 0 || col >= w || row >= h) continue;
         if ((at(col, row) - c).cwiseAbs().maxCoeff() < tol) return true;
       }
@@ -94,7 +96,8 @@ TEST(Render, CornerSceneShowsEachLandmarkInItsColourWhereItIs) {
   for (const auto& l : lm.lines) {
     // A quarter of the way along each line, away from the corner marker and the end-points.
     const Eigen::Vector2d q = l.p0 + 0.25 * (l.p1 - l.p0), q2 = l.p0 + 0.75 * (l.p1 - l.p0);
-    EXPECT_TRUE(im.near(r.toPixel(q), LandmarkColors::line(), 2) || im.near(r.toPixel(q2), LandmarkColors::line(), 2));
+    EXPECT_TRUE(im.near(r.toPixel(q), LandmarkColors::line(), 2) ||
+                im.near(r.toPixel(q2), LandmarkColors::line(), 2));
   }
   // The sensor's marker at the origin; empty space (no landmark) stays white.
   EXPECT_TRUE(im.near(r.toPixel({0.0, 0.0}), {0.1, 0.1, 0.1}, 2));
@@ -110,7 +113,8 @@ TEST(Render, CirclesEdgesAndVirtualCornersHaveTheirColours) {
   ASSERT_TRUE(r.render(circle, png).ok());
   Image im = load(png);
   const CircleSegment& c = lm.circles[0];
-  EXPECT_TRUE(im.near(r.toPixel({c.xc - c.rho, c.yc}), LandmarkColors::circle(), 2));  // the ring, on the sensor side
+  EXPECT_TRUE(im.near(r.toPixel({c.xc - c.rho, c.yc}), LandmarkColors::circle(),
+                      2));  // the ring, on the sensor side
 
   Landmarks lv;
   const ScanView virt = viewOf(sim::virtualCornerScene(), lv);
@@ -124,13 +128,15 @@ TEST(Render, CirclesEdgesAndVirtualCornersHaveTheirColours) {
     const Eigen::Vector2d p = r.toPixel({k.x, k.y});
     EXPECT_TRUE(im.near(p + Eigen::Vector2d(9, 0), LandmarkColors::virtualCorner(), 2));
   }
-  for (const auto& e : lv.edges) EXPECT_TRUE(im.near(r.toPixel({e.x, e.y}), LandmarkColors::edge(), 1));
+  for (const auto& e : lv.edges)
+    EXPECT_TRUE(im.near(r.toPixel({e.x, e.y}), LandmarkColors::edge(), 1));
 }
 
 TEST(Render, BadRequestsGiveReasons) {
   LandmarkRenderer r;
   ScanView empty;
-  EXPECT_NE(r.render(empty, "/nonexistent-dir/x.png").message.find("does not exist"), std::string::npos);
+  EXPECT_NE(r.render(empty, "/nonexistent-dir/x.png").message.find("does not exist"),
+            std::string::npos);
   RenderOptions o;
   o.width = 10;
   LandmarkRenderer small(o);
@@ -143,7 +149,9 @@ TEST(Charts, WriteNonBlankPicturesOfTheAskedSize) {
   o.title = "test";
   o.width = 500;
   o.height = 300;
-  ASSERT_TRUE(lineChart({{"a", {0, 1, 2}, {1, 3, 2}}, {"b", {0, 1, 2}, {2, 2, 0}}}, o, dir + "/scanfeat_line.png").ok());
+  ASSERT_TRUE(lineChart({{"a", {0, 1, 2}, {1, 3, 2}}, {"b", {0, 1, 2}, {2, 2, 0}}}, o,
+                        dir + "/scanfeat_line.png")
+                  .ok());
   ASSERT_TRUE(histogramChart({1, 2, 2, 3, 3, 3}, 3, o, dir + "/scanfeat_hist.png").ok());
   ASSERT_TRUE(barChart({"x", "y"}, {3, 5}, o, dir + "/scanfeat_bar.png").ok());
   for (const char* f : {"/scanfeat_line.png", "/scanfeat_hist.png", "/scanfeat_bar.png"}) {

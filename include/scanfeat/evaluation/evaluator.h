@@ -44,18 +44,18 @@ enum Type { kLine = 0, kCircle, kRealCorner, kVirtualCorner, kEdge, kTypes };
 const char* typeName(int type);
 
 struct TypeStats {
-  long visible = 0;          ///< visible ground-truth landmarks
-  long detected = 0;         ///< visible ones matched by at least one detection
+  long visible = 0;   ///< visible ground-truth landmarks
+  long detected = 0;  ///< visible ones matched by at least one detection
   /// Visible landmarks whose predicted 3-sigma uncertainty (the ground truth's covariance)
   /// lies within the matching tolerance, and how many of those were detected.
   long observable = 0;
   long detected_observable = 0;
-  long detections = 0;       ///< all detections of the type
-  long false_positives = 0;  ///< detections matching no true landmark
-  long multiple = 0;         ///< extra detections of an already matched landmark
+  long detections = 0;                        ///< all detections of the type
+  long false_positives = 0;                   ///< detections matching no true landmark
+  long multiple = 0;                          ///< extra detections of an already matched landmark
   std::array<double, 3> sq_error{{0, 0, 0}};  ///< sum of squared parameter errors (best match)
   long matched = 0;
-  double nees = 0;           ///< sum of NEES / dof over the NEES samples
+  double nees = 0;  ///< sum of NEES / dof over the NEES samples
   long nees_count = 0;
 };
 

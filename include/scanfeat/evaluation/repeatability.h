@@ -35,7 +35,9 @@ struct RepeatabilityStats {
   /// it), or neither of these (other).
   long corner_walls_missed = 0, corner_called_virtual = 0, corner_other = 0;
   long pairs = 0;
-  double share(int type) const { return seen[type] ? static_cast<double>(again[type]) / seen[type] : 0.0; }
+  double share(int type) const {
+    return seen[type] ? static_cast<double>(again[type]) / seen[type] : 0.0;
+  }
   double sampledShare(int type) const {
     return sampled[type] ? static_cast<double>(sampled_again[type]) / sampled[type] : 0.0;
   }
@@ -49,15 +51,16 @@ struct RepeatabilityStats {
 struct SamplingRule {
   int line_min_points = 6;
   int circle_min_points = 5;
-  double distance = 0.05;    ///< [m]
-  double line_reach = 1.0;   ///< [m]
+  double distance = 0.05;   ///< [m]
+  double line_reach = 1.0;  ///< [m]
 };
 
 /// Count the landmarks of `previous` (already in the frame of `next`) found again in `next`,
 /// whose readings are `next_points`; the ones that are not found again although scan k+1
 /// samples them are appended to `missed` if it is non-null.
-void countRepeated(const Landmarks& previous, const Landmarks& next, const std::vector<Eigen::Vector2d>& next_points,
-                   const Tolerances& tol, RepeatabilityStats& stats, Landmarks* missed = nullptr,
+void countRepeated(const Landmarks& previous, const Landmarks& next,
+                   const std::vector<Eigen::Vector2d>& next_points, const Tolerances& tol,
+                   RepeatabilityStats& stats, Landmarks* missed = nullptr,
                    const SamplingRule& rule = {});
 
 }  // namespace eval

@@ -21,19 +21,22 @@ class SegmentationEvaluation {
   /// no-return gaps are not scored (every method splits there).
   /// far_range: segments whose median range is at least this far are also scored apart
   /// (beams 13 cm apart and more at 0.5 deg: what sparse sampling costs each method).
-  explicit SegmentationEvaluation(int min_points = 3, int max_gap_beams = 1, double far_range = 15.0)
+  explicit SegmentationEvaluation(int min_points = 3, int max_gap_beams = 1,
+                                  double far_range = 15.0)
       : min_points_(min_points), max_gap_(max_gap_beams), far_range_(far_range) {}
 
   /// One scan: ground-truth segments as inclusive beam ranges, the segmenter's result on
   /// `scan` (compact reading indices) and its time.
-  void add(const Scan& scan, const std::vector<std::pair<int, int>>& truth, const BreakpointSegmentation& det,
-           double time_us);
+  void add(const Scan& scan, const std::vector<std::pair<int, int>>& truth,
+           const BreakpointSegmentation& det, double time_us);
 
   long scans() const { return scans_; }
   long truthSegments() const { return gt_; }
   double recovered() const { return gt_ ? double(recovered_) / gt_ : 0.0; }
   /// Share recovered among the segments nearer than far_range, and among the others (NaN if none).
-  double recoveredNear() const { return gt_ - gt_far_ ? double(recovered_ - recovered_far_) / (gt_ - gt_far_) : NAN; }
+  double recoveredNear() const {
+    return gt_ - gt_far_ ? double(recovered_ - recovered_far_) / (gt_ - gt_far_) : NAN;
+  }
   double recoveredFar() const { return gt_far_ ? double(recovered_far_) / gt_far_ : NAN; }
   long truthSegmentsFar() const { return gt_far_; }
   double farRange() const { return far_range_; }

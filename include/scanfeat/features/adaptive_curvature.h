@@ -15,9 +15,9 @@
 namespace scanfeat {
 
 struct CurvatureParams {
-  int k_min = 3;          ///< smallest window (readings); never tested
-  int k_max = 10;         ///< largest window (readings)
-  double u_k = 0.03;      ///< [m] tolerated excess of path length over chord inside a window
+  int k_min = 3;                 ///< smallest window (readings); never tested
+  int k_max = 10;                ///< largest window (readings)
+  double u_k = 0.03;             ///< [m] tolerated excess of path length over chord inside a window
   double smoothing_sigma = 0.0;  ///< [readings] Gaussian smoothing of the curvature, 0 = off
   Status validate() const;
 };

@@ -21,10 +21,10 @@ struct CurvatureSegmentationParams {
   /// |kappa| above which a local maximum is a corner candidate. |kappa| = sin^2(psi / 2) for a
   /// turn psi: 0.06 is about 28 deg, below the 30 deg that a real corner needs.
   double corner_threshold = 0.06;
-  int nms_radius = 0;              ///< keep the largest peak within +-radius readings; 0 = k_min
-  double curve_mean_min = 0.02;    ///< curve test: |mean kappa| above this
-  double curve_ss_max = 0.10;      ///< curve test: sum of squared deviations below this
-  double curve_ratio_min = 0.10;   ///< curve test: |mean| / max |kappa| above this
+  int nms_radius = 0;             ///< keep the largest peak within +-radius readings; 0 = k_min
+  double curve_mean_min = 0.02;   ///< curve test: |mean kappa| above this
+  double curve_ss_max = 0.10;     ///< curve test: sum of squared deviations below this
+  double curve_ratio_min = 0.10;  ///< curve test: |mean| / max |kappa| above this
   Status validate() const;
 };
 

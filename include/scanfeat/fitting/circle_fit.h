@@ -12,10 +12,10 @@ namespace scanfeat {
 
 struct CircleFit {
   Status status;
-  double xc = 0.0, yc = 0.0;  ///< [m] centre
-  double rho = 0.0;           ///< [m] radius
+  double xc = 0.0, yc = 0.0;                      ///< [m] centre
+  double rho = 0.0;                               ///< [m] radius
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  ///< over (xc, yc, rho)
-  double rms = 0.0;           ///< [m] RMS geometric residual | |p - c| - rho |
+  double rms = 0.0;                               ///< [m] RMS geometric residual | |p - c| - rho |
   int n = 0;
   int iterations = 0;
 };
@@ -62,9 +62,9 @@ bool circleThroughThreePoints(const Eigen::Vector2d& p1, const Eigen::Vector2d& 
 /// Algebraic (Kasa) circle from moments in O(1): minimises sum (x^2 + y^2 + D x + E y + F)^2.
 /// Returns false if the moments do not determine a circle. rss_geometric approximates the
 /// geometric residual sum of squares as the algebraic one over (2 rho)^2.
-bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy, double sz,
-                       double szx, double szy, double szz, double& xc, double& yc, double& rho,
-                       double& rss_geometric);
+bool circleFromMoments(double n, double sx, double sy, double sxx, double sxy, double syy,
+                       double sz, double szx, double szy, double szz, double& xc, double& yc,
+                       double& rho, double& rss_geometric);
 /// Same over the Scan's readings [first, last].
 bool circleFromScan(const Scan& scan, int first, int last, double& xc, double& yc, double& rho,
                     double& rss_geometric);

@@ -23,8 +23,8 @@ CircleFit fitCircleGanderAlgebraic(const double* x, const double* y, int n);
 /// Gander et al. geometric fit: minimises the orthogonal distances (Levenberg-Marquardt from
 /// the algebraic circle), with the propagated covariance of its noise (which leaves out its
 /// bias under range noise: fitCircleWithCovariance offers its mean squared error instead).
-CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
-                                   const NoiseModel& noise);
+CircleFit fitCircleGanderGeometric(const double* x, const double* y, const double* r,
+                                   const double* phi, int n, const NoiseModel& noise);
 
 /// Guivant et al. (eq. 31-33), from the readings' ranges and bearings: diameter = angular width
 /// of the segment times its mean range; centre on the bearing of the nearest reading at

@@ -15,8 +15,9 @@ struct EllipseFit {
   double xc = 0.0, yc = 0.0;  ///< [m] centre
   double a = 0.0, b = 0.0;    ///< [m] semi-axes, a >= b
   double phi = 0.0;           ///< [rad] orientation of the major axis, (-pi/2, pi/2]
-  Eigen::Matrix<double, 5, 5> cov = Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
-  double rms = 0.0;           ///< [m] RMS Sampson (first-order geometric) distance
+  Eigen::Matrix<double, 5, 5> cov =
+      Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
+  double rms = 0.0;                         ///< [m] RMS Sampson (first-order geometric) distance
   int n = 0;
 };
 
@@ -33,15 +34,16 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
 /// direct fit shrinks arcs short of half the ellipse, so the covariance of its noise alone would
 /// not be honest there. Fails (status) where the range-residual fit fails or is not determined,
 /// as then no honest covariance exists.
-EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r, const double* phi, int n,
-                                  const NoiseModel& noise);
+EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, const double* r,
+                                  const double* phi, int n, const NoiseModel& noise);
 
 /// Gander, Golub & Strebel's geometric (parametric) fit: minimises the sum of squared
 /// orthogonal distances over the ellipse and one parameter angle per point, by Levenberg-
 /// Marquardt with the point angles eliminated (Schur complement, O(n) per step), started from
 /// the Halir-Flusser fit. Unbiased where the direct fit shrinks short arcs. Fails if the start
 /// fails or the iteration does not converge to a proper ellipse.
-EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n, int max_iterations = 50);
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, int n,
+                                     int max_iterations = 50);
 
 /// Largest relative standard deviation of a semi-axis for which an ellipse's covariance is
 /// offered. On shorter arcs the ellipse is not determined and a first-order covariance is far
@@ -55,8 +57,8 @@ constexpr double kEllipseMaxAxisSigma = 0.04;
 /// The same fit plus the first-order (sandwich) covariance of (xc, yc, a, b, phi) from the
 /// readings' polar noise along the ellipse normals, in O(n). Rejected (status) when a semi-axis'
 /// standard deviation exceeds kEllipseMaxAxisSigma of it.
-EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r, const double* phi, int n,
-                                     const NoiseModel& noise);
+EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const double* r,
+                                     const double* phi, int n, const NoiseModel& noise);
 
 /// Ellipse fit on range residuals: the readings' ranges minus the ranges at which their beams
 /// meet the ellipse, the maximum-likelihood fit under range noise (Gander's geometric fit
@@ -65,10 +67,10 @@ EllipseFit fitEllipseGanderGeometric(const double* x, const double* y, const dou
 /// (kRangeResidualMinCos), beams grazing the ellipse or missing it count by their Sampson
 /// distance. With the first-order (sandwich) covariance; rejected (status) when a semi-axis'
 /// standard deviation exceeds kEllipseMaxAxisSigma of it.
-EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
-                           const NoiseModel& noise, int max_iterations = 50);
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi,
+                           int n, const NoiseModel& noise, int max_iterations = 50);
 /// The same fit without its covariance (never rejected as not determined).
-EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi, int n,
-                           int max_iterations = 50);
+EllipseFit fitEllipseRange(const double* x, const double* y, const double* r, const double* phi,
+                           int n, int max_iterations = 50);
 
 }  // namespace scanfeat

@@ -15,11 +15,12 @@ namespace scanfeat {
 
 /// The chosen line fitter on points (normal form with d >= 0); its covariance is set only by
 /// the fitters that have one (TLS).
-LineFit fitLineBy(LineFitter method, const double* x, const double* y, const double* r, const double* phi,
-                  int n, const NoiseModel& noise);
+LineFit fitLineBy(LineFitter method, const double* x, const double* y, const double* r,
+                  const double* phi, int n, const NoiseModel& noise);
 /// The chosen circle fitter; covariance only from the fitters that have one.
 CircleFit fitCircleBy(CircleFitter method, const double* x, const double* y, const double* r,
-                      const double* phi, int n, const NoiseModel& noise, const CircleFitOptions& options = {});
+                      const double* phi, int n, const NoiseModel& noise,
+                      const CircleFitOptions& options = {});
 
 /// As fitLineBy, with the covariance of every method (propagated where there is no closed form).
 LineFit fitLineWithCovariance(LineFitter method, const double* x, const double* y, const double* r,
@@ -29,9 +30,9 @@ LineFit fitLineWithCovariance(LineFitter method, const double* x, const double* 
 /// biased under range noise) their mean squared error given the readings, the covariance of
 /// the range-residual LM fit plus d d^T with d their difference from it. Fails (status) where
 /// that fit fails.
-CircleFit fitCircleWithCovariance(CircleFitter method, const double* x, const double* y, const double* r,
-                                  const double* phi, int n, const NoiseModel& noise,
-                                  const CircleFitOptions& options = {});
+CircleFit fitCircleWithCovariance(CircleFitter method, const double* x, const double* y,
+                                  const double* r, const double* phi, int n,
+                                  const NoiseModel& noise, const CircleFitOptions& options = {});
 
 /// The chosen ellipse fitter (Halir-Flusser, Gander geometric or range residuals), without
 /// covariance.
@@ -40,6 +41,7 @@ EllipseFit fitEllipseBy(EllipseFitter method, const double* x, const double* y, 
 /// As fitEllipseBy, with the covariance: the geometric and range-residual fits' sandwiches, or for
 /// Halir-Flusser its mean squared error about the range-residual fit (see ellipse_fit.h).
 EllipseFit fitEllipseWithCovariance(EllipseFitter method, const double* x, const double* y,
-                                    const double* r, const double* phi, int n, const NoiseModel& noise);
+                                    const double* r, const double* phi, int n,
+                                    const NoiseModel& noise);
 
 }  // namespace scanfeat

@@ -9,11 +9,11 @@
 namespace scanfeat {
 
 struct InscribedAngleParams {
-  double arc_mean_min = 1.5707963267948966;  ///< [rad] 90 deg
-  double arc_mean_max = 2.356194490192345;   ///< [rad] 135 deg
-  double arc_std_max = 0.15;                 ///< [rad] 8.6 deg
-  double line_mean_min = 2.9670597283903604; ///< [rad] 170 deg: a line's angles approach 180 deg
-  double line_std_max = 0.15;                ///< [rad]
+  double arc_mean_min = 1.5707963267948966;   ///< [rad] 90 deg
+  double arc_mean_max = 2.356194490192345;    ///< [rad] 135 deg
+  double arc_std_max = 0.15;                  ///< [rad] 8.6 deg
+  double line_mean_min = 2.9670597283903604;  ///< [rad] 170 deg: a line's angles approach 180 deg
+  double line_std_max = 0.15;                 ///< [rad]
 };
 
 struct InscribedAngleResult {

@@ -17,17 +17,17 @@ struct LineEstimate {
   double d = 0.0;      ///< [m] distance to the origin, >= 0
   double rss = 0.0;    ///< [m^2] sum of squared orthogonal residuals
   int n = 0;
-  bool ok = false;     ///< false if fewer than 2 points or all points coincide
+  bool ok = false;  ///< false if fewer than 2 points or all points coincide
 };
 
 struct LineFit {
   Status status;
-  double theta = 0.0;     ///< [rad] normal angle, (-pi, pi]
-  double d = 0.0;         ///< [m] >= 0
+  double theta = 0.0;                             ///< [rad] normal angle, (-pi, pi]
+  double d = 0.0;                                 ///< [m] >= 0
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();  ///< over (theta, d)
   Eigen::Vector2d p0 = Eigen::Vector2d::Zero();   ///< projection of the first point
   Eigen::Vector2d p1 = Eigen::Vector2d::Zero();   ///< projection of the last point
-  double rms = 0.0;       ///< [m] RMS orthogonal residual
+  double rms = 0.0;                               ///< [m] RMS orthogonal residual
   int n = 0;
   double length() const { return (p1 - p0).norm(); }
 };

@@ -30,18 +30,20 @@ LineFit fitLineSVD(const double* x, const double* y, int n);
 LineFit fitLineQR(const double* x, const double* y, int n);
 
 struct SplitMergeParams {
-  double split_distance = 0.03;  ///< [m] IEPF splits while a point is farther than this from the chord
-  int min_points = 6;            ///< segments with fewer points are dropped
-  bool merge = true;             ///< merge adjacent collinear segments (chi-square test)
-  double merge_chi2 = 9.21;      ///< chi^2_{2, 0.99} on (dtheta, dd) under C1 + C2
-  double max_gap = 0.4;          ///< [m] largest gap between merged segments
+  double split_distance =
+      0.03;                  ///< [m] IEPF splits while a point is farther than this from the chord
+  int min_points = 6;        ///< segments with fewer points are dropped
+  bool merge = true;         ///< merge adjacent collinear segments (chi-square test)
+  double merge_chi2 = 9.21;  ///< chi^2_{2, 0.99} on (dtheta, dd) under C1 + C2
+  double max_gap = 0.4;      ///< [m] largest gap between merged segments
 };
 
 /// Recursive end-point fit (IEPF, eq. 23) followed by an optional merge of adjacent segments
 /// whose lines are compatible (Mahalanobis distance of (dtheta, dd) under C1 + C2 below
-/// merge_chi2, by default chi2(2, 0.99) = 9.21), or whose union is one line under the noise model (chi-square test
-/// of the residuals), most compatible pair first. Segments are ranges [first, last] of the input points; each line is
-/// the total-least-squares fit of its range with its covariance.
+/// merge_chi2, by default chi2(2, 0.99) = 9.21), or whose union is one line under the noise model
+/// (chi-square test of the residuals), most compatible pair first. Segments are ranges [first,
+/// last] of the input points; each line is the total-least-squares fit of its range with its
+/// covariance.
 void splitAndMerge(const double* x, const double* y, const double* r, const double* phi, int n,
                    const NoiseModel& noise, const SplitMergeParams& params,
                    std::vector<std::pair<int, int>>& segments, std::vector<LineFit>& lines);

@@ -17,8 +17,9 @@ namespace scanfeat {
 /// Angles among the parameters are differenced as given (keep them away from +-pi wraps, or
 /// wrap inside `fit`).
 template <int P, typename Fit>
-bool propagateCovariance(const double* x, const double* y, const double* r, const double* phi, int n,
-                         const NoiseModel& noise, Fit fit, Eigen::Matrix<double, P, P>& cov) {
+bool propagateCovariance(const double* x, const double* y, const double* r, const double* phi,
+                         int n, const NoiseModel& noise, Fit fit,
+                         Eigen::Matrix<double, P, P>& cov) {
   thread_local std::vector<double> px, py, pr, pp;
   px.assign(x, x + n);
   py.assign(y, y + n);
@@ -41,7 +42,8 @@ bool propagateCovariance(const double* x, const double* y, const double* r, cons
         pp[i] = fi;
         px[i] = ri * std::cos(fi);
         py[i] = ri * std::sin(fi);
-        if (!fit(px.data(), py.data(), pr.data(), pp.data(), n, s == 0 ? plus : minus)) return false;
+        if (!fit(px.data(), py.data(), pr.data(), pp.data(), n, s == 0 ? plus : minus))
+          return false;
       }
       pr[i] = r[i], pp[i] = phi[i], px[i] = x[i], py[i] = y[i];
       col = (plus - minus) / (2 * h);

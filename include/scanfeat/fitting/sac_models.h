@@ -26,8 +26,9 @@ namespace scanfeat {
 /// Model types of the 2D models that PCL has no value for, reported by getModelType(). They lie
 /// above PCL 1.13's last value (SACMODEL_ELLIPSE3D = 18) and within the range of pcl::SacModel.
 /// The circle model is PCL's SACMODEL_CIRCLE2D (x, y, radius).
-constexpr pcl::SacModel kSacModelLine2D = static_cast<pcl::SacModel>(30);     ///< (theta, d)
-constexpr pcl::SacModel kSacModelEllipse2D = static_cast<pcl::SacModel>(31);  ///< (xc, yc, a, b, phi)
+constexpr pcl::SacModel kSacModelLine2D = static_cast<pcl::SacModel>(30);  ///< (theta, d)
+constexpr pcl::SacModel kSacModelEllipse2D =
+    static_cast<pcl::SacModel>(31);  ///< (xc, yc, a, b, phi)
 
 /// Shared part of the scan models: selection, counting and verification from the derived
 /// model's point distance (`double distance(const PointT&, const Eigen::VectorXf&) const`).
@@ -35,11 +36,14 @@ template <typename PointT, typename Derived>
 class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
  public:
   using Base = pcl::SampleConsensusModel<PointT>;
-  void getDistancesToModel(const Eigen::VectorXf& coefficients, std::vector<double>& distances) const override;
-  void selectWithinDistance(const Eigen::VectorXf& coefficients, double threshold, pcl::Indices& inliers) override;
-  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients, double threshold) const override;
-  bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& coefficients,
-                            double threshold) const override;
+  void getDistancesToModel(const Eigen::VectorXf& coefficients,
+                           std::vector<double>& distances) const override;
+  void selectWithinDistance(const Eigen::VectorXf& coefficients, double threshold,
+                            pcl::Indices& inliers) override;
+  std::size_t countWithinDistance(const Eigen::VectorXf& coefficients,
+                                  double threshold) const override;
+  bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices,
+                            const Eigen::VectorXf& coefficients, double threshold) const override;
 
   /// The coefficients as PCL's message type (the input cloud's header, getModelSize() values).
   void getModelCoefficients(const Eigen::VectorXf& coefficients, pcl::ModelCoefficients& out) const;
@@ -48,8 +52,8 @@ class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
 
  protected:
   /// `size` points per sample; `coefficients` model coefficients (default: as many).
-  SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud, bool random, const char* name,
-                             unsigned size, unsigned coefficients = 0);
+  SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud, bool random,
+                             const char* name, unsigned size, unsigned coefficients = 0);
   const Derived& self() const { return static_cast<const Derived&>(*this); }
   using Base::indices_;
   using Base::input_;
@@ -59,17 +63,21 @@ class SampleConsensusModelScan2D : public pcl::SampleConsensusModel<PointT> {
 /// the total-least-squares fit of line_fit.h or, with setFitter, any line fitter of the study
 /// (LRM, Siadat, LSM by SVD or QR).
 template <typename PointT>
-class SampleConsensusModelLine2D : public SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>> {
+class SampleConsensusModelLine2D
+    : public SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>> {
  public:
   using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelLine2D<PointT>>;
   using Ptr = std::shared_ptr<SampleConsensusModelLine2D<PointT>>;
-  explicit SampleConsensusModelLine2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+  explicit SampleConsensusModelLine2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                                      bool random = false)
       : Base(cloud, random, "SampleConsensusModelLine2D", 2) {}
 
-  bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
+  bool computeModelCoefficients(const pcl::Indices& samples,
+                                Eigen::VectorXf& coefficients) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
                                  Eigen::VectorXf& optimized) const override;
-  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
+  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
+                     pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return kSacModelLine2D; }
   /// The fitter that refines the model and fits the inliers (default TLS).
@@ -94,13 +102,16 @@ class SampleConsensusModelCircleLM
  public:
   using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelCircleLM<PointT>>;
   using Ptr = std::shared_ptr<SampleConsensusModelCircleLM<PointT>>;
-  explicit SampleConsensusModelCircleLM(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+  explicit SampleConsensusModelCircleLM(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                                        bool random = false)
       : Base(cloud, random, "SampleConsensusModelCircleLM", 3) {}
 
-  bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
+  bool computeModelCoefficients(const pcl::Indices& samples,
+                                Eigen::VectorXf& coefficients) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
                                  Eigen::VectorXf& optimized) const override;
-  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
+  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
+                     pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return pcl::SACMODEL_CIRCLE2D; }
   /// The fitter that refines the model and fits the inliers (default LM).
@@ -127,13 +138,16 @@ class SampleConsensusModelEllipse2D
  public:
   using Base = SampleConsensusModelScan2D<PointT, SampleConsensusModelEllipse2D<PointT>>;
   using Ptr = std::shared_ptr<SampleConsensusModelEllipse2D<PointT>>;
-  explicit SampleConsensusModelEllipse2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud, bool random = false)
+  explicit SampleConsensusModelEllipse2D(const typename pcl::PointCloud<PointT>::ConstPtr& cloud,
+                                         bool random = false)
       : Base(cloud, random, "SampleConsensusModelEllipse2D", 6, 5) {}
 
-  bool computeModelCoefficients(const pcl::Indices& samples, Eigen::VectorXf& coefficients) const override;
+  bool computeModelCoefficients(const pcl::Indices& samples,
+                                Eigen::VectorXf& coefficients) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
                                  Eigen::VectorXf& optimized) const override;
-  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients, pcl::PointCloud<PointT>& projected,
+  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& coefficients,
+                     pcl::PointCloud<PointT>& projected,
                      bool copy_data_fields = true) const override;
   pcl::SacModel getModelType() const override { return kSacModelEllipse2D; }
   void setFitter(EllipseFitter method) { fitter_ = method; }

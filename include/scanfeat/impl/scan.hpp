@@ -4,7 +4,6 @@
 #include <type_traits>
 #include <vector>
 
-
 #include "scanfeat/point_types.h"
 #include "scanfeat/scan.h"
 

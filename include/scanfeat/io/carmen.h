@@ -35,14 +35,15 @@ bool isCarmenLaserLine(std::string_view line);
 
 /// Parse one log line. Laser lines fill `rec` (except `line`); malformed laser lines give
 /// `bad` with the reason in `why`; comments and other messages give `other`.
-CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options, LaserScanRecord& rec,
-                           std::string& why);
+CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options,
+                           LaserScanRecord& rec, std::string& why);
 
 /// Read every laser message of a CARMEN log in order. A malformed laser line is reported to
 /// `on_error` (line number and reason); reading goes on if `on_error` returns true and stops
 /// otherwise. Other message types are ignored. Returns an error only if the file cannot be
 /// read or holds no laser message.
-Status readCarmenLog(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
+Status readCarmenLog(const std::string& path,
+                     const std::function<void(const LaserScanRecord&)>& on_scan,
                      const std::function<bool(int line, const std::string& reason)>& on_error,
                      const CarmenOptions& options = {});
 

@@ -19,7 +19,8 @@ namespace io {
 /// Read every scan of a range file in order. A malformed line (position and reason) goes to
 /// `on_error`; reading goes on if it returns true. An error only if the file cannot be read
 /// or holds no scan.
-Status readRangeFile(const std::string& path, const std::function<void(const LaserScanRecord&)>& on_scan,
+Status readRangeFile(const std::string& path,
+                     const std::function<void(const LaserScanRecord&)>& on_scan,
                      const std::function<bool(int line, const std::string& reason)>& on_error);
 
 }  // namespace io

@@ -17,9 +17,10 @@ struct ScanRecord {
   std::string source;           ///< input file name
   int scan = 0;                 ///< index within the source, from 0
   std::optional<double> stamp;  ///< [s] or null
-  std::optional<std::array<double, 3>> pose;  ///< (x, y, theta) of the sensor, when the input has one
+  std::optional<std::array<double, 3>>
+      pose;  ///< (x, y, theta) of the sensor, when the input has one
   int beams = 0;
-  double time_us = 0.0;         ///< extraction time of this scan
+  double time_us = 0.0;  ///< extraction time of this scan
 };
 
 /// One JSON object on one line (no trailing newline), appended to `out`.

@@ -23,7 +23,8 @@ constexpr std::uint64_t kMaxScanPoints = 10000000;
 Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud);
 
 /// Write a scan cloud (binary PCD by default).
-Status writeScanPcd(const std::string& path, const pcl::PointCloud<PointLaser>& cloud, bool binary = true);
+Status writeScanPcd(const std::string& path, const pcl::PointCloud<PointLaser>& cloud,
+                    bool binary = true);
 
 }  // namespace io
 }  // namespace scanfeat

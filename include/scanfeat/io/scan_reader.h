@@ -44,7 +44,7 @@ struct ScanInput {
 
 struct ReadOptions {
   InputFormat format = InputFormat::automatic;
-  std::string topic;      ///< bags: one sensor_msgs/LaserScan topic (empty: every one)
+  std::string topic;  ///< bags: one sensor_msgs/LaserScan topic (empty: every one)
   CarmenOptions carmen;
   /// CARMEN logs: hand laser lines over unparsed (ScanInput::raw), so that parsing can run on
   /// worker threads (completeScan). Other formats are parsed as they are read.
@@ -54,9 +54,10 @@ struct ReadOptions {
 /// Every scan of one file, in order. Problems go to `on_error` as (position, reason):
 /// reading goes on if it returns true and stops otherwise. Returns an error when the file
 /// cannot be read at all (missing, unknown format, no scan).
-Status readScans(const std::string& path, const ReadOptions& options,
-                 const std::function<void(ScanInput&)>& on_scan,
-                 const std::function<bool(const std::string& position, const std::string& reason)>& on_error);
+Status readScans(
+    const std::string& path, const ReadOptions& options,
+    const std::function<void(ScanInput&)>& on_scan,
+    const std::function<bool(const std::string& position, const std::string& reason)>& on_error);
 
 /// Parse a deferred scan (no-op if `raw` is empty).
 Status completeScan(ScanInput& scan, const ReadOptions& options);

@@ -19,8 +19,8 @@ struct LineRules {
   /// one of line_fitters.h (covariance by first-order propagation through that fitter).
   using Method = LineFitter;  ///< names in kinds.h
   Method method = Method::tls;
-  int min_points = 6;          ///< readings a line needs
-  double min_length = 0.25;    ///< [m] length a line needs
+  int min_points = 6;        ///< readings a line needs
+  double min_length = 0.25;  ///< [m] length a line needs
   /// [m] model error added to the sensor noise in the acceptance tests only (surface
   /// roughness, quantisation); the covariances use the sensor noise alone.
   double model_sigma = 0.005;
@@ -44,23 +44,24 @@ struct CircleRules {
   /// fit started from it (iterative; unbiased on arcs shorter than half the ellipse).
   using EllipseMethod = EllipseFitter;
   EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
-  double min_radius = 0.05;    ///< [m]
-  double max_radius = 1.5;     ///< [m]
+  double min_radius = 0.05;  ///< [m]
+  double max_radius = 1.5;   ///< [m]
   CircleFitOptions fit;
 };
 
 struct CornerRules {
-  double min_angle = deg2rad(30.0);   ///< direction change a corner needs
+  double min_angle = deg2rad(30.0);  ///< direction change a corner needs
   double max_angle = deg2rad(150.0);
-  double real_max_distance = 0.2;     ///< [m] real corner: intersection to the junction reading
+  double real_max_distance = 0.2;  ///< [m] real corner: intersection to the junction reading
   bool virtual_corners = true;
-  double virtual_max_distance = 2.0;  ///< [m] virtual corner: intersection to an end-point of each line
-  double dedup_distance = 0.1;        ///< [m] corners closer than this to an earlier one are dropped
+  double virtual_max_distance =
+      2.0;                      ///< [m] virtual corner: intersection to an end-point of each line
+  double dedup_distance = 0.1;  ///< [m] corners closer than this to an earlier one are dropped
 };
 
 struct EdgeRules {
   bool enabled = true;
-  double same_line_distance = 0.05;   ///< [m] the other side this close to the line: no edge
+  double same_line_distance = 0.05;  ///< [m] the other side this close to the line: no edge
 };
 
 struct LandmarkParams {

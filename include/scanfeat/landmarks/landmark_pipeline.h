@@ -19,8 +19,8 @@ struct Piece {
   int first = 0, last = 0;  ///< compact reading indices
   int cluster = 0;
   Type type = Type::rejected;
-  int landmark = -1;        ///< index into Landmarks::lines or Landmarks::circles, or -1
-  int fit = -1;             ///< curve pieces: index of the circle fit made when classifying (-1: an ellipse)
+  int landmark = -1;  ///< index into Landmarks::lines or Landmarks::circles, or -1
+  int fit = -1;  ///< curve pieces: index of the circle fit made when classifying (-1: an ellipse)
 };
 
 class LandmarkPipeline {

@@ -11,7 +11,7 @@ namespace scanfeat {
 /// Line segment: normal form x cos(theta) + y sin(theta) = d, d >= 0.
 struct LineSegment {
   double theta = 0.0, d = 0.0;
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();  ///< over (theta, d)
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();                               ///< over (theta, d)
   Eigen::Vector2d p0 = Eigen::Vector2d::Zero(), p1 = Eigen::Vector2d::Zero();  ///< end-points
   int first = 0, last = 0;  ///< first and last beam index of the readings
   int n = 0;                ///< readings used in the fit
@@ -32,7 +32,8 @@ struct CircleSegment {
 /// axis orientation phi in (-pi/2, pi/2].
 struct EllipseSegment {
   double xc = 0.0, yc = 0.0, a = 0.0, b = 0.0, phi = 0.0;
-  Eigen::Matrix<double, 5, 5> cov = Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
+  Eigen::Matrix<double, 5, 5> cov =
+      Eigen::Matrix<double, 5, 5>::Zero();  ///< over (xc, yc, a, b, phi)
   int first = 0, last = 0;
   int n = 0;
   double rms = 0.0;
@@ -46,7 +47,7 @@ struct Corner {
   CornerType type = CornerType::real;
   double x = 0.0, y = 0.0, alpha = 0.0;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  ///< over (x, y, alpha)
-  int line_a = -1, line_b = -1;  ///< indices into Landmarks::lines
+  int line_a = -1, line_b = -1;                   ///< indices into Landmarks::lines
 };
 
 /// Edge: the end reading of a line segment at an occluding discontinuity (eq. 15).
@@ -54,8 +55,8 @@ struct Corner {
 struct Edge {
   double x = 0.0, y = 0.0, alpha = 0.0;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  ///< over (x, y, alpha)
-  int index = 0;  ///< beam index of the reading
-  int line = -1;  ///< index into Landmarks::lines
+  int index = 0;                                  ///< beam index of the reading
+  int line = -1;                                  ///< index into Landmarks::lines
 };
 
 struct Landmarks {

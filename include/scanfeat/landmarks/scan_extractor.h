@@ -34,8 +34,8 @@ class ScanExtractor {
   /// Landmarks of an ordered 1xN cloud (NaN = no return); `indices`, when given, keeps only
   /// those points (the others count as no-returns).
   template <typename PointT>
-  Status extract(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist, Landmarks& out,
-                 const pcl::Indices* indices = nullptr);
+  Status extract(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
+                 Landmarks& out, const pcl::Indices* indices = nullptr);
 
   /// Only build the scan (with pre-processing), for the segmenters alone.
   Status buildScan(const LaserScanRecord& record, const std::optional<Twist>& twist);

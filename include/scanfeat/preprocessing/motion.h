@@ -22,7 +22,8 @@ std::optional<Twist> velocityTwist(const LaserScanRecord& record);
 class MotionTracker {
  public:
   /// `source` names the sequence: a record of another source starts afresh.
-  std::optional<Twist> update(const std::string& source, const LaserScanRecord& record, const PreprocessParams& params);
+  std::optional<Twist> update(const std::string& source, const LaserScanRecord& record,
+                              const PreprocessParams& params);
 
  private:
   std::string source_;

@@ -51,8 +51,8 @@ Twist sensorTwist(double tv, double rv, const std::array<double, 3>& mount = {0.
 
 /// The twist between two odometry poses (x, y, theta) dt seconds apart, in the frame of the
 /// later pose's robot (a backward difference).
-std::optional<Twist> twistFromOdometry(const std::array<double, 3>& previous, const std::array<double, 3>& current,
-                                       double dt);
+std::optional<Twist> twistFromOdometry(const std::array<double, 3>& previous,
+                                       const std::array<double, 3>& current, double dt);
 
 /// Pose (x, y, theta) reached after moving with a constant twist for dt seconds.
 std::array<double, 3> integrateTwist(const Twist& twist, double dt);
@@ -60,7 +60,7 @@ std::array<double, 3> integrateTwist(const Twist& twist, double dt);
 /// Apply the enabled stages to `in`, writing `out` (which must not be `in`). `twist` and
 /// `beam_time` are needed only for de-skew; without a twist de-skew leaves the geometry as it
 /// is. Readings whose corrected range is not positive become no-returns.
-Status preprocessScan(const PreprocessParams& params, const Scan& in, const std::optional<Twist>& twist,
-                      double beam_time, Scan& out);
+Status preprocessScan(const PreprocessParams& params, const Scan& in,
+                      const std::optional<Twist>& twist, double beam_time, Scan& out);
 
 }  // namespace scanfeat

@@ -9,9 +9,10 @@
 namespace scanfeat {
 
 struct BreakpointParams {
-  double lambda = 0.17453292519943295;  ///< [rad] smallest surface/ray angle still continuous (10 deg)
-  int min_cluster_points = 3;           ///< clusters with fewer readings are rejected (isolated readings)
-  int max_gap_beams = 1;                ///< no-return beams a cluster may bridge (the test uses the true angle)
+  double lambda =
+      0.17453292519943295;     ///< [rad] smallest surface/ray angle still continuous (10 deg)
+  int min_cluster_points = 3;  ///< clusters with fewer readings are rejected (isolated readings)
+  int max_gap_beams = 1;  ///< no-return beams a cluster may bridge (the test uses the true angle)
   Status validate(double angle_increment) const;
   /// The checks every segmenter needs (min_cluster_points, max_gap_beams), without lambda.
   Status validateShared() const;
@@ -27,16 +28,19 @@ struct Cluster {
 /// A discontinuity between reading `left` and reading `left + 1` (compact indices).
 struct Breakpoint {
   enum class Nearer { left, right, unknown };
-  int left = 0;           ///< compact index of the reading before the discontinuity
-  int gap_beams = 0;      ///< no-return beams between the two readings
+  int left = 0;                     ///< compact index of the reading before the discontinuity
+  int gap_beams = 0;                ///< no-return beams between the two readings
   Nearer nearer = Nearer::unknown;  ///< which side is nearer to the sensor
 };
 
 /// Output of the breakpoint segmentation.
 struct BreakpointSegmentation {
-  std::vector<Cluster> clusters;       ///< accepted clusters in scan order
-  std::vector<Breakpoint> breakpoints; ///< every discontinuity between consecutive readings
-  void clear() { clusters.clear(); breakpoints.clear(); }
+  std::vector<Cluster> clusters;        ///< accepted clusters in scan order
+  std::vector<Breakpoint> breakpoints;  ///< every discontinuity between consecutive readings
+  void clear() {
+    clusters.clear();
+    breakpoints.clear();
+  }
 };
 
 /// ABD threshold for a reading at range r_prev and an angular separation dphi:

@@ -40,11 +40,17 @@ class MethodSegmentation : public ScanSegmentation<PointT> {
   using ScanSegmentation<PointT>::noise_;
 };
 
-template <typename PointT> using DietmayerSegmentation = MethodSegmentation<PointT, DietmayerParams>;
-template <typename PointT> using SantosSegmentation = MethodSegmentation<PointT, SantosParams>;
-template <typename PointT> using LeeSegmentation = MethodSegmentation<PointT, LeeParams>;
-template <typename PointT> using KalmanBreakpointSegmentation = MethodSegmentation<PointT, KalmanBreakpointParams>;
-template <typename PointT> using SegmentsSegmentation = MethodSegmentation<PointT, SegmentsParams>;
-template <typename PointT> using AdaSegmentation = MethodSegmentation<PointT, AdaParams>;
+template <typename PointT>
+using DietmayerSegmentation = MethodSegmentation<PointT, DietmayerParams>;
+template <typename PointT>
+using SantosSegmentation = MethodSegmentation<PointT, SantosParams>;
+template <typename PointT>
+using LeeSegmentation = MethodSegmentation<PointT, LeeParams>;
+template <typename PointT>
+using KalmanBreakpointSegmentation = MethodSegmentation<PointT, KalmanBreakpointParams>;
+template <typename PointT>
+using SegmentsSegmentation = MethodSegmentation<PointT, SegmentsParams>;
+template <typename PointT>
+using AdaSegmentation = MethodSegmentation<PointT, AdaParams>;
 
 }  // namespace scanfeat

@@ -28,8 +28,8 @@ double dietmayerThreshold(double ri, double rj, double dphi, const DietmayerPara
 /// beta a fixed parameter (not recomputed from each pair, unlike a common implementation).
 struct SantosParams {
   static constexpr const char* name = "santos";
-  double c0 = 0.1;                  ///< [m]
-  double beta = deg2rad(60.0);      ///< [rad] auxiliary angle, (0, 90) deg
+  double c0 = 0.1;              ///< [m]
+  double beta = deg2rad(60.0);  ///< [rad] auxiliary angle, (0, 90) deg
   Status validate(double angle_increment) const;
 };
 double santosThreshold(double ri, double rj, double dphi, const SantosParams& p);
@@ -47,8 +47,8 @@ double leeRatio(double ri, double rj);
 /// constant-velocity model in angle, chi-square validation gate.
 struct KalmanBreakpointParams {
   static constexpr const char* name = "kf";
-  double q = 300.0;            ///< [1/rad^3] white-noise acceleration density of r(phi), relative to r^2
-  double alpha = 1e-4;         ///< gate false-alarm probability
+  double q = 300.0;     ///< [1/rad^3] white-noise acceleration density of r(phi), relative to r^2
+  double alpha = 1e-4;  ///< gate false-alarm probability
   Status validate(double angle_increment) const;
 };
 
@@ -56,8 +56,8 @@ struct KalmanBreakpointParams {
 /// between the wall and the ray at the last reading; exact for planar surfaces.
 struct SegmentsParams {
   static constexpr const char* name = "segments";
-  double q_range = 1e-6;          ///< [m^2] process noise of r per step (surface roughness)
-  double q_angle = 3.0;           ///< process noise of cot(phi) per step (corners, curvature)
+  double q_range = 1e-6;  ///< [m^2] process noise of r per step (surface roughness)
+  double q_angle = 3.0;   ///< process noise of cot(phi) per step (corners, curvature)
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
 };
@@ -68,7 +68,7 @@ struct SegmentsParams {
 /// by the Kalman update.
 struct AdaParams {
   static constexpr const char* name = "ada";
-  double q_slope = 3e-4;          ///< process noise of u per step, relative to u^2
+  double q_slope = 3e-4;  ///< process noise of u per step, relative to u^2
   double alpha = 1e-4;
   Status validate(double angle_increment) const;
 };
@@ -88,8 +88,9 @@ void segmentLee(const Scan& scan, const LeeParams& p, const BreakpointParams& co
 /// benchmarks that compare the two.
 void setInterleavedKalmanPasses(bool on);
 
-void segmentKalman(const Scan& scan, const KalmanBreakpointParams& p, const BreakpointParams& common,
-                   const NoiseModel& noise, BreakpointSegmentation& out);
+void segmentKalman(const Scan& scan, const KalmanBreakpointParams& p,
+                   const BreakpointParams& common, const NoiseModel& noise,
+                   BreakpointSegmentation& out);
 void segmentSegments(const Scan& scan, const SegmentsParams& p, const BreakpointParams& common,
                      const NoiseModel& noise, BreakpointSegmentation& out);
 void segmentAda(const Scan& scan, const AdaParams& p, const BreakpointParams& common,

@@ -15,13 +15,14 @@ namespace sim {
 
 struct SensorModel {
   int beams = 361;
-  double fov = kPi;              ///< [rad] beams span [-fov/2, fov/2]
-  double max_range = 8.0;        ///< [m]
-  double sigma_range = 0.01;     ///< [m] Gaussian range noise
-  double sigma_bearing = 0.0;    ///< [rad] Gaussian bearing jitter
-  double dropout_probability = 0.0;   ///< a return is lost at random
+  double fov = kPi;                      ///< [rad] beams span [-fov/2, fov/2]
+  double max_range = 8.0;                ///< [m]
+  double sigma_range = 0.01;             ///< [m] Gaussian range noise
+  double sigma_bearing = 0.0;            ///< [rad] Gaussian bearing jitter
+  double dropout_probability = 0.0;      ///< a return is lost at random
   double mixed_pixel_probability = 0.0;  ///< at a depth jump, the beam returns a range in between
-  double mixed_pixel_jump = 0.1;  ///< [m] depth difference that makes a beam a mixed-pixel candidate
+  double mixed_pixel_jump =
+      0.1;  ///< [m] depth difference that makes a beam a mixed-pixel candidate
   double angleIncrement() const { return fov / (beams - 1); }
   double angleMin() const { return -fov / 2; }
 };
@@ -43,7 +44,7 @@ struct GroundTruth {
 };
 
 struct SimulatedScan {
-  std::vector<double> ranges;   ///< NaN = no return
+  std::vector<double> ranges;  ///< NaN = no return
   double angle_min = 0.0, angle_increment = 0.0;
   Pose2 pose;
   GroundTruth truth;
@@ -70,14 +71,15 @@ class Simulator {
   SimulatedScan scan(const Pose2& pose);
 
  private:
-  void groundTruthSegments(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
-                           const Pose2& pose, double angle_min, double inc,
+  void groundTruthSegments(const std::vector<RayHit>& hits,
+                           const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
+                           double angle_min, double inc,
                            std::vector<std::pair<int, int>>& out) const;
   void groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
                    const Pose2& pose, double angle_min, double inc, int min_line, double min_len,
                    int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal) const;
   Scene scene_;
-  std::vector<std::vector<std::uint8_t>> touching_;  ///< segment primitives that touch
+  std::vector<std::vector<std::uint8_t>> touching_;    ///< segment primitives that touch
   std::vector<std::vector<Eigen::Vector2d>> contact_;  ///< where they touch (world frame)
   SensorModel sensor_;
   VisibilityRules rules_;

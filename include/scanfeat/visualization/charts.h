@@ -20,7 +20,8 @@ struct ChartOptions {
 };
 
 /// Lines through (x, y) of each series, with a legend when there are several.
-Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& options, const std::string& png_path);
+Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& options,
+                 const std::string& png_path);
 
 /// A histogram of `values` in `bins` equal bins between their minimum and maximum.
 Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& options,

@@ -22,7 +22,7 @@ struct RenderOptions {
   /// the legend says so when it is not 1).
   double covariance_scale = 1.0;
   bool legend = true, grid = true, covariances = true;
-  double margin = 0.5;             ///< [m] around the readings
+  double margin = 0.5;  ///< [m] around the readings
 };
 
 /// Colours (RGB in [0, 1]) of the landmark types, for legends and image tests.

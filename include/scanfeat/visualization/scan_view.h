@@ -22,12 +22,12 @@ struct ScanView {
   /// not found again (repeatability failures).
   Landmarks ghosts;
   std::string ghost_label = "not found again";
-  std::string title;                    ///< e.g. "intel.log scan 12"
+  std::string title;  ///< e.g. "intel.log scan 12"
 };
 
 /// Fill `view` from a scan, its segmentation (clusters in compact reading indices) and the
 /// landmarks extracted from it.
-void makeScanView(const Scan& scan, const BreakpointSegmentation& segmentation, const Landmarks& landmarks,
-                  ScanView& view);
+void makeScanView(const Scan& scan, const BreakpointSegmentation& segmentation,
+                  const Landmarks& landmarks, ScanView& view);
 
 }  // namespace scanfeat

@@ -27,9 +27,9 @@ void gather(const pcl::PointCloud<PointT>& cloud, const pcl::Indices& idx, std::
 // ---- shared ----
 
 template <typename PointT, typename Derived>
-SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(const typename Base::PointCloudConstPtr& cloud,
-                                                                        bool random, const char* name, unsigned size,
-                                                                        unsigned coefficients)
+SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(
+    const typename Base::PointCloudConstPtr& cloud, bool random, const char* name, unsigned size,
+    unsigned coefficients)
     : Base(random) {
   this->model_name_ = name;
   this->sample_size_ = size;
@@ -38,35 +38,37 @@ SampleConsensusModelScan2D<PointT, Derived>::SampleConsensusModelScan2D(const ty
 }
 
 template <typename PointT, typename Derived>
-void SampleConsensusModelScan2D<PointT, Derived>::getModelCoefficients(const Eigen::VectorXf& c,
-                                                                       pcl::ModelCoefficients& out) const {
+void SampleConsensusModelScan2D<PointT, Derived>::getModelCoefficients(
+    const Eigen::VectorXf& c, pcl::ModelCoefficients& out) const {
   out.header = input_ ? input_->header : pcl::PCLHeader();
   out.values.assign(c.data(), c.data() + c.size());
 }
 
 template <typename PointT, typename Derived>
-bool SampleConsensusModelScan2D<PointT, Derived>::setModelCoefficients(const pcl::ModelCoefficients& in,
-                                                                       Eigen::VectorXf& c) const {
+bool SampleConsensusModelScan2D<PointT, Derived>::setModelCoefficients(
+    const pcl::ModelCoefficients& in, Eigen::VectorXf& c) const {
   if (in.values.size() != this->model_size_) return false;
-  c = Eigen::Map<const Eigen::VectorXf>(in.values.data(), static_cast<Eigen::Index>(in.values.size()));
+  c = Eigen::Map<const Eigen::VectorXf>(in.values.data(),
+                                        static_cast<Eigen::Index>(in.values.size()));
   return true;
 }
 
 // As PCL's models: an invalid model (wrong size, radius outside the limits) has no inliers.
 template <typename PointT, typename Derived>
-void SampleConsensusModelScan2D<PointT, Derived>::getDistancesToModel(const Eigen::VectorXf& c,
-                                                                      std::vector<double>& d) const {
+void SampleConsensusModelScan2D<PointT, Derived>::getDistancesToModel(
+    const Eigen::VectorXf& c, std::vector<double>& d) const {
   if (!this->isModelValid(c)) {
     d.clear();
     return;
   }
   d.resize(indices_->size());
-  for (std::size_t k = 0; k < indices_->size(); ++k) d[k] = self().distance((*input_)[(*indices_)[k]], c);
+  for (std::size_t k = 0; k < indices_->size(); ++k)
+    d[k] = self().distance((*input_)[(*indices_)[k]], c);
 }
 
 template <typename PointT, typename Derived>
-void SampleConsensusModelScan2D<PointT, Derived>::selectWithinDistance(const Eigen::VectorXf& c, double t,
-                                                                       pcl::Indices& in) {
+void SampleConsensusModelScan2D<PointT, Derived>::selectWithinDistance(const Eigen::VectorXf& c,
+                                                                       double t, pcl::Indices& in) {
   in.clear();
   if (!this->isModelValid(c)) return;
   for (auto i : *indices_)
@@ -74,7 +76,8 @@ void SampleConsensusModelScan2D<PointT, Derived>::selectWithinDistance(const Eig
 }
 
 template <typename PointT, typename Derived>
-std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(const Eigen::VectorXf& c, double t) const {
+std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(
+    const Eigen::VectorXf& c, double t) const {
   if (!this->isModelValid(c)) return 0;
   std::size_t n = 0;
   for (auto i : *indices_) n += self().distance((*input_)[i], c) < t;
@@ -82,8 +85,8 @@ std::size_t SampleConsensusModelScan2D<PointT, Derived>::countWithinDistance(con
 }
 
 template <typename PointT, typename Derived>
-bool SampleConsensusModelScan2D<PointT, Derived>::doSamplesVerifyModel(const std::set<pcl::index_t>& idx,
-                                                                       const Eigen::VectorXf& c, double t) const {
+bool SampleConsensusModelScan2D<PointT, Derived>::doSamplesVerifyModel(
+    const std::set<pcl::index_t>& idx, const Eigen::VectorXf& c, double t) const {
   if (!this->isModelValid(c)) return false;
   for (auto i : idx)
     if (self().distance((*input_)[i], c) > t) return false;
@@ -99,7 +102,8 @@ bool SampleConsensusModelLine2D<PointT>::isSampleGood(const pcl::Indices& s) con
 }
 
 template <typename PointT>
-bool SampleConsensusModelLine2D<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+bool SampleConsensusModelLine2D<PointT>::computeModelCoefficients(const pcl::Indices& s,
+                                                                  Eigen::VectorXf& c) const {
   if (s.size() != 2 || !isSampleGood(s)) return false;
   const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]];
   double theta = std::atan2(-(b.x - a.x), b.y - a.y);  // normal of the chord
@@ -111,15 +115,18 @@ bool SampleConsensusModelLine2D<PointT>::computeModelCoefficients(const pcl::Ind
 }
 
 template <typename PointT>
-double SampleConsensusModelLine2D<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+double SampleConsensusModelLine2D<PointT>::distance(const PointT& p,
+                                                    const Eigen::VectorXf& c) const {
   return std::fabs(p.x * std::cos(c[0]) + p.y * std::sin(c[0]) - c[1]);
 }
 
 template <typename PointT>
-LineFit SampleConsensusModelLine2D<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
+LineFit SampleConsensusModelLine2D<PointT>::fitInliers(const pcl::Indices& inliers,
+                                                       const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  return fitLineWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
+  return fitLineWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(),
+                               static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -129,15 +136,20 @@ void SampleConsensusModelLine2D<PointT>::optimizeModelCoefficients(const pcl::In
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  const LineFit f = fitLineBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel());
+  const LineFit f = fitLineBy(fitter_, x.data(), y.data(), r.data(), phi.data(),
+                              static_cast<int>(x.size()), NoiseModel());
   if (f.status.ok()) out << static_cast<float>(f.theta), static_cast<float>(f.d);
 }
 
 template <typename PointT>
-void SampleConsensusModelLine2D<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
-                                                       pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
-  if (copy_data_fields) out = *input_;
-  else out.resize(inliers.size());
+void SampleConsensusModelLine2D<PointT>::projectPoints(const pcl::Indices& inliers,
+                                                       const Eigen::VectorXf& c,
+                                                       pcl::PointCloud<PointT>& out,
+                                                       bool copy_data_fields) const {
+  if (copy_data_fields)
+    out = *input_;
+  else
+    out.resize(inliers.size());
   for (std::size_t k = 0; k < inliers.size(); ++k) {
     const PointT& p = (*input_)[inliers[k]];
     const Eigen::Vector2d q = projectOntoLine(c[0], c[1], p.x, p.y);
@@ -158,7 +170,8 @@ bool SampleConsensusModelCircleLM<PointT>::isSampleGood(const pcl::Indices& s) c
 }
 
 template <typename PointT>
-bool SampleConsensusModelCircleLM<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+bool SampleConsensusModelCircleLM<PointT>::computeModelCoefficients(const pcl::Indices& s,
+                                                                    Eigen::VectorXf& c) const {
   if (s.size() != 3) return false;
   double xc, yc, rho;
   const auto &a = (*input_)[s[0]], &b = (*input_)[s[1]], &d = (*input_)[s[2]];
@@ -175,15 +188,18 @@ bool SampleConsensusModelCircleLM<PointT>::isModelValid(const Eigen::VectorXf& c
 }
 
 template <typename PointT>
-double SampleConsensusModelCircleLM<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+double SampleConsensusModelCircleLM<PointT>::distance(const PointT& p,
+                                                      const Eigen::VectorXf& c) const {
   return std::fabs(std::hypot(p.x - c[0], p.y - c[1]) - c[2]);
 }
 
 template <typename PointT>
-CircleFit SampleConsensusModelCircleLM<PointT>::fitInliers(const pcl::Indices& inliers, const NoiseModel& noise) const {
+CircleFit SampleConsensusModelCircleLM<PointT>::fitInliers(const pcl::Indices& inliers,
+                                                           const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  return fitCircleWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
+  return fitCircleWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(),
+                                 static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -193,16 +209,21 @@ void SampleConsensusModelCircleLM<PointT>::optimizeModelCoefficients(const pcl::
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  const CircleFit f =
-      fitCircleBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), NoiseModel());
-  if (f.status.ok()) out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.rho);
+  const CircleFit f = fitCircleBy(fitter_, x.data(), y.data(), r.data(), phi.data(),
+                                  static_cast<int>(x.size()), NoiseModel());
+  if (f.status.ok())
+    out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.rho);
 }
 
 template <typename PointT>
-void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
-                                                         pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
-  if (copy_data_fields) out = *input_;
-  else out.resize(inliers.size());
+void SampleConsensusModelCircleLM<PointT>::projectPoints(const pcl::Indices& inliers,
+                                                         const Eigen::VectorXf& c,
+                                                         pcl::PointCloud<PointT>& out,
+                                                         bool copy_data_fields) const {
+  if (copy_data_fields)
+    out = *input_;
+  else
+    out.resize(inliers.size());
   for (std::size_t k = 0; k < inliers.size(); ++k) {
     const PointT& p = (*input_)[inliers[k]];
     const double dx = p.x - c[0], dy = p.y - c[1], dist = std::hypot(dx, dy);
@@ -235,7 +256,8 @@ bool SampleConsensusModelEllipse2D<PointT>::isSampleGood(const pcl::Indices& s) 
 }
 
 template <typename PointT>
-bool SampleConsensusModelEllipse2D<PointT>::computeModelCoefficients(const pcl::Indices& s, Eigen::VectorXf& c) const {
+bool SampleConsensusModelEllipse2D<PointT>::computeModelCoefficients(const pcl::Indices& s,
+                                                                     Eigen::VectorXf& c) const {
   if (s.size() != 6 || !isSampleGood(s)) return false;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, s, x, y, r, phi);
@@ -243,16 +265,18 @@ bool SampleConsensusModelEllipse2D<PointT>::computeModelCoefficients(const pcl::
   const EllipseFit f = fitEllipseHalirFlusser(x.data(), y.data(), 6);
   if (!f.status.ok() || !std::isfinite(f.a) || !(f.b > 0)) return false;
   c.resize(5);
-  c << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
-      static_cast<float>(f.phi);
+  c << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a),
+      static_cast<float>(f.b), static_cast<float>(f.phi);
   return true;
 }
 
 template <typename PointT>
-double SampleConsensusModelEllipse2D<PointT>::distance(const PointT& p, const Eigen::VectorXf& c) const {
+double SampleConsensusModelEllipse2D<PointT>::distance(const PointT& p,
+                                                       const Eigen::VectorXf& c) const {
   // In the ellipse's frame, Q = (u/a)^2 + (v/b)^2 - 1 and the Sampson distance |Q| / |grad Q|.
   const double cp = std::cos(c[4]), sp = std::sin(c[4]), dx = p.x - c[0], dy = p.y - c[1];
-  const double u = cp * dx + sp * dy, v = -sp * dx + cp * dy, a2 = double(c[2]) * c[2], b2 = double(c[3]) * c[3];
+  const double u = cp * dx + sp * dy, v = -sp * dx + cp * dy, a2 = double(c[2]) * c[2],
+               b2 = double(c[3]) * c[3];
   const double Q = u * u / a2 + v * v / b2 - 1.0;
   const double g = 2.0 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
   return g > 0 ? std::fabs(Q) / g : std::numeric_limits<double>::infinity();
@@ -263,7 +287,8 @@ EllipseFit SampleConsensusModelEllipse2D<PointT>::fitInliers(const pcl::Indices&
                                                              const NoiseModel& noise) const {
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  return fitEllipseWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()), noise);
+  return fitEllipseWithCovariance(fitter_, x.data(), y.data(), r.data(), phi.data(),
+                                  static_cast<int>(x.size()), noise);
 }
 
 template <typename PointT>
@@ -273,17 +298,22 @@ void SampleConsensusModelEllipse2D<PointT>::optimizeModelCoefficients(const pcl:
   out = c;
   std::vector<double> x, y, r, phi;
   detail::gather(*input_, inliers, x, y, r, phi);
-  const EllipseFit f = fitEllipseBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()));
+  const EllipseFit f =
+      fitEllipseBy(fitter_, x.data(), y.data(), r.data(), phi.data(), static_cast<int>(x.size()));
   if (f.status.ok())
-    out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a), static_cast<float>(f.b),
-        static_cast<float>(f.phi);
+    out << static_cast<float>(f.xc), static_cast<float>(f.yc), static_cast<float>(f.a),
+        static_cast<float>(f.b), static_cast<float>(f.phi);
 }
 
 template <typename PointT>
-void SampleConsensusModelEllipse2D<PointT>::projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& c,
-                                                          pcl::PointCloud<PointT>& out, bool copy_data_fields) const {
-  if (copy_data_fields) out = *input_;
-  else out.resize(inliers.size());
+void SampleConsensusModelEllipse2D<PointT>::projectPoints(const pcl::Indices& inliers,
+                                                          const Eigen::VectorXf& c,
+                                                          pcl::PointCloud<PointT>& out,
+                                                          bool copy_data_fields) const {
+  if (copy_data_fields)
+    out = *input_;
+  else
+    out.resize(inliers.size());
   const double cp = std::cos(c[4]), sp = std::sin(c[4]);
   for (std::size_t k = 0; k < inliers.size(); ++k) {
     const PointT& p = (*input_)[inliers[k]];

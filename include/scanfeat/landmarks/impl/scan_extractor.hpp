@@ -10,13 +10,14 @@ double steadyMicroseconds();
 }  // namespace detail
 
 template <typename PointT>
-Status ScanExtractor::buildScan(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
-                                const pcl::Indices* indices) {
+Status ScanExtractor::buildScan(const pcl::PointCloud<PointT>& cloud,
+                                const std::optional<Twist>& twist, const pcl::Indices* indices) {
   return preprocess(scanFromCloud(cloud, raw_, indices), 0.0, twist);
 }
 
 template <typename PointT>
-Status ScanExtractor::extract(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist, Landmarks& out,
+Status ScanExtractor::extract(const pcl::PointCloud<PointT>& cloud,
+                              const std::optional<Twist>& twist, Landmarks& out,
                               const pcl::Indices* indices) {
   out.clear();
   const double t0 = detail::steadyMicroseconds();

@@ -23,7 +23,8 @@ bool ScanSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& clusters)
       auto& pi = clusters[c];
       pi.header = input_->header;
       pi.indices.clear();
-      for (int k = ranges_[c].first; k <= ranges_[c].second; ++k) pi.indices.push_back(scan_.beam[k]);
+      for (int k = ranges_[c].first; k <= ranges_[c].second; ++k)
+        pi.indices.push_back(scan_.beam[k]);
     }
   }
   this->deinitCompute();
@@ -31,8 +32,8 @@ bool ScanSegmentation<PointT>::segment(std::vector<pcl::PointIndices>& clusters)
 }
 
 template <typename PointT>
-Status AdaptiveBreakpointSegmentation<PointT>::segmentScan(const Scan& scan,
-                                                           std::vector<std::pair<int, int>>& ranges) {
+Status AdaptiveBreakpointSegmentation<PointT>::segmentScan(
+    const Scan& scan, std::vector<std::pair<int, int>>& ranges) {
   Status s = params_.validate(scan.angle_increment);
   if (!s.ok()) return s;
   s = noise_.validate();
@@ -44,16 +45,35 @@ Status AdaptiveBreakpointSegmentation<PointT>::segmentScan(const Scan& scan,
 }
 
 namespace detail {
-inline void runMethod(const Scan& s, const DietmayerParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentDietmayer(s, p, c, n, o); }
-inline void runMethod(const Scan& s, const SantosParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentSantos(s, p, c, n, o); }
-inline void runMethod(const Scan& s, const LeeParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentLee(s, p, c, n, o); }
-inline void runMethod(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentKalman(s, p, c, n, o); }
-inline void runMethod(const Scan& s, const SegmentsParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentSegments(s, p, c, n, o); }
-inline void runMethod(const Scan& s, const AdaParams& p, const BreakpointParams& c, const NoiseModel& n, BreakpointSegmentation& o) { segmentAda(s, p, c, n, o); }
+inline void runMethod(const Scan& s, const DietmayerParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentDietmayer(s, p, c, n, o);
+}
+inline void runMethod(const Scan& s, const SantosParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentSantos(s, p, c, n, o);
+}
+inline void runMethod(const Scan& s, const LeeParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentLee(s, p, c, n, o);
+}
+inline void runMethod(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentKalman(s, p, c, n, o);
+}
+inline void runMethod(const Scan& s, const SegmentsParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentSegments(s, p, c, n, o);
+}
+inline void runMethod(const Scan& s, const AdaParams& p, const BreakpointParams& c,
+                      const NoiseModel& n, BreakpointSegmentation& o) {
+  segmentAda(s, p, c, n, o);
+}
 }  // namespace detail
 
 template <typename PointT, typename Params>
-Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan, std::vector<std::pair<int, int>>& ranges) {
+Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan,
+                                                       std::vector<std::pair<int, int>>& ranges) {
   Status s = noise_.validate();
   if (s.ok()) s = params_.validate(scan.angle_increment);
   if (s.ok()) s = common_.validateShared();
