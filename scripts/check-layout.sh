@@ -46,9 +46,18 @@ done
 missing=$(git ls-files --cached --others --exclude-standard | grep -E '\.(cpp|h|hpp|sh|py|pyi|cmake|in)$|CMakeLists.txt$|^\.ci/run$' | grep -v '^fuzz/corpus/' |
           while read -r f; do grep -q 'SPDX-License-Identifier: BSD-3-Clause' "$f" || echo "$f"; done)
 if [ -n "$missing" ]; then echo "FAILED: no SPDX licence identifier in:"; echo "$missing"; fail=1; fi
+# A definition at namespace scope runs from the line at column 0 that begins it (through a
+# signature over several lines) to its closing brace at column 0.
 long=$(git ls-files --cached --others --exclude-standard 'include/*' 'src/*' 'apps/*' | grep -E '\.(h|hpp|cpp)$' |
-       xargs awk '/^[A-Za-z].*\)( const)?( override)? *\{ *$/ { start = FNR; name = $0; next }
-                  /^}/ && start { if (FNR - start + 1 >= 150) printf "%s:%d: %d lines: %s\n", FILENAME, start, FNR - start + 1, substr(name, 1, 80); start = 0 }')
+       xargs awk '
+         FNR == 1 { cand = 0; start = 0 }
+         /^[A-Za-z]/ && !/^(namespace|struct|class|template|enum|using|typedef|extern|static_assert|union)[ ({<]/ &&
+           !cand && !start { cand = FNR; name = $0 }
+         cand && !start && /\{ *$/ { start = cand }
+         cand && !start && /; *$/ { cand = 0 }
+         /^}/ { if (start && FNR - start + 1 >= 150)
+                  printf "%s:%d: %d lines: %s\n", FILENAME, start, FNR - start + 1, substr(name, 1, 80)
+                start = 0; cand = 0 }')
 if [ -n "$long" ]; then echo "FAILED: functions of 150 lines or more:"; echo "$long"; fail=1; fi
 n=$(echo "$files" | wc -l)
 [ $fail -eq 0 ] && echo "layout: $n files follow the module order, every source file has its SPDX identifier, no function of 150 lines or more"

@@ -151,19 +151,10 @@ Eigen::Matrix3d threePointCovariance(const Eigen::Vector2d* p, const double* r, 
   return J * C * J.transpose();
 }
 
-}  // namespace
-
-CircleFit fitCircleLM(const double* x, const double* y, const double* r, const double* phi, int n,
-                      const NoiseModel& noise, const CircleFitOptions& options) {
-  CircleFit f;
-  f.n = n;
-  if (n < 3) {
-    f.status = Status::error(StatusCode::too_few_points, "a circle needs at least 3 points");
-    return f;
-  }
-  const int mid = n / 2;
-  const Eigen::Vector2d p3[3] = {{x[0], y[0]}, {x[mid], y[mid]}, {x[n - 1], y[n - 1]}};
-  Eigen::Vector3d u;
+// The starting circle: through the first, middle and last points, or the algebraic fit (also
+// when the three points are collinear). False when the points are all collinear.
+bool initialCircle(const double* x, const double* y, int n, const Eigen::Vector2d* p3,
+                   const CircleFitOptions& options, Eigen::Vector3d& u) {
   if (options.initial == CircleFitOptions::Initial::algebraic ||
       !circleThroughThreePoints(p3[0], p3[1], p3[2], u[0], u[1], u[2])) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, szx = 0, szy = 0, szz = 0, rss;
@@ -173,19 +164,22 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       sz += z, szx += z * x[i], szy += z * y[i], szz += z * z;
     }
     if (!circleFromMoments(n, sx, sy, sxx, sxy, syy, sz, szx, szy, szz, u[0], u[1], u[2], rss)) {
-      f.status = Status::error(StatusCode::degenerate, "the points are collinear");
-      return f;
+      return false;
     }
   }
-  // Levenberg-Marquardt with Marquardt's diagonal scaling. Each trial point costs one pass,
-  // which also gives the normal equations for the next step when the trial is accepted.
-  const auto kind = options.residual;
-  // The range residual's beam directions, once.
-  thread_local std::vector<double> bc, bs;
-  if (kind == CircleFitOptions::Residual::range) beamDirections(x, y, r, n, bc, bs);
-  Eigen::Vector3d Ji;
-  Eigen::Vector2d gi;
-  auto normal = [&](const Eigen::Vector3d& at, Eigen::Matrix3d& A, Eigen::Vector3d& b) {
+  return true;
+}
+
+// The normal equations J^T J, J^T e of the chosen residual at a circle, and its cost.
+struct CircleNormals {
+  const double *x, *y, *r;
+  int n;
+  CircleFitOptions::Residual kind;
+  const std::vector<double>&bc, &bs;  // the beams' directions (range residual)
+
+  double operator()(const Eigen::Vector3d& at, Eigen::Matrix3d& A, Eigen::Vector3d& b) const {
+    Eigen::Vector3d Ji;
+    Eigen::Vector2d gi;
     A.setZero();
     b.setZero();
     double c = 0;
@@ -227,9 +221,16 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       c += e * e;
     }
     return c;
-  };
-  Eigen::Matrix3d A, An;
-  Eigen::Vector3d b, bn;
+  }
+};
+
+// Levenberg-Marquardt with Marquardt's diagonal scaling from u. Each trial point costs one pass,
+// which also gives the normal equations for the next step when the trial is accepted; A and b
+// end as the last accepted ones. Returns whether the iteration converged.
+bool iterateLM(const CircleNormals& normal, const CircleFitOptions& options, Eigen::Vector3d& u,
+               Eigen::Matrix3d& A, Eigen::Vector3d& b, int& iterations) {
+  Eigen::Matrix3d An;
+  Eigen::Vector3d bn;
   double lambda = 1e-3;
   double c = normal(u, A, b);
   bool converged = false;
@@ -267,18 +268,21 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       }
     }
   }
-  f.iterations = it;
-  if (!u.allFinite() || !(u[2] > 0.0)) {
-    f.status = Status::error(StatusCode::not_converged, "circle fit diverged");
-    return f;
-  }
-  f.xc = u[0];
-  f.yc = u[1];
-  f.rho = u[2];
-  // RMS geometric residual and the first-order (sandwich) covariance of the unweighted fit:
-  // du = -(J^T J)^-1 J^T de, de_i = g_i^T dp_i, so C = A^-1 (sum_i J_i var_i J_i^T) A^-1.
-  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
-  double rss = 0;
+  iterations = it;
+  return converged;
+}
+
+// The sandwich covariance's middle term B = sum_i var_i J_i J_i^T and the geometric residual sum
+// of squares at u; for the algebraic residuals also A = J^T J at u.
+// du = -(J^T J)^-1 J^T de, de_i = g_i^T dp_i, so C = A^-1 B A^-1.
+void sandwichTerms(CircleFitOptions::Residual kind, const double* x, const double* y,
+                   const double* r, int n, const NoiseModel& noise, const std::vector<double>& bc,
+                   const std::vector<double>& bs, const Eigen::Vector3d& u, Eigen::Matrix3d& A,
+                   Eigen::Matrix3d& B, double& rss) {
+  Eigen::Vector3d Ji;
+  Eigen::Vector2d gi;
+  B.setZero();
+  rss = 0;
   if (kind == CircleFitOptions::Residual::geometric) {
     // A = J^T J is the last accepted normal matrix (at u, or one negligible step before it);
     // B in scalar form. The residual's gradient with respect to the point is g = (dx, dy) / d,
@@ -324,6 +328,46 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
       rss += geo * geo;
     }
   }
+}
+
+}  // namespace
+
+CircleFit fitCircleLM(const double* x, const double* y, const double* r, const double* phi, int n,
+                      const NoiseModel& noise, const CircleFitOptions& options) {
+  CircleFit f;
+  f.n = n;
+  if (n < 3) {
+    f.status = Status::error(StatusCode::too_few_points, "a circle needs at least 3 points");
+    return f;
+  }
+  const int mid = n / 2;
+  const Eigen::Vector2d p3[3] = {{x[0], y[0]}, {x[mid], y[mid]}, {x[n - 1], y[n - 1]}};
+  Eigen::Vector3d u;
+  if (!initialCircle(x, y, n, p3, options, u)) {
+    f.status = Status::error(StatusCode::degenerate, "the points are collinear");
+    return f;
+  }
+  const auto kind = options.residual;
+  // The range residual's beam directions, once.
+  thread_local std::vector<double> bc, bs;
+  if (kind == CircleFitOptions::Residual::range) beamDirections(x, y, r, n, bc, bs);
+  const CircleNormals normal{x, y, r, n, kind, bc, bs};
+  Eigen::Matrix3d A;
+  Eigen::Vector3d b;
+  int it = 0;
+  const bool converged = iterateLM(normal, options, u, A, b, it);
+  f.iterations = it;
+  if (!u.allFinite() || !(u[2] > 0.0)) {
+    f.status = Status::error(StatusCode::not_converged, "circle fit diverged");
+    return f;
+  }
+  f.xc = u[0];
+  f.yc = u[1];
+  f.rho = u[2];
+  // RMS geometric residual and the first-order (sandwich) covariance of the unweighted fit.
+  Eigen::Matrix3d B;
+  double rss = 0;
+  sandwichTerms(kind, x, y, r, n, noise, bc, bs, u, A, B, rss);
   f.rms = std::sqrt(rss / n);
   // A 3 x 3 inverse in closed form (cofactors); singular when the determinant vanishes
   // against the matrix's scale (collinear points, or all points on the centre).

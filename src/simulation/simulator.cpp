@@ -130,54 +130,63 @@ void normalForm(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double& thet
 
 }  // namespace
 
-void Simulator::groundTruth(const std::vector<RayHit>& hits,
-                            const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
-                            double amin, double inc, int min_line, double min_len, int min_circle,
-                            Landmarks& out, std::vector<std::uint8_t>* marginal) const {
-  out.clear();
-  if (marginal) marginal->clear();
-  const int n = static_cast<int>(hits.size());
-  const int cbase = circlePrimitiveBase(scene_);
-  const SegmentIndex seg(scene_);
-  auto point = [&](int i) {
-    const double ph = amin + inc * i;
-    return Eigen::Vector2d(hits[i].range * std::cos(ph), hits[i].range * std::sin(ph));
-  };
-  // Signed margin of the breakpoint test between beams j < k (both with returns): positive
-  // when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
-  auto margin = [&](int j, int k) {
-    if (k - j - 1 > rules_.max_gap_beams) return -std::numeric_limits<double>::infinity();
-    const double dmax = adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules_.lambda,
-                                                    sensor_.sigma_range);
-    return dmax - (point(k) - point(j)).norm();
-  };
-  auto continuous = [&](int j, int k) { return margin(j, k) >= 0; };
-  const double noise_margin =
-      3.0 * std::sqrt(2.0) * sensor_.sigma_range;  // of the gap between two readings
-  struct Run {
+namespace {
+
+// The ground truth of one scan, built in stages that share the scan's rays and the rules.
+struct GroundTruthBuilder {
+  struct Run {  // consecutive readings on one primitive with no breakpoint between them
     int prim, first, last, count;
   };
-  std::vector<Run> runs;
-  for (int i = 0; i < n; ++i) {
-    if (!on_surface[i]) continue;
-    if (!runs.empty()) {
-      Run& r = runs.back();
-      if (r.prim == hits[i].primitive && continuous(r.last, i)) {
-        r.last = i;
-        ++r.count;
-        continue;
-      }
-    }
-    runs.push_back({hits[i].primitive, i, i, 1});
-  }
-  // Lines and circles. Each carries the covariance the noise model predicts for its true
-  // geometry (the fit's first-order covariance at the noise-free readings), so that the
-  // evaluator can tell which landmarks the sensor can measure within a tolerance at all.
+  const Scene& scene;
+  const SensorModel& sensor;
+  const VisibilityRules& rules;
+  const std::vector<RayHit>& hits;
+  const std::vector<std::uint8_t>& on_surface;
+  const Pose2& pose;
+  double amin, inc;
+  int n, cbase;
+  SegmentIndex seg;
   NoiseModel noise;
-  noise.sigma_range = std::max(sensor_.sigma_range, 1e-6);
-  noise.sigma_bearing = sensor_.sigma_bearing;
+  std::vector<Run> runs;
+  std::vector<int> line_of_run;
+  std::vector<std::pair<int, int>> real_pairs;
   std::vector<double> px, py, pr, pp;
-  auto gather = [&](const Run& r) {
+
+  GroundTruthBuilder(const Scene& sc, const SensorModel& se, const VisibilityRules& ru,
+                     const std::vector<RayHit>& h, const std::vector<std::uint8_t>& on,
+                     const Pose2& po, double a, double i)
+      : scene(sc),
+        sensor(se),
+        rules(ru),
+        hits(h),
+        on_surface(on),
+        pose(po),
+        amin(a),
+        inc(i),
+        n(static_cast<int>(h.size())),
+        cbase(circlePrimitiveBase(sc)),
+        seg(sc) {
+    // Each landmark carries the covariance the noise model predicts for its true geometry
+    // (the fit's first-order covariance at the noise-free readings), so that the evaluator
+    // can tell which landmarks the sensor can measure within a tolerance at all.
+    noise.sigma_range = std::max(sensor.sigma_range, 1e-6);
+    noise.sigma_bearing = sensor.sigma_bearing;
+  }
+  Eigen::Vector2d point(int i) const {
+    const double ph = amin + inc * i;
+    return Eigen::Vector2d(hits[i].range * std::cos(ph), hits[i].range * std::sin(ph));
+  }
+  // Signed margin of the breakpoint test between beams j < k (both with returns): positive
+  // when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
+  double margin(int j, int k) const {
+    if (k - j - 1 > rules.max_gap_beams) return -std::numeric_limits<double>::infinity();
+    const double dmax =
+        adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules.lambda, sensor.sigma_range);
+    return dmax - (point(k) - point(j)).norm();
+  }
+  bool continuous(int j, int k) const { return margin(j, k) >= 0; }
+  // The noise-free readings of a run, in the fitters' arrays.
+  int gather(const Run& r) {
     px.clear(), py.clear(), pr.clear(), pp.clear();
     for (int i = r.first; i <= r.last; ++i) {
       if (!on_surface[i] || hits[i].primitive != r.prim) continue;
@@ -188,151 +197,191 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits,
       pp.push_back(amin + inc * i);
     }
     return static_cast<int>(px.size());
-  };
-  std::vector<int> line_of_run(runs.size(), -1);
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Run& r = runs[k];
-    if (r.prim < cbase) {
-      const Eigen::Vector2d p0 = point(r.first), p1 = point(r.last);
-      if (r.count < min_line || (p1 - p0).norm() < min_len) continue;
-      const auto [pl, s] = seg.where[r.prim];
-      const Polyline& poly = scene_.polylines[pl];
-      LineSegment l;
-      normalForm(toSensor(pose, poly.a(s)), toSensor(pose, poly.b(s)), l.theta, l.d);
-      l.p0 = p0;
-      l.p1 = p1;
-      l.first = r.first;
-      l.last = r.last;
-      l.n = r.count;
-      const int m = gather(r);
-      const LineFit f = fitLineTLS(px.data(), py.data(), pr.data(), pp.data(), m, noise);
-      if (f.status.ok()) l.cov = f.cov;
-      line_of_run[k] = static_cast<int>(out.lines.size());
-      out.lines.push_back(l);
-    } else if (r.count >= min_circle) {
-      const CircleObject& c = scene_.circles[r.prim - cbase];
-      CircleSegment cs;
-      const Eigen::Vector2d cc = toSensor(pose, c.centre);
-      cs.xc = cc.x();
-      cs.yc = cc.y();
-      cs.rho = c.radius;
-      cs.first = r.first;
-      cs.last = r.last;
-      cs.n = r.count;
-      const int m = gather(r);
-      const CircleFit f = fitCircleLM(px.data(), py.data(), pr.data(), pp.data(), m, noise);
-      if (f.status.ok()) cs.cov = f.cov;
-      out.circles.push_back(cs);
+  }
+  void findRuns() {
+    for (int i = 0; i < n; ++i) {
+      if (!on_surface[i]) continue;
+      if (!runs.empty()) {
+        Run& r = runs.back();
+        if (r.prim == hits[i].primitive && continuous(r.last, i)) {
+          r.last = i;
+          ++r.count;
+          continue;
+        }
+      }
+      runs.push_back({hits[i].primitive, i, i, 1});
     }
   }
-  // Real corners: two visible line runs adjacent in the scan, on adjacent segments of one
-  // polyline, with no breakpoint between them.
-  std::vector<std::pair<int, int>> real_pairs;
-  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
-    const int la = line_of_run[k], lb = line_of_run[k + 1];
-    if (la < 0 || lb < 0) continue;
-    // The two surfaces must touch: the lines' intersection lies on both segments (a vertex of
-    // one polyline, or a cabinet side meeting a wall).
-    const auto [pa, sa] = seg.where[runs[k].prim];
-    const auto [pb, sb] = seg.where[runs[k + 1].prim];
-    const Polyline &qa = scene_.polylines[pa], &qb = scene_.polylines[pb];
-    auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
-      const Eigen::Vector2d ab = b - a;
-      const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      return (a + t * ab - p).norm();
-    };
-    Eigen::Vector2d vtx;
-    const Eigen::Vector2d a0 = qa.a(sa), a1 = qa.b(sa), b0 = qb.a(sb), b1 = qb.b(sb);
-    {
-      const Eigen::Vector2d da = a1 - a0, db = b1 - b0;
-      const double den = da.x() * db.y() - da.y() * db.x();
-      if (std::fabs(den) < 1e-12) continue;
-      const Eigen::Vector2d w = b0 - a0;
-      vtx = a0 + da * ((w.x() * db.y() - w.y() * db.x()) / den);
+  // Lines and circles seen by enough readings.
+  void linesAndCircles(int min_line, double min_len, int min_circle, Landmarks& out) {
+    line_of_run.assign(runs.size(), -1);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Run& r = runs[k];
+      if (r.prim < cbase) {
+        const Eigen::Vector2d p0 = point(r.first), p1 = point(r.last);
+        if (r.count < min_line || (p1 - p0).norm() < min_len) continue;
+        const auto [pl, s] = seg.where[r.prim];
+        const Polyline& poly = scene.polylines[pl];
+        LineSegment l;
+        normalForm(toSensor(pose, poly.a(s)), toSensor(pose, poly.b(s)), l.theta, l.d);
+        l.p0 = p0;
+        l.p1 = p1;
+        l.first = r.first;
+        l.last = r.last;
+        l.n = r.count;
+        const int m = gather(r);
+        const LineFit f = fitLineTLS(px.data(), py.data(), pr.data(), pp.data(), m, noise);
+        if (f.status.ok()) l.cov = f.cov;
+        line_of_run[k] = static_cast<int>(out.lines.size());
+        out.lines.push_back(l);
+      } else if (r.count >= min_circle) {
+        const CircleObject& c = scene.circles[r.prim - cbase];
+        CircleSegment cs;
+        const Eigen::Vector2d cc = toSensor(pose, c.centre);
+        cs.xc = cc.x();
+        cs.yc = cc.y();
+        cs.rho = c.radius;
+        cs.first = r.first;
+        cs.last = r.last;
+        cs.n = r.count;
+        const int m = gather(r);
+        const CircleFit f = fitCircleLM(px.data(), py.data(), pr.data(), pp.data(), m, noise);
+        if (f.status.ok()) cs.cov = f.cov;
+        out.circles.push_back(cs);
+      }
     }
-    if (distToSegment(vtx, a0, a1) > 1e-6 || distToSegment(vtx, b0, b1) > 1e-6) continue;
-    if (!continuous(runs[k].last, runs[k + 1].first)) continue;
-    const double delta = lineDirectionDifference(out.lines[la].theta, out.lines[lb].theta);
-    if (delta < rules_.corner_min_angle || delta > rules_.corner_max_angle) continue;
-    Corner c;
-    if (!cornerFromLines(out.lines[la], out.lines[lb], CornerType::real, c)) continue;
-    c.line_a = la;
-    c.line_b = lb;
-    out.corners.push_back(c);
-    real_pairs.emplace_back(la, lb);
   }
-  // Virtual corners: as the detector defines them, on the true lines and visible extents.
-  const double vmax = rules_.virtual_max_distance;
-  for (int i = 0; i < static_cast<int>(out.lines.size()); ++i)
-    for (int j = i + 1; j < static_cast<int>(out.lines.size()); ++j) {
-      bool real = false;
-      for (const auto& rp : real_pairs) real = real || (rp.first == i && rp.second == j);
-      if (real) continue;
-      const LineSegment &a = out.lines[i], &b = out.lines[j];
-      const double delta = lineDirectionDifference(a.theta, b.theta);
-      if (delta < rules_.corner_min_angle || delta > rules_.corner_max_angle) continue;
-      Corner c;
-      if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
-      const Eigen::Vector2d p(c.x, c.y);
-      auto near = [&](const LineSegment& l) {
-        return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax;
+  void realCorners(Landmarks& out) {
+    // Real corners: two visible line runs adjacent in the scan, on adjacent segments of one
+    // polyline, with no breakpoint between them.
+    for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
+      const int la = line_of_run[k], lb = line_of_run[k + 1];
+      if (la < 0 || lb < 0) continue;
+      // The two surfaces must touch: the lines' intersection lies on both segments (a vertex of
+      // one polyline, or a cabinet side meeting a wall).
+      const auto [pa, sa] = seg.where[runs[k].prim];
+      const auto [pb, sb] = seg.where[runs[k + 1].prim];
+      const Polyline &qa = scene.polylines[pa], &qb = scene.polylines[pb];
+      auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                              const Eigen::Vector2d& b) {
+        const Eigen::Vector2d ab = b - a;
+        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        return (a + t * ab - p).norm();
       };
-      if (!near(a) || !near(b)) continue;
-      bool dup = false;
-      for (const Corner& o : out.corners)
-        dup = dup || std::hypot(o.x - c.x, o.y - c.y) < rules_.dedup_distance;
-      if (dup) continue;
-      c.line_a = i;
-      c.line_b = j;
+      Eigen::Vector2d vtx;
+      const Eigen::Vector2d a0 = qa.a(sa), a1 = qa.b(sa), b0 = qb.a(sb), b1 = qb.b(sb);
+      {
+        const Eigen::Vector2d da = a1 - a0, db = b1 - b0;
+        const double den = da.x() * db.y() - da.y() * db.x();
+        if (std::fabs(den) < 1e-12) continue;
+        const Eigen::Vector2d w = b0 - a0;
+        vtx = a0 + da * ((w.x() * db.y() - w.y() * db.x()) / den);
+      }
+      if (distToSegment(vtx, a0, a1) > 1e-6 || distToSegment(vtx, b0, b1) > 1e-6) continue;
+      if (!continuous(runs[k].last, runs[k + 1].first)) continue;
+      const double delta = lineDirectionDifference(out.lines[la].theta, out.lines[lb].theta);
+      if (delta < rules.corner_min_angle || delta > rules.corner_max_angle) continue;
+      Corner c;
+      if (!cornerFromLines(out.lines[la], out.lines[lb], CornerType::real, c)) continue;
+      c.line_a = la;
+      c.line_b = lb;
       out.corners.push_back(c);
-    }
-  // Edges: ends of visible line runs at an occluding breakpoint or next to a no-return beam.
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const int li = line_of_run[k];
-    if (li < 0) continue;
-    const LineSegment& l = out.lines[li];
-    for (int side = 0; side < 2; ++side) {
-      const int e = side == 0 ? runs[k].first : runs[k].last;
-      if (e == 0 || e == n - 1) continue;
-      const int step = side == 0 ? -1 : 1;
-      // The other side: the next reading on a surface. Mixed pixels lie between two
-      // surfaces and belong to neither, so they are passed over like no-returns.
-      int o = e + step;
-      while (o >= 0 && o < n && !on_surface[o]) o += step;
-      // Marginal: noise may split the run within min_line readings of this end (leaving too
-      // few readings for the line), or join it to the other side.
-      bool is_marginal = false;
-      int prev = e, seen = 1;
-      for (int q = e - step; q >= runs[k].first && q <= runs[k].last && seen < min_line;
-           q -= step) {
-        if (!on_surface[q]) continue;
-        is_marginal = is_marginal || margin(std::min(prev, q), std::max(prev, q)) < noise_margin;
-        prev = q;
-        ++seen;
-      }
-      if (o >= 0 && o < n)
-        is_marginal =
-            is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
-      bool edge = true;
-      if (o >= 0 && o < n) {
-        const int j = std::min(e, o), kk = std::max(e, o);
-        int gap = 0, mixed = 0;  // no-return beams and mixed pixels between the two readings
-        for (int q = j + 1; q < kk; ++q) (hits[q].hit ? mixed : gap)++;
-        const bool goes_on = mixed == 0 && continuous(j, kk);  // no discontinuity
-        edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
-        const Eigen::Vector2d q = point(o);
-        if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05)
-          edge = false;
-      }
-      if (!edge) continue;
-      Edge ed = edgeAtReading(hits[e].range, amin + inc * e, l, noise);
-      ed.index = e;
-      ed.line = li;
-      out.edges.push_back(ed);
-      if (marginal) marginal->push_back(is_marginal);
+      real_pairs.emplace_back(la, lb);
     }
   }
+  void virtualCorners(Landmarks& out) const {
+    // Virtual corners: as the detector defines them, on the true lines and visible extents.
+    const double vmax = rules.virtual_max_distance;
+    for (int i = 0; i < static_cast<int>(out.lines.size()); ++i)
+      for (int j = i + 1; j < static_cast<int>(out.lines.size()); ++j) {
+        bool real = false;
+        for (const auto& rp : real_pairs) real = real || (rp.first == i && rp.second == j);
+        if (real) continue;
+        const LineSegment &a = out.lines[i], &b = out.lines[j];
+        const double delta = lineDirectionDifference(a.theta, b.theta);
+        if (delta < rules.corner_min_angle || delta > rules.corner_max_angle) continue;
+        Corner c;
+        if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
+        const Eigen::Vector2d p(c.x, c.y);
+        auto near = [&](const LineSegment& l) {
+          return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax;
+        };
+        if (!near(a) || !near(b)) continue;
+        bool dup = false;
+        for (const Corner& o : out.corners)
+          dup = dup || std::hypot(o.x - c.x, o.y - c.y) < rules.dedup_distance;
+        if (dup) continue;
+        c.line_a = i;
+        c.line_b = j;
+        out.corners.push_back(c);
+      }
+  }
+  void edges(int min_line, Landmarks& out, std::vector<std::uint8_t>* marginal) const {
+    const double noise_margin =
+        3.0 * std::sqrt(2.0) * sensor.sigma_range;  // of the gap between two readings
+    // Edges: ends of visible line runs at an occluding breakpoint or next to a no-return beam.
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const int li = line_of_run[k];
+      if (li < 0) continue;
+      const LineSegment& l = out.lines[li];
+      for (int side = 0; side < 2; ++side) {
+        const int e = side == 0 ? runs[k].first : runs[k].last;
+        if (e == 0 || e == n - 1) continue;
+        const int step = side == 0 ? -1 : 1;
+        // The other side: the next reading on a surface. Mixed pixels lie between two
+        // surfaces and belong to neither, so they are passed over like no-returns.
+        int o = e + step;
+        while (o >= 0 && o < n && !on_surface[o]) o += step;
+        // Marginal: noise may split the run within min_line readings of this end (leaving too
+        // few readings for the line), or join it to the other side.
+        bool is_marginal = false;
+        int prev = e, seen = 1;
+        for (int q = e - step; q >= runs[k].first && q <= runs[k].last && seen < min_line;
+             q -= step) {
+          if (!on_surface[q]) continue;
+          is_marginal = is_marginal || margin(std::min(prev, q), std::max(prev, q)) < noise_margin;
+          prev = q;
+          ++seen;
+        }
+        if (o >= 0 && o < n)
+          is_marginal =
+              is_marginal || std::fabs(margin(std::min(e, o), std::max(e, o))) < noise_margin;
+        bool edge = true;
+        if (o >= 0 && o < n) {
+          const int j = std::min(e, o), kk = std::max(e, o);
+          int gap = 0, mixed = 0;  // no-return beams and mixed pixels between the two readings
+          for (int q = j + 1; q < kk; ++q) (hits[q].hit ? mixed : gap)++;
+          const bool goes_on = mixed == 0 && continuous(j, kk);  // no discontinuity
+          edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
+          const Eigen::Vector2d q = point(o);
+          if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05)
+            edge = false;
+        }
+        if (!edge) continue;
+        Edge ed = edgeAtReading(hits[e].range, amin + inc * e, l, noise);
+        ed.index = e;
+        ed.line = li;
+        out.edges.push_back(ed);
+        if (marginal) marginal->push_back(is_marginal);
+      }
+    }
+  }
+};
+
+}  // namespace
+
+void Simulator::groundTruth(const std::vector<RayHit>& hits,
+                            const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
+                            double amin, double inc, int min_line, double min_len, int min_circle,
+                            Landmarks& out, std::vector<std::uint8_t>* marginal) const {
+  out.clear();
+  if (marginal) marginal->clear();
+  GroundTruthBuilder b(scene_, sensor_, rules_, hits, on_surface, pose, amin, inc);
+  b.findRuns();
+  b.linesAndCircles(min_line, min_len, min_circle, out);
+  b.realCorners(out);
+  b.virtualCorners(out);
+  b.edges(min_line, out, marginal);
 }
 
 SimulatedScan Simulator::scan(const Pose2& pose) {
