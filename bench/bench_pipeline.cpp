@@ -14,6 +14,7 @@
 #include "scanfeat/io/scan_reader.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/math.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
 #include "scanfeat/segmentation/segmenters.h"
@@ -103,6 +104,60 @@ void BM_ExtractorFromCloud(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ExtractorFromCloud)->Unit(benchmark::kMicrosecond);
+
+// The library's extraction path as the command runs it: the scans of data/laboratory (PCD,
+// PointLaser clouds as read) or of the 361-beam CSAIL excerpt (CARMEN records), each in turn
+// through ScanExtractor (building the scan, then the pipeline). Arg 0: the laboratory, 1: CSAIL.
+// With Arg(…)->Name(…/build) only the scan is built.
+std::vector<io::ScanInput> readInputs(const std::string& path) {
+  std::vector<io::ScanInput> all;
+  io::ReadOptions ro;
+  std::vector<std::string> files;
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".log") {
+    files.push_back(path);
+  } else {
+    for (int i = 0; i < 10; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/scan_%04d.pcd", i);
+      files.push_back(path + name);
+    }
+  }
+  for (const auto& f : files)
+    io::readScans(
+        f, ro, [&](io::ScanInput& in) { all.push_back(in); },
+        [](const std::string&, const std::string&) { return true; });
+  return all;
+}
+
+void BM_ScanExtractor(benchmark::State& state) {
+  const bool csail = state.range(0) == 1, build_only = state.range(1) == 1;
+  const auto inputs =
+      readInputs(csail ? std::string(SCANFEAT_DATA_DIR) + "/carmen/csail-corrected-excerpt.log"
+                       : std::string(SCANFEAT_DATA_DIR) + "/laboratory");
+  if (inputs.empty()) {
+    state.SkipWithError("no scans read");
+    return;
+  }
+  ScanExtractor ex;
+  Landmarks lm;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const io::ScanInput& in = inputs[k++ % inputs.size()];
+    if (build_only)
+      benchmark::DoNotOptimize(in.polar() ? ex.buildScan(in.record, std::nullopt)
+                                          : ex.buildScan(*in.cloud, std::nullopt));
+    else
+      benchmark::DoNotOptimize(in.polar() ? ex.extract(in.record, std::nullopt, lm)
+                                          : ex.extract(*in.cloud, std::nullopt, lm));
+  }
+  state.SetLabel(std::string(csail ? "csail" : "laboratory") + (build_only ? ", scan only" : ""));
+}
+BENCHMARK(BM_ScanExtractor)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_Breakpoints(benchmark::State& state) {
   const Scan scan = labScan(361);

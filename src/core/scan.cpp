@@ -65,21 +65,27 @@ void Scan::finalize() {
     v->resize(m + 1);
   sx[0] = sy[0] = sxx[0] = sxy[0] = syy[0] = scc[0] = scs[0] = sss[0] = 0.0;
   sz[0] = szx[0] = szy[0] = szz[0] = 0.0;
+  // The running sums stay in registers (the arrays could alias, so the compiler would reload
+  // each from memory); the additions are the same, in the same order.
+  double az = 0, azx = 0, azy = 0, azz = 0, acc = 0, acs = 0, ass = 0;
+  double ax = 0, ay = 0, axx = 0, axy = 0, ayy = 0;
+  const double *px = x.data(), *py = y.data(), *pr = r.data();
   for (std::size_t k = 0; k < m; ++k) {
-    const double z = x[k] * x[k] + y[k] * y[k];
-    sz[k + 1] = sz[k] + z;
-    szx[k + 1] = szx[k] + z * x[k];
-    szy[k + 1] = szy[k] + z * y[k];
-    szz[k + 1] = szz[k] + z * z;
-    const double c = x[k] / r[k], s = y[k] / r[k];
-    scc[k + 1] = scc[k] + c * c;
-    scs[k + 1] = scs[k] + c * s;
-    sss[k + 1] = sss[k] + s * s;
-    sx[k + 1] = sx[k] + x[k];
-    sy[k + 1] = sy[k] + y[k];
-    sxx[k + 1] = sxx[k] + x[k] * x[k];
-    sxy[k + 1] = sxy[k] + x[k] * y[k];
-    syy[k + 1] = syy[k] + y[k] * y[k];
+    const double xk = px[k], yk = py[k], rk = pr[k];
+    const double z = xk * xk + yk * yk;
+    sz[k + 1] = az += z;
+    szx[k + 1] = azx += z * xk;
+    szy[k + 1] = azy += z * yk;
+    szz[k + 1] = azz += z * z;
+    const double c = xk / rk, s = yk / rk;
+    scc[k + 1] = acc += c * c;
+    scs[k + 1] = acs += c * s;
+    sss[k + 1] = ass += s * s;
+    sx[k + 1] = ax += xk;
+    sy[k + 1] = ay += yk;
+    sxx[k + 1] = axx += xk * xk;
+    sxy[k + 1] = axy += xk * yk;
+    syy[k + 1] = ayy += yk * yk;
   }
 }
 
@@ -91,12 +97,47 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
   scan.reset(ranges.size());
   scan.angle_min = angle_min;
   scan.angle_increment = angle_increment;
-  for (std::size_t i = 0; i < ranges.size(); ++i) {
-    const double rr = ranges[i];
-    if (usableRange(rr))
-      scan.addReading(static_cast<int>(i), rr,
-                      angle_min + angle_increment * static_cast<double>(i));
+  // The beams' bearings and their cosines and sines depend only on the scan's geometry, which
+  // a log keeps from one scan to the next: they are computed once per geometry and thread
+  // (the same values addReading would compute, so the scan is the same to the bit).
+  struct BeamTable {
+    double angle_min = 0.0, angle_increment = 0.0;
+    std::vector<double> phi, c, s;
+  };
+  thread_local BeamTable t;
+  const std::size_t n = ranges.size();
+  if (t.phi.size() != n || t.angle_min != angle_min || t.angle_increment != angle_increment) {
+    t.angle_min = angle_min;
+    t.angle_increment = angle_increment;
+    t.phi.resize(n);
+    t.c.resize(n);
+    t.s.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      t.phi[i] = angle_min + angle_increment * static_cast<double>(i);
+      t.c[i] = std::cos(t.phi[i]);
+      t.s[i] = std::sin(t.phi[i]);
+    }
   }
+  // Written by index into arrays sized for every beam, then cut to the readings.
+  scan.beam.resize(n);
+  scan.r.resize(n);
+  scan.phi.resize(n);
+  scan.x.resize(n);
+  scan.y.resize(n);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rr = ranges[i];
+    if (!usableRange(rr)) continue;
+    scan.valid[i] = 1;
+    scan.beam[m] = static_cast<int>(i);
+    scan.r[m] = rr;
+    scan.phi[m] = t.phi[i];
+    scan.x[m] = rr * t.c[i];
+    scan.y[m] = rr * t.s[i];
+    ++m;
+  }
+  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(m);
+  scan.beam.resize(m);
   if (scan.readings() == 0)
     return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
   scan.finalize();
@@ -114,6 +155,13 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
   if (given_bearings)
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(bearings[i])) given_bearings = false;
+  // Written by index into arrays sized for every beam, then cut to the readings.
+  scan.beam.resize(n);
+  scan.r.resize(n);
+  scan.phi.resize(n);
+  scan.x.resize(n);
+  scan.y.resize(n);
+  std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = px[i], yi = py[i];
     if (!std::isfinite(xi) || !std::isfinite(yi)) continue;
@@ -121,7 +169,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     if (!usableRange(ri)) continue;
     double ph = given_bearings ? bearings[i] : std::atan2(yi, xi);
     if (prev >= 0) {
-      if (xi == scan.x.back() && yi == scan.y.back()) {
+      if (xi == scan.x[m - 1] && yi == scan.y[m - 1]) {
         std::ostringstream os;
         os << "duplicate points at beams " << prev << " and " << i;
         return Status::error(StatusCode::invalid_input, os.str());
@@ -135,15 +183,17 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
       }
     }
     scan.valid[i] = 1;
-    scan.beam.push_back(static_cast<int>(i));
-    scan.r.push_back(ri);
-    scan.phi.push_back(ph);
-    scan.x.push_back(xi);
-    scan.y.push_back(yi);
+    scan.beam[m] = static_cast<int>(i);
+    scan.r[m] = ri;
+    scan.phi[m] = ph;
+    scan.x[m] = xi;
+    scan.y[m] = yi;
+    ++m;
     prev = static_cast<int>(i);
     prev_phi = ph;
   }
-  const std::size_t m = scan.readings();
+  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(m);
+  scan.beam.resize(m);
   if (m == 0)
     return Status::error(StatusCode::invalid_input, "no valid readings (all points are NaN)");
 
