@@ -17,6 +17,7 @@ namespace {
 struct Record {
   std::map<std::string, std::string> fields;
   std::size_t data = 0, size = 0;
+  bool truncated = false;  ///< the header is whole but the data runs past the end (size: what is there)
 };
 
 template <typename T>
@@ -56,8 +57,14 @@ bool readRecord(const std::vector<char>& buf, std::size_t pos, std::size_t end, 
     r.fields.emplace(std::string(f, eq), std::string(eq + 1, f + flen));
     p += 4 + flen;
   }
+  r.truncated = false;
   if (!u32(hend, dlen) || hend + 4 + std::size_t(dlen) > end) {
     why = "record data runs past the end";
+    if (hend + 4 <= end) {
+      r.data = hend + 4;
+      r.size = end - r.data;
+      r.truncated = true;
+    }
     return false;
   }
   r.data = hend + 4;
@@ -136,11 +143,23 @@ Status readRosbag(const std::string& path, const std::string& topic,
   auto report = [&](std::size_t pos, const std::string& reason) {
     if (!on_error(static_cast<long>(pos), reason)) stopped = true;
   };
-  // Records of one level: the file, or the inside of a chunk.
-  std::function<bool(std::size_t, std::size_t)> walk = [&](std::size_t pos, std::size_t end) {
+  // Records of one level: the file, or the inside of a chunk (in_chunk). A bag's chunks hold
+  // messages and connections, never chunks: one inside a chunk is an error, so the depth the
+  // input can make this go to is one.
+  std::function<bool(std::size_t, std::size_t, bool)> walk = [&](std::size_t pos, std::size_t end,
+                                                                 bool in_chunk) {
     Record r;
     while (pos < end && !stopped) {
       if (!readRecord(buf, pos, end, r, why)) {
+        // A chunk cut short (a truncated file) still holds the complete messages before the cut.
+        std::uint8_t cut_op = 0;
+        if (r.truncated && !in_chunk && get(r.fields["op"], cut_op) && cut_op == 0x05 &&
+            r.fields["compression"] == "none") {
+          const std::size_t at = pos;
+          walk(r.data, r.data + r.size, true);
+          if (!stopped) report(at, "chunk runs past the end of the file (truncated bag)");
+          return false;
+        }
         report(pos, why);
         return false;
       }
@@ -151,11 +170,15 @@ Status readRosbag(const std::string& path, const std::string& topic,
       }
       if (op == 0x05) {  // chunk
         const std::string comp = r.fields["compression"];
+        if (in_chunk) {
+          report(pos, "chunk inside a chunk (not a valid ROS bag)");
+          return false;
+        }
         if (comp != "none") {
           compressed = true;
           report(pos, "chunk compressed with '" + comp + "' (only uncompressed bags are read)");
         } else {
-          walk(r.data, r.data + r.size);
+          walk(r.data, r.data + r.size, true);
         }
       } else if (op == 0x07) {  // connection: data is the connection header
         std::uint32_t id;
@@ -195,7 +218,7 @@ Status readRosbag(const std::string& path, const std::string& topic,
     }
     return true;
   };
-  walk(13, buf.size());
+  walk(13, buf.size(), false);
   if (scans == 0 && !stopped) {
     if (compressed)
       return Status::error(StatusCode::io_error,

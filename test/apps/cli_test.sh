@@ -89,6 +89,12 @@ check "unknown bag topic named" "[ $rc -eq 2 ] && grep -q 'no sensor_msgs/LaserS
 head -c 1500 "$work/test.bag" > "$work/cut.bag"
 "$bin" segment "$work/cut.bag" "$log" > "$work/cut.jsonl" 2> "$work/cut.err"; rc=$?
 check "truncated bag: reported with its offset, other input processed" "[ $rc -eq 2 ] && grep -q 'cut.bag (byte' '$work/cut.err' && [ \$(grep -c intel_excerpt '$work/cut.jsonl') -eq $nlog ]"
+"$write_bag" "$work/nested.bag" --nested 30000
+"$bin" extract "$work/nested.bag" "$src/data/real/intel_0100.pcd" > "$work/nested.jsonl" 2> "$work/nested.err"; rc=$?
+check "a bag of chunks in chunks 30 000 deep: exit 2, named, the next input read" "[ $rc -eq 2 ] && grep -q 'nested.bag (byte .*): chunk inside a chunk' '$work/nested.err' && [ \$(grep -c intel_0100 '$work/nested.jsonl') -eq 1 ]"
+head -c 3000 "$work/test.bag" > "$work/cutchunk.bag"
+"$bin" extract --keep-going "$work/cutchunk.bag" > "$work/cutchunk.jsonl" 2> "$work/cutchunk.err"; rc=$?
+check "a bag cut inside its chunk keeps the complete messages before the cut" "[ $rc -eq 2 ] && [ \$(wc -l < '$work/cutchunk.jsonl') -ge 2 ] && grep -q 'chunk runs past the end of the file (truncated bag)' '$work/cutchunk.err'"
 bag="$src/../shared/data/rosbag/scans_demo.bag"
 if [ -f "$bag" ]; then
   "$bin" extract "$bag" --topic /front_scan -o "$work/bag.jsonl"; rc=$?

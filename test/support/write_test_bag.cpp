@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Writes a small ROS 1 bag (format 2.0, one uncompressed chunk) for the tests: 5
 // sensor_msgs/LaserScan messages on /front_scan (a wall at 2 m, 181 beams over 180 deg, one
-// no-return beam) and 2 messages of another type on /odom.
+// no-return beam) and 2 messages of another type on /odom. With --nested N the chunk is
+// wrapped in N further chunks (a hostile bag: chunks never hold chunks).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -66,9 +67,10 @@ Bytes message(std::uint32_t conn, std::uint32_t sec, const Bytes& data) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: write_test_bag OUT.bag\n";
+    std::cerr << "usage: write_test_bag OUT.bag [--nested N]\n";
     return 2;
   }
+  const int nested = argc >= 4 && std::string(argv[2]) == "--nested" ? std::stoi(argv[3]) : 0;
   Bytes chunk = connection(0, "/front_scan", "sensor_msgs/LaserScan") +
                 connection(1, "/odom", "nav_msgs/Odometry");
   for (std::uint32_t k = 0; k < 5; ++k) {
@@ -78,9 +80,13 @@ int main(int argc, char** argv) {
   const Bytes bag_header = record(
       field("op", Bytes(1, '\x03')) + field("conn_count", le32(2)) + field("chunk_count", le32(1)),
       Bytes(100, ' '));
-  const Bytes chunk_rec = record(field("op", Bytes(1, '\x05')) + field("compression", "none") +
-                                     field("size", le32(static_cast<std::uint32_t>(chunk.size()))),
-                                 chunk);
+  auto chunkRecord = [](const Bytes& data) {
+    return record(field("op", Bytes(1, '\x05')) + field("compression", "none") +
+                      field("size", le32(static_cast<std::uint32_t>(data.size()))),
+                  data);
+  };
+  Bytes chunk_rec = chunkRecord(chunk);
+  for (int k = 0; k < nested; ++k) chunk_rec = chunkRecord(chunk_rec);
   std::ofstream f(argv[1], std::ios::binary);
   f << "#ROSBAG V2.0\n"
     << bag_header << chunk_rec << connection(0, "/front_scan", "sensor_msgs/LaserScan");
