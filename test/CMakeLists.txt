@@ -54,10 +54,14 @@ target_link_libraries(png_check PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS png_check MODULES ${VTK_LIBRARIES})
 
 add_executable(write_test_bag support/write_test_bag.cpp)
+add_executable(pcd_compress support/pcd_compress.cpp)
+target_include_directories(pcd_compress SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(pcd_compress PRIVATE ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES})
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME cli_end_to_end
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:scanfeat_app>
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>)
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli $<TARGET_FILE:write_test_bag>
+                   $<TARGET_FILE:pcd_compress>)
 endif()
 if(SCANFEAT_BUILD_APPS)
   add_test(NAME malformed_files

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/io/pcd.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -101,6 +104,7 @@ Status checkHeader(const std::string& path) {
   bool has_width = false, has_height = false, has_points = false;
   std::uint64_t width = 0, height = 0, points = 0;
   std::vector<std::string> types, sizes;
+  std::vector<std::uint64_t> counts;
   auto integer = [](const std::string& v, std::uint64_t& out) {
     if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
       return false;
@@ -126,10 +130,12 @@ Status checkHeader(const std::string& path) {
       ntype = vals.size(), types = vals;
     else if (key == "COUNT") {
       ncount = vals.size();
+      counts.clear();
       for (const auto& c : vals) {
         std::uint64_t k;
         if (!integer(c, k) || k < 1 || k > 1024)
           return bad(lineno, "COUNT values must be integers in [1, 1024]");
+        counts.push_back(k);
       }
     } else if (key == "WIDTH") {
       if (vals.size() != 1 || !integer(vals[0], width))
@@ -172,6 +178,26 @@ Status checkHeader(const std::string& path) {
         return bad(lineno, "claims " + std::to_string(points) +
                                " points, more than a scan may have (" +
                                std::to_string(kMaxScanPoints) + ")");
+      // PCL's header reader allocates POINTS x the point's size before reading any data: the
+      // file must be able to hold that (binary), or one character and a separator for every
+      // value (ASCII); compressed data is checked against its own size words later.
+      {
+        std::uint64_t values = 0, bytes = 0;
+        for (std::size_t i = 0; i < nfields; ++i) {
+          const std::uint64_t k = i < counts.size() ? counts[i] : 1;
+          values += k;
+          bytes += k * std::stoull(sizes[i]);
+        }
+        std::error_code ec;
+        const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+        const bool ascii = vals[0] == "ascii", compressed = vals[0] == "binary_compressed";
+        if (!ec && !compressed &&
+            (ascii ? points * values > (file_size + 1) / 2 : points * bytes > file_size))
+          return bad(lineno, "claims " + std::to_string(points) + " points of " +
+                                 std::to_string(ascii ? values : bytes) +
+                                 (ascii ? " values" : " bytes") + ", more than the file's " +
+                                 std::to_string(file_size) + " bytes can hold (truncated PCD)");
+      }
       // PCL's header parser goes on past DATA while lines start with a header keyword or '#',
       // and would read a keyword there (say a POINTS line with a huge count) as part of the
       // header. A '#' line it skips as a comment: binary data may well begin with that byte,
@@ -237,17 +263,45 @@ Status readScanPcd(const std::string& path, pcl::PointCloud<PointLaser>& cloud) 
   const std::uint64_t npts = static_cast<std::uint64_t>(blob.width) * blob.height;
   std::ifstream sz(path, std::ios::binary | std::ios::ate);
   const std::uint64_t file_size = static_cast<std::uint64_t>(sz.tellg());
-  if (data_type != 0 && npts * blob.point_step > file_size) {
+  // Every allocation PCL makes is sized by the header: check the sizes against the file first.
+  const std::uint64_t data_bytes = file_size > data_idx ? file_size - data_idx : 0;
+  const std::uint64_t need = npts * blob.point_step;
+  if (data_type == 1 && need > data_bytes) {
     std::ostringstream os;
-    os << "truncated PCD: header declares " << npts << " points (" << npts * blob.point_step
-       << " bytes) but the file has " << file_size << " bytes";
+    os << "truncated PCD: header declares " << npts << " points (" << need
+       << " bytes of data) but the file has " << data_bytes << " bytes after the header";
     return Status::error(StatusCode::io_error, os.str());
   }
-  if (data_type == 0 && npts > file_size) {
-    std::ostringstream os;
-    os << "truncated PCD: header declares " << npts << " points but the file has only " << file_size
-       << " bytes";
-    return Status::error(StatusCode::io_error, os.str());
+  if (data_type == 2) {
+    // binary_compressed: two 32-bit words (compressed and uncompressed size), then LZF data.
+    std::uint32_t sizes[2] = {0, 0};
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(data_idx));
+    if (data_bytes < 8 || !in.read(reinterpret_cast<char*>(sizes), 8))
+      return Status::error(StatusCode::io_error, "truncated PCD: no compressed data after the header");
+    if (sizes[0] > data_bytes - 8) {
+      std::ostringstream os;
+      os << "truncated PCD: " << sizes[0] << " bytes of compressed data declared but the file has "
+         << data_bytes - 8 << " after the header";
+      return Status::error(StatusCode::io_error, os.str());
+    }
+    if (sizes[1] != need) {
+      std::ostringstream os;
+      os << "malformed PCD: the compressed data unpacks to " << sizes[1] << " bytes, but "
+         << npts << " points of " << blob.point_step << " bytes need " << need;
+      return Status::error(StatusCode::io_error, os.str());
+    }
+  }
+  if (data_type == 0) {
+    // ASCII: every value of every point takes at least one character and a separator.
+    std::uint64_t values = 0;
+    for (const auto& fd : blob.fields) values += fd.count;
+    if (npts * std::max<std::uint64_t>(values, 1) > (data_bytes + 1) / 2) {
+      std::ostringstream os;
+      os << "truncated PCD: header declares " << npts << " points of " << values
+         << " values but the file has only " << data_bytes << " bytes of data";
+      return Status::error(StatusCode::io_error, os.str());
+    }
   }
   try {
     if (reader.read(path, blob) < 0)

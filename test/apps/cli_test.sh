@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # End-to-end tests of the scanfeat command on data/ and on bad input.
 set -uo pipefail
-bin=$1 src=$2 work=$3 write_bag=$4
+bin=$1 src=$2 work=$3 write_bag=$4 pcd_compress=$5
 rm -rf "$work" && mkdir -p "$work"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1"; fail=1; fi; }
@@ -234,6 +234,12 @@ for rec in '{"file": 5, "visible": {}}' '{"file": "scan_0000.pcd", "visible": {}
 done
 "$bin" evaluate "$work/sim" --json "$work/sim/ground_truth.jsonl" > /dev/null 2> "$work/gtjson.err"; rc=$?
 check "evaluate --json naming its ground truth: refused" "[ $rc -eq 2 ] && grep -q 'is one of the inputs' '$work/gtjson.err' && [ \$(wc -l < '$work/sim/ground_truth.jsonl') -eq 3 ]"
+
+# A PCD written by PCL's own binary_compressed writer gives the landmarks of the original.
+"$pcd_compress" "$src/data/real/intel_0100.pcd" "$work/compressed.pcd"
+"$bin" extract "$work/compressed.pcd" > "$work/compressed.jsonl"; rc=$?
+"$bin" extract "$src/data/real/intel_0100.pcd" > "$work/ascii.jsonl"
+check "binary_compressed PCD (PCL's writer): read, the same landmarks as the ASCII file" "[ $rc -eq 0 ] && grep -q 'binary_compressed' '$work/compressed.pcd' && cmp -s <(sed 's/\"source\":\"[^\"]*\"//; s/,\"time_us\":[^}]*}\$/}/' '$work/compressed.jsonl') <(sed 's/\"source\":\"[^\"]*\"//; s/,\"time_us\":[^}]*}\$/}/' '$work/ascii.jsonl')"
 
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
