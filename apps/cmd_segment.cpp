@@ -11,6 +11,7 @@
 
 #include "common.h"
 #include "output.h"
+#include "scanfeat/io/json.h"
 
 namespace scanfeat {
 namespace app {
@@ -75,7 +76,7 @@ int runSegment(const SegmentOptions& o) {
       for (const auto& c : seg.clusters) ms.lengths.push_back(c.size());
       if (o.summary) continue;
       nlohmann::json j;
-      j["source"] = in.source;
+      j["source"] = io::toValidUtf8(in.source);
       j["scan"] = in.index;
       if (kinds.size() > 1) j["segmenter"] = toString(kinds[m]);
       j["time_us"] = t;

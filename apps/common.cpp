@@ -22,6 +22,24 @@ namespace fs = std::filesystem;
 namespace scanfeat {
 namespace app {
 
+namespace {
+// Control characters from inputs (names, quoted content) never reach the terminal raw.
+std::string printable(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+}  // namespace
+
 void ParamOptions::add(CLI::App& cmd) {
   cmd.add_option("--config", config, "YAML configuration file (keys in docs/configuration.md)");
   cmd.add_option("--sigma-range", sigma_range, "range noise standard deviation [m] (default 0.01)");
@@ -91,7 +109,7 @@ Status buildSettings(const ParamOptions& param_options, const InputOptions& inpu
 }
 
 int usageError(const Status& s) {
-  std::cerr << "scanfeat: " << s.message << "\n";
+  std::cerr << "scanfeat: " << printable(s.message) << "\n";
   return 2;
 }
 
@@ -258,7 +276,7 @@ void installInterruptHandler() {
 bool interrupted() { return g_interrupted != 0; }
 
 void reportError(const std::string& file, const std::string& message) {
-  std::cerr << "scanfeat: " << file << ": " << message << "\n";
+  std::cerr << "scanfeat: " << printable(file) << ": " << printable(message) << "\n";
 }
 
 }  // namespace app

@@ -77,6 +77,11 @@ struct Scan {
 /// measured, and beyond 10 km a value is a corrupt or sentinel number, not a range (the
 /// covariances would overflow).
 constexpr double kMinRange = 1e-3;  ///< [m]
+/// Bounds of the noise model and the bearings: no sensor is meant beyond them, and covariances or
+/// trigonometry would lose all precision (NoiseModel::validate, scanFromRanges).
+constexpr double kMaxSigmaRange = 10.0;   ///< [m]
+constexpr double kMaxSigmaBearing = 0.5;  ///< [rad]
+constexpr double kMaxBearing = 4.0 * 3.14159265358979323846;  ///< [rad] |bearing| of any beam
 constexpr double kMaxRange = 1e4;   ///< [m]
 inline bool usableRange(double r) { return r >= kMinRange && r <= kMaxRange; }
 

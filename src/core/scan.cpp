@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "scanfeat/math.h"
@@ -32,12 +33,13 @@ double NoiseModel::varianceAlong(double range, double bearing, double nx, double
 }
 
 Status NoiseModel::validate() const {
-  if (!(sigma_range > 0.0) || !std::isfinite(sigma_range))
+  // Beyond these no sensor is meant, and the covariances would overflow.
+  if (!(sigma_range > 0.0 && sigma_range <= kMaxSigmaRange))
     return Status::error(StatusCode::invalid_parameter,
-                         "noise.sigma_range must be a finite value > 0 (m)");
-  if (!(sigma_bearing >= 0.0) || !std::isfinite(sigma_bearing))
+                         "noise.sigma_range must lie in (0, 10] (m)");
+  if (!(sigma_bearing >= 0.0 && sigma_bearing <= kMaxSigmaBearing))
     return Status::error(StatusCode::invalid_parameter,
-                         "noise.sigma_bearing must be a finite value >= 0 (rad)");
+                         "noise.sigma_bearing must lie in [0, 0.5] (rad)");
   return Status::success();
 }
 
@@ -94,6 +96,14 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
   if (ranges.empty()) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
   if (!(angle_increment > 0.0) || !std::isfinite(angle_increment) || !std::isfinite(angle_min))
     return Status::error(StatusCode::invalid_input, "angular increment must be finite and > 0");
+  const double angle_max = angle_min + angle_increment * static_cast<double>(ranges.size() - 1);
+  if (!(std::fabs(angle_min) <= kMaxBearing && std::fabs(angle_max) <= kMaxBearing)) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf,
+                  "bearings must lie within +-4 pi rad (the scan runs from %.6g to %.6g rad)",
+                  angle_min, angle_max);
+    return Status::error(StatusCode::invalid_input, buf);
+  }
   scan.reset(ranges.size());
   scan.angle_min = angle_min;
   scan.angle_increment = angle_increment;

@@ -13,6 +13,38 @@ namespace io {
 
 using nlohmann::json;
 
+std::string toValidUtf8(const std::string& t) {
+  std::string out;
+  out.reserve(t.size());
+  const auto* s = reinterpret_cast<const unsigned char*>(t.data());
+  const std::size_t n = t.size();
+  auto cont = [&](std::size_t k) { return k < n && (s[k] & 0xC0) == 0x80; };
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    std::size_t len = 0;  // length of a valid sequence at i, 0 if none
+    if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = cont(i + 1) ? 2 : 0;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      const unsigned char lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+      len = i + 1 < n && s[i + 1] >= lo && s[i + 1] <= hi && cont(i + 2) ? 3 : 0;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      const unsigned char lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+      len = i + 1 < n && s[i + 1] >= lo && s[i + 1] <= hi && cont(i + 2) && cont(i + 3) ? 4 : 0;
+    }
+    if (len) {
+      out.append(t, i, len);
+      i += len;
+    } else {  // the byte as U+0080..U+00FF
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+      ++i;
+    }
+  }
+  return out;
+}
+
 namespace {
 
 template <int R, int C>
@@ -63,9 +95,12 @@ class Writer {
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     out_.append(buf, r.ptr);
   }
-  void string(const std::string& v) {
+  void string(const std::string& raw) {
     sep();
     out_ += '"';
+    const bool ascii = std::all_of(raw.begin(), raw.end(), [](char c) { return (c & 0x80) == 0; });
+    const std::string fixed = ascii ? std::string() : toValidUtf8(raw);
+    const std::string& v = ascii ? raw : fixed;
     for (const char c : v) {
       const unsigned char u = static_cast<unsigned char>(c);
       if (c == '"' || c == '\\') {

@@ -241,5 +241,23 @@ check "evaluate --json naming its ground truth: refused" "[ $rc -eq 2 ] && grep 
 "$bin" extract "$src/data/real/intel_0100.pcd" > "$work/ascii.jsonl"
 check "binary_compressed PCD (PCL's writer): read, the same landmarks as the ASCII file" "[ $rc -eq 0 ] && grep -q 'binary_compressed' '$work/compressed.pcd' && cmp -s <(sed 's/\"source\":\"[^\"]*\"//; s/,\"time_us\":[^}]*}\$/}/' '$work/compressed.jsonl') <(sed 's/\"source\":\"[^\"]*\"//; s/,\"time_us\":[^}]*}\$/}/' '$work/ascii.jsonl')"
 
+# Names that are not UTF-8 are written escaped (valid JSON); control characters in messages too;
+# parameters and bearings beyond physical bounds are refused, never written as null.
+odd="$work/$(printf 'odd\xff')" && mkdir -p "$odd"
+cp "$src/data/carmen/intel-corrected-excerpt.log" "$odd/$(printf 'sc\xe9an').log"
+"$bin" extract "$odd" > "$work/odd.jsonl"; rc=$?
+check "a file name that is not UTF-8: exit 0, valid JSON, the byte as U+00E9" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/odd.jsonl') -eq 30 ] && grep -q '\"source\":\"scéan.log\"' '$work/odd.jsonl' && iconv -f UTF-8 -t UTF-8 '$work/odd.jsonl' > /dev/null"
+"$bin" segment "$odd" > "$work/odd-seg.jsonl"; rc=$?
+check "segment: the same name, no abort" "[ $rc -eq 0 ] && grep -q '\"source\":\"scéan.log\"' '$work/odd-seg.jsonl'"
+"$bin" extract "$work/$(printf 'nope\x1b[31m').pcd" 2> "$work/esc.err"; rc=$?
+check "control characters in a message are escaped" "[ $rc -eq 2 ] && grep -qF 'nope\x1b[31m.pcd: no such file' '$work/esc.err'"
+for o in "--sigma-range 1e160" "--sigma-bearing 1e155"; do
+  "$bin" extract "$src/data/real/intel_0100.pcd" $o > "$work/sig.jsonl" 2> "$work/sig.err"; rc=$?
+  check "$o refused by validation" "[ $rc -eq 2 ] && grep -q 'must lie in' '$work/sig.err' && [ ! -s '$work/sig.jsonl' ]"
+done
+printf '# angle_min = 1e300\n1,2,3,4,5,6,7,8,9\n' > "$work/far.csv"
+"$bin" extract "$work/far.csv" > "$work/far.jsonl" 2> "$work/far.err"; rc=$?
+check "a start angle of 1e300: refused, named" "[ $rc -eq 2 ] && grep -q 'far.csv:2: bearings must lie within +-4 pi rad' '$work/far.err' && [ ! -s '$work/far.jsonl' ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

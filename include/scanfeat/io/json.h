@@ -24,6 +24,11 @@ struct ScanRecord {
 };
 
 /// One JSON object on one line (no trailing newline), appended to `out`.
+/// `text` as valid UTF-8: valid sequences unchanged, every byte that is not part of one taken as
+/// the Latin-1 character of that value (U+0080 to U+00FF), so that file names and topics that are
+/// not UTF-8 reach JSON escaped and still tell apart.
+std::string toValidUtf8(const std::string& text);
+
 void appendJsonLine(const ScanRecord& record, const Landmarks& landmarks, std::string& out);
 /// One JSON object on one line (no trailing newline).
 std::string toJsonLine(const ScanRecord& record, const Landmarks& landmarks);
