@@ -232,15 +232,38 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     scan.angle_min = scan.phi[0] - scan.angle_increment * scan.beam[0];
   }
   // The bearings must lie on the regular grid angle_min + i * increment.
-  for (std::size_t k = 0; k < m; ++k) {
-    const double expect = scan.angle_min + scan.angle_increment * scan.beam[k];
-    if (std::fabs(scan.phi[k] - expect) > 0.5 * scan.angle_increment) {
-      std::ostringstream os;
-      os << "irregular bearings: beam " << scan.beam[k] << " is at " << rad2deg(scan.phi[k])
-         << " deg, expected " << rad2deg(expect) << " deg from the angular step "
-         << rad2deg(scan.angle_increment) << " deg";
-      return Status::error(StatusCode::invalid_input, os.str());
+  auto offGrid = [&scan, m]() {
+    for (std::size_t k = 0; k < m; ++k)
+      if (std::fabs(scan.phi[k] - (scan.angle_min + scan.angle_increment * scan.beam[k])) >
+          0.5 * scan.angle_increment)
+        return k;
+    return m;
+  };
+  if (!given_bearings && offGrid() < m) {
+    // Over very many beams the median step's round-off (bearings from single-precision x, y)
+    // adds up: the least-squares grid through every reading has none of it.
+    double sb = 0, sp = 0, sbb = 0, sbp = 0;
+    const double b0 = scan.beam[0], p0 = scan.phi[0];
+    for (std::size_t k = 0; k < m; ++k) {
+      const double b = scan.beam[k] - b0, p = scan.phi[k] - p0;
+      sb += b, sp += p, sbb += b * b, sbp += b * p;
     }
+    const double den = m * sbb - sb * sb;
+    if (den > 0) {
+      const double step = (m * sbp - sb * sp) / den;
+      if (step > 0) {
+        scan.angle_increment = step;
+        scan.angle_min = p0 + (sp - step * sb) / m - step * b0;
+      }
+    }
+  }
+  if (const std::size_t k = offGrid(); k < m) {
+    const double expect = scan.angle_min + scan.angle_increment * scan.beam[k];
+    std::ostringstream os;
+    os << "irregular bearings: beam " << scan.beam[k] << " is at " << rad2deg(scan.phi[k])
+       << " deg, expected " << rad2deg(expect) << " deg from the angular step "
+       << rad2deg(scan.angle_increment) << " deg";
+    return Status::error(StatusCode::invalid_input, os.str());
   }
   scan.finalize();
   return Status::success();

@@ -259,5 +259,12 @@ printf '# angle_min = 1e300\n1,2,3,4,5,6,7,8,9\n' > "$work/far.csv"
 "$bin" extract "$work/far.csv" > "$work/far.jsonl" 2> "$work/far.err"; rc=$?
 check "a start angle of 1e300: refused, named" "[ $rc -eq 2 ] && grep -q 'far.csv:2: bearings must lie within +-4 pi rad' '$work/far.err' && [ ! -s '$work/far.jsonl' ]"
 
+# An exactly uniform ring of 10^6 points (x, y only, single precision): bearings on the grid
+# within round-off, processed.
+awk 'BEGIN{n=1000000; printf "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH %d\nHEIGHT 1\nPOINTS %d\nDATA ascii\n", n, n; pi=3.14159265358979; for(i=0;i<n;i++){a=-pi+2*pi*(i+0.5)/n; printf "%.7g %.7g 0\n", 5*cos(a), 5*sin(a)}}' > "$work/ring.pcd"
+"$bin" extract "$work/ring.pcd" > "$work/ring.jsonl" 2> "$work/ring.err"; rc=$?
+check "a uniform 10^6-point ring is processed" "[ $rc -eq 0 ] && grep -q '\"beams\":1000000' '$work/ring.jsonl'"
+rm -f "$work/ring.pcd"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
