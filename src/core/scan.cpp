@@ -251,7 +251,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     const double den = m * sbb - sb * sb;
     if (den > 0) {
       const double step = (m * sbp - sb * sp) / den;
-      if (step > 0) {
+      // Only round-off: a grid that needs another step is irregular, not imprecise.
+      if (step > 0 && std::fabs(step - scan.angle_increment) <= 1e-3 * scan.angle_increment) {
         scan.angle_increment = step;
         scan.angle_min = p0 + (sp - step * sb) / m - step * b0;
       }
