@@ -51,45 +51,51 @@ int runSegment(const SegmentOptions& o) {
   const int empty_dirs = expandInputs(o.inputs, files);
   OutputFile out;
   if (!out.open(o.output)) return 2;
+  installInterruptHandler();
   std::vector<MethodSummary> sum(kinds.size());
   ScanExtractor builder;
   builder.setParams(params);
   MotionTracker motion;
   BreakpointSegmentation seg;
   int failures = empty_dirs;
-  failures += forEachScan(files, read, o.input.keep_going, [&](io::ScanInput& in) {
-    Status st = buildInputScan(builder, in, inputTwist(motion, in, params.preprocess));
-    const Scan& scan = builder.scan();
-    for (std::size_t m = 0; m < kinds.size() && st.ok(); ++m) {
-      SegmenterParams sp = params.segmenter;
-      sp.kind = kinds[m];
-      st = sp.validate(scan.angle_increment);
-      if (!st.ok()) break;
-      const auto t0 = std::chrono::steady_clock::now();
-      runSegmenter(scan, sp, params.noise, seg);
-      const double t =
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-      MethodSummary& ms = sum[m];
-      ++ms.scans;
-      ms.segments += static_cast<long>(seg.clusters.size());
-      ms.times.push_back(t);
-      for (const auto& c : seg.clusters) ms.lengths.push_back(c.size());
-      if (o.summary) continue;
-      nlohmann::json j;
-      j["source"] = io::toValidUtf8(in.source);
-      j["scan"] = in.index;
-      if (kinds.size() > 1) j["segmenter"] = toString(kinds[m]);
-      j["time_us"] = t;
-      nlohmann::json segs = nlohmann::json::array();
-      for (const auto& c : seg.clusters) segs.push_back({scan.beam[c.first], scan.beam[c.last]});
-      j["segments"] = std::move(segs);
-      out.write(j.dump() + '\n');
-    }
-    if (!st.ok()) {
-      reportError(in.position(), st.message);
-      ++failures;
-    }
-  });
+  failures += forEachScan(
+      files, read, o.input.keep_going,
+      [&](io::ScanInput& in) {
+        Status st = buildInputScan(builder, in, inputTwist(motion, in, params.preprocess));
+        const Scan& scan = builder.scan();
+        for (std::size_t m = 0; m < kinds.size() && st.ok(); ++m) {
+          SegmenterParams sp = params.segmenter;
+          sp.kind = kinds[m];
+          st = sp.validate(scan.angle_increment);
+          if (!st.ok()) break;
+          const auto t0 = std::chrono::steady_clock::now();
+          runSegmenter(scan, sp, params.noise, seg);
+          const double t =
+              std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                  .count();
+          MethodSummary& ms = sum[m];
+          ++ms.scans;
+          ms.segments += static_cast<long>(seg.clusters.size());
+          ms.times.push_back(t);
+          for (const auto& c : seg.clusters) ms.lengths.push_back(c.size());
+          if (o.summary) continue;
+          nlohmann::json j;
+          j["source"] = io::toValidUtf8(in.source);
+          j["scan"] = in.index;
+          if (kinds.size() > 1) j["segmenter"] = toString(kinds[m]);
+          j["time_us"] = t;
+          nlohmann::json segs = nlohmann::json::array();
+          for (const auto& c : seg.clusters)
+            segs.push_back({scan.beam[c.first], scan.beam[c.last]});
+          j["segments"] = std::move(segs);
+          out.write(j.dump() + '\n');
+        }
+        if (!st.ok()) {
+          reportError(in.position(), st.message);
+          ++failures;
+        }
+      },
+      [&out] { return out.failed() || interrupted(); });
   if (o.summary) {
     out.write(
         "| segmenter | scans | segments / scan | readings per segment: median | p10 | p90 | time / "

@@ -148,22 +148,36 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
   return problems;
 }
 
+namespace {
+struct StopReading {};  // thrown from the reader's callback when the run is to stop
+}  // namespace
+
 int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,
-                const std::function<void(io::ScanInput&)>& fn) {
+                const std::function<void(io::ScanInput&)>& fn, const std::function<bool()>& stop) {
   int problems = 0;
   io::ReadOptions o = read;
   o.defer_parsing = false;
+  auto each = [&](io::ScanInput& in) {
+    if (stop && stop()) throw StopReading{};
+    fn(in);
+  };
   for (const auto& f : files) {
+    if (stop && stop()) break;
     bool stopped = false;
-    Status s = io::readScans(f, o, fn, [&](const std::string& pos, const std::string& why) {
-      reportError(pos, why);
-      ++problems;
-      if (!keep_going) {
-        reportError(f, "stopped at the first bad scan (--keep-going reads on)");
-        stopped = true;
-      }
-      return keep_going;
-    });
+    Status s;
+    try {
+      s = io::readScans(f, o, each, [&](const std::string& pos, const std::string& why) {
+        reportError(pos, why);
+        ++problems;
+        if (!keep_going) {
+          reportError(f, "stopped at the first bad scan (--keep-going reads on)");
+          stopped = true;
+        }
+        return keep_going;
+      });
+    } catch (const StopReading&) {
+      break;
+    }
     if (!s.ok() && !stopped) {
       reportError(f, s.message);
       ++problems;
@@ -274,6 +288,64 @@ void installInterruptHandler() {
 }
 
 bool interrupted() { return g_interrupted != 0; }
+
+namespace {
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+// The closest of `names` to `word`, or "" when none is close.
+std::string closest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& n : names) {
+    const std::size_t d = n.rfind(word, 0) == 0 && word.size() >= 3 ? 1 : editDistance(word, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best;
+}
+}  // namespace
+
+void suggest(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> commands;
+  const CLI::App* sub = nullptr;
+  for (const CLI::App* c : app.get_subcommands({})) commands.push_back(c->get_name());
+  for (int i = 1; i < argc && !sub; ++i)
+    for (const CLI::App* c : app.get_subcommands({}))
+      if (c->get_name() == argv[i]) sub = c;
+  if (!sub) {
+    if (argc < 2 || argv[1][0] == '-') return;
+    const std::string guess = closest(argv[1], commands);
+    std::cerr << "scanfeat: unknown command '" << printable(argv[1]) << "'"
+              << (guess.empty() ? "" : "; did you mean '" + guess + "'?") << " (commands: ";
+    for (std::size_t k = 0; k < commands.size(); ++k) std::cerr << (k ? ", " : "") << commands[k];
+    std::cerr << ")\n";
+    return;
+  }
+  std::vector<std::string> options;
+  for (const CLI::Option* o : sub->get_options())
+    for (const auto& l : o->get_lnames()) options.push_back("--" + l);
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0) continue;
+    a = a.substr(0, a.find('='));
+    if (std::find(options.begin(), options.end(), a) != options.end()) continue;
+    const std::string guess = closest(a, options);
+    if (!guess.empty())
+      std::cerr << "scanfeat: " << printable(a) << ": did you mean " << guess << "?\n";
+  }
+}
 
 void reportError(const std::string& file, const std::string& message) {
   std::cerr << "scanfeat: " << printable(file) << ": " << printable(message) << "\n";

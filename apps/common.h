@@ -56,8 +56,11 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
 /// Every scan of every file in order. A problem is reported on stderr naming the file and
 /// position; a bad scan ends its file unless keep_going (the other files are still read).
 /// Returns the number of problems.
+/// `stop`, when given, is asked before each scan: true ends the reading (an output that failed,
+/// an interrupt).
 int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& read, bool keep_going,
-                const std::function<void(io::ScanInput&)>& fn);
+                const std::function<void(io::ScanInput&)>& fn,
+                const std::function<bool()>& stop = {});
 
 /// The library's extraction path (landmarks/scan_extractor.h) on a scan as read: its record or
 /// its cloud. time_us covers building the scan and the pipeline, not reading.
@@ -101,6 +104,10 @@ class Progress {
   double t0_ = 0.0, last_ = -1.0;
   long scans_ = 0;
 };
+
+/// After a usage error: "did you mean ...?" on stderr for an unknown subcommand or option that
+/// is close to a known one (a few edits or a prefix).
+void suggest(const CLI::App& app, int argc, char** argv);
 
 void setupExtract(CLI::App& app);
 void setupSimulate(CLI::App& app);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // scanfeat: natural landmarks from 2D laser scans.
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <iostream>
 
 #include <pcl/console/print.h>
@@ -24,10 +26,25 @@ int main(int argc, char** argv) {
   scanfeat::app::setupRender(app);
   scanfeat::app::setupReport(app);
   scanfeat::app::setupRepeatability(app);
+  // Tables and configurations go to std::cout: a write error there (a full disk) is reported
+  // too, and a closed pipe ends the run with the documented status.
+  auto finish = [](int rc) {
+    std::cout.flush();
+    if (!std::cout) {
+      scanfeat::app::reportError("<stdout>", std::string("write failed: ") + std::strerror(errno));
+      return rc == 0 ? 2 : rc;
+    }
+    return rc;
+  };
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return finish(e.get_exit_code());  // a command's own status (2, 130), already reported
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);
+    if (rc == 0) return 0;  // --help
+    scanfeat::app::suggest(app, argc, argv);
+    return 2;  // every usage error
   }
-  return 0;
+  return finish(0);
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/io/config.h"
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -271,6 +272,17 @@ Status parseParamsYaml(const std::string& text, LandmarkParams& params) {
 }
 
 Status loadParamsYaml(const std::string& path, LandmarkParams& params) {
+  // A configuration is a small regular file: a directory, a device or an endless pipe is not.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return Status::error(StatusCode::io_error,
+                         std::filesystem::exists(path, ec)
+                             ? "the configuration must be a regular file"
+                             : "cannot open configuration file (no such file)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxConfigBytes)
+    return Status::error(StatusCode::io_error, "configuration file larger than " +
+                                                   std::to_string(kMaxConfigBytes >> 10) + " KB");
   std::ifstream f(path);
   if (!f) return Status::error(StatusCode::io_error, "cannot open configuration file");
   std::stringstream ss;

@@ -266,5 +266,24 @@ awk 'BEGIN{n=1000000; printf "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\
 check "a uniform 10^6-point ring is processed" "[ $rc -eq 0 ] && grep -q '\"beams\":1000000' '$work/ring.jsonl'"
 rm -f "$work/ring.pcd"
 
+# Usage errors exit 2 with a suggestion; write errors of every command are reported.
+"$bin" extrct "$src/data/real" 2> "$work/usage.err"; rc=$?
+check "unknown command: exit 2, did you mean" "[ $rc -eq 2 ] && grep -q \"did you mean 'extract'\" '$work/usage.err'"
+"$bin" extract "$src/data/real" --sigma-rang 0.01 2> "$work/usage.err"; rc=$?
+check "misspelt option: exit 2, did you mean" "[ $rc -eq 2 ] && grep -q 'did you mean --sigma-range' '$work/usage.err'"
+"$bin" extract --threads abc "$src/data/real" 2> /dev/null; rc=$?
+check "a value of the wrong type: exit 2" "[ $rc -eq 2 ]"
+"$bin" extract --help > /dev/null; rc=$?
+check "--help: exit 0" "[ $rc -eq 0 ]"
+for c in "segment $src/data/real -o /dev/full" "evaluate $work/sim --json /dev/full" "extract --print-config -o /dev/null" \
+         "repeatability $src/data/carmen/intel-corrected-excerpt.log"; do
+  "$bin" $c > /dev/full 2> "$work/full.err"; rc=$?
+  check "write errors reported: $c" "[ $rc -eq 2 ] && grep -q 'write failed: No space left on device' '$work/full.err'"
+done
+"$bin" extract "$src/data/real" --config "$work" 2> "$work/cfgdir.err"; rc=$?
+check "--config naming a directory: refused" "[ $rc -eq 2 ] && grep -q 'the configuration must be a regular file' '$work/cfgdir.err'"
+"$bin" segment "$work/many.log" 2> "$work/head.err" | head -1 > /dev/null
+check "segment | head -1: the closed pipe ends the run" "grep -q 'output closed by its reader' '$work/head.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -11,6 +11,9 @@ namespace io {
 
 /// Overlay the values in a YAML file onto params. Unknown keys, wrong types and values that
 /// fail validation are errors naming the key.
+/// Largest configuration file read (a configuration is a few KB).
+constexpr std::size_t kMaxConfigBytes = 1u << 20;
+/// Reads a configuration file: a regular file of at most kMaxConfigBytes.
 Status loadParamsYaml(const std::string& path, LandmarkParams& params);
 /// Same from YAML text.
 Status parseParamsYaml(const std::string& text, LandmarkParams& params);
