@@ -96,6 +96,9 @@ struct StopReading {};
 
 }  // namespace
 
+// Scan data (raw lines, ranges, clouds) read ahead of the workers before they get it.
+constexpr std::size_t kChunkBytes = 32u << 20;
+
 int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
              const BatchOptions& o, const std::function<void(int, BatchItem&)>& work,
              const std::function<void(BatchItem&)>& emit, Progress* progress) {
@@ -105,6 +108,7 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
   // previous scan's pose, so it keeps parsing in order here.
   io::ReadOptions ro = read;
   ro.defer_parsing = !(deskew && pre->motion != PreprocessParams::Motion::velocity);
+  if (o.stop) ro.stop = o.stop;
   const int threads = std::max(1, o.threads);
   const std::size_t chunk = std::max<std::size_t>(1, o.chunk);
 
@@ -128,7 +132,7 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
   long scans = 0;
   std::vector<bool> stopped(files.size(), false);
   std::vector<BatchItem> filling(chunk), busy(chunk);
-  std::size_t n_fill = 0, n_busy = 0;
+  std::size_t n_fill = 0, n_busy = 0, fill_bytes = 0;
   bool busy_running = false;
   MotionTracker motion;
 
@@ -196,7 +200,14 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
             it.text.clear();
             it.twist.reset();
             if (deskew && it.in.raw.empty()) it.twist = inputTwist(motion, it.in, *pre);
-            if (++n_fill == chunk) dispatch();
+            // A chunk ends at `chunk` scans or at kChunkBytes of scan data, whichever comes first,
+            // so that memory is bounded by the batch, not by the size of the input's scans.
+            fill_bytes += it.in.raw.size() + 8 * it.in.record.ranges.size() +
+                          (it.in.cloud ? sizeof(PointLaser) * it.in.cloud->size() : 0);
+            if (++n_fill == chunk || fill_bytes >= kChunkBytes) {
+              dispatch();
+              fill_bytes = 0;
+            }
             if (progress) progress->update(scans, it.in.record.offset);
           },
           [&](const std::string& pos, const std::string& why) {

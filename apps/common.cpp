@@ -157,6 +157,7 @@ int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& re
   int problems = 0;
   io::ReadOptions o = read;
   o.defer_parsing = false;
+  if (stop) o.stop = stop;
   auto each = [&](io::ScanInput& in) {
     if (stop && stop()) throw StopReading{};
     fn(in);
@@ -283,8 +284,14 @@ extern "C" void onInterrupt(int sig) {
 }  // namespace
 
 void installInterruptHandler() {
-  std::signal(SIGINT, onInterrupt);
-  std::signal(SIGTERM, onInterrupt);
+  // Without SA_RESTART: a read or an open that blocks (a FIFO without a writer, a slow pipe)
+  // returns with EINTR, so the first signal stops the run even when no scan completes.
+  struct sigaction sa {};
+  sa.sa_handler = onInterrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 bool interrupted() { return g_interrupted != 0; }

@@ -2,8 +2,10 @@
 #pragma once
 // Reading text files line by line with a bound on the line length (internal to the readers):
 // a corrupt or hostile file with a 100 MB line costs a bounded buffer, not 100 MB.
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,11 +47,18 @@ class LineReader {
     for (;;) {
       if (pos_ == len_) {
         if (eof_ || !f_) break;
+        // Asked once a block (1 MB): an endless or slow input stops within one block.
+        if (stop_ && *stop_ && (*stop_)()) {
+          eof_ = stopped_ = true;
+          break;
+        }
         len_ = std::fread(buf_.data(), 1, buf_.size(), f_);
         pos_ = 0;
         if (len_ == 0) {
           eof_ = true;
-          if (std::ferror(f_)) error_ = true;
+          // A read cut by a signal (EINTR) is the stop the signal asked for, not an error.
+          if (std::ferror(f_))
+            (errno == EINTR && stop_ && *stop_ && (*stop_)() ? stopped_ : error_) = true;
           break;
         }
       }
@@ -82,7 +91,11 @@ class LineReader {
   }
   int lineNumber() const { return lineno_; }
   long offset() const { return offset_; }  ///< byte offset of the current line
-  bool error() const { return error_; }
+  bool error() const { return error_ && !stopped_; }
+  /// True when reading ended because `stop` said so (setStop).
+  bool stopped() const { return stopped_; }
+  /// A predicate asked before each block is read; true ends the input there.
+  void setStop(const std::function<bool()>* stop) { stop_ = stop; }
 
  private:
   bool finish(std::string_view s, std::size_t consumed, std::string_view& line) {
@@ -98,7 +111,8 @@ class LineReader {
   std::vector<char> buf_;
   std::size_t pos_ = 0, len_ = 0;
   std::string carry_;
-  bool eof_ = false, error_ = false;
+  bool eof_ = false, error_ = false, stopped_ = false;
+  const std::function<bool()>* stop_ = nullptr;
   int lineno_ = 0;
   long offset_ = 0, next_ = 0;
 };

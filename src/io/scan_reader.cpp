@@ -218,6 +218,7 @@ Status readScans(const std::string& path, const ReadOptions& o,
   if (!opened && (format == InputFormat::carmen || format == InputFormat::ranges)) {
     if (!once.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   }
+  once.setStop(o.stop ? &o.stop : nullptr);
   ScanInput in;
   in.path = path;
   in.source = fs::path(path).filename().string();
@@ -239,9 +240,13 @@ Status readScans(const std::string& path, const ReadOptions& o,
       return Status::success();
     }
     case InputFormat::carmen:
-      if (o.defer_parsing) return readCarmenDeferred(once, path, in, on_scan, on_error);
-      return readCarmenLines(once, polar, line_error, o.carmen);
-    case InputFormat::ranges: return readRangeLines(once, polar, line_error);
+    case InputFormat::ranges: {
+      Status s = format == InputFormat::ranges ? readRangeLines(once, polar, line_error)
+                 : o.defer_parsing ? readCarmenDeferred(once, path, in, on_scan, on_error)
+                                   : readCarmenLines(once, polar, line_error, o.carmen);
+      if (once.stopped()) return Status::error(StatusCode::io_error, "interrupted");
+      return s;
+    }
     case InputFormat::rosbag: {
       std::map<std::string, int> per_topic;
       const std::string file = in.source;

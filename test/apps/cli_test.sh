@@ -285,5 +285,17 @@ check "--config naming a directory: refused" "[ $rc -eq 2 ] && grep -q 'the conf
 "$bin" segment "$work/many.log" 2> "$work/head.err" | head -1 > /dev/null
 check "segment | head -1: the closed pipe ends the run" "grep -q 'output closed by its reader' '$work/head.err'"
 
+# The first SIGINT stops a run that never completes a scan: a FIFO without a writer, /dev/zero.
+stops() {  # stops CMD...: started, interrupted after 0.5 s, ended with 130 within 10 s
+  "$@" > /dev/null 2> "$work/stop.err" & local p=$!
+  sleep 0.5; kill -INT $p
+  for _ in $(seq 100); do kill -0 $p 2> /dev/null || break; sleep 0.1; done
+  if kill -0 $p 2> /dev/null; then kill -9 $p; wait $p 2> /dev/null; return 1; fi
+  wait $p; [ $? -eq 130 ]
+}
+rm -f "$work/fifo" && mkfifo "$work/fifo"
+check "SIGINT while opening a FIFO without writer: exit 130" "stops '$bin' extract '$work/fifo'"
+check "SIGINT inside /dev/zero read as CARMEN with --keep-going: exit 130" "stops '$bin' extract --format carmen --keep-going /dev/zero"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

@@ -49,6 +49,9 @@ struct ReadOptions {
   /// CARMEN logs: hand laser lines over unparsed (ScanInput::raw), so that parsing can run on
   /// worker threads (completeScan). Other formats are parsed as they are read.
   bool defer_parsing = false;
+  /// Asked while text inputs are read (once a megabyte): true ends the reading of the file
+  /// ("interrupted"), so that a signal stops a run even inside an endless or slow input.
+  std::function<bool()> stop;
 };
 
 /// Every scan of one file, in order. Problems go to `on_error` as (position, reason):
