@@ -91,6 +91,14 @@ void Scan::finalize() {
   }
 }
 
+namespace {
+// The per-reading arrays at n entries (the builders write them by index).
+void resizeReadings(Scan& scan, std::size_t n) {
+  scan.beam.resize(n);
+  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(n);
+}
+}  // namespace
+
 Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
                       Scan& scan) {
   if (ranges.empty()) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
@@ -129,11 +137,7 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
     }
   }
   // Written by index into arrays sized for every beam, then cut to the readings.
-  scan.beam.resize(n);
-  scan.r.resize(n);
-  scan.phi.resize(n);
-  scan.x.resize(n);
-  scan.y.resize(n);
+  resizeReadings(scan, n);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double rr = ranges[i];
@@ -146,8 +150,7 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
     scan.y[m] = rr * t.s[i];
     ++m;
   }
-  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(m);
-  scan.beam.resize(m);
+  resizeReadings(scan, m);
   if (scan.readings() == 0)
     return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
   scan.finalize();
@@ -166,11 +169,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(bearings[i])) given_bearings = false;
   // Written by index into arrays sized for every beam, then cut to the readings.
-  scan.beam.resize(n);
-  scan.r.resize(n);
-  scan.phi.resize(n);
-  scan.x.resize(n);
-  scan.y.resize(n);
+  resizeReadings(scan, n);
   std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = px[i], yi = py[i];
@@ -202,8 +201,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     prev = static_cast<int>(i);
     prev_phi = ph;
   }
-  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(m);
-  scan.beam.resize(m);
+  resizeReadings(scan, m);
   if (m == 0)
     return Status::error(StatusCode::invalid_input, "no valid readings (all points are NaN)");
 
