@@ -23,8 +23,6 @@ struct ExtractOptions {
   std::vector<std::string> inputs;
   std::string output;
   bool print_config = false;
-  std::string segmenter;
-  bool ellipses = false;
   int threads = 1;
   std::string render_dir;
   int render_every = 1;
@@ -37,9 +35,6 @@ int runExtract(const ExtractOptions& opt) {
   LandmarkParams params;
   io::ReadOptions read;
   Status s = buildSettings(opt.params, opt.input, params, read);
-  if (opt.ellipses) params.circles.ellipses = true;
-  if (s.ok() && !opt.segmenter.empty() && !fromString(opt.segmenter, params.segmenter.kind))
-    s = Status::error(StatusCode::invalid_parameter, "unknown segmenter '" + opt.segmenter + "'");
   if (s.ok() && (opt.threads < 1 || opt.threads > 256))
     s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
   if (s.ok() && opt.render_every < 1)
@@ -138,11 +133,6 @@ void setupExtract(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("--print-config", opt->print_config,
                 "print the effective configuration as YAML and exit");
-  cmd->add_option("--segmenter", opt->segmenter,
-                  "first stage: abd, dietmayer, santos, lee, kf, segments or ada (default abd, or "
-                  "the config's)");
-  cmd->add_flag("--ellipses", opt->ellipses,
-                "report a curve segment as an ellipse when an ellipse explains it better");
   cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")
       ->capture_default_str();
   cmd->add_option("--render", opt->render_dir,

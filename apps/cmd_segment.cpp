@@ -130,7 +130,7 @@ void setupSegment(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--summary", o->summary,
                 "print a table per segmenter (segments per scan, lengths, time) instead");
-  o->params.add(*cmd);
+  o->params.add(*cmd, false);
   o->input.add(*cmd);
   cmd->callback([o]() {
     const int rc = runSegment(*o);

@@ -40,21 +40,26 @@ std::string printable(const std::string& s) {
 }
 }  // namespace
 
-void ParamOptions::add(CLI::App& cmd) {
+void ParamOptions::add(CLI::App& cmd, bool pipeline) {
   cmd.add_option("--config", config, "YAML configuration file (keys in docs/configuration.md)");
   cmd.add_option("--sigma-range", sigma_range, "range noise standard deviation [m] (default 0.01)");
   cmd.add_option("--sigma-bearing", sigma_bearing,
                  "bearing noise standard deviation [rad] (default 0)");
+  cmd.add_option("--median", median,
+                 "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
+  cmd.add_flag("--deskew", deskew,
+               "correct the robot's motion during each scan (log velocities or odometry)");
+  if (!pipeline) return;
+  cmd.add_option("--segmenter", segmenter,
+                 "first stage: " + kindNames<SegmenterKind>() + " (default abd, or the config's)");
+  cmd.add_flag("--ellipses", ellipses,
+               "report a curve segment as an ellipse when an ellipse explains it better");
   cmd.add_option("--line-fit", line_fit, "line fitter: tls (default), lrm, siadat, svd, qr");
   cmd.add_option("--classifier", classifier,
                  "line/curve classifier: fit (default), curvature, iav");
   cmd.add_option("--circle-fit", circle_fit,
                  "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, "
                  "guivant, guivant-mean");
-  cmd.add_option("--median", median,
-                 "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
-  cmd.add_flag("--deskew", deskew,
-               "correct the robot's motion during each scan (log velocities or odometry)");
 }
 
 namespace {
@@ -78,7 +83,13 @@ Status ParamOptions::build(LandmarkParams& params) const {
   if (sigma_bearing) params.noise.sigma_bearing = *sigma_bearing;
   // The names are those of kinds.h, as in the configuration; the values are set in the
   // parameter structs directly.
-  Status s = kindOption("--line-fit", "lines.method", line_fit, params.lines.method);
+  Status s = Status::success();
+  if (!segmenter.empty() && !fromString(segmenter, params.segmenter.kind))
+    s = Status::error(StatusCode::invalid_parameter,
+                      "--segmenter: unknown segmenter '" + segmenter +
+                          "' (known: " + kindNames<SegmenterKind>() + ")");
+  if (ellipses) params.circles.ellipses = true;
+  if (s.ok()) s = kindOption("--line-fit", "lines.method", line_fit, params.lines.method);
   if (s.ok())
     s = kindOption("--classifier", "segmentation.classifier", classifier,
                    params.segmentation.classifier);

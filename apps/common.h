@@ -21,14 +21,18 @@ namespace scanfeat {
 namespace app {
 
 /// Options that set up the landmark parameters (--config, --sigma-range, --sigma-bearing,
-/// --line-fit, --circle-fit, --classifier, --median, --deskew).
+/// --median, --deskew, and for the commands that run the pipeline --segmenter, --line-fit,
+/// --circle-fit, --classifier, --ellipses), the same in every command.
 struct ParamOptions {
   std::string config;
   std::optional<double> sigma_range, sigma_bearing;
-  std::string line_fit, circle_fit, classifier;
+  std::string segmenter, line_fit, circle_fit, classifier;
+  bool ellipses = false;
   std::optional<int> median;
   bool deskew = false;
-  void add(CLI::App& cmd);
+  /// `pipeline`: also the pipeline's options (the segment command has its own --segmenter and
+  /// runs no fitter, so its help does not list them).
+  void add(CLI::App& cmd, bool pipeline = true);
   /// Defaults, overlaid by the config file, overlaid by the command-line values.
   Status build(LandmarkParams& params) const;
 };

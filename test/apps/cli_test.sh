@@ -297,5 +297,14 @@ rm -f "$work/fifo" && mkfifo "$work/fifo"
 check "SIGINT while opening a FIFO without writer: exit 130" "stops '$bin' extract '$work/fifo'"
 check "SIGINT inside /dev/zero read as CARMEN with --keep-going: exit 130" "stops '$bin' extract --format carmen --keep-going /dev/zero"
 
+# Every command that extracts takes the same pipeline options; segment's help lists only its own.
+"$bin" render "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses -o "$work/opts.png" 2> /dev/null; rc1=$?
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --segmenter kf --ellipses > /dev/null; rc2=$?
+"$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses --images 0 -o "$work/optsreport" 2> /dev/null; rc3=$?
+check "render, repeatability, report accept --segmenter and --ellipses" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ]"
+check "segment --help lists no fitter option" "! \"$bin\" segment --help | grep -q -- '--line-fit\|--circle-fit\|--ellipses'"
+"$bin" extract "$src/data/real" --segmenter magic 2> "$work/segname.err"; rc=$?
+check "an unknown segmenter lists the choices" "[ $rc -eq 2 ] && grep -q \"unknown segmenter 'magic' (known: abd, dietmayer, santos, lee, kf, segments, ada)\" '$work/segname.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
