@@ -194,6 +194,9 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
             in.path = it.in.path;
             in.source = it.in.source;
             in.index = it.in.index;
+            // The reader's next scan must not inherit the cloud of a PCD scan this item held
+            // before (a log after a PCD would be taken for a cloud).
+            in.cloud.reset();
             it.file = fi;
             it.status = Status::success();
             it.read_error = false;

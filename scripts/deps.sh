@@ -6,7 +6,7 @@ pkgs=(build-essential cmake pkg-config
       libpcl-dev libeigen3-dev libflann-dev libvtk9-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
-      xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core
+      xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core time
       chromium)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -67,6 +67,9 @@ if(SCANFEAT_BUILD_APPS)
   add_test(NAME malformed_files
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_files_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad)
+  add_test(NAME soak
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:scanfeat_app>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
   add_test(NAME pictures_and_report
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)
