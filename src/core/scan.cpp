@@ -92,6 +92,12 @@ void Scan::finalize() {
 }
 
 namespace {
+// What makes a cloud acceptable, for the messages that refuse one.
+constexpr const char* kCloudAdvice =
+    " (a scan cloud has one point per beam, in beam order, in the sensor frame, with NaN for a "
+    "beam without a return: keep the NaNs when filtering, and move the cloud into the sensor "
+    "frame first)";
+
 // The per-reading arrays at n entries (the builders write them by index).
 void resizeReadings(Scan& scan, std::size_t n) {
   scan.beam.resize(n);
@@ -187,7 +193,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
       if (!(ph > prev_phi)) {
         std::ostringstream os;
         os << "non-monotonic bearings: beam " << i << " (" << rad2deg(ph)
-           << " deg) does not follow beam " << prev << " (" << rad2deg(prev_phi) << " deg)";
+           << " deg) does not follow beam " << prev << " (" << rad2deg(prev_phi) << " deg)"
+           << kCloudAdvice;
         return Status::error(StatusCode::invalid_input, os.str());
       }
     }
@@ -210,7 +217,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     for (std::size_t i = 1; i < n; ++i)
       if (!(bearings[i] > bearings[i - 1])) {
         std::ostringstream os;
-        os << "non-monotonic bearings at beams " << i - 1 << " and " << i;
+        os << "non-monotonic bearings at beams " << i - 1 << " and " << i << kCloudAdvice;
         return Status::error(StatusCode::invalid_input, os.str());
       }
     scan.angle_min = bearings[0];
@@ -261,7 +268,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
     std::ostringstream os;
     os << "irregular bearings: beam " << scan.beam[k] << " is at " << rad2deg(scan.phi[k])
        << " deg, expected " << rad2deg(expect) << " deg from the angular step "
-       << rad2deg(scan.angle_increment) << " deg";
+       << rad2deg(scan.angle_increment) << " deg" << kCloudAdvice;
     return Status::error(StatusCode::invalid_input, os.str());
   }
   scan.finalize();
