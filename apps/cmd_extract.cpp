@@ -23,6 +23,7 @@ struct ExtractOptions {
   std::vector<std::string> inputs;
   std::string output;
   bool print_config = false;
+  bool timing = true;
   int threads = 1;
   std::string render_dir;
   int render_every = 1;
@@ -83,6 +84,7 @@ int runExtract(const ExtractOptions& opt) {
     rec.pose = it.in.record.pose;
     rec.beams = static_cast<int>(e.scan().beams());
     rec.time_us = it.time_us;
+    rec.timing = opt.timing;
     io::appendJsonLine(rec, it.landmarks, it.text);
     it.text += '\n';
     if (render && it.in.index % opt.render_every == 0) {
@@ -131,6 +133,8 @@ void setupExtract(CLI::App& app) {
   cmd->add_option("inputs", opt->inputs,
                   "PCD files, CARMEN logs, ROS bags, range files, or directories of them");
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
+  cmd->add_flag("!--no-timing", opt->timing,
+                "leave time_us out of the output (the same input then gives the same bytes)");
   cmd->add_flag("--print-config", opt->print_config,
                 "print the effective configuration as YAML and exit");
   cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")

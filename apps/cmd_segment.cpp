@@ -23,6 +23,7 @@ struct SegmentOptions {
   std::string output;
   std::string segmenter = "abd";
   bool summary = false;
+  bool timing = true;
   ParamOptions params;
   InputOptions input;
 };
@@ -83,7 +84,7 @@ int runSegment(const SegmentOptions& o) {
           j["source"] = io::toValidUtf8(in.source);
           j["scan"] = in.index;
           if (kinds.size() > 1) j["segmenter"] = toString(kinds[m]);
-          j["time_us"] = t;
+          if (o.timing) j["time_us"] = t;
           nlohmann::json segs = nlohmann::json::array();
           for (const auto& c : seg.clusters)
             segs.push_back({scan.beam[c.first], scan.beam[c.last]});
@@ -128,6 +129,7 @@ void setupSegment(CLI::App& app) {
   cmd->add_option("--segmenter", o->segmenter,
                   "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
       ->capture_default_str();
+  cmd->add_flag("!--no-timing", o->timing, "leave time_us out of the output");
   cmd->add_flag("--summary", o->summary,
                 "print a table per segmenter (segments per scan, lengths, time) instead");
   o->params.add(*cmd, false);

@@ -310,7 +310,7 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
     w.number(*rec.stamp);
   else
     w.null();
-  w.key("time_us"), w.number(rec.time_us);
+  if (rec.timing) w.key("time_us"), w.number(rec.time_us);
   w.close('}');
 }
 

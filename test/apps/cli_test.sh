@@ -306,5 +306,9 @@ check "segment --help lists no fitter option" "! \"$bin\" segment --help | grep 
 "$bin" extract "$src/data/real" --segmenter magic 2> "$work/segname.err"; rc=$?
 check "an unknown segmenter lists the choices" "[ $rc -eq 2 ] && grep -q \"unknown segmenter 'magic' (known: abd, dietmayer, santos, lee, kf, segments, ada)\" '$work/segname.err'"
 
+# --no-timing: the same input gives the same bytes.
+"$bin" extract "$src/data/carmen" --no-timing -o "$work/nt1.jsonl"; "$bin" extract "$src/data/carmen" --no-timing --threads 2 -o "$work/nt2.jsonl"
+check "--no-timing: no time_us, byte-identical runs" "! grep -q time_us '$work/nt1.jsonl' && cmp -s '$work/nt1.jsonl' '$work/nt2.jsonl' && [ \$(wc -l < '$work/nt1.jsonl') -eq 150 ]"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail

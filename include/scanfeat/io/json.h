@@ -21,14 +21,15 @@ struct ScanRecord {
       pose;  ///< (x, y, theta) of the sensor, when the input has one
   int beams = 0;
   double time_us = 0.0;  ///< extraction time of this scan
+  bool timing = true;    ///< write time_us (off: the same input gives the same bytes)
 };
 
-/// One JSON object on one line (no trailing newline), appended to `out`.
 /// `text` as valid UTF-8: valid sequences unchanged, every byte that is not part of one taken as
 /// the Latin-1 character of that value (U+0080 to U+00FF), so that file names and topics that are
 /// not UTF-8 reach JSON escaped and still tell apart.
 std::string toValidUtf8(const std::string& text);
 
+/// One JSON object on one line (no trailing newline), appended to `out`.
 void appendJsonLine(const ScanRecord& record, const Landmarks& landmarks, std::string& out);
 /// One JSON object on one line (no trailing newline).
 std::string toJsonLine(const ScanRecord& record, const Landmarks& landmarks);
