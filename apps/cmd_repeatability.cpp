@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "common.h"
 #include "scanfeat/evaluation/repeatability.h"
@@ -23,7 +24,7 @@ struct RepeatOptions {
   std::vector<std::string> inputs;
   std::string failures_dir;
   int max_failures = 4;
-  double tol_line_distance = -1, tol_point = -1;
+  std::optional<double> tol_line_distance, tol_point;
   ParamOptions params;
   InputOptions input;
 };
@@ -39,10 +40,15 @@ int runRepeat(const RepeatOptions& o) {
   Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok() && o.max_failures < 0)
     s = Status::error(StatusCode::invalid_parameter, "--max-failures must be >= 0");
+  for (const auto& [name, v] : {std::pair{"--line-distance", o.tol_line_distance},
+                                std::pair{"--point-distance", o.tol_point}})
+    if (s.ok() && v && !(*v > 0 && *v < 1e3))
+      s = Status::error(StatusCode::invalid_parameter,
+                        std::string(name) + " must be a distance in (0, 1000) m");
   if (!s.ok()) return usageError(s);
   eval::Tolerances tol = eval::repeatabilityTolerances();
-  if (o.tol_line_distance > 0) tol.line_distance = o.tol_line_distance;
-  if (o.tol_point > 0) tol.real_corner = tol.edge = o.tol_point;
+  if (o.tol_line_distance) tol.line_distance = *o.tol_line_distance;
+  if (o.tol_point) tol.real_corner = tol.edge = *o.tol_point;
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
   ScanExtractor ex;

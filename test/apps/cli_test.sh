@@ -310,5 +310,8 @@ check "an unknown segmenter lists the choices" "[ $rc -eq 2 ] && grep -q \"unkno
 "$bin" extract "$src/data/carmen" --no-timing -o "$work/nt1.jsonl"; "$bin" extract "$src/data/carmen" --no-timing --threads 2 -o "$work/nt2.jsonl"
 check "--no-timing: no time_us, byte-identical runs" "! grep -q time_us '$work/nt1.jsonl' && cmp -s '$work/nt1.jsonl' '$work/nt2.jsonl' && [ \$(wc -l < '$work/nt1.jsonl') -eq 150 ]"
 
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --line-distance nan > /dev/null 2> "$work/nan.err"; rc=$?
+check "--line-distance nan: refused, not ignored" "[ $rc -eq 2 ] && grep -q -- '--line-distance must be a distance' '$work/nan.err'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
