@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <vector>
 
 namespace scanfeat {
@@ -223,9 +224,18 @@ Status readRosbag(const std::string& path, const std::string& topic,
     if (compressed)
       return Status::error(StatusCode::io_error,
                            "compressed bag: no uncompressed LaserScan message");
+    if (topic.empty())
+      return Status::error(StatusCode::io_error, "no sensor_msgs/LaserScan messages in the bag");
+    // Say which topics the bag does have, so that a wrong --topic can be corrected.
+    std::set<std::string> lasers;
+    for (const auto& c : conns)
+      if (c.second.second) lasers.insert(c.second.first);
+    std::string list;
+    for (const auto& t : lasers) list += (list.empty() ? "" : ", ") + t;
     return Status::error(StatusCode::io_error,
-                         topic.empty() ? "no sensor_msgs/LaserScan messages in the bag"
-                                       : "no sensor_msgs/LaserScan messages on topic " + topic);
+                         "no sensor_msgs/LaserScan messages on topic " + topic +
+                             (list.empty() ? std::string(" (the bag has no LaserScan topic)")
+                                           : " (the bag's LaserScan topics: " + list + ")"));
   }
   return Status::success();
 }

@@ -85,7 +85,7 @@ check "--keep-going: every malformed line reported" "[ $rc -eq 2 ] && grep -q 'b
 check "extract on a ROS bag: LaserScan messages only" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/tbag.jsonl') -eq 5 ] && grep -q '\"source\":\"test.bag:/front_scan\"' '$work/tbag.jsonl' && grep -q '\"beams\":181' '$work/tbag.jsonl' && grep -q '\"stamp\":1000.5' '$work/tbag.jsonl'"
 check "bag scan: the wall at 2 m is one line" "grep -q '\"d\":2.0' '$work/tbag.jsonl' || grep -q '\"d\":1.99' '$work/tbag.jsonl'"
 "$bin" segment "$work/test.bag" --topic /nowhere > /dev/null 2> "$work/topic.err"; rc=$?
-check "unknown bag topic named" "[ $rc -eq 2 ] && grep -q 'no sensor_msgs/LaserScan messages on topic /nowhere' '$work/topic.err'"
+check "unknown bag topic named, the bag's LaserScan topics listed" "[ $rc -eq 2 ] && grep -q \"no sensor_msgs/LaserScan messages on topic /nowhere (the bag's LaserScan topics: /front_scan)\" '$work/topic.err'"
 head -c 1500 "$work/test.bag" > "$work/cut.bag"
 "$bin" segment "$work/cut.bag" "$log" > "$work/cut.jsonl" 2> "$work/cut.err"; rc=$?
 check "truncated bag: reported with its offset, other input processed" "[ $rc -eq 2 ] && grep -q 'cut.bag (byte' '$work/cut.err' && [ \$(grep -c intel_excerpt '$work/cut.jsonl') -eq $nlog ]"
