@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "common.h"
+#include "output.h"
 #include "scanfeat/evaluation/repeatability.h"
 #include "scanfeat/visualization/landmark_renderer.h"
 
@@ -33,6 +34,62 @@ struct Failure {
   double misses = 0;  // missed lines and real corners: the types with a target
   ScanView view;
 };
+
+// The tables: per source (and all), the share found again; the real corners not found again.
+void printTables(const std::vector<std::string>& order,
+                 std::map<std::string, eval::RepeatabilityStats>& per_source,
+                 std::map<std::string, long>& without_pose) {
+  const char* names[eval::kTypes] = {"lines", "circles", "real corners", "virtual corners",
+                                     "edges"};
+  std::cout << "Found again in the next scan: among the landmarks the next scan samples (and among "
+               "all).\n\n";
+  std::cout << "| source | scan pairs | ";
+  for (const char* n : names) std::cout << n << " | ";
+  std::cout << "\n|---|---:|";
+  for (int t = 0; t < eval::kTypes; ++t) std::cout << "---:|";
+  std::cout << "\n";
+  char buf[160];
+  eval::RepeatabilityStats all;
+  auto row = [&](const std::string& name, const eval::RepeatabilityStats& st) {
+    std::cout << "| " << name << " | " << st.pairs << " | ";
+    for (int t = 0; t < eval::kTypes; ++t) {
+      if (st.seen[t])
+        std::snprintf(buf, sizeof buf, "%.3f of %ld (all: %.3f of %ld) | ", st.sampledShare(t),
+                      st.sampled[t], st.share(t), st.seen[t]);
+      else
+        std::snprintf(buf, sizeof buf, "- | ");
+      std::cout << buf;
+    }
+    std::cout << "\n";
+  };
+  for (const auto& src : order) {
+    const auto& st = per_source[src];
+    if (without_pose.count(src)) {
+      std::cout << "| " << src << " | - | (no poses in the input: " << without_pose[src]
+                << " scans) |\n";
+      continue;
+    }
+    row(src, st);
+    all.pairs += st.pairs;
+    for (int t = 0; t < eval::kTypes; ++t) {
+      all.seen[t] += st.seen[t], all.again[t] += st.again[t];
+      all.sampled[t] += st.sampled[t], all.sampled_again[t] += st.sampled_again[t];
+    }
+    all.corner_walls_missed += st.corner_walls_missed;
+    all.corner_called_virtual += st.corner_called_virtual;
+    all.corner_other += st.corner_other;
+  }
+  if (order.size() > 1) row("all", all);
+  std::cout << "\nSampled real corners not found again, by reason:\n\n"
+               "| source | a wall not found again | both walls found, corner called virtual | "
+               "other |\n|---|---:|---:|---:|\n";
+  for (const auto& src : order) {
+    const auto& st = per_source[src];
+    if (!without_pose.count(src))
+      std::cout << "| " << src << " | " << st.corner_walls_missed << " | "
+                << st.corner_called_virtual << " | " << st.corner_other << " |\n";
+  }
+}
 
 int runRepeat(const RepeatOptions& o) {
   LandmarkParams params;
@@ -117,56 +174,7 @@ int runRepeat(const RepeatOptions& o) {
     prev_pose = pose;
     have_prev = true;
   });
-  const char* names[eval::kTypes] = {"lines", "circles", "real corners", "virtual corners",
-                                     "edges"};
-  std::cout << "Found again in the next scan: among the landmarks the next scan samples (and among "
-               "all).\n\n";
-  std::cout << "| source | scan pairs | ";
-  for (const char* n : names) std::cout << n << " | ";
-  std::cout << "\n|---|---:|";
-  for (int t = 0; t < eval::kTypes; ++t) std::cout << "---:|";
-  std::cout << "\n";
-  char buf[160];
-  eval::RepeatabilityStats all;
-  auto row = [&](const std::string& name, const eval::RepeatabilityStats& st) {
-    std::cout << "| " << name << " | " << st.pairs << " | ";
-    for (int t = 0; t < eval::kTypes; ++t) {
-      if (st.seen[t])
-        std::snprintf(buf, sizeof buf, "%.3f of %ld (all: %.3f of %ld) | ", st.sampledShare(t),
-                      st.sampled[t], st.share(t), st.seen[t]);
-      else
-        std::snprintf(buf, sizeof buf, "- | ");
-      std::cout << buf;
-    }
-    std::cout << "\n";
-  };
-  for (const auto& src : order) {
-    const auto& st = per_source[src];
-    if (without_pose.count(src)) {
-      std::cout << "| " << src << " | - | (no poses in the input: " << without_pose[src]
-                << " scans) |\n";
-      continue;
-    }
-    row(src, st);
-    all.pairs += st.pairs;
-    for (int t = 0; t < eval::kTypes; ++t) {
-      all.seen[t] += st.seen[t], all.again[t] += st.again[t];
-      all.sampled[t] += st.sampled[t], all.sampled_again[t] += st.sampled_again[t];
-    }
-    all.corner_walls_missed += st.corner_walls_missed;
-    all.corner_called_virtual += st.corner_called_virtual;
-    all.corner_other += st.corner_other;
-  }
-  if (order.size() > 1) row("all", all);
-  std::cout << "\nSampled real corners not found again, by reason:\n\n"
-               "| source | a wall not found again | both walls found, corner called virtual | "
-               "other |\n|---|---:|---:|---:|\n";
-  for (const auto& src : order) {
-    const auto& st = per_source[src];
-    if (!without_pose.count(src))
-      std::cout << "| " << src << " | " << st.corner_walls_missed << " | "
-                << st.corner_called_virtual << " | " << st.corner_other << " |\n";
-  }
+  printTables(order, per_source, without_pose);
   if (!o.failures_dir.empty()) {
     std::error_code ec;
     fs::create_directories(o.failures_dir, ec);
@@ -175,7 +183,8 @@ int runRepeat(const RepeatOptions& o) {
     for (const auto& f : worst) {
       const std::string png =
           (fs::path(o.failures_dir) / ("failure-" + std::to_string(++k) + ".png")).string();
-      Status r = renderer.render(f.view, png);
+      Status r = writeReplacing(
+          png, [&](const std::string& where) { return renderer.render(f.view, where); });
       if (!r.ok()) {
         reportError(png, r.message);
         ++failures;
