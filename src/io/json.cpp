@@ -164,7 +164,9 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("cov"), w.matrix(c.cov);
     w.key("first"), w.integer(c.first);
     w.key("last"), w.integer(c.last);
+    w.key("n"), w.integer(c.n);
     w.key("rho"), w.number(c.rho);
+    w.key("rms"), w.number(c.rms);
     w.key("xc"), w.number(c.xc);
     w.key("yc"), w.number(c.yc);
     w.close('}');
@@ -176,6 +178,11 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.open('{');
     w.key("alpha"), w.number(c.alpha);
     w.key("cov"), w.matrix(c.cov);
+    w.key("lines");
+    w.open('[');
+    w.integer(c.line_a);
+    w.integer(c.line_b);
+    w.close(']');
     w.key("type"), w.literal(c.type == CornerType::real ? "\"real\"" : "\"virtual\"");
     w.key("x"), w.number(c.x);
     w.key("y"), w.number(c.y);
@@ -189,6 +196,7 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("alpha"), w.number(e.alpha);
     w.key("cov"), w.matrix(e.cov);
     w.key("index"), w.integer(e.index);
+    w.key("line"), w.integer(e.line);
     w.key("x"), w.number(e.x);
     w.key("y"), w.number(e.y);
     w.close('}');
@@ -217,8 +225,10 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("d"), w.number(l.d);
     w.key("first"), w.integer(l.first);
     w.key("last"), w.integer(l.last);
+    w.key("n"), w.integer(l.n);
     w.key("p0"), w.point(l.p0.x(), l.p0.y());
     w.key("p1"), w.point(l.p1.x(), l.p1.y());
+    w.key("rms"), w.number(l.rms);
     w.key("theta"), w.number(l.theta);
     w.close('}');
   }
@@ -240,6 +250,8 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       l.p1 << o.at("p1").at(0).get<double>(), o.at("p1").at(1).get<double>();
       l.first = o.value("first", 0);
       l.last = o.value("last", 0);
+      l.n = o.value("n", 0);  // schema 2; absent from older records
+      l.rms = o.value("rms", 0.0);
       lm.lines.push_back(l);
     }
     for (const auto& o : j.value("circles", json::array())) {
@@ -250,6 +262,8 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       if (!readMatrix(o.at("cov"), c.cov)) return err("circle cov");
       c.first = o.value("first", 0);
       c.last = o.value("last", 0);
+      c.n = o.value("n", 0);
+      c.rms = o.value("rms", 0.0);
       lm.circles.push_back(c);
     }
     for (const auto& o : j.value("ellipses", json::array())) {
@@ -272,6 +286,12 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       c.y = o.at("y").get<double>();
       c.alpha = o.at("alpha").get<double>();
       if (!readMatrix(o.at("cov"), c.cov)) return err("corner cov");
+      if (o.contains("lines")) {
+        const json& ls = o["lines"];
+        if (!ls.is_array() || ls.size() != 2) return err("corner lines");
+        c.line_a = ls[0].get<int>();
+        c.line_b = ls[1].get<int>();
+      }
       lm.corners.push_back(c);
     }
     for (const auto& o : j.value("edges", json::array())) {
@@ -281,6 +301,7 @@ Status getLandmarks(const json& j, Landmarks& lm) {
       e.alpha = o.at("alpha").get<double>();
       if (!readMatrix(o.at("cov"), e.cov)) return err("edge cov");
       e.index = o.value("index", 0);
+      e.line = o.value("line", -1);
       lm.edges.push_back(e);
     }
   } catch (const json::exception& e) {
@@ -304,6 +325,7 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
     w.close(']');
   }
   w.key("scan"), w.integer(rec.scan);
+  w.key("schema"), w.integer(kJsonSchemaVersion);
   w.key("source"), w.string(rec.source);
   w.key("stamp");
   if (rec.stamp)

@@ -147,18 +147,25 @@ TEST(Json, RoundTrip) {
   l.p1 << 3, 4;
   l.first = 3;
   l.last = 40;
+  l.n = 36;
+  l.rms = 0.008;
   lm.lines.push_back(l);
   CircleSegment c;
   c.xc = 1;
   c.rho = 0.3;
+  c.n = 12;
+  c.rms = 0.004;
   c.cov = Eigen::Matrix3d::Identity();
   lm.circles.push_back(c);
   Corner k;
   k.type = CornerType::virtual_corner;
   k.x = 4;
+  k.line_a = 0;
+  k.line_b = 3;
   lm.corners.push_back(k);
   Edge e;
   e.index = 17;
+  e.line = 0;
   lm.edges.push_back(e);
   io::ScanRecord rec;
   rec.source = "a.pcd";
@@ -177,6 +184,15 @@ TEST(Json, RoundTrip) {
   EXPECT_EQ(l2.lines[0].last, 40);
   EXPECT_EQ(l2.corners[0].type, CornerType::virtual_corner);
   EXPECT_EQ(l2.edges[0].index, 17);
+  // Schema 2: the version, reading counts and residuals, a corner's and an edge's lines.
+  EXPECT_NE(line.find("\"schema\":" + std::to_string(io::kJsonSchemaVersion)), std::string::npos);
+  EXPECT_EQ(l2.lines[0].n, 36);
+  EXPECT_EQ(l2.lines[0].rms, 0.008);
+  EXPECT_EQ(l2.circles[0].n, 12);
+  EXPECT_EQ(l2.circles[0].rms, 0.004);
+  EXPECT_EQ(l2.corners[0].line_a, 0);
+  EXPECT_EQ(l2.corners[0].line_b, 3);
+  EXPECT_EQ(l2.edges[0].line, 0);
   EXPECT_FALSE(io::fromJsonLine("{\"lines\": [{\"theta\": 1}]}", r2, l2).ok());
   EXPECT_FALSE(io::fromJsonLine("not json", r2, l2).ok());
 }

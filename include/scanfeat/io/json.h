@@ -12,6 +12,11 @@
 namespace scanfeat {
 namespace io {
 
+/// Version of the JSON Lines records (the "schema" field of each; docs/schema.md). 2 added the
+/// field itself, the reading counts and residuals of lines and circles, a corner's two lines and
+/// an edge's line.
+constexpr int kJsonSchemaVersion = 2;
+
 /// The per-scan header fields of an output record.
 struct ScanRecord {
   std::string source;           ///< input file name
