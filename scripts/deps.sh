@@ -7,6 +7,7 @@ pkgs=(build-essential cmake pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
       xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core time
+      python3-jsonschema
       chromium)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -67,6 +67,9 @@ if(SCANFEAT_BUILD_APPS)
   add_test(NAME malformed_files
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_files_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad)
+  add_test(NAME json_schema
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/schema_test.sh $<TARGET_FILE:scanfeat_app>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/schema)
   add_test(NAME soak
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
