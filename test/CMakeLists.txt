@@ -70,9 +70,13 @@ if(SCANFEAT_BUILD_APPS)
   add_test(NAME json_schema
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/schema_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/schema)
+  set(SCANFEAT_SOAK_MAX_MB 200)
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    set(SCANFEAT_SOAK_MAX_MB 1024)  # AddressSanitizer's shadow memory and quarantine
+  endif()
   add_test(NAME soak
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:scanfeat_app>
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak)
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/soak ${SCANFEAT_SOAK_MAX_MB})
   add_test(NAME pictures_and_report
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_test.sh $<TARGET_FILE:scanfeat_app>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report $<TARGET_FILE:png_check>)

@@ -298,9 +298,12 @@ check "SIGINT while opening a FIFO without writer: exit 130" "stops '$bin' extra
 check "SIGINT inside /dev/zero read as CARMEN with --keep-going: exit 130" "stops '$bin' extract --format carmen --keep-going /dev/zero"
 
 # Every command that extracts takes the same pipeline options; segment's help lists only its own.
-"$bin" render "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses -o "$work/opts.png" 2> /dev/null; rc1=$?
+# (Rendering loads OpenGL drivers whose allocations LeakSanitizer cannot attribute: no leak
+# checks for the commands that draw, as for the picture tests.)
+render_env=(env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+"${render_env[@]}" "$bin" render "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses -o "$work/opts.png" 2> /dev/null; rc1=$?
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --segmenter kf --ellipses > /dev/null; rc2=$?
-"$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses --images 0 -o "$work/optsreport" 2> /dev/null; rc3=$?
+"${render_env[@]}" "$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses --images 0 -o "$work/optsreport" 2> /dev/null; rc3=$?
 check "render, repeatability, report accept --segmenter and --ellipses" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ]"
 check "segment --help lists no fitter option" "! \"$bin\" segment --help | grep -q -- '--line-fit\|--circle-fit\|--ellipses'"
 "$bin" extract "$src/data/real" --segmenter magic 2> "$work/segname.err"; rc=$?

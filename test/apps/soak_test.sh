@@ -4,10 +4,12 @@
 # over with --threads 2, with every malformed input file of test/data/bad/ interleaved. The run
 # must end with status 2, write exactly the good scans 20 times, name every bad file, and stay
 # under the stated peak memory.
-# Usage: soak_test.sh SCANFEAT SOURCE_DIR WORK_DIR
+# Usage: soak_test.sh SCANFEAT SOURCE_DIR WORK_DIR [MAX_MB]
+# MAX_MB, the peak resident memory bound, is 200 MB; a build with AddressSanitizer passes a
+# larger one (its shadow memory and quarantine: 433 MB measured).
 set -u
 bin=$1 src=$2 work=$3
-max_kb=$((200 * 1024))  # peak resident memory bound
+max_kb=$((${4:-200} * 1024))
 rm -rf "$work" && mkdir -p "$work"
 good=("$src/../shared/data/carmen" "$src/../shared/data/rosbag")
 [ -d "${good[0]}" ] || good=("$src/data/carmen" "$src/data/laboratory" "$src/data/real")
