@@ -48,8 +48,8 @@ Status ScanExtractor::buildScan(const LaserScanRecord& rec, const std::optional<
                     rec.time_increment, twist);
 }
 
-Status ScanExtractor::run(Landmarks& out, double t0) {
-  Status s = pipeline_.run(*current_, out);
+Status ScanExtractor::run(const Status& built, Landmarks& out, double t0) {
+  const Status s = built.ok() ? pipeline_.run(*current_, out) : built;
   time_us_ = detail::steadyMicroseconds() - t0;
   return s;
 }
@@ -58,12 +58,7 @@ Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Tw
                               Landmarks& out) {
   out.clear();
   const double t0 = detail::steadyMicroseconds();
-  Status s = buildScan(rec, twist);
-  if (!s.ok()) {
-    time_us_ = detail::steadyMicroseconds() - t0;
-    return s;
-  }
-  return run(out, t0);
+  return run(buildScan(rec, twist), out, t0);
 }
 
 }  // namespace scanfeat

@@ -51,7 +51,8 @@ class ScanExtractor {
 
  private:
   Status preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist);
-  Status run(Landmarks& out, double t0);
+  /// The pipeline on the scan just built (when `built` is ok), and the time since t0.
+  Status run(const Status& built, Landmarks& out, double t0);
 
   LandmarkParams params_;
   LandmarkPipeline pipeline_;

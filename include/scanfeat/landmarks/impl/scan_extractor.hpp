@@ -21,12 +21,7 @@ Status ScanExtractor::extract(const pcl::PointCloud<PointT>& cloud,
                               const pcl::Indices* indices) {
   out.clear();
   const double t0 = detail::steadyMicroseconds();
-  Status s = buildScan(cloud, twist, indices);
-  if (!s.ok()) {
-    time_us_ = detail::steadyMicroseconds() - t0;
-    return s;
-  }
-  return run(out, t0);
+  return run(buildScan(cloud, twist, indices), out, t0);
 }
 
 }  // namespace scanfeat
