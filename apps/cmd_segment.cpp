@@ -114,6 +114,10 @@ int runSegment(const SegmentOptions& o) {
     }
   }
   if (!out.close()) return 2;
+  if (interrupted()) {
+    reportError(out.name(), "interrupted: the output ends with the last complete scan");
+    return 130;  // as extract
+  }
   return failures ? 2 : 0;
 }
 
