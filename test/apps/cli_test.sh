@@ -296,7 +296,7 @@ stops() {  # stops CMD...: started, interrupted after 0.5 s, ended with 130 with
 rm -f "$work/fifo" && mkfifo "$work/fifo"
 check "SIGINT while opening a FIFO without writer: exit 130" "stops '$bin' extract '$work/fifo'"
 check "SIGINT inside /dev/zero read as CARMEN with --keep-going: exit 130" "stops '$bin' extract --format carmen --keep-going /dev/zero"
-check "SIGINT during segment: exit 130, said so" "stops '$bin' segment '$work/many.log' && grep -q 'interrupted: the output ends with the last complete scan' '$work/stop.err'"
+check "SIGINT during segment: exit 130, said so" "stops '$bin' segment --format carmen --keep-going /dev/zero && grep -q 'interrupted: the output ends with the last complete scan' '$work/stop.err'"
 
 # Every command that extracts takes the same pipeline options; segment's help lists only its own.
 # (Rendering loads OpenGL drivers whose allocations LeakSanitizer cannot attribute: no leak
