@@ -46,6 +46,7 @@ scanfeat_add_layer(scanfeat_core core
   src/features/instantiations.cpp
   src/fitting/line_fit.cpp
   src/fitting/line_fitters.cpp
+  src/fitting/two_line_split.cpp
   src/fitting/circle_fit.cpp
   src/fitting/circle_fitters.cpp
   src/fitting/fit_by_method.cpp

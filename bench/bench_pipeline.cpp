@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Speed of the landmark pipeline and of its stages (Google Benchmark, Release build).
 // Results: bench/RESULTS.md.
+#include <cmath>
+#include <random>
+
 #include <benchmark/benchmark.h>
 #include <pcl/point_types.h>
 
@@ -53,6 +56,54 @@ void BM_Pipeline(benchmark::State& state) {
   state.counters["landmarks"] = static_cast<double>(lm.size());
 }
 BENCHMARK(BM_Pipeline)->Arg(361)->Arg(1081)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// A wall 3 m ahead made of shallow arcs (radius 2 m, 1 m chords, 6 cm sag) seen from 20 to
+// 160 deg by `beams` beams at sigma_r = 2 mm (the pipeline told 1 cm, its default): many corner
+// candidates and long unions of pieces that are nearly, but not quite, circles or ellipses. Once
+// super-quadratic with ellipses on.
+Scan shallowArcs(int beams) {
+  const double R = 2.0, c = std::sqrt(R * R - 0.25);
+  auto wall = [&](double x) {
+    return 3 + c - std::sqrt(R * R - std::pow(x - std::floor(x + 0.5), 2));
+  };
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g(0, 0.002);
+  const double a0 = deg2rad(20), inc = deg2rad(140) / (beams - 1);
+  std::vector<double> ranges(beams);
+  for (int i = 0; i < beams; ++i) {
+    const double cs = std::cos(a0 + i * inc), sn = std::sin(a0 + i * inc);
+    double lo = 0, hi = 40;  // the ray meets the wall where t sin - wall(t cos) changes sign
+    for (int it = 0; it < 60; ++it) {
+      const double t = 0.5 * (lo + hi);
+      (t * sn - wall(t * cs) < 0 ? lo : hi) = t;
+    }
+    ranges[i] = lo + g(rng);
+  }
+  Scan scan;
+  scanFromRanges(ranges, a0, inc, scan);
+  return scan;
+}
+
+void BM_ShallowArcs(benchmark::State& state) {
+  const int beams = static_cast<int>(state.range(0));
+  const Scan scan = shallowArcs(beams);
+  LandmarkParams params;
+  params.circles.ellipses = state.range(1) != 0;
+  LandmarkPipeline p(params);
+  Landmarks lm;
+  for (auto _ : state) {
+    p.run(scan, lm);
+    benchmark::DoNotOptimize(lm.lines.data());
+  }
+  state.counters["ns_per_beam"] =
+      benchmark::Counter(static_cast<double>(beams), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+  state.counters["landmarks"] = static_cast<double>(lm.size());
+}
+BENCHMARK(BM_ShallowArcs)
+    ->ArgsProduct({{20000, 80000, 320000}, {0, 1}})
+    ->ArgNames({"beams", "ellipses"})
+    ->Unit(benchmark::kMillisecond);
 
 // All 50 poses of the laboratory trajectory in turn (a mix of scenes, not one lucky scan).
 void BM_PipelineTrajectory(benchmark::State& state) {

@@ -120,20 +120,26 @@ void findCurvatureCorners(const CurvatureProfile& profile, const Cluster& cluste
     if (i < cluster.last && a <= std::fabs(kap[i + 1])) continue;
     corners.push_back(i);
   }
-  // Non-maximum suppression: keep the largest peak within +-radius.
+  // Non-maximum suppression: keep the largest peak within +-radius. Resolving the leftmost
+  // pair closer than the radius first (the smaller peak goes; the right one on a tie), as a
+  // stack in one pass: the kept prefix has no close pair, so only its last peak can clash
+  // with the next one.
   const int radius = params.nms_radius > 0 ? params.nms_radius : k_min;
-  bool changed = true;
-  while (changed && corners.size() > 1) {
-    changed = false;
-    for (std::size_t j = 0; j + 1 < corners.size(); ++j) {
-      if (corners[j + 1] - corners[j] <= radius) {
-        const bool drop_left = std::fabs(kap[corners[j]]) < std::fabs(kap[corners[j + 1]]);
-        corners.erase(corners.begin() + static_cast<long>(drop_left ? j : j + 1));
-        changed = true;
+  std::size_t kept = 0;
+  for (std::size_t j = 0; j < corners.size(); ++j) {
+    const int c = corners[j];
+    bool keep = true;
+    while (kept > 0 && c - corners[kept - 1] <= radius) {
+      if (std::fabs(kap[corners[kept - 1]]) < std::fabs(kap[c])) {
+        --kept;  // the kept peak is the smaller: it goes, and c meets the one before it
+      } else {
+        keep = false;
         break;
       }
     }
+    if (keep) corners[kept++] = c;
   }
+  corners.resize(kept);
 }
 
 bool isCurvePiece(const CurvatureProfile& profile, int first, int last,

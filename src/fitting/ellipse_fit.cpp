@@ -104,6 +104,110 @@ bool ellipseEigenvector(const Eigen::Matrix3d& M, Eigen::Vector3d& best_v) {
 
 }  // namespace
 
+namespace {
+
+// Halir-Flusser on the moments of centred data scaled by s (m[a][b] = sum u^a w^b): the
+// conic in those coordinates, or a failure.
+Status halirFlusserConic(const double m[5][5], Eigen::Matrix<double, 6, 1>& conic) {
+  Eigen::Matrix3d S1, S2,
+      S3;  // sums of d1 d1^T, d1 d2^T, d2 d2^T; d1 = (u^2, uw, w^2), d2 = (u, w, 1)
+  S1 << m[4][0], m[3][1], m[2][2], m[3][1], m[2][2], m[1][3], m[2][2], m[1][3], m[0][4];
+  S2 << m[3][0], m[2][1], m[2][0], m[2][1], m[1][2], m[1][1], m[1][2], m[0][3], m[0][2];
+  S3 << m[2][0], m[1][1], m[1][0], m[1][1], m[0][2], m[0][1], m[1][0], m[0][1], m[0][0];
+  // S3 = sum of (u, w, 1)(u, w, 1)^T: singular exactly when the points are collinear.
+  const double det3 = S3.determinant();
+  if (!(std::fabs(det3) > 1e-12 * std::pow(S3.diagonal().maxCoeff(), 3)))
+    return Status::error(StatusCode::degenerate, "the points are collinear");
+  const Eigen::Matrix3d T = -S3.inverse() * S2.transpose();
+  const Eigen::Matrix3d M0 = S1 + S2 * T;
+  Eigen::Matrix3d M;  // C1^-1 M0 with C1 = [[0, 0, 2], [0, -1, 0], [2, 0, 0]]
+  M.row(0) = M0.row(2) / 2;
+  M.row(1) = -M0.row(1);
+  M.row(2) = M0.row(0) / 2;
+  // The eigenvectors of the 3 x 3 M from its characteristic cubic (a general eigensolver
+  // costs more than the rest of the fit): one of them satisfies the ellipse constraint.
+  Eigen::Vector3d a1;
+  if (!ellipseEigenvector(M, a1)) return Status::error(StatusCode::degenerate, "not an ellipse");
+  const Eigen::Vector3d a2 = T * a1;
+  conic << a1, a2;
+  return Status::success();
+}
+
+// The ellipse of a conic found in coordinates centred at (mx, my) and scaled by s.
+EllipseFit ellipseInDataFrame(const Eigen::Matrix<double, 6, 1>& conic, double mx, double my,
+                              double s, int n) {
+  EllipseFit f = ellipseFromConic(conic);
+  f.n = n;
+  if (!f.status.ok()) return f;
+  f.xc = mx + s * f.xc;
+  f.yc = my + s * f.yc;
+  f.a *= s;
+  f.b *= s;
+  return f;
+}
+
+}  // namespace
+
+void ConicMoments::add(double x, double y) {
+  double xa = 1;
+  for (int a = 0; a <= 4; ++a, xa *= x) {
+    double t = xa;
+    for (int b = 0; a + b <= 4; ++b, t *= y) m[a][b] += t;
+  }
+}
+
+ConicMoments ConicMoments::operator-(const ConicMoments& o) const {
+  ConicMoments d;
+  for (int a = 0; a <= 4; ++a)
+    for (int b = 0; a + b <= 4; ++b) d.m[a][b] = m[a][b] - o.m[a][b];
+  return d;
+}
+
+EllipseFit fitEllipseHalirFlusser(const ConicMoments& raw, double ox, double oy) {
+  const double n = raw.m[0][0];
+  const int count = static_cast<int>(n);
+  if (count < 6)
+    return failure(StatusCode::too_few_points, "an ellipse needs at least 6 points", count);
+  // Shift the sums to the centroid (binomial expansion), then scale as the direct fit does.
+  const double cx = raw.m[1][0] / n, cy = raw.m[0][1] / n;
+  static constexpr double kBinom[5][5] = {
+      {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+  double px[5] = {1}, py[5] = {1};
+  for (int k = 1; k <= 4; ++k) px[k] = -cx * px[k - 1], py[k] = -cy * py[k - 1];
+  double c[5][5] = {};
+  for (int a = 0; a <= 4; ++a)
+    for (int b = 0; a + b <= 4; ++b) {
+      double sum = 0;
+      for (int i = 0; i <= a; ++i)
+        for (int j = 0; j <= b; ++j)
+          sum += kBinom[a][i] * kBinom[b][j] * px[a - i] * py[b - j] * raw.m[i][j];
+      c[a][b] = sum;
+    }
+  c[1][0] = c[0][1] = 0;  // exactly, by the choice of centre
+  const double s = std::sqrt(std::max(c[2][0], c[0][2]) / n);
+  if (!(s > 0)) return failure(StatusCode::degenerate, "the points coincide", count);
+  double sk = 1;
+  for (int k = 0; k <= 4; ++k, sk /= s)
+    for (int a = 0; a <= k; ++a) c[a][k - a] *= sk;
+  Eigen::Matrix<double, 6, 1> conic;
+  const Status st = halirFlusserConic(c, conic);
+  if (!st.ok()) return failure(st.code, st.message.c_str(), count);
+  EllipseFit f = ellipseInDataFrame(conic, ox + cx, oy + cy, s, count);
+  if (!f.status.ok()) return f;
+  // Taubin's estimate of the mean squared distance, sum Q^2 / sum |grad Q|^2, from the same
+  // moments (the conic's monomials u^2, uw, w^2, u, w, 1 and their pairwise products).
+  static constexpr int kExp[6][2] = {{2, 0}, {1, 1}, {0, 2}, {1, 0}, {0, 1}, {0, 0}};
+  double qq = 0;
+  for (int k = 0; k < 6; ++k)
+    for (int l = 0; l < 6; ++l)
+      qq += conic[k] * conic[l] * c[kExp[k][0] + kExp[l][0]][kExp[k][1] + kExp[l][1]];
+  const double A = conic[0], B = conic[1], C = conic[2], D = conic[3], E = conic[4];
+  const double gg = (4 * A * A + B * B) * c[2][0] + (B * B + 4 * C * C) * c[0][2] +
+                    (4 * A * B + 4 * B * C) * c[1][1] + (D * D + E * E) * n;
+  f.rms = gg > 0 ? s * std::sqrt(std::max(0.0, qq) / gg) : 0.0;
+  return f;
+}
+
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
   if (n < 6) return failure(StatusCode::too_few_points, "an ellipse needs at least 6 points", n);
   // Centre and scale the data (conditioning); the fit is then mapped back.
@@ -115,46 +219,22 @@ EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n) {
   const double s = std::sqrt(std::max(vx, vy));
   if (!(s > 0)) return failure(StatusCode::degenerate, "the points coincide", n);
   // The scatter matrices hold only the 14 moments sum u^a w^b (a + b <= 4) of the data.
-  double m40 = 0, m31 = 0, m22 = 0, m13 = 0, m04 = 0, m30 = 0, m21 = 0, m12 = 0, m03 = 0;
-  double m20 = 0, m11 = 0, m02 = 0, m10 = 0, m01 = 0;
+  double m[5][5] = {};
   const double is = 1.0 / s;
   for (int i = 0; i < n; ++i) {
     const double u = (x[i] - mx) * is, w = (y[i] - my) * is;
     const double uu = u * u, uw = u * w, ww = w * w;
-    m40 += uu * uu, m31 += uu * uw, m22 += uu * ww, m13 += uw * ww, m04 += ww * ww;
-    m30 += uu * u, m21 += uu * w, m12 += u * ww, m03 += ww * w;
-    m20 += uu, m11 += uw, m02 += ww, m10 += u, m01 += w;
+    m[4][0] += uu * uu, m[3][1] += uu * uw, m[2][2] += uu * ww, m[1][3] += uw * ww,
+        m[0][4] += ww * ww;
+    m[3][0] += uu * u, m[2][1] += uu * w, m[1][2] += u * ww, m[0][3] += ww * w;
+    m[2][0] += uu, m[1][1] += uw, m[0][2] += ww, m[1][0] += u, m[0][1] += w;
   }
-  Eigen::Matrix3d S1, S2,
-      S3;  // sums of d1 d1^T, d1 d2^T, d2 d2^T; d1 = (u^2, uw, w^2), d2 = (u, w, 1)
-  S1 << m40, m31, m22, m31, m22, m13, m22, m13, m04;
-  S2 << m30, m21, m20, m21, m12, m11, m12, m03, m02;
-  S3 << m20, m11, m10, m11, m02, m01, m10, m01, static_cast<double>(n);
-  // S3 = sum of (u, w, 1)(u, w, 1)^T: singular exactly when the points are collinear.
-  const double det3 = S3.determinant();
-  if (!(std::fabs(det3) > 1e-12 * std::pow(S3.diagonal().maxCoeff(), 3)))
-    return failure(StatusCode::degenerate, "the points are collinear", n);
-  const Eigen::Matrix3d T = -S3.inverse() * S2.transpose();
-  const Eigen::Matrix3d M0 = S1 + S2 * T;
-  Eigen::Matrix3d M;  // C1^-1 M0 with C1 = [[0, 0, 2], [0, -1, 0], [2, 0, 0]]
-  M.row(0) = M0.row(2) / 2;
-  M.row(1) = -M0.row(1);
-  M.row(2) = M0.row(0) / 2;
-  // The eigenvectors of the 3 x 3 M from its characteristic cubic (a general eigensolver
-  // costs more than the rest of the fit): one of them satisfies the ellipse constraint.
-  Eigen::Vector3d a1;
-  if (!ellipseEigenvector(M, a1)) return failure(StatusCode::degenerate, "not an ellipse", n);
-  const Eigen::Vector3d a2 = T * a1;
+  m[0][0] = n;
   Eigen::Matrix<double, 6, 1> conic;
-  conic << a1, a2;
-  EllipseFit f = ellipseFromConic(conic);
-  f.n = n;
+  const Status st = halirFlusserConic(m, conic);
+  if (!st.ok()) return failure(st.code, st.message.c_str(), n);
+  EllipseFit f = ellipseInDataFrame(conic, mx, my, s, n);
   if (!f.status.ok()) return f;
-  // Back to the data's coordinates.
-  f.xc = mx + s * f.xc;
-  f.yc = my + s * f.yc;
-  f.a *= s;
-  f.b *= s;
   // RMS Sampson distance |Q(p)| / |grad Q(p)| in normalised coordinates, scaled back.
   double rss = 0;
   for (int i = 0; i < n; ++i) {

@@ -13,6 +13,7 @@
 #include "scanfeat/fitting/inscribed_angle.h"
 #include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/fitting/line_fitters.h"
+#include "scanfeat/fitting/two_line_split.h"
 #include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/landmarks/corners.h"
 #include "scanfeat/math.h"
@@ -86,21 +87,6 @@ bool LandmarkPipeline::lineConsistent(int first, int last) const {
   return e.rss <= meanLineVariance(first, last, e.cc, e.cs, e.ss) * chi2(n - 2);
 }
 
-// Smallest residual of two lines that split [first, last] (each part >= 3 readings), O(n).
-double LandmarkPipeline::bestTwoLineSplit(int first, int last, int& split) const {
-  double best = std::numeric_limits<double>::infinity();
-  split = -1;
-  for (int k = first + 2; k <= last - 3; ++k) {
-    const double rss =
-        lineResidualFromScan(*scan_, first, k).rss + lineResidualFromScan(*scan_, k + 1, last).rss;
-    if (rss < best) {
-      best = rss;
-      split = k;
-    }
-  }
-  return best;
-}
-
 // Model selection between a circle and a corner (two lines) on [first, last], O(n): the
 // algebraic circle must pass the chi-square test (radial noise) and explain the readings at
 // least as well as the best pair of lines, by the Bayesian information criterion.
@@ -113,8 +99,9 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
   const double var = rangeVariance();
   if (rss > var * chi2(n - 3)) return false;
   // Two lines have two more parameters (BIC penalty ln(n) each, in units of the variance).
-  int split;
-  return rss <= bestTwoLineSplit(first, last, split) + 2.0 * std::log(static_cast<double>(n)) * var;
+  return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(static_cast<double>(n)) * var,
+                          true)
+             .split < 0;
 }
 
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
@@ -139,20 +126,86 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
   return ok;
 }
 
+// Conic moments of the current cluster about its first reading, summed up to each corner
+// candidate (the piece boundaries in raw_), which is where the unions tried start and end.
+void LandmarkPipeline::prepareEllipseMoments(const Cluster& c) {
+  const Scan& s = *scan_;
+  conic_base_ = c.first;
+  conic_prefix_.resize(raw_.size() + 1);
+  ConicMoments sum;
+  conic_prefix_[0] = sum;
+  for (std::size_t i = 0; i < raw_.size(); ++i) {
+    for (int k = raw_[i].first; k <= raw_[i].last; ++k)
+      sum.add(s.x[k] - s.x[c.first], s.y[k] - s.y[c.first]);
+    conic_prefix_[i + 1] = sum;
+  }
+}
+
+// O(1) rejection of an ellipse on [first, last] of the current cluster from its algebraic
+// (Halir-Flusser) ellipse by moments, before the O(n) fit. Every fitter starts from that fit
+// and fails with it; the Halir-Flusser fitter reports it, so its size bounds (with round-off
+// slack) are exact there, while the iterative fitters move the axes: for them only an ellipse
+// twice too large or half too small is ruled out. The residual test uses Taubin's estimate of
+// the Sampson residuals with a margin (4 times the chi-square bound on their sum, 16 for the
+// iterative fitters, whose range residuals exceed the distances at oblique incidence): a run
+// rejected here is one the fit's own test would reject by far. Short runs are left to the
+// fit: it is as cheap.
+bool LandmarkPipeline::ellipseRuledOut(int first, int last) const {
+  constexpr int kShortRun = 64;
+  const int n = last - first + 1;
+  if (n <= kShortRun || conic_prefix_.size() != raw_.size() + 1) return false;
+  // The run must start and end at piece boundaries (as every union the growing step tries).
+  auto starts = std::lower_bound(raw_.begin(), raw_.end(), first,
+                                 [](const Piece& p, int k) { return p.first < k; });
+  auto ends = std::lower_bound(raw_.begin(), raw_.end(), last,
+                               [](const Piece& p, int k) { return p.last < k; });
+  if (starts == raw_.end() || starts->first != first || ends == raw_.end() || ends->last != last)
+    return false;
+  const Scan& s = *scan_;
+  const EllipseFit g = fitEllipseHalirFlusser(
+      conic_prefix_[ends - raw_.begin() + 1] - conic_prefix_[starts - raw_.begin()],
+      s.x[conic_base_], s.y[conic_base_]);
+  if (!g.status.ok()) return true;
+  const bool exact = params_.circles.ellipse_method == EllipseFitter::halir_flusser;
+  const double grow = exact ? 1 + 1e-6 : 2.0, shrink = exact ? 1 - 1e-6 : 0.5;
+  const double margin = exact ? 4.0 : 16.0;
+  return g.b < params_.circles.min_radius * shrink || g.a > params_.circles.max_radius * grow ||
+         g.rms * g.rms * n > margin * rangeVariance() * chi2(n - 5);
+}
+
 // An ellipse explains [first, last]: the chi-square test of its (Sampson) residuals, and
-// no worse than the best two lines, which have as many parameters.
+// no worse than the best two lines, which have as many parameters. A run of more than
+// kEllipseTestReadings readings (only dense scans have them) is tested on that many, evenly
+// strided: the chi-square test with their count, the comparison with two lines by the mean
+// squared residual, so that each test costs O(1) and a dense scan's search stays linear.
 bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
+  constexpr int kEllipseTestReadings = 2048;
   const int n = last - first + 1;
   if (n < std::max(6, params_.circles.min_points)) return false;
+  if (ellipseRuledOut(first, last)) return false;
   const Scan& s = *scan_;
-  const EllipseFit e =
-      fitEllipseBy(params_.circles.ellipse_method, s.x.data() + first, s.y.data() + first,
-                   s.r.data() + first, s.phi.data() + first, n);
+  const double *x = s.x.data() + first, *y = s.y.data() + first, *r = s.r.data() + first,
+               *phi = s.phi.data() + first;
+  int m = n;
+  if (n > kEllipseTestReadings) {
+    const int stride = (n + kEllipseTestReadings - 1) / kEllipseTestReadings;
+    sample_.clear();
+    for (int k = first; k <= last; k += stride) sample_.push_back(k);
+    m = static_cast<int>(sample_.size());
+    sample_xyrp_.resize(4 * static_cast<std::size_t>(m));
+    double* out = sample_xyrp_.data();
+    for (int i = 0; i < m; ++i) {
+      const int k = sample_[i];
+      out[i] = s.x[k], out[m + i] = s.y[k], out[2 * m + i] = s.r[k], out[3 * m + i] = s.phi[k];
+    }
+    x = out, y = out + m, r = out + 2 * m, phi = out + 3 * m;
+  }
+  const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, x, y, r, phi, m);
   if (!e.status.ok() || e.b < params_.circles.min_radius || e.a > params_.circles.max_radius)
     return false;
-  const double rss = e.rms * e.rms * n;
-  int split;
-  return rss <= rangeVariance() * chi2(n - 5) && rss <= bestTwoLineSplit(first, last, split);
+  const double ms = e.rms * e.rms;
+  return ms * m <= rangeVariance() * chi2(m - 5) &&
+         bestTwoLineSplit(*scan_, first, last, ms * n, true).split < 0;
 }
 
 // Is [first, last] a curve by the chosen classifier (before the circle fit's own test)?
@@ -245,8 +298,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   } else if (depth < params_.lines.max_split_depth && n >= 4) {
     // Split where two lines explain the piece best if both are lines (a corner the curvature
     // missed), else at the reading farthest from the chord (end-point fit).
-    int best;
-    bestTwoLineSplit(first, last, best);
+    int best = bestTwoLineSplit(*scan_, first, last).split;
     if (best < 0 || !lineConsistent(first, best) || !lineConsistent(best + 1, last)) {
       const Scan& s = *scan_;
       const double ax = s.x[first], ay = s.y[first];
@@ -541,6 +593,24 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   }
 }
 
+// One past the last piece e >= j whose union with the piece starting at reading `first` could
+// still be a circle or an ellipse: a curve landmark is at most 2 max_radius across, so the
+// search stops at the first piece that ends farther than that (plus 3 sigma of range noise
+// at each end) from the union's first reading. This keeps the search linear in the pieces a
+// curve can span instead of quadratic in those of the cluster.
+std::size_t LandmarkPipeline::curveSearchEnd(std::size_t j, int first) const {
+  const Scan& s = *scan_;
+  const double reach = 2 * params_.circles.max_radius + 6 * std::sqrt(rangeVariance());
+  const double reach2 = reach * reach;
+  std::size_t e = j;
+  for (; e < raw_.size(); ++e) {
+    const int k = raw_[e].last;
+    const double dx = s.x[k] - s.x[first], dy = s.y[k] - s.y[first];
+    if (dx * dx + dy * dy > reach2) break;
+  }
+  return e;
+}
+
 Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
   out.clear();
   pieces_.clear();
@@ -568,6 +638,10 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
       start = k + 1;
     }
     raw_.push_back({start, c.last, static_cast<int>(ci)});
+    if (params_.circles.ellipses)
+      prepareEllipseMoments(c);
+    else
+      conic_prefix_.clear();
     // Grow pieces while their union still passes the line test, or is better explained by a
     // circle than by two lines: this removes corner candidates that noise put on a straight
     // wall or a curved surface.
@@ -580,8 +654,9 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
         continue;
       }
       // A curved surface is split by many candidates, and a short union does not yet tell a
-      // circle from two lines: try the longest union first.
-      std::size_t e = raw_.size();
+      // circle from two lines: try the longest union first, among those no larger than a
+      // circle or an ellipse may be.
+      std::size_t e = curveSearchEnd(j, cur.first);
       auto curved = [&](std::size_t end) {
         return circleBeatsTwoLines(cur.first, raw_[end].last) ||
                (params_.circles.ellipses && ellipseConsistent(cur.first, raw_[end].last));

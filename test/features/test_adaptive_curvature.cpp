@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <pcl/point_types.h>
@@ -106,6 +107,44 @@ TEST(CurvatureSegmentation, NonMaximumSuppressionKeepsTheLargestPeak) {
   ASSERT_EQ(corners.size(), 2u);
   EXPECT_EQ(corners[0], 5);
   EXPECT_EQ(corners[1], 13);
+}
+
+// The one-pass suppression keeps what resolving the leftmost close pair again and again
+// keeps (the rule as first written, quadratic in the peaks), on random profiles with plateaus
+// and ties.
+TEST(CurvatureSegmentation, NonMaximumSuppressionMatchesPairwiseResolution) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> level(0, 6);
+  const CurvatureSegmentationParams sp;
+  for (int trial = 0; trial < 300; ++trial) {
+    CurvatureProfile prof;
+    const int n = 20 + trial % 180;
+    for (int i = 0; i < n; ++i) prof.kappa.push_back(0.05 * level(rng));
+    std::vector<int> corners;
+    const int k_min = 1 + trial % 4;
+    findCurvatureCorners(prof, {0, n - 1}, k_min, sp, corners);
+    // Reference: the candidates, then the leftmost pair within the radius, again and again.
+    std::vector<int> ref;
+    for (int i = k_min; i <= n - 1 - k_min; ++i) {
+      const double a = std::fabs(prof.kappa[i]);
+      if (a <= sp.corner_threshold) continue;
+      if (i > 0 && a < std::fabs(prof.kappa[i - 1])) continue;
+      if (i < n - 1 && a <= std::fabs(prof.kappa[i + 1])) continue;
+      ref.push_back(i);
+    }
+    const int radius = sp.nms_radius > 0 ? sp.nms_radius : k_min;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t j = 0; j + 1 < ref.size(); ++j)
+        if (ref[j + 1] - ref[j] <= radius) {
+          const bool drop_left = std::fabs(prof.kappa[ref[j]]) < std::fabs(prof.kappa[ref[j + 1]]);
+          ref.erase(ref.begin() + static_cast<long>(drop_left ? j : j + 1));
+          changed = true;
+          break;
+        }
+    }
+    ASSERT_EQ(corners, ref) << "trial " << trial;
+  }
 }
 
 TEST(CurvatureSegmentation, CurveTestFollowsThePaper) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/fitting/propagation.h"
 #include "scanfeat/fitting/line_fitters.h"
@@ -319,6 +320,54 @@ TEST(EllipseFit, DegenerateInputGivesAStatus) {
   Eigen::Matrix<double, 6, 1> c;
   c << 1, 0, -1, 0, 0, -1;  // x^2 - y^2 = 1
   EXPECT_FALSE(ellipseFromConic(c).status.ok());
+}
+
+// The O(1) fit from moments (shifted from a far origin) is the direct fit up to round-off;
+// its rms (Taubin's estimate) is 0 on exact data and within a factor of the RMS Sampson
+// distance on a noisy arc.
+TEST(EllipseFit, FromMomentsIsTheDirectFit) {
+  std::mt19937 rng(5);
+  for (const double sigma : {0.0, 0.005}) {
+    const Pts p = ellipsePoints(3.0, 1.0, 1.0, 0.6, 0.4, -30, 216, 60, sigma, &rng);
+    const EllipseFit d = fitEllipseHalirFlusser(p.x.data(), p.y.data(), p.n());
+    ConicMoments m;
+    const double ox = 12.5, oy = -7.25;  // sums about a point 14 m away, as a cluster's start
+    for (int i = 0; i < p.n(); ++i) m.add(p.x[i] - ox, p.y[i] - oy);
+    const EllipseFit f = fitEllipseHalirFlusser(m, ox, oy);
+    ASSERT_TRUE(d.status.ok() && f.status.ok()) << f.status.message;
+    EXPECT_NEAR(f.xc, d.xc, 1e-8);
+    EXPECT_NEAR(f.yc, d.yc, 1e-8);
+    EXPECT_NEAR(f.a, d.a, 1e-8);
+    EXPECT_NEAR(f.b, d.b, 1e-8);
+    EXPECT_NEAR(f.phi, d.phi, 1e-8);
+    EXPECT_EQ(f.n, p.n());
+    if (sigma == 0) {
+      EXPECT_NEAR(f.rms, 0.0, 1e-7);
+    } else {
+      EXPECT_GT(f.rms, 0.5 * d.rms);
+      EXPECT_LT(f.rms, 2.0 * d.rms);
+    }
+  }
+  // Differences of running sums give the fit of a sub-run.
+  const Pts q = ellipsePoints(0.0, 2.0, 0.8, 0.5, -0.3, 0, 300, 90);
+  ConicMoments before, all;
+  for (int i = 0; i < q.n(); ++i) {
+    if (i == 20) before = all;
+    all.add(q.x[i], q.y[i]);
+  }
+  const EllipseFit sub = fitEllipseHalirFlusser(all - before, 0.0, 0.0);
+  const EllipseFit direct = fitEllipseHalirFlusser(q.x.data() + 20, q.y.data() + 20, q.n() - 20);
+  ASSERT_TRUE(sub.status.ok() && direct.status.ok());
+  EXPECT_NEAR(sub.a, direct.a, 1e-9);
+  EXPECT_NEAR(sub.b, 0.5, 1e-9);
+  // Too few points and collinear points fail as the direct fit does.
+  ConicMoments few;
+  for (int i = 0; i < 5; ++i) few.add(q.x[i], q.y[i]);
+  EXPECT_EQ(fitEllipseHalirFlusser(few, 0, 0).status.code, StatusCode::too_few_points);
+  const Pts line = linePoints(0.3, 2.0, 10);
+  ConicMoments ml;
+  for (int i = 0; i < line.n(); ++i) ml.add(line.x[i], line.y[i]);
+  EXPECT_FALSE(fitEllipseHalirFlusser(ml, 0, 0).status.ok());
 }
 
 namespace {

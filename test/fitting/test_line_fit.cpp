@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "scanfeat/fitting/line_fit.h"
+#include "scanfeat/fitting/two_line_split.h"
 #include "scanfeat/math.h"
 #include "test_helpers.h"
 
@@ -143,4 +145,42 @@ TEST(LineFit, MonteCarloNeesIsCalibrated) {
   EXPECT_LT(nees, 1.1);
   EXPECT_LT(std::fabs(bias_t / trials), 5e-4);
   EXPECT_LT(std::fabs(bias_d / trials), 5e-4);
+}
+
+// The branch-and-bound split search gives what trying every split gives (the same leftmost
+// minimum), and its threshold form answers "is any split below t" as the full scan would, on
+// runs of simulated scans with corners, arcs and noise.
+TEST(TwoLineSplit, MatchesTheScanOfEverySplit) {
+  std::mt19937 rng(3);
+  int runs = 0;
+  for (const auto& scene : {sim::laboratoryScene(), sim::cornerScene(), sim::circleScene()}) {
+    for (const double sigma : {0.0, 0.01}) {
+      const Scan scan = scanfeat::testing::toScan(scanfeat::testing::simulate(scene, sigma, 7));
+      const int n = static_cast<int>(scan.readings());
+      std::uniform_int_distribution<int> pick(0, n - 1);
+      for (int t = 0; t < 200; ++t) {
+        int a = pick(rng), b = pick(rng);
+        if (a > b) std::swap(a, b);
+        double best = std::numeric_limits<double>::infinity();
+        int split = -1;
+        for (int k = a + 2; k <= b - 3; ++k) {
+          const double rss =
+              lineResidualFromScan(scan, a, k).rss + lineResidualFromScan(scan, k + 1, b).rss;
+          if (rss < best) best = rss, split = k;
+        }
+        const TwoLineSplit s = bestTwoLineSplit(scan, a, b);
+        ASSERT_EQ(s.split, split) << a << " " << b;
+        if (split >= 0) {
+          ASSERT_EQ(s.rss, best);
+          ++runs;
+          for (const double f : {0.5, 1.0, 1.5}) {
+            const TwoLineSplit below = bestTwoLineSplit(scan, a, b, f * best, true);
+            EXPECT_EQ(below.split >= 0, f * best > best) << a << " " << b << " " << f;
+            if (below.split >= 0) EXPECT_LT(below.rss, f * best);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(runs, 800);
 }

@@ -311,15 +311,17 @@ TEST(LandmarkPipeline, EveryClassifierFindsANoiseFreeCircle) {
   }
 }
 
-TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
-  // An elliptic column (semi-axes 0.5 and 0.25 m, axis at 20 deg) centred 2.5 m ahead,
-  // ray-cast analytically, sigma 2 mm.
-  const double xc = 2.5, yc = 0.2, a = 0.5, b = 0.25, ph = deg2rad(20);
-  std::mt19937 rng(4);
-  std::normal_distribution<double> g(0, 0.002);
-  std::vector<double> ranges(361, std::numeric_limits<double>::quiet_NaN());
-  for (int i = 0; i < 361; ++i) {
-    const double t = deg2rad(-90 + 0.5 * i), ux = std::cos(t), uy = std::sin(t);
+namespace {
+// An elliptic column (semi-axes 0.5 and 0.25 m, axis at 20 deg) centred at (2.5, 0.2) m,
+// ray-cast analytically for n beams from -90 deg, range noise sigma.
+constexpr double kColXc = 2.5, kColYc = 0.2, kColA = 0.5, kColB = 0.25, kColPhiDeg = 20;
+std::vector<double> ellipticColumn(int n, double step_deg, double sigma, unsigned seed) {
+  const double xc = kColXc, yc = kColYc, a = kColA, b = kColB, ph = deg2rad(kColPhiDeg);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, sigma);
+  std::vector<double> ranges(n, std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < n; ++i) {
+    const double t = deg2rad(-90 + step_deg * i), ux = std::cos(t), uy = std::sin(t);
     // Ray o + s u in the ellipse's frame: ((s ux' - cx')/a)^2 + ((s uy' - cy')/b)^2 = 1.
     const double c = std::cos(ph), sn = std::sin(ph);
     const double dx = c * ux + sn * uy, dy = -sn * ux + c * uy, ox = -(c * xc + sn * yc),
@@ -329,6 +331,14 @@ TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
     const double C = ox * ox / (a * a) + oy * oy / (b * b) - 1, disc = B * B - 4 * A * C;
     if (disc > 0) ranges[i] = (-B - std::sqrt(disc)) / (2 * A) + g(rng);
   }
+  return ranges;
+}
+}  // namespace
+
+TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
+  // The column with 361 beams at 0.5 deg, sigma 2 mm.
+  const double xc = kColXc, yc = kColYc, a = kColA, b = kColB, ph = deg2rad(kColPhiDeg);
+  const std::vector<double> ranges = ellipticColumn(361, 0.5, 0.002, 4);
   Scan scan;
   ASSERT_TRUE(scanFromRanges(ranges, deg2rad(-90), deg2rad(0.5), scan).ok());
   LandmarkParams params;
@@ -368,4 +378,32 @@ TEST(LandmarkPipeline, EllipsesWhenTheyExplainACurveBetter) {
   }
   EXPECT_GE(circles, 95);
   EXPECT_LE(ellipses, 5);
+}
+
+// A dense scan (the column seen by 2 730 of 40 000 beams over 180 deg, sigma 0.2 mm): the
+// ellipse tests of runs beyond 2 048 readings use an even sample of them, and the result is
+// the column still.
+TEST(LandmarkPipeline, EllipseOnADenseScan) {
+  const int n = 40000;
+  const double step = 180.0 / (n - 1);
+  const std::vector<double> ranges = ellipticColumn(n, step, 0.0002, 8);
+  int hits = 0;
+  for (double r : ranges) hits += std::isfinite(r) ? 1 : 0;
+  EXPECT_GT(hits, 2048);
+  Scan scan;
+  ASSERT_TRUE(scanFromRanges(ranges, deg2rad(-90), deg2rad(step), scan).ok());
+  LandmarkParams params;
+  params.noise.sigma_range = 0.0002;
+  params.circles.ellipses = true;
+  LandmarkPipeline p(params);
+  Landmarks lm;
+  ASSERT_TRUE(p.run(scan, lm).ok());
+  ASSERT_EQ(lm.ellipses.size(), 1u);
+  const EllipseSegment& e = lm.ellipses[0];
+  EXPECT_NEAR(e.xc, kColXc, 0.01);
+  EXPECT_NEAR(e.yc, kColYc, 0.01);
+  EXPECT_NEAR(e.a, kColA, 0.01);
+  EXPECT_NEAR(e.b, kColB, 0.01);
+  EXPECT_NEAR(e.phi, deg2rad(kColPhiDeg), deg2rad(1));
+  EXPECT_GT(e.last - e.first + 1, 2048);
 }

@@ -29,6 +29,21 @@ EllipseFit ellipseFromConic(const Eigen::Matrix<double, 6, 1>& conic);
 /// "not an ellipse" if no eigenvector satisfies the ellipse constraint 4AC - B^2 > 0.
 EllipseFit fitEllipseHalirFlusser(const double* x, const double* y, int n);
 
+/// Sums of the monomials x^a y^b (a + b <= 4) of a point set about an origin: all the
+/// Halir-Flusser fit needs. Differences of prefix sums give the fit of any run in O(1).
+struct ConicMoments {
+  double m[5][5] = {};  ///< m[a][b] = sum x^a y^b, a + b <= 4 (m[0][0] = count)
+  void add(double x, double y);
+  ConicMoments operator-(const ConicMoments& o) const;
+};
+
+/// The Halir-Flusser ellipse of the points whose moments about (ox, oy) are `moments`, in
+/// O(1). The same fit as from the points up to round-off (the moments are shifted to the
+/// centroid, which loses digits when the points lie far from the origin of the sums). Its rms
+/// is Taubin's estimate, sqrt(sum Q^2 / sum |grad Q|^2), which equals the RMS Sampson distance
+/// when the gradient is the same at every point and is close to it on an arc.
+EllipseFit fitEllipseHalirFlusser(const ConicMoments& moments, double ox, double oy);
+
 /// The same fit plus its mean squared error matrix over (xc, yc, a, b, phi) given the readings:
 /// the range-residual fit's covariance plus d d^T, d the difference between the two fits. The
 /// direct fit shrinks arcs short of half the ellipse, so the covariance of its noise alone would

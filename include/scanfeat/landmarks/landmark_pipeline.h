@@ -7,6 +7,7 @@
 
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
+#include "scanfeat/fitting/ellipse_fit.h"
 #include "scanfeat/landmarks/landmark_params.h"
 #include "scanfeat/landmarks/landmarks.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
@@ -48,7 +49,9 @@ class LandmarkPipeline {
   bool circleBeatsTwoLines(int first, int last) const;
   bool curveCandidate(int first, int last) const;
   bool ellipseConsistent(int first, int last) const;
-  double bestTwoLineSplit(int first, int last, int& split) const;
+  bool ellipseRuledOut(int first, int last) const;
+  void prepareEllipseMoments(const Cluster& c);
+  std::size_t curveSearchEnd(std::size_t j, int first) const;
   double meanLineVariance(int first, int last, double cc, double cs, double ss) const;
   void classify(int first, int last, int cluster, int depth);
   bool trimEnds(int first, int last, int cluster, int depth);
@@ -74,6 +77,12 @@ class LandmarkPipeline {
   std::vector<std::pair<int, int>> real_pairs_;
   std::vector<std::pair<double, double>> line_cs_;  ///< cos, sin of each line's theta
   mutable std::vector<double> chi2_table_;
+  /// With ellipses on: the current cluster's conic moments about its first reading summed up
+  /// to each piece boundary of raw_, so that a union's algebraic ellipse costs O(1).
+  std::vector<ConicMoments> conic_prefix_;
+  int conic_base_ = 0;
+  mutable std::vector<int> sample_;          ///< readings of a long run's ellipse test
+  mutable std::vector<double> sample_xyrp_;  ///< their x, y, r, phi
 };
 
 }  // namespace scanfeat
