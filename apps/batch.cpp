@@ -94,10 +94,32 @@ class Pool {
 // Thrown from the reader's callback to stop reading when the run is asked to stop.
 struct StopReading {};
 
+// Move a scan as read into a batch item. Swap rather than copy the big buffers; the reader
+// refills its own.
+void takeInput(BatchItem& it, io::ScanInput& in, std::size_t file) {
+  std::swap(it.in, in);
+  in.path = it.in.path;
+  in.source = it.in.source;
+  in.index = it.in.index;
+  // The reader's next scan must not inherit the cloud of a PCD scan this item held before (a
+  // log after a PCD would be taken for a cloud).
+  in.cloud.reset();
+  it.file = file;
+  it.status = Status::success();
+  it.read_error = false;
+  it.text.clear();
+  it.twist.reset();
+}
+
 }  // namespace
 
-// Scan data (raw lines, ranges, clouds) read ahead of the workers before they get it.
-constexpr std::size_t kChunkBytes = 32u << 20;
+// Scan data (raw lines, ranges, clouds) read ahead of the workers before they get it. A scan
+// costs about 200 bytes a beam while it is processed, 25-35 times its text or ranges, so this
+// also bounds what the workers hold at once: a chunk of 4 MB of scan data is at most ~700 000
+// beams in flight, and a larger scan is a chunk of its own.
+constexpr std::size_t kChunkBytes = 4u << 20;
+// Buffers of at most this size are kept for the next scan; larger ones are given back.
+constexpr std::size_t kKeepBytes = 1u << 20;
 
 int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
              const BatchOptions& o, const std::function<void(int, BatchItem&)>& work,
@@ -116,6 +138,8 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
   auto run = [&](int t, BatchItem& it) {
     if (!it.in.raw.empty()) {
       it.status = io::completeScan(it.in, ro);
+      // A huge line is not needed once parsed: give it back before the scan is processed.
+      if (it.in.raw.capacity() > kKeepBytes) std::string().swap(it.in.raw);
       if (!it.status.ok()) {
         it.read_error = true;
         return;
@@ -177,6 +201,15 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
     flush(finished, n_finished);
   };
 
+  // Wait for the chunk on the pool and write it.
+  auto drain = [&]() {
+    if (!pool || !busy_running) return;
+    pool->helpAndWait(threads - 1);
+    busy_running = false;
+    flush(busy, n_busy);
+    n_busy = 0;
+  };
+
   for (std::size_t fi = 0; fi < files.size(); ++fi) {
     if (o.stop && o.stop()) break;
     const std::string& f = files[fi];
@@ -189,27 +222,18 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
           [&](io::ScanInput& in) {
             if (o.stop && (n_fill & 63) == 0 && o.stop()) throw StopReading{};
             BatchItem& it = filling[n_fill];
-            // Swap rather than copy the big buffers; the reader refills its own.
-            std::swap(it.in, in);
-            in.path = it.in.path;
-            in.source = it.in.source;
-            in.index = it.in.index;
-            // The reader's next scan must not inherit the cloud of a PCD scan this item held
-            // before (a log after a PCD would be taken for a cloud).
-            in.cloud.reset();
-            it.file = fi;
-            it.status = Status::success();
-            it.read_error = false;
-            it.text.clear();
-            it.twist.reset();
+            takeInput(it, in, fi);
             if (deskew && it.in.raw.empty()) it.twist = inputTwist(motion, it.in, *pre);
             // A chunk ends at `chunk` scans or at kChunkBytes of scan data, whichever comes first,
             // so that memory is bounded by the batch, not by the size of the input's scans.
             fill_bytes += it.in.raw.size() + 8 * it.in.record.ranges.size() +
                           (it.in.cloud ? sizeof(PointLaser) * it.in.cloud->size() : 0);
             if (++n_fill == chunk || fill_bytes >= kChunkBytes) {
+              const bool large = fill_bytes >= kChunkBytes;
               dispatch();
               fill_bytes = 0;
+              // No read-ahead beside a chunk this large: its scans are processed first.
+              if (large) drain();
             }
             if (progress) progress->update(scans, it.in.record.offset);
           },
@@ -231,10 +255,7 @@ int runBatch(const std::vector<std::string>& files, const io::ReadOptions& read,
     }
   }
   dispatch();
-  if (pool && busy_running) {
-    pool->helpAndWait(threads - 1);
-    flush(busy, n_busy);
-  }
+  drain();
   if (progress) {
     progress->update(scans, 0);
     progress->finish();

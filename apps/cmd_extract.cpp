@@ -76,7 +76,10 @@ int runExtract(const ExtractOptions& opt) {
   auto work = [&](int t, BatchItem& it) {
     ScanExtractor& e = ex[static_cast<std::size_t>(t)];
     it.status = extractInput(e, it.in, it.twist, it.landmarks, it.time_us);
-    if (!it.status.ok()) return;
+    if (!it.status.ok()) {
+      e.releaseLargeBuffers();
+      return;
+    }
     io::ScanRecord rec;
     rec.source = it.in.source;
     rec.scan = it.in.index;
@@ -91,6 +94,7 @@ int runExtract(const ExtractOptions& opt) {
       makeScanView(e.scan(), e.pipeline().segmentation(), it.landmarks, it.view);
       it.view.title = it.in.source + "  scan " + std::to_string(it.in.index);
     }
+    e.releaseLargeBuffers();  // one huge scan per worker would otherwise stay resident
   };
   auto emit = [&](BatchItem& it) {
     ++emitted;

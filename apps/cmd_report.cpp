@@ -80,8 +80,9 @@ int summarizeScans(const ReportOptions& o, const LandmarkParams& params,
   int failures = runBatch(
       files, read, bo,
       [&](int t, BatchItem& it) {
-        it.status = extractInput(ex[static_cast<std::size_t>(t)], it.in, it.twist, it.landmarks,
-                                 it.time_us);
+        ScanExtractor& e = ex[static_cast<std::size_t>(t)];
+        it.status = extractInput(e, it.in, it.twist, it.landmarks, it.time_us);
+        e.releaseLargeBuffers();  // one huge scan per worker would otherwise stay resident
       },
       [&](BatchItem& it) {
         ScanSummary sm;

@@ -67,8 +67,9 @@ int forEachScan(const std::vector<std::string>& files, const io::ReadOptions& re
                 const std::function<bool()>& stop = {});
 
 /// The library's extraction path (landmarks/scan_extractor.h) on a scan as read: its record or
-/// its cloud. time_us covers building the scan and the pipeline, not reading.
-Status extractInput(ScanExtractor& extractor, const io::ScanInput& in,
+/// its cloud. time_us covers building the scan and the pipeline, not reading. A huge input's
+/// ranges or points are given back once its scan is built (they are empty afterwards).
+Status extractInput(ScanExtractor& extractor, io::ScanInput& in,
                     const std::optional<Twist>& twist, Landmarks& out, double& time_us);
 /// Only build the scan of an input (with pre-processing), for the segmenters alone.
 Status buildInputScan(ScanExtractor& extractor, const io::ScanInput& in,

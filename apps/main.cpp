@@ -5,6 +5,10 @@
 #include <cstring>
 #include <iostream>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <pcl/console/print.h>
 
 #include "common.h"
@@ -15,6 +19,12 @@ int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);  // output goes through std::cout only
   // A closed output pipe is an error to report (EPIPE), not a reason to die mid-line.
   std::signal(SIGPIPE, SIG_IGN);
+#ifdef __GLIBC__
+  // Buffers of a MB or more come from and go back to the system: glibc otherwise raises the
+  // threshold to the largest block freed, and each worker's arena then keeps a huge scan's
+  // buffers (10^6 beams: ~170 MB a thread) for the rest of the run.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   CLI::App app{
       "scanfeat: natural landmarks (lines, circles, corners, edges) with covariances from 2D laser "
       "scans"};

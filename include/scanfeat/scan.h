@@ -2,6 +2,7 @@
 #pragma once
 /// \file scan.h
 /// Scan model: an ordered 2D scan in beam order, its angular geometry and the noise model.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -56,11 +57,12 @@ struct Scan {
   // Prefix sums over the valid readings for O(1) line fits on any range:
   // entry k holds the sum over readings [0, k).
   std::vector<double> sx, sy, sxx, sxy, syy;
-  // ... and of cos^2(phi), sin(phi)cos(phi), sin^2(phi), for the mean noise variance along a
-  // line's normal (the range-noise part of the chi-square line test).
-  std::vector<double> scc, scs, sss;
-  // ... and of z = x^2 + y^2 times z, x, y, 1, for O(1) algebraic circle fits.
-  std::vector<double> sz, szx, szy, szz;
+  // ... and of cos^2(phi), sin(phi)cos(phi), for the mean noise variance along a line's normal
+  // (the range-noise part of the chi-square line test; sin^2 sums to the count minus scc).
+  std::vector<double> scc, scs;
+  // ... and of z = x^2 + y^2 times x, y, z, for O(1) algebraic circle fits (the sum of z is
+  // sxx + syy).
+  std::vector<double> szx, szy, szz;
 
   std::size_t beams() const { return valid.size(); }
   std::size_t readings() const { return r.size(); }
@@ -79,10 +81,14 @@ struct Scan {
 constexpr double kMinRange = 1e-3;  ///< [m]
 /// Bounds of the noise model and the bearings: no sensor is meant beyond them, and covariances or
 /// trigonometry would lose all precision (NoiseModel::validate, scanFromRanges).
-constexpr double kMaxSigmaRange = 10.0;   ///< [m]
-constexpr double kMaxSigmaBearing = 0.5;  ///< [rad]
+constexpr double kMaxSigmaRange = 10.0;                       ///< [m]
+constexpr double kMaxSigmaBearing = 0.5;                      ///< [rad]
 constexpr double kMaxBearing = 4.0 * 3.14159265358979323846;  ///< [rad] |bearing| of any beam
-constexpr double kMaxRange = 1e4;   ///< [m]
+constexpr double kMaxRange = 1e4;                             ///< [m]
+/// The most beams a scan may have (every reader checks it before allocating; scanFromRanges and
+/// scanFromPoints refuse larger scans). About 2 000 times a 2D scanner's; processing one such
+/// scan takes ~170 MB (bytes per beam: docs/reliability.md).
+constexpr std::size_t kMaxScanBeams = 1000000;
 inline bool usableRange(double r) { return r >= kMinRange && r <= kMaxRange; }
 
 /// Build a scan from polar readings (NaN, infinite, or outside [kMinRange, kMaxRange] = no return).
@@ -104,5 +110,12 @@ Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
 /// optional per-beam bearings (null, or NaN entries, to estimate them from x, y).
 Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
                       Scan& scan);
+
+namespace detail {
+/// scanFromPoints without the prefix sums (Scan::finalize is left to the caller), so that a
+/// caller can free its input arrays first.
+Status collectPoints(const double* px, const double* py, const double* bearings, std::size_t n,
+                     Scan& scan);
+}  // namespace detail
 
 }  // namespace scanfeat

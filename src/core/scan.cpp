@@ -63,26 +63,23 @@ void Scan::addReading(int b, double range, double bearing) {
 
 void Scan::finalize() {
   const std::size_t m = r.size();
-  for (auto* v : {&sx, &sy, &sxx, &sxy, &syy, &scc, &scs, &sss, &sz, &szx, &szy, &szz})
-    v->resize(m + 1);
-  sx[0] = sy[0] = sxx[0] = sxy[0] = syy[0] = scc[0] = scs[0] = sss[0] = 0.0;
-  sz[0] = szx[0] = szy[0] = szz[0] = 0.0;
+  for (auto* v : {&sx, &sy, &sxx, &sxy, &syy, &scc, &scs, &szx, &szy, &szz}) v->resize(m + 1);
+  sx[0] = sy[0] = sxx[0] = sxy[0] = syy[0] = scc[0] = scs[0] = 0.0;
+  szx[0] = szy[0] = szz[0] = 0.0;
   // The running sums stay in registers (the arrays could alias, so the compiler would reload
   // each from memory); the additions are the same, in the same order.
-  double az = 0, azx = 0, azy = 0, azz = 0, acc = 0, acs = 0, ass = 0;
+  double azx = 0, azy = 0, azz = 0, acc = 0, acs = 0;
   double ax = 0, ay = 0, axx = 0, axy = 0, ayy = 0;
   const double *px = x.data(), *py = y.data(), *pr = r.data();
   for (std::size_t k = 0; k < m; ++k) {
     const double xk = px[k], yk = py[k], rk = pr[k];
     const double z = xk * xk + yk * yk;
-    sz[k + 1] = az += z;
     szx[k + 1] = azx += z * xk;
     szy[k + 1] = azy += z * yk;
     szz[k + 1] = azz += z * z;
     const double c = xk / rk, s = yk / rk;
     scc[k + 1] = acc += c * c;
     scs[k + 1] = acs += c * s;
-    sss[k + 1] = ass += s * s;
     sx[k + 1] = ax += xk;
     sy[k + 1] = ay += yk;
     sxx[k + 1] = axx += xk * xk;
@@ -103,11 +100,27 @@ void resizeReadings(Scan& scan, std::size_t n) {
   scan.beam.resize(n);
   for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y}) v->resize(n);
 }
+
+Status tooManyBeams(std::size_t n) {
+  return Status::error(StatusCode::invalid_input, std::to_string(n) +
+                                                      " beams, more than a scan may have (" +
+                                                      std::to_string(kMaxScanBeams) + ")");
+}
+
+// Cut the arrays to the m readings written and compute the prefix sums.
+Status finishReadings(Scan& scan, std::size_t m) {
+  resizeReadings(scan, m);
+  if (scan.readings() == 0)
+    return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
+  scan.finalize();
+  return Status::success();
+}
 }  // namespace
 
 Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
                       Scan& scan) {
   if (ranges.empty()) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
+  if (ranges.size() > kMaxScanBeams) return tooManyBeams(ranges.size());
   if (!(angle_increment > 0.0) || !std::isfinite(angle_increment) || !std::isfinite(angle_min))
     return Status::error(StatusCode::invalid_input, "angular increment must be finite and > 0");
   const double angle_max = angle_min + angle_increment * static_cast<double>(ranges.size() - 1);
@@ -130,6 +143,26 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
   };
   thread_local BeamTable t;
   const std::size_t n = ranges.size();
+  // A huge scan's table would cost 24 bytes a beam for as long as the thread lives: beyond
+  // kMaxTableBeams the bearings are computed in place (the same values).
+  constexpr std::size_t kMaxTableBeams = std::size_t{1} << 16;
+  if (n > kMaxTableBeams) {
+    resizeReadings(scan, n);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double rr = ranges[i];
+      if (!usableRange(rr)) continue;
+      const double phi = angle_min + angle_increment * static_cast<double>(i);
+      scan.valid[i] = 1;
+      scan.beam[m] = static_cast<int>(i);
+      scan.r[m] = rr;
+      scan.phi[m] = phi;
+      scan.x[m] = rr * std::cos(phi);
+      scan.y[m] = rr * std::sin(phi);
+      ++m;
+    }
+    return finishReadings(scan, m);
+  }
   if (t.phi.size() != n || t.angle_min != angle_min || t.angle_increment != angle_increment) {
     t.angle_min = angle_min;
     t.angle_increment = angle_increment;
@@ -156,16 +189,22 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
     scan.y[m] = rr * t.s[i];
     ++m;
   }
-  resizeReadings(scan, m);
-  if (scan.readings() == 0)
-    return Status::error(StatusCode::invalid_input, "no valid readings (all beams are no-returns)");
-  scan.finalize();
-  return Status::success();
+  return finishReadings(scan, m);
 }
 
 Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
                       Scan& scan) {
+  const Status s = detail::collectPoints(px, py, bearings, n, scan);
+  if (s.ok()) scan.finalize();
+  return s;
+}
+
+namespace detail {
+
+Status collectPoints(const double* px, const double* py, const double* bearings, std::size_t n,
+                     Scan& scan) {
   if (n == 0) return Status::error(StatusCode::invalid_input, "empty cloud (0 points)");
+  if (n > kMaxScanBeams) return tooManyBeams(n);
   scan.reset(n);
   // Collect the valid readings with their (possibly estimated) bearings.
   int prev = -1;
@@ -271,8 +310,8 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
        << rad2deg(scan.angle_increment) << " deg" << kCloudAdvice;
     return Status::error(StatusCode::invalid_input, os.str());
   }
-  scan.finalize();
   return Status::success();
 }
 
+}  // namespace detail
 }  // namespace scanfeat

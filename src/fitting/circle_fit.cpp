@@ -53,7 +53,7 @@ bool circleFromScan(const Scan& s, int first, int last, double& xc, double& yc, 
                     double& rss_geometric) {
   const int a = first, b = last + 1;
   return circleFromMoments(b - a, s.sx[b] - s.sx[a], s.sy[b] - s.sy[a], s.sxx[b] - s.sxx[a],
-                           s.sxy[b] - s.sxy[a], s.syy[b] - s.syy[a], s.sz[b] - s.sz[a],
+                           s.sxy[b] - s.sxy[a], s.syy[b] - s.syy[a], (s.sxx[b] - s.sxx[a]) + (s.syy[b] - s.syy[a]),
                            s.szx[b] - s.szx[a], s.szy[b] - s.szy[a], s.szz[b] - s.szz[a], xc, yc,
                            rho, rss_geometric);
 }

@@ -9,6 +9,7 @@
 #include "line_reader.h"
 #include "stream_readers.h"
 #include "scanfeat/math.h"
+#include "scanfeat/scan.h"
 
 namespace scanfeat {
 namespace io {
@@ -40,7 +41,8 @@ bool number(std::string_view s, double& v) {
 
 bool count(std::string_view s, std::size_t& n) {
   double v;
-  if (!number(s, v) || v < 0 || v > 1e6 || v != std::floor(v)) return false;
+  if (!number(s, v) || v < 0 || v > static_cast<double>(kMaxScanBeams) || v != std::floor(v))
+    return false;
   n = static_cast<std::size_t>(v);
   return true;
 }
@@ -220,10 +222,22 @@ bool isCarmenLaserLine(std::string_view line) {
   return kindOf(line.substr(i, e - i)) != Kind::none;
 }
 
+namespace {
+// Tokens of the line being parsed, reused from line to line; a huge line's (10^6 beams: 16 MB)
+// are given back once it is parsed, so that they do not stay beside the scan they made.
+struct LineTokens {
+  std::vector<std::string_view>& tok;
+  ~LineTokens() {
+    if (tok.capacity() > (std::size_t{1} << 16)) std::vector<std::string_view>().swap(tok);
+  }
+};
+}  // namespace
+
 CarmenLine parseCarmenLine(std::string_view line, const CarmenOptions& options,
                            LaserScanRecord& rec, std::string& why) {
   thread_local std::vector<std::string_view> tok;
   if (line.empty() || line[0] == '#') return CarmenLine::other;
+  const LineTokens keep{tok};
   tokenize(line, tok);
   if (tok.empty()) return CarmenLine::other;
   const Kind kind = kindOf(tok[0]);

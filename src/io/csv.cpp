@@ -10,6 +10,7 @@
 #include "line_reader.h"
 #include "stream_readers.h"
 #include "scanfeat/math.h"
+#include "scanfeat/scan.h"
 
 namespace scanfeat {
 namespace io {
@@ -129,6 +130,11 @@ Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRec
         }
         rec.stamp = v;
       } else {
+        if (rec.ranges.size() == kMaxScanBeams) {
+          ok = false;
+          why = "more ranges than a scan may have (" + std::to_string(kMaxScanBeams) + ")";
+          break;
+        }
         rec.ranges.push_back(std::isfinite(v) && v > 0 ? v : nan);
       }
       std::size_t p = e;

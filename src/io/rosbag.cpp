@@ -7,7 +7,10 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
+
+#include "scanfeat/scan.h"
 
 namespace scanfeat {
 namespace io {
@@ -18,7 +21,8 @@ namespace {
 struct Record {
   std::map<std::string, std::string> fields;
   std::size_t data = 0, size = 0;
-  bool truncated = false;  ///< the header is whole but the data runs past the end (size: what is there)
+  bool truncated =
+      false;  ///< the header is whole but the data runs past the end (size: what is there)
 };
 
 template <typename T>
@@ -101,6 +105,11 @@ bool parseLaserScan(const char* d, std::size_t n, LaserScanRecord& rec, std::str
   const float angle_min = f[0], angle_inc = f[2], range_min = f[5], range_max = f[6];
   if (!std::isfinite(angle_min) || !(angle_inc > 0) || !std::isfinite(angle_inc)) {
     why = "LaserScan angle_min / angle_increment unusable";
+    return false;
+  }
+  if (count > kMaxScanBeams) {
+    why = "LaserScan of " + std::to_string(count) + " ranges, more than a scan may have (" +
+          std::to_string(kMaxScanBeams) + ")";
     return false;
   }
   rec.ranges.resize(count);

@@ -59,7 +59,7 @@ double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double
   const Scan& s = *scan_;
   const int a = first, b = last + 1;
   const double radial =
-      cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * (s.sss[b] - s.sss[a]);
+      cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * ((b - a) - (s.scc[b] - s.scc[a]));
   const NoiseModel& nm = params_.noise;
   double var = nm.sigma_range * nm.sigma_range * radial;
   if (nm.sigma_bearing > 0) {

@@ -30,6 +30,14 @@ Status ScanExtractor::setParams(const LandmarkParams& p) {
   return s;
 }
 
+void ScanExtractor::releaseLargeBuffers(std::size_t keep_beams) {
+  if (raw_.beam.capacity() <= keep_beams && pre_.beam.capacity() <= keep_beams) return;
+  raw_ = Scan();
+  pre_ = Scan();
+  current_ = &raw_;
+  pipeline_ = LandmarkPipeline(params_);
+}
+
 Status ScanExtractor::preprocess(const Status& built, double input_beam_time,
                                  const std::optional<Twist>& twist) {
   current_ = &raw_;
@@ -44,6 +52,7 @@ Status ScanExtractor::preprocess(const Status& built, double input_beam_time,
 }
 
 Status ScanExtractor::buildScan(const LaserScanRecord& rec, const std::optional<Twist>& twist) {
+  build_t0_ = detail::steadyMicroseconds();
   return preprocess(scanFromRanges(rec.ranges, rec.angle_min, rec.angle_increment, raw_),
                     rec.time_increment, twist);
 }
@@ -52,6 +61,11 @@ Status ScanExtractor::run(const Status& built, Landmarks& out, double t0) {
   const Status s = built.ok() ? pipeline_.run(*current_, out) : built;
   time_us_ = detail::steadyMicroseconds() - t0;
   return s;
+}
+
+Status ScanExtractor::extractBuilt(const Status& built, Landmarks& out) {
+  out.clear();
+  return run(built, out, build_t0_);
 }
 
 Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist,

@@ -265,6 +265,18 @@ awk 'BEGIN{n=1000000; printf "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\
 "$bin" extract "$work/ring.pcd" > "$work/ring.jsonl" 2> "$work/ring.err"; rc=$?
 check "a uniform 10^6-point ring is processed" "[ $rc -eq 0 ] && grep -q '\"beams\":1000000' '$work/ring.jsonl'"
 rm -f "$work/ring.pcd"
+# --ellipses on 200 000 beams of shallow arcs (a wall of 2 m arcs, 1 m chords, 3 m ahead, ray-cast
+# by bisection, 2 mm Gaussian noise): linear in beams (bench/RESULTS.md), where it once ran past
+# 15 minutes.
+awk 'BEGIN{srand(1); n=200000; R=2; c=sqrt(R*R-0.25); a0=0.349065850398866; inc=2.44346095279206/(n-1);
+  printf "# angle_min = %.17g\n# angle_increment = %.17g\n", a0, inc;
+  for(i=0;i<n;i++){cs=cos(a0+i*inc); sn=sin(a0+i*inc); lo=0; hi=40;
+    for(k=0;k<50;k++){t=(lo+hi)/2; x=t*cs; xi=int(x+0.5+100)-100; if(t*sn-(3+c-sqrt(R*R-(x-xi)^2))<0) lo=t; else hi=t}
+    u=1-rand(); lo+=0.002*sqrt(-2*log(u))*cos(6.28318530717959*rand());
+    printf "%s%.4f", (i?",":""), lo}; print ""}' > "$work/arcs.csv"
+timeout 120 "$bin" extract "$work/arcs.csv" --ellipses > "$work/arcs.jsonl" 2> "$work/arcs.err"; rc=$?
+check "--ellipses on 200 000 beams of shallow arcs completes" "[ $rc -eq 0 ] && grep -q '\"beams\":200000' '$work/arcs.jsonl'"
+rm -f "$work/arcs.csv"
 
 # Usage errors exit 2 with a suggestion; write errors of every command are reported.
 "$bin" extrct "$src/data/real" 2> "$work/usage.err"; rc=$?

@@ -45,7 +45,8 @@ TEST(Scan, FromRangesKeepsValidReadingsAndPrefixSums) {
   EXPECT_NEAR(s.phi[2], -0.1 + 4 * 0.05, 1e-15);
   EXPECT_NEAR(s.x[1], 2.0 * std::cos(0.0), 1e-15);
   EXPECT_NEAR(s.sx[3], s.x[0] + s.x[1] + s.x[2], 1e-12);
-  EXPECT_NEAR(s.sz[3], 1 + 4 + 9, 1e-12);
+  EXPECT_NEAR(s.sxx[3] + s.syy[3], 1 + 4 + 9, 1e-12);  // the sum of z = x^2 + y^2
+  EXPECT_NEAR(s.szz[3], 1 + 16 + 81, 1e-10);
 }
 
 TEST(Scan, RejectsUnusableInput) {

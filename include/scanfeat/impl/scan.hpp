@@ -35,7 +35,17 @@ Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
     for (std::size_t i = 0; i < n; ++i)
       if (!keep[i]) px[i] = py[i] = nan;
   }
-  return scanFromPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n, scan);
+  const Status s =
+      detail::collectPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n, scan);
+  // A huge cloud's scratch goes before the prefix sums are made (and would otherwise stay for
+  // the thread's life).
+  if (n > (std::size_t{1} << 16)) {
+    std::vector<double>().swap(px);
+    std::vector<double>().swap(py);
+    std::vector<double>().swap(pb);
+  }
+  if (s.ok()) scan.finalize();
+  return s;
 }
 
 }  // namespace scanfeat

@@ -8,6 +8,7 @@
 #include <pcl/point_cloud.h>
 
 #include "scanfeat/point_types.h"
+#include "scanfeat/scan.h"
 #include "scanfeat/status.h"
 
 namespace scanfeat {
@@ -15,7 +16,7 @@ namespace io {
 
 /// The most points a scan file may hold (a 0.01 degree scanner over 360 degrees has 36 000;
 /// the bound keeps a corrupt header from asking for gigabytes).
-constexpr std::uint64_t kMaxScanPoints = 10000000;
+constexpr std::uint64_t kMaxScanPoints = kMaxScanBeams;
 
 /// Read any PCD with at least x and y fields (float or double) in beam order, NaN = no
 /// return. range, bearing and intensity are taken when present (bearing NaN otherwise).

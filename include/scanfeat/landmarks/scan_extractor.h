@@ -43,11 +43,20 @@ class ScanExtractor {
   Status buildScan(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
                    const pcl::Indices* indices = nullptr);
 
+  /// The landmarks of the scan the last buildScan() built (it returned `built`): extract() in
+  /// two steps, so that a caller can free a large input in between. lastTimeUs() covers both.
+  Status extractBuilt(const Status& built, Landmarks& out);
+
   /// The scan of the last call (after pre-processing).
   const Scan& scan() const { return *current_; }
   const LandmarkPipeline& pipeline() const { return pipeline_; }
   /// [us] building the scan and the pipeline in the last extract() (reading excluded).
   double lastTimeUs() const { return time_us_; }
+
+  /// Give back the buffers the last scan grew if it had more than `keep_beams` beams (a warm
+  /// extractor keeps them, about 200 bytes a beam, so as not to allocate for the next scan).
+  /// scan() and pipeline() are empty afterwards; the parameters stay.
+  void releaseLargeBuffers(std::size_t keep_beams = std::size_t{1} << 16);
 
  private:
   Status preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist);
@@ -59,6 +68,7 @@ class ScanExtractor {
   Scan raw_, pre_;
   const Scan* current_ = &raw_;
   double time_us_ = 0.0;
+  double build_t0_ = 0.0;  ///< [us] start of the last buildScan()
 };
 
 }  // namespace scanfeat

@@ -12,6 +12,7 @@ double steadyMicroseconds();
 template <typename PointT>
 Status ScanExtractor::buildScan(const pcl::PointCloud<PointT>& cloud,
                                 const std::optional<Twist>& twist, const pcl::Indices* indices) {
+  build_t0_ = detail::steadyMicroseconds();
   return preprocess(scanFromCloud(cloud, raw_, indices), 0.0, twist);
 }
 
