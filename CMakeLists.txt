@@ -137,6 +137,26 @@ endif()
 option(SCANFEAT_BUILD_EXAMPLES "Build the examples" ON)
 option(SCANFEAT_BUILD_FUZZERS "Build the fuzz targets (replay drivers, or libFuzzer with SCANFEAT_FUZZ_ENGINE)" ON)
 option(SCANFEAT_FUZZ_ENGINE "Link the fuzz targets with libFuzzer (clang, -fsanitize=fuzzer-no-link in the flags)" OFF)
+# Python bindings (python/): built when pybind11 and the interpreter's headers are found. The
+# interpreter is Debian's (/usr/bin/python3) unless Python3_EXECUTABLE says otherwise: its
+# numpy, pytest and matplotlib are the ones the tests and examples use.
+option(SCANFEAT_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(SCANFEAT_BUILD_PYTHON AND CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  # The interpreter does not load the sanitizers' runtime first, so an instrumented module
+  # cannot be imported.
+  message(STATUS "scanfeat: Python module skipped in a sanitizer build")
+elseif(SCANFEAT_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "scanfeat: Python module skipped (pybind11-dev or python3-dev not found)")
+  endif()
+endif()
 if(SCANFEAT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

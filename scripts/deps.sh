@@ -8,6 +8,7 @@ pkgs=(build-essential cmake pkg-config
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
       xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core time
       python3-jsonschema
+      python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed
       chromium)
 missing=()
 for p in "${pkgs[@]}"; do

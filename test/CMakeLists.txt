@@ -95,5 +95,20 @@ add_test(NAME find_package_core_without_vtk
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer_core ${CMAKE_CURRENT_BINARY_DIR}/consumer_core
                  "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+# The Python module (python/) with pytest, by the interpreter it was built for.
+if(TARGET _scanfeat AND SCANFEAT_BUILD_APPS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy, matplotlib, distributed"
+                  RESULT_VARIABLE scanfeat_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(scanfeat_no_pytest)
+    message(WARNING "scanfeat: the Python tests need python3-pytest, python3-numpy, "
+                    "python3-matplotlib and python3-distributed (scripts/deps.sh installs them)")
+  else()
+    add_test(NAME python
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCANFEAT_BIN=$<TARGET_FILE:scanfeat_app>;SCANFEAT_WRITE_BAG=$<TARGET_FILE:write_test_bag>;SCANFEAT_SOURCE_DIR=${PROJECT_SOURCE_DIR};${SCANFEAT_RENDER_ENV}")
+  endif()
+endif()
 # Module include order (no cycles) and licence identifiers.
 add_test(NAME source_layout COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layout.sh)

@@ -93,8 +93,12 @@ inline bool usableRange(double r) { return r >= kMinRange && r <= kMaxRange; }
 
 /// Build a scan from polar readings (NaN, infinite, or outside [kMinRange, kMaxRange] = no return).
 /// Checks: non-empty, at least one valid reading, positive increment.
-Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
-                      Scan& scan);
+Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
+                      double angle_increment, Scan& scan);
+inline Status scanFromRanges(const std::vector<double>& ranges, double angle_min,
+                             double angle_increment, Scan& scan) {
+  return scanFromRanges(ranges.data(), ranges.size(), angle_min, angle_increment, scan);
+}
 
 /// Build a scan from an organised cloud in beam order (NaN = no return). The range and
 /// bearing fields are used when the point type has them; otherwise they are computed from

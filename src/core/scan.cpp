@@ -117,13 +117,13 @@ Status finishReadings(Scan& scan, std::size_t m) {
 }
 }  // namespace
 
-Status scanFromRanges(const std::vector<double>& ranges, double angle_min, double angle_increment,
-                      Scan& scan) {
-  if (ranges.empty()) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
-  if (ranges.size() > kMaxScanBeams) return tooManyBeams(ranges.size());
+Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
+                      double angle_increment, Scan& scan) {
+  if (n == 0) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
+  if (n > kMaxScanBeams) return tooManyBeams(n);
   if (!(angle_increment > 0.0) || !std::isfinite(angle_increment) || !std::isfinite(angle_min))
     return Status::error(StatusCode::invalid_input, "angular increment must be finite and > 0");
-  const double angle_max = angle_min + angle_increment * static_cast<double>(ranges.size() - 1);
+  const double angle_max = angle_min + angle_increment * static_cast<double>(n - 1);
   if (!(std::fabs(angle_min) <= kMaxBearing && std::fabs(angle_max) <= kMaxBearing)) {
     char buf[128];
     std::snprintf(buf, sizeof buf,
@@ -131,7 +131,7 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
                   angle_min, angle_max);
     return Status::error(StatusCode::invalid_input, buf);
   }
-  scan.reset(ranges.size());
+  scan.reset(n);
   scan.angle_min = angle_min;
   scan.angle_increment = angle_increment;
   // The beams' bearings and their cosines and sines depend only on the scan's geometry, which
@@ -142,7 +142,6 @@ Status scanFromRanges(const std::vector<double>& ranges, double angle_min, doubl
     std::vector<double> phi, c, s;
   };
   thread_local BeamTable t;
-  const std::size_t n = ranges.size();
   // A huge scan's table would cost 24 bytes a beam for as long as the thread lives: beyond
   // kMaxTableBeams the bearings are computed in place (the same values).
   constexpr std::size_t kMaxTableBeams = std::size_t{1} << 16;

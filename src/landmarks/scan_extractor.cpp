@@ -52,9 +52,24 @@ Status ScanExtractor::preprocess(const Status& built, double input_beam_time,
 }
 
 Status ScanExtractor::buildScan(const LaserScanRecord& rec, const std::optional<Twist>& twist) {
+  return buildScan(rec.ranges.data(), rec.ranges.size(), rec.angle_min, rec.angle_increment,
+                   rec.time_increment, twist);
+}
+
+Status ScanExtractor::buildScan(const double* ranges, std::size_t n, double angle_min,
+                                double angle_increment, double time_increment,
+                                const std::optional<Twist>& twist) {
   build_t0_ = detail::steadyMicroseconds();
-  return preprocess(scanFromRanges(rec.ranges, rec.angle_min, rec.angle_increment, raw_),
-                    rec.time_increment, twist);
+  return preprocess(scanFromRanges(ranges, n, angle_min, angle_increment, raw_), time_increment,
+                    twist);
+}
+
+Status ScanExtractor::extract(const double* ranges, std::size_t n, double angle_min,
+                              double angle_increment, double time_increment,
+                              const std::optional<Twist>& twist, Landmarks& out) {
+  out.clear();
+  const double t0 = detail::steadyMicroseconds();
+  return run(buildScan(ranges, n, angle_min, angle_increment, time_increment, twist), out, t0);
 }
 
 Status ScanExtractor::run(const Status& built, Landmarks& out, double t0) {

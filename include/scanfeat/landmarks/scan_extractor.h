@@ -31,6 +31,11 @@ class ScanExtractor {
   /// Landmarks of a polar scan. The beam time for de-skew is PreprocessParams::beam_time, else
   /// the record's time_increment, else the rotation period's share of one beam.
   Status extract(const LaserScanRecord& record, const std::optional<Twist>& twist, Landmarks& out);
+  /// Landmarks of n ranges [m] on the bearings angle_min + i * angle_increment (NaN, infinite or
+  /// out of [kMinRange, kMaxRange] = no return), read in place; time_increment [s] between
+  /// beams for de-skew (0 = unknown).
+  Status extract(const double* ranges, std::size_t n, double angle_min, double angle_increment,
+                 double time_increment, const std::optional<Twist>& twist, Landmarks& out);
   /// Landmarks of an ordered 1xN cloud (NaN = no return); `indices`, when given, keeps only
   /// those points (the others count as no-returns).
   template <typename PointT>
@@ -39,6 +44,8 @@ class ScanExtractor {
 
   /// Only build the scan (with pre-processing), for the segmenters alone.
   Status buildScan(const LaserScanRecord& record, const std::optional<Twist>& twist);
+  Status buildScan(const double* ranges, std::size_t n, double angle_min, double angle_increment,
+                   double time_increment, const std::optional<Twist>& twist);
   template <typename PointT>
   Status buildScan(const pcl::PointCloud<PointT>& cloud, const std::optional<Twist>& twist,
                    const pcl::Indices* indices = nullptr);

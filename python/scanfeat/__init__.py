@@ -1,0 +1,173 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""scanfeat: natural landmarks (lines, circles, ellipses, corners, edges) with calibrated
+covariances from 2D laser scans.
+
+The C++ library's extraction path, segmenters, fitters and readers, with numpy arrays in and
+out. C++ runs without the GIL, so threads scale. Bad parameters or arrays raise ValueError; a
+file that cannot be read raises InputError(where, reason).
+
+    import scanfeat
+    ex = scanfeat.Extractor(scanfeat.Params({"noise": {"sigma_range": 0.01}}))
+    for rec in scanfeat.read("data/carmen/intel-corrected-excerpt.log"):
+        lm = ex.extract_record(rec)
+        print(lm.lines.theta, lm.lines.cov.shape)
+"""
+import json as _json
+from types import SimpleNamespace as _NS
+
+from . import _scanfeat
+from ._scanfeat import InputError
+
+__all__ = ["Params", "Extractor", "Landmarks", "Record", "InputError", "read", "segment",
+           "fit_line", "fit_circle", "render", "can_render", "kinds"]
+
+can_render = bool(_scanfeat._can_render)
+
+
+class Params:
+    """Every configuration key of docs/configuration.md, validated as the YAML reader does (with
+    its messages). `overrides` is a nested dict of keys (``{"lines": {"min_points": 8}}``) or
+    dotted names (``{"lines.min_points": 8}``); keywords work as dotted names with ``__``
+    (``Params(lines__min_points=8)``)."""
+
+    def __init__(self, overrides=None, **keys):
+        tree = {}
+        for name, value in list((overrides or {}).items()) + [(k.replace("__", "."), v)
+                                                               for k, v in keys.items()]:
+            if isinstance(value, dict) and "." not in name:
+                _merge(tree.setdefault(name, {}), value)
+                continue
+            node = tree
+            parts = name.split(".")
+            for p in parts[:-1]:
+                node = node.setdefault(p, {})
+            node[parts[-1]] = value
+        self._p = _scanfeat._params_from_dict(tree)
+
+    @classmethod
+    def from_yaml(cls, path):
+        """The parameters of a YAML file (keys not given keep their defaults)."""
+        self = cls.__new__(cls)
+        self._p = _scanfeat._params_from_yaml(str(path))
+        return self
+
+    def to_dict(self):
+        """Every key with its value, as nested dicts (what --print-config writes)."""
+        return self._p.to_dict()
+
+    def to_yaml(self):
+        return self._p.to_yaml()
+
+    def __repr__(self):
+        return "scanfeat.Params(%r)" % (self.to_dict(),)
+
+
+def _merge(into, d):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            _merge(into.setdefault(k, {}), v)
+        else:
+            into[k] = v
+
+
+def _params(params):
+    if params is None:
+        return Params()._p
+    if isinstance(params, Params):
+        return params._p
+    if isinstance(params, dict):
+        return Params(params)._p
+    raise TypeError("params must be a scanfeat.Params, a dict or None")
+
+
+class Landmarks:
+    """The landmarks of one scan: numpy arrays per type.
+
+    lines: theta, d, cov (n, 2, 2) over (theta, d), p0, p1 (n, 2), first, last (beam indices),
+    n (readings), rms. circles: xc, yc, rho, cov (n, 3, 3), first, last, n, rms. ellipses: xc, yc,
+    a, b, phi, cov (n, 5, 5), first, last, n, rms. corners: x, y, alpha, cov (n, 3, 3), type
+    ('real' or 'virtual'), lines (n, 2) into lines. edges: x, y, alpha, cov (n, 3, 3), index
+    (beam), line (into lines). beams and time_us of the scan."""
+
+    def __init__(self, result, source="", index=0, stamp=None, pose=None):
+        self._r = result
+        self._meta = (source, index, stamp, pose)
+        for kind, arrays in result.arrays().items():
+            setattr(self, kind, _NS(**arrays))
+        self.beams = result.beams
+        self.time_us = result.time_us
+
+    def __len__(self):
+        return sum(len(getattr(self, k).x if k in ("corners", "edges") else getattr(self, k).first)
+                   for k in ("lines", "circles", "ellipses", "corners", "edges"))
+
+    def to_dict(self, timing=True):
+        """The JSON Lines object `scanfeat extract` writes for this scan (docs/schema.json)."""
+        source, index, stamp, pose = self._meta
+        return _json.loads(self._r.json(source, index, stamp, pose, timing))
+
+
+Record = _scanfeat._Record
+
+
+class Extractor:
+    """The whole pipeline (pre-processing, segmentation, fits with covariances, corners,
+    edges) with the given parameters. One extractor per thread."""
+
+    def __init__(self, params=None):
+        self._ex = _scanfeat._Extractor(_params(params))
+
+    def extract(self, ranges, angle_min, angle_increment, *, times=None, twist=None):
+        """Landmarks of one scan: `ranges` [m] a 1-D float64 array (read in place; NaN, inf,
+        <= 0 or beyond 10 km = no return) on the bearings angle_min + i * angle_increment [rad].
+        `times` [s] per beam and `twist` (vx, vy, omega) enable de-skew (pre-processing)."""
+        return Landmarks(self._ex.extract(ranges, angle_min, angle_increment, times, twist))
+
+    def extract_points(self, xy):
+        """Landmarks of an ordered (N, 2) array of points in the sensor frame, NaN rows for no
+        return (bearings from the points)."""
+        return Landmarks(self._ex.extract_points(xy))
+
+    def extract_record(self, record):
+        """Landmarks of a scan from read(), with its source, index, stamp and pose."""
+        r = self._ex.extract_record(record)
+        return Landmarks(r, record.source, record.index, record.stamp, record.pose)
+
+
+def read(path, topic=None, format=None):
+    """The scans of a PCD, CARMEN, ROS 1 bag or range (CSV) file, as a list of records (ranges,
+    angle_min, angle_increment, time_increment, stamp, pose, odometry, velocity, source, index;
+    clouds: xy). Raises InputError at the first bad scan, naming the file and the reason."""
+    return _scanfeat._read(str(path), topic or "", format or "")
+
+
+def segment(ranges, angle_min, angle_increment, method="abd", params=None):
+    """Clusters of one scan by a segmenter (kinds()["segmenters"]), as an (n, 2) array of first
+    and last beam indices."""
+    return _scanfeat._segment(ranges, angle_min, angle_increment, method, _params(params))
+
+
+def fit_line(xy, method="tls", params=None):
+    """A line through (N, 2) points seen from the origin (kinds()["line_fitters"]): theta, d,
+    cov over (theta, d) from the noise model of `params`, p0, p1, rms, n."""
+    return _NS(**_scanfeat._fit_line(xy, method, _params(params)))
+
+
+def fit_circle(xy, method="lm", params=None):
+    """A circle through (N, 2) points seen from the origin (kinds()["circle_fitters"]): xc, yc,
+    rho, cov over (xc, yc, rho), rms, n."""
+    return _NS(**_scanfeat._fit_circle(xy, method, _params(params)))
+
+
+def render(record, path, params=None, title=None):
+    """Draw a scan from read() with its landmarks into a PNG (off-screen; starts a virtual X
+    display if there is none). Only where the library was built with VTK (can_render)."""
+    if not can_render:
+        raise RuntimeError("scanfeat was built without the visualization module (VTK)")
+    ex = _scanfeat._Extractor(_params(params))
+    _scanfeat._render(ex, record, str(path), title or "%s  scan %d" % (record.source, record.index))
+
+
+def kinds():
+    """The names of the segmenters and fitters."""
+    return {k: v.split(", ") for k, v in _scanfeat._kinds().items()}

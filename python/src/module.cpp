@@ -1,0 +1,509 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The Python module scanfeat._scanfeat (pybind11): the library's extraction path, the
+// segmenters and fitters by name, the readers and, where built, the off-screen picture. The
+// package scanfeat (python/scanfeat/__init__.py) wraps it.
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include "scanfeat/fitting/fit_by_method.h"
+#include "scanfeat/io/config.h"
+#include "scanfeat/io/json.h"
+#include "scanfeat/io/scan_reader.h"
+#include "scanfeat/kinds.h"
+#include "scanfeat/landmarks/scan_extractor.h"
+#include "scanfeat/segmentation/segmenters.h"
+#ifdef SCANFEAT_PYTHON_RENDER
+#include "scanfeat/visualization/landmark_renderer.h"
+#include "scanfeat/visualization/scan_view.h"
+#endif
+
+namespace py = pybind11;
+using namespace scanfeat;
+using namespace pybind11::literals;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+py::object input_error;  // scanfeat.InputError, set at import
+
+[[noreturn]] void throwInput(const std::string& where, const std::string& why) {
+  PyErr_SetObject(input_error.ptr(), py::make_tuple(where, why).ptr());
+  throw py::error_already_set();
+}
+
+// Python values to YAML, emitted by yaml-cpp: typed, never pasted as text.
+YAML::Node toYaml(const py::handle& o) {
+  if (py::isinstance<py::dict>(o)) {
+    YAML::Node n(YAML::NodeType::Map);
+    for (auto kv : py::reinterpret_borrow<py::dict>(o)) {
+      if (!py::isinstance<py::str>(kv.first)) throw py::value_error("parameter keys must be strings");
+      n[kv.first.cast<std::string>()] = toYaml(kv.second);
+    }
+    return n;
+  }
+  if (py::isinstance<py::bool_>(o)) return YAML::Node(o.cast<bool>());
+  if (py::isinstance<py::int_>(o)) return YAML::Node(o.cast<long long>());
+  if (py::isinstance<py::float_>(o)) {
+    const double v = o.cast<double>();
+    if (!std::isfinite(v)) throw py::value_error("parameter values must be finite numbers");
+    return YAML::Node(v);
+  }
+  if (py::isinstance<py::str>(o)) return YAML::Node(o.cast<std::string>());
+  if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o)) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    for (auto v : o) n.push_back(toYaml(v));
+    return n;
+  }
+  throw py::value_error("unsupported parameter value of type " +
+                        std::string(py::str(o.get_type().attr("__name__"))));
+}
+
+// YAML (as paramsToYaml writes it) back to Python values.
+py::object fromYaml(const YAML::Node& n) {
+  if (n.IsMap()) {
+    py::dict d;
+    for (const auto& kv : n) d[py::str(kv.first.as<std::string>())] = fromYaml(kv.second);
+    return d;
+  }
+  if (n.IsSequence()) {
+    py::list l;
+    for (const auto& v : n) l.append(fromYaml(v));
+    return l;
+  }
+  const std::string s = n.as<std::string>();
+  if (s == "true") return py::bool_(true);
+  if (s == "false") return py::bool_(false);
+  long long i;
+  double v;
+  if (YAML::convert<long long>::decode(n, i) && s.find_first_of(".eE") == std::string::npos)
+    return py::int_(i);
+  if (YAML::convert<double>::decode(n, v)) return py::float_(v);
+  return py::str(s);
+}
+
+LandmarkParams paramsFrom(const py::dict& d) {
+  LandmarkParams p;
+  YAML::Emitter e;
+  e << toYaml(d);
+  const Status s = io::parseParamsYaml(e.c_str(), p);
+  if (!s.ok()) throw py::value_error(s.message);
+  return p;
+}
+
+// Landmarks as numpy arrays per type, plus the JSON Lines object (to_dict).
+template <int D>
+py::array_t<double> covs(std::size_t n) {
+  return py::array_t<double>({n, static_cast<std::size_t>(D), static_cast<std::size_t>(D)});
+}
+
+py::dict landmarkArrays(const Landmarks& lm) {
+  py::dict out;
+  {
+    const auto& v = lm.lines;
+    const std::size_t n = v.size();
+    py::array_t<double> th(n), d(n), rms(n), p0({n, std::size_t{2}}), p1({n, std::size_t{2}});
+    py::array_t<int> first(n), last(n), cnt(n);
+    auto cov = covs<2>(n);
+    auto c = cov.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < n; ++i) {
+      th.mutable_at(i) = v[i].theta, d.mutable_at(i) = v[i].d, rms.mutable_at(i) = v[i].rms;
+      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
+      for (int k = 0; k < 2; ++k) p0.mutable_at(i, k) = v[i].p0[k], p1.mutable_at(i, k) = v[i].p1[k];
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) c(i, a, b) = v[i].cov(a, b);
+    }
+    out["lines"] = py::dict("theta"_a = th, "d"_a = d, "cov"_a = cov, "p0"_a = p0, "p1"_a = p1,
+                            "first"_a = first, "last"_a = last, "n"_a = cnt, "rms"_a = rms);
+  }
+  {
+    const auto& v = lm.circles;
+    const std::size_t n = v.size();
+    py::array_t<double> xc(n), yc(n), rho(n), rms(n);
+    py::array_t<int> first(n), last(n), cnt(n);
+    auto cov = covs<3>(n);
+    auto c = cov.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < n; ++i) {
+      xc.mutable_at(i) = v[i].xc, yc.mutable_at(i) = v[i].yc, rho.mutable_at(i) = v[i].rho;
+      rms.mutable_at(i) = v[i].rms;
+      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
+    }
+    out["circles"] = py::dict("xc"_a = xc, "yc"_a = yc, "rho"_a = rho, "cov"_a = cov,
+                              "first"_a = first, "last"_a = last, "n"_a = cnt, "rms"_a = rms);
+  }
+  {
+    const auto& v = lm.ellipses;
+    const std::size_t n = v.size();
+    py::array_t<double> xc(n), yc(n), a_(n), b_(n), phi(n), rms(n);
+    py::array_t<int> first(n), last(n), cnt(n);
+    auto cov = covs<5>(n);
+    auto c = cov.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < n; ++i) {
+      xc.mutable_at(i) = v[i].xc, yc.mutable_at(i) = v[i].yc, a_.mutable_at(i) = v[i].a;
+      b_.mutable_at(i) = v[i].b, phi.mutable_at(i) = v[i].phi, rms.mutable_at(i) = v[i].rms;
+      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
+      for (int a = 0; a < 5; ++a)
+        for (int b = 0; b < 5; ++b) c(i, a, b) = v[i].cov(a, b);
+    }
+    out["ellipses"] = py::dict("xc"_a = xc, "yc"_a = yc, "a"_a = a_, "b"_a = b_, "phi"_a = phi,
+                               "cov"_a = cov, "first"_a = first, "last"_a = last, "n"_a = cnt,
+                               "rms"_a = rms);
+  }
+  {
+    const auto& v = lm.corners;
+    const std::size_t n = v.size();
+    py::array_t<double> x(n), y(n), alpha(n);
+    py::array_t<int> lines({n, std::size_t{2}});
+    py::list type;
+    auto cov = covs<3>(n);
+    auto c = cov.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < n; ++i) {
+      x.mutable_at(i) = v[i].x, y.mutable_at(i) = v[i].y, alpha.mutable_at(i) = v[i].alpha;
+      lines.mutable_at(i, 0) = v[i].line_a, lines.mutable_at(i, 1) = v[i].line_b;
+      type.append(v[i].type == CornerType::real ? "real" : "virtual");
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
+    }
+    out["corners"] = py::dict("x"_a = x, "y"_a = y, "alpha"_a = alpha, "cov"_a = cov,
+                              "type"_a = py::array(type).attr("astype")("U7"), "lines"_a = lines);
+  }
+  {
+    const auto& v = lm.edges;
+    const std::size_t n = v.size();
+    py::array_t<double> x(n), y(n), alpha(n);
+    py::array_t<int> index(n), line(n);
+    auto cov = covs<3>(n);
+    auto c = cov.mutable_unchecked<3>();
+    for (std::size_t i = 0; i < n; ++i) {
+      x.mutable_at(i) = v[i].x, y.mutable_at(i) = v[i].y, alpha.mutable_at(i) = v[i].alpha;
+      index.mutable_at(i) = v[i].index, line.mutable_at(i) = v[i].line;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
+    }
+    out["edges"] = py::dict("x"_a = x, "y"_a = y, "alpha"_a = alpha, "cov"_a = cov,
+                            "index"_a = index, "line"_a = line);
+  }
+  return out;
+}
+
+// One extraction: the landmarks, the scan's beam count and time, for arrays and to_dict.
+struct Result {
+  Landmarks landmarks;
+  int beams = 0;
+  double time_us = 0.0;
+  std::string json(const std::string& source, int index, std::optional<double> stamp,
+                   std::optional<std::array<double, 3>> pose, bool timing) const {
+    io::ScanRecord rec;
+    rec.source = source;
+    rec.scan = index;
+    rec.stamp = stamp;
+    rec.pose = pose;
+    rec.beams = beams;
+    rec.time_us = time_us;
+    rec.timing = timing;
+    std::string out;
+    io::appendJsonLine(rec, landmarks, out);
+    return out;
+  }
+};
+
+// A scan as a reader gives it.
+struct Record {
+  io::ScanInput in;
+};
+
+class Extractor {
+ public:
+  explicit Extractor(const LandmarkParams& p) {
+    const Status s = ex_.setParams(p);
+    if (!s.ok()) throw py::value_error(s.message);
+  }
+  Result extract(const Array& ranges, double angle_min, double angle_increment,
+                 std::optional<Array> times, std::optional<std::array<double, 3>> twist) {
+    if (ranges.ndim() != 1) throw py::value_error("ranges must be a 1-D array");
+    const std::size_t n = static_cast<std::size_t>(ranges.shape(0));
+    double dt = 0.0;
+    if (times) {
+      if (times->ndim() != 1 || static_cast<std::size_t>(times->shape(0)) != n)
+        throw py::value_error("times must be a 1-D array with one time per beam");
+      // Beam times on a regular grid: their least-squares step.
+      const double* t = times->data();
+      double sb = 0, st = 0, sbb = 0, sbt = 0;
+      for (std::size_t i = 0; i < n; ++i) sb += i, st += t[i], sbb += double(i) * i, sbt += i * t[i];
+      const double den = n * sbb - sb * sb;
+      if (n >= 2 && den > 0) dt = (n * sbt - sb * st) / den;
+      if (!std::isfinite(dt) || dt < 0) throw py::value_error("times must increase with the beam index");
+    }
+    std::optional<Twist> tw;
+    if (twist) tw = Twist{(*twist)[0], (*twist)[1], (*twist)[2]};
+    Result r;
+    Status s;
+    {
+      py::gil_scoped_release unlocked;
+      s = ex_.extract(ranges.data(), n, angle_min, angle_increment, dt, tw, r.landmarks);
+    }
+    if (!s.ok()) throw py::value_error(s.message);
+    r.beams = static_cast<int>(n);
+    r.time_us = ex_.lastTimeUs();
+    return r;
+  }
+  Result extractPoints(const Array& xy) {
+    if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("xy must be an (N, 2) array");
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    cloud.resize(static_cast<std::size_t>(xy.shape(0)));
+    auto a = xy.unchecked<2>();
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      cloud[i].x = static_cast<float>(a(i, 0)), cloud[i].y = static_cast<float>(a(i, 1)), cloud[i].z = 0;
+    Result r;
+    Status s;
+    {
+      py::gil_scoped_release unlocked;
+      s = ex_.extract(cloud, std::nullopt, r.landmarks);
+    }
+    if (!s.ok()) throw py::value_error(s.message);
+    r.beams = static_cast<int>(cloud.size());
+    r.time_us = ex_.lastTimeUs();
+    return r;
+  }
+  Result extractRecord(const Record& rec) {
+    Result r;
+    Status s;
+    {
+      py::gil_scoped_release unlocked;
+      s = rec.in.polar() ? ex_.extract(rec.in.record, std::nullopt, r.landmarks)
+                         : ex_.extract(*rec.in.cloud, std::nullopt, r.landmarks);
+    }
+    if (!s.ok()) throwInput(rec.in.position(), s.message);
+    r.beams = static_cast<int>(ex_.scan().beams());
+    r.time_us = ex_.lastTimeUs();
+    return r;
+  }
+  ScanExtractor& raw() { return ex_; }
+
+ private:
+  ScanExtractor ex_;
+};
+
+template <typename Kind>
+Kind kindFrom(const std::string& name, const char* what) {
+  Kind k;
+  if (!fromString(name, k))
+    throw py::value_error(std::string("unknown ") + what + " '" + name + "' (choose from " +
+                          kindNames<Kind>() + ")");
+  return k;
+}
+
+// Points (N, 2) seen from the origin: ranges and bearings for the fitters' noise model.
+struct Points {
+  std::vector<double> x, y, r, phi;
+};
+Points pointsOf(const Array& xy) {
+  if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("xy must be an (N, 2) array");
+  Points p;
+  auto a = xy.unchecked<2>();
+  for (py::ssize_t i = 0; i < xy.shape(0); ++i) {
+    const double x = a(i, 0), y = a(i, 1);
+    if (!std::isfinite(x) || !std::isfinite(y)) throw py::value_error("xy must be finite");
+    p.x.push_back(x), p.y.push_back(y);
+    p.r.push_back(std::hypot(x, y)), p.phi.push_back(std::atan2(y, x));
+  }
+  return p;
+}
+
+py::array_t<double> matrix(const double* m, int rows, int cols) {
+  py::array_t<double> a({rows, cols});
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) a.mutable_at(i, j) = m[i + rows * j];  // Eigen: column-major
+  return a;
+}
+
+py::list readAll(const std::string& path, const std::string& topic, const std::string& format) {
+  io::ReadOptions ro;
+  ro.topic = topic;
+  if (!format.empty() && !io::formatFromName(format, ro.format))
+    throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
+  std::vector<io::ScanInput> all;
+  std::string err_where, err_why;
+  Status s;
+  {
+    py::gil_scoped_release unlocked;
+    s = io::readScans(
+        path, ro, [&](io::ScanInput& in) { all.push_back(in); },
+        [&](const std::string& where, const std::string& why) {
+          err_where = where, err_why = why;
+          return false;
+        });
+  }
+  if (!err_why.empty()) throwInput(err_where, err_why);
+  if (!s.ok()) throwInput(path, s.message);
+  py::list out;
+  for (auto& in : all) out.append(Record{std::move(in)});
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_scanfeat, m) {
+  m.doc() = "scanfeat: natural landmarks with covariances from 2D laser scans (C++ core)";
+  py::object exc_base = py::module_::import("builtins").attr("Exception");
+  input_error = py::reinterpret_steal<py::object>(
+      PyErr_NewExceptionWithDoc("scanfeat.InputError",
+                                "A file could not be read: args are (where, reason).",
+                                exc_base.ptr(), nullptr));
+  m.attr("InputError") = input_error;
+
+  m.def(
+      "_params_from_dict", [](const py::dict& d) { return paramsFrom(d); }, "overrides"_a);
+  m.def("_params_from_yaml", [](const std::string& path) {
+    LandmarkParams p;
+    const Status s = io::loadParamsYaml(path, p);
+    if (!s.ok()) throw py::value_error(path + ": " + s.message);
+    return p;
+  });
+  py::class_<LandmarkParams>(m, "_Params")
+      .def("to_dict",
+           [](const LandmarkParams& p) { return fromYaml(YAML::Load(io::paramsToYaml(p))); })
+      .def("to_yaml", [](const LandmarkParams& p) { return io::paramsToYaml(p); });
+
+  py::class_<Result>(m, "_Result")
+      .def_readonly("beams", &Result::beams)
+      .def_readonly("time_us", &Result::time_us)
+      .def("arrays", [](const Result& r) { return landmarkArrays(r.landmarks); })
+      .def("json", &Result::json, "source"_a, "index"_a, "stamp"_a, "pose"_a, "timing"_a);
+
+  py::class_<Record>(m, "_Record")
+      .def_property_readonly("source", [](const Record& r) { return io::toValidUtf8(r.in.source); })
+      .def_property_readonly("index", [](const Record& r) { return r.in.index; })
+      .def_property_readonly("position", [](const Record& r) { return r.in.position(); })
+      .def_property_readonly("is_cloud", [](const Record& r) { return !r.in.polar(); })
+      .def_property_readonly("ranges",
+                             [](const Record& r) -> py::object {
+                               if (!r.in.polar()) return py::none();
+                               return py::array_t<double>(r.in.record.ranges.size(),
+                                                          r.in.record.ranges.data());
+                             })
+      .def_property_readonly("xy",
+                             [](const Record& r) -> py::object {
+                               if (r.in.polar()) return py::none();
+                               const auto& c = *r.in.cloud;
+                               py::array_t<double> a({c.size(), std::size_t{2}});
+                               for (std::size_t i = 0; i < c.size(); ++i)
+                                 a.mutable_at(i, 0) = c[i].x, a.mutable_at(i, 1) = c[i].y;
+                               return a;
+                             })
+      .def_property_readonly("angle_min", [](const Record& r) { return r.in.record.angle_min; })
+      .def_property_readonly("angle_increment",
+                             [](const Record& r) { return r.in.record.angle_increment; })
+      .def_property_readonly("time_increment",
+                             [](const Record& r) { return r.in.record.time_increment; })
+      .def_property_readonly("stamp", [](const Record& r) { return r.in.record.stamp; })
+      .def_property_readonly("pose", [](const Record& r) { return r.in.record.pose; })
+      .def_property_readonly("odometry", [](const Record& r) { return r.in.record.odometry; })
+      .def_property_readonly("velocity", [](const Record& r) { return r.in.record.velocity; });
+
+  py::class_<Extractor>(m, "_Extractor")
+      .def(py::init<const LandmarkParams&>())
+      .def("extract", &Extractor::extract, "ranges"_a, "angle_min"_a, "angle_increment"_a,
+           "times"_a = py::none(), "twist"_a = py::none())
+      .def("extract_points", &Extractor::extractPoints, "xy"_a)
+      .def("extract_record", &Extractor::extractRecord, "record"_a);
+
+  m.def(
+      "_read", &readAll, "path"_a, "topic"_a = "", "format"_a = "");
+
+  m.def(
+      "_segment",
+      [](const Array& ranges, double angle_min, double angle_increment, const std::string& method,
+         const LandmarkParams& p) {
+        if (ranges.ndim() != 1) throw py::value_error("ranges must be a 1-D array");
+        SegmenterParams sp = p.segmenter;
+        sp.kind = kindFrom<SegmenterKind>(method, "segmenter");
+        Scan scan;
+        BreakpointSegmentation seg;
+        Status s = scanFromRanges(ranges.data(), static_cast<std::size_t>(ranges.shape(0)),
+                                  angle_min, angle_increment, scan);
+        if (s.ok()) s = sp.validate(scan.angle_increment);
+        if (!s.ok()) throw py::value_error(s.message);
+        {
+          py::gil_scoped_release unlocked;
+          runSegmenter(scan, sp, p.noise, seg);
+        }
+        py::array_t<int> out({seg.clusters.size(), std::size_t{2}});
+        for (std::size_t i = 0; i < seg.clusters.size(); ++i) {
+          out.mutable_at(i, 0) = scan.beam[seg.clusters[i].first];
+          out.mutable_at(i, 1) = scan.beam[seg.clusters[i].last];
+        }
+        return out;
+      },
+      "ranges"_a, "angle_min"_a, "angle_increment"_a, "method"_a, "params"_a);
+
+  m.def(
+      "_fit_line",
+      [](const Array& xy, const std::string& method, const LandmarkParams& p) {
+        const LineFitter k = kindFrom<LineFitter>(method, "line fitter");
+        const Points q = pointsOf(xy);
+        const LineFit f = fitLineWithCovariance(k, q.x.data(), q.y.data(), q.r.data(),
+                                                q.phi.data(), static_cast<int>(q.x.size()), p.noise);
+        if (!f.status.ok()) throw py::value_error(f.status.message);
+        return py::dict("theta"_a = f.theta, "d"_a = f.d, "cov"_a = matrix(f.cov.data(), 2, 2),
+                        "p0"_a = py::make_tuple(f.p0.x(), f.p0.y()),
+                        "p1"_a = py::make_tuple(f.p1.x(), f.p1.y()), "rms"_a = f.rms, "n"_a = f.n);
+      },
+      "xy"_a, "method"_a, "params"_a);
+  m.def(
+      "_fit_circle",
+      [](const Array& xy, const std::string& method, const LandmarkParams& p) {
+        const CircleFitter k = kindFrom<CircleFitter>(method, "circle fitter");
+        const Points q = pointsOf(xy);
+        const CircleFit f =
+            fitCircleWithCovariance(k, q.x.data(), q.y.data(), q.r.data(), q.phi.data(),
+                                    static_cast<int>(q.x.size()), p.noise, p.circles.fit);
+        if (!f.status.ok()) throw py::value_error(f.status.message);
+        return py::dict("xc"_a = f.xc, "yc"_a = f.yc, "rho"_a = f.rho,
+                        "cov"_a = matrix(f.cov.data(), 3, 3), "rms"_a = f.rms, "n"_a = f.n);
+      },
+      "xy"_a, "method"_a, "params"_a);
+  m.def("_kinds", []() {
+    return py::dict("segmenters"_a = kindNames<SegmenterKind>(),
+                    "line_fitters"_a = kindNames<LineFitter>(),
+                    "circle_fitters"_a = kindNames<CircleFitter>());
+  });
+
+#ifdef SCANFEAT_PYTHON_RENDER
+  m.attr("_can_render") = true;
+  m.def(
+      "_render",
+      [](Extractor& ex, const Record& rec, const std::string& path, const std::string& title) {
+        Landmarks lm;
+        Status s;
+        {
+          py::gil_scoped_release unlocked;
+          ScanExtractor& e = ex.raw();
+          s = rec.in.polar() ? e.extract(rec.in.record, std::nullopt, lm)
+                             : e.extract(*rec.in.cloud, std::nullopt, lm);
+          if (s.ok()) {
+            ScanView view;
+            makeScanView(e.scan(), e.pipeline().segmentation(), lm, view);
+            view.title = title;
+            LandmarkRenderer renderer;
+            s = renderer.render(view, path);
+          }
+        }
+        if (!s.ok()) throwInput(rec.in.position(), s.message);
+      },
+      "extractor"_a, "record"_a, "path"_a, "title"_a);
+#else
+  m.attr("_can_render") = false;
+#endif
+}

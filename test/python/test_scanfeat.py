@@ -1,0 +1,197 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""The Python module against ground truth and against the command: exact recovery on noise-free
+scans, calibrated covariances (NEES) on noisy ones with fixed seeds, the JSON of to_dict equal
+to `scanfeat extract --no-timing`, the readers, errors and threads."""
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import scanfeat
+
+SRC = os.environ.get("SCANFEAT_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BIN = os.environ.get("SCANFEAT_BIN")
+WRITE_BAG = os.environ.get("SCANFEAT_WRITE_BAG")
+LOG = os.path.join(SRC, "data", "carmen", "intel-corrected-excerpt.log")
+
+
+def wall_ranges(theta, d, n, phi0, phi1, sigma=0.0, rng=None):
+    phi = np.linspace(phi0, phi1, n)
+    r = d / np.cos(phi - theta)
+    if sigma:
+        r = r + rng.normal(0.0, sigma, n)
+    return r, phi0, (phi1 - phi0) / (n - 1)
+
+
+def test_exact_line_and_corner_on_noise_free_walls():
+    # Two walls meeting at (2, 2): x = 2 (theta 0) and y = 2 (theta 90 deg), 361 beams over 180 deg.
+    n = 361
+    phi = np.linspace(-np.pi / 2, np.pi / 2, n)
+    with np.errstate(divide="ignore"):
+        rx, ry = 2.0 / np.cos(phi), 2.0 / np.sin(phi)
+    r = np.where((rx > 0) & ((ry <= 0) | (rx < ry)), rx, ry)
+    r[(phi > 1.2)] = np.nan  # keep the far end of the y wall in range
+    lm = scanfeat.Extractor().extract(r, -np.pi / 2, np.pi / (n - 1))
+    assert len(lm.lines.theta) == 2
+    order = np.argsort(lm.lines.theta)
+    np.testing.assert_allclose(lm.lines.theta[order], [0.0, np.pi / 2], atol=1e-9)
+    np.testing.assert_allclose(lm.lines.d[order], [2.0, 2.0], atol=1e-9)
+    assert lm.lines.cov.shape == (2, 2, 2)
+    real = lm.corners.type == "real"
+    assert real.sum() == 1
+    np.testing.assert_allclose([lm.corners.x[real][0], lm.corners.y[real][0]], [2.0, 2.0], atol=1e-6)
+
+
+def test_line_covariance_is_calibrated():
+    # 400 noisy walls (sigma 1 cm, fixed seed): the normalised estimation error squared of
+    # (theta, d) averages 2 (its degrees of freedom) within the Monte Carlo spread.
+    rng = np.random.default_rng(7)
+    fit = scanfeat.fit_line
+    nees = []
+    for _ in range(400):
+        r, a0, inc = wall_ranges(0.3, 3.0, 60, -0.4, 0.9, 0.01, rng)
+        phi = a0 + inc * np.arange(len(r))
+        f = fit(np.c_[r * np.cos(phi), r * np.sin(phi)], "tls", {"noise": {"sigma_range": 0.01}})
+        e = np.array([f.theta - 0.3, f.d - 3.0])
+        nees.append(e @ np.linalg.solve(f.cov, e))
+    assert abs(np.mean(nees) - 2.0) < 0.3  # 3 standard errors of the mean (sqrt(4 / 400) = 0.1)
+
+
+def test_circle_fitters_on_an_arc():
+    t = np.linspace(-1.0, 1.0, 40)
+    xy = np.c_[3.0 + 0.4 * np.cos(np.pi + t), 1.0 + 0.4 * np.sin(np.pi + t)]
+    for method in scanfeat.kinds()["circle_fitters"]:
+        c = scanfeat.fit_circle(xy, method)
+        assert c.cov.shape == (3, 3) and np.all(np.isfinite(c.cov)), method
+        if method in ("lm", "gander-algebraic", "gander-geometric"):  # the others are approximate
+            np.testing.assert_allclose([c.xc, c.yc, c.rho], [3.0, 1.0, 0.4], atol=1e-6,
+                                       err_msg=method)
+
+
+def test_segmenters_by_name_split_two_walls_at_different_depths():
+    r = np.r_[np.full(100, 2.0), np.full(100, 4.0)]
+    for method in scanfeat.kinds()["segmenters"]:
+        seg = scanfeat.segment(r, -0.5, 0.005, method=method)
+        assert seg.tolist() == [[0, 99], [100, 199]], method
+
+
+@pytest.mark.skipif(BIN is None, reason="SCANFEAT_BIN not set (ctest sets it)")
+def test_to_dict_is_the_commands_json():
+    out = subprocess.run([BIN, "extract", LOG, "--no-timing"], check=True, capture_output=True,
+                         text=True).stdout.splitlines()
+    ex = scanfeat.Extractor()
+    mine = [ex.extract_record(rec).to_dict(timing=False) for rec in scanfeat.read(LOG)]
+    assert mine == [json.loads(line) for line in out]
+
+
+def test_params_validate_with_the_yaml_readers_messages(tmp_path):
+    with pytest.raises(ValueError, match="unknown configuration key 'lines.min_pts'"):
+        scanfeat.Params({"lines": {"min_pts": 3}})
+    with pytest.raises(ValueError, match="wrong type"):
+        scanfeat.Params(lines__min_points="many")
+    p = scanfeat.Params({"lines.min_points": 9, "noise": {"sigma_range": 0.02}})
+    d = p.to_dict()
+    assert d["lines"]["min_points"] == 9 and d["noise"]["sigma_range"] == 0.02
+    y = tmp_path / "p.yaml"
+    y.write_text(p.to_yaml())
+    assert scanfeat.Params.from_yaml(y).to_dict() == d
+    # A string is a value, never YAML text (no key injection).
+    with pytest.raises(ValueError):
+        scanfeat.Params({"lines": {"method": 'tls"\nnoise:\n  sigma_range: 5 #'}})
+
+
+def test_readers_give_records_of_every_format(tmp_path):
+    recs = scanfeat.read(LOG)
+    assert len(recs) == 30 and recs[0].ranges.shape == (180,) and recs[0].pose is not None
+    pcd = scanfeat.read(os.path.join(SRC, "data", "laboratory", "scan_0000.pcd"))
+    assert len(pcd) == 1 and pcd[0].is_cloud and pcd[0].xy.shape[1] == 2
+    csv = tmp_path / "s.csv"
+    csv.write_text("# angle_min_deg = -90\n# angle_increment_deg = 1\n" +
+                   ",".join(["2.0"] * 181) + "\n")
+    c = scanfeat.read(csv)
+    assert len(c) == 1 and c[0].ranges.shape == (181,)
+    np.testing.assert_allclose(c[0].angle_min, -np.pi / 2)
+    if WRITE_BAG:
+        bag = tmp_path / "t.bag"
+        subprocess.run([WRITE_BAG, str(bag)], check=True)
+        b = scanfeat.read(bag)
+        assert len(b) > 0 and ":" in b[0].source
+        assert len(scanfeat.Extractor().extract_record(b[0]).to_dict()["lines"]) >= 0
+
+
+def test_bad_files_raise_input_error_naming_them():
+    bad = os.path.join(SRC, "test", "data", "bad", "carmen_bad_range.log")
+    with pytest.raises(scanfeat.InputError) as e:
+        scanfeat.read(bad)
+    where, why = e.value.args
+    assert "carmen_bad_range.log" in where and "range 1 is not a number" in why
+    with pytest.raises(scanfeat.InputError):
+        scanfeat.read(os.path.join(SRC, "no-such-file.log"))
+
+
+def test_bad_arrays_raise_value_error():
+    ex = scanfeat.Extractor()
+    with pytest.raises(ValueError):
+        ex.extract(np.zeros((3, 3)), 0.0, 0.01)
+    with pytest.raises(ValueError, match="no valid readings"):
+        ex.extract(np.full(10, np.nan), 0.0, 0.01)
+    with pytest.raises(ValueError):
+        ex.extract_points(np.zeros(5))
+    with pytest.raises(ValueError, match="unknown line fitter 'nope'"):
+        scanfeat.fit_line(np.zeros((5, 2)), "nope")
+
+
+def test_threads_give_the_sequential_results():
+    recs = scanfeat.read(LOG)
+    ex = scanfeat.Extractor()
+    want = [ex.extract_record(r).to_dict(timing=False) for r in recs]
+    got = [None] * len(recs)
+
+    def work(k):
+        e = scanfeat.Extractor()  # one extractor per thread
+        for i in range(k, len(recs), 4):
+            got[i] = e.extract_record(recs[i]).to_dict(timing=False)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == want
+
+
+def test_points_and_ranges_give_the_same_lines():
+    rng = np.random.default_rng(3)
+    r, a0, inc = wall_ranges(0.2, 2.5, 181, -0.6, 0.8, 0.005, rng)
+    ex = scanfeat.Extractor()
+    a = ex.extract(r, a0, inc)
+    phi = a0 + inc * np.arange(len(r))
+    b = ex.extract_points(np.c_[r * np.cos(phi), r * np.sin(phi)])
+    assert len(a.lines.theta) == len(b.lines.theta) == 1
+    np.testing.assert_allclose(a.lines.theta, b.lines.theta, atol=1e-5)
+    np.testing.assert_allclose(a.lines.d, b.lines.d, atol=1e-5)
+
+
+@pytest.mark.skipif(not scanfeat.can_render, reason="built without VTK")
+def test_render_writes_a_png(tmp_path):
+    out = tmp_path / "scan.png"
+    scanfeat.render(scanfeat.read(LOG)[0], out)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_examples_run(tmp_path):
+    env = dict(os.environ)
+    ex = os.path.join(SRC, "examples", "python")
+    png = tmp_path / "log.png"
+    subprocess.run(["/usr/bin/python3", os.path.join(ex, "plot_log.py"), LOG, str(png)], check=True,
+                   env=env, capture_output=True, timeout=300)
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    logs = [LOG, os.path.join(SRC, "data", "carmen", "aces-corrected-excerpt.log")]
+    subprocess.run(["/usr/bin/python3", os.path.join(ex, "dask_batch.py"), str(tmp_path / "out")] +
+                   logs, check=True, env=env, capture_output=True, timeout=300)
+    for log in logs:
+        lines = (tmp_path / "out" / (os.path.basename(log) + ".jsonl")).read_text().splitlines()
+        assert len(lines) == 30
