@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
 """Extract every scan of a list of logs on a Dask cluster, one task per log, writing one JSON
-Lines file per log (the same objects as `scanfeat extract --no-timing`).
+Lines file per log, byte for byte what `scanfeat extract --no-timing LOG` writes.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/dask_batch.py OUT_DIR LOG...
     ... --scheduler tcp://host:8786   # a running cluster instead of a LocalCluster
@@ -10,7 +10,6 @@ Each worker imports scanfeat and builds its own extractor (extractors are not sh
 threads); the C++ code releases the GIL, so threaded workers run in parallel.
 """
 import argparse
-import json
 import os
 
 from dask.distributed import Client, LocalCluster
@@ -24,8 +23,7 @@ def extract_log(path, out_dir, params):
     n = 0
     with open(out + ".tmp", "w") as f:
         for rec in scanfeat.read(path):
-            f.write(json.dumps(ex.extract_record(rec).to_dict(timing=False),
-                               separators=(",", ":")) + "\n")
+            f.write(ex.extract_record(rec).to_json(timing=False) + "\n")
             n += 1
     os.replace(out + ".tmp", out)
     return path, out, n

@@ -89,22 +89,36 @@ class Landmarks:
     ('real' or 'virtual'), lines (n, 2) into lines. edges: x, y, alpha, cov (n, 3, 3), index
     (beam), line (into lines). beams and time_us of the scan."""
 
+    _KINDS = ("lines", "circles", "ellipses", "corners", "edges")
+
     def __init__(self, result, source="", index=0, stamp=None, pose=None):
         self._r = result
         self._meta = (source, index, stamp, pose)
-        for kind, arrays in result.arrays().items():
-            setattr(self, kind, _NS(**arrays))
         self.beams = result.beams
         self.time_us = result.time_us
+
+    def __getattr__(self, name):
+        # The arrays are made on first use: an extraction whose result is only counted or
+        # written as JSON pays for none of them.
+        if name in Landmarks._KINDS:
+            for kind, arrays in self._r.arrays().items():
+                self.__dict__[kind] = _NS(**arrays)
+            return self.__dict__[name]
+        raise AttributeError(name)
 
     def __len__(self):
         return sum(len(getattr(self, k).x if k in ("corners", "edges") else getattr(self, k).first)
                    for k in ("lines", "circles", "ellipses", "corners", "edges"))
 
+    def to_json(self, timing=True):
+        """The JSON Lines line `scanfeat extract` writes for this scan (docs/schema.json), byte
+        for byte (with timing=False as `--no-timing` writes it), without the newline."""
+        source, index, stamp, pose = self._meta
+        return self._r.json(source, index, stamp, pose, timing)
+
     def to_dict(self, timing=True):
         """The JSON Lines object `scanfeat extract` writes for this scan (docs/schema.json)."""
-        source, index, stamp, pose = self._meta
-        return _json.loads(self._r.json(source, index, stamp, pose, timing))
+        return _json.loads(self.to_json(timing))
 
 
 Record = _scanfeat._Record

@@ -3,6 +3,7 @@
 // segmenters and fitters by name, the readers and, where built, the off-screen picture. The
 // package scanfeat (python/scanfeat/__init__.py) wraps it.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "scanfeat/io/scan_reader.h"
 #include "scanfeat/kinds.h"
 #include "scanfeat/landmarks/scan_extractor.h"
+#include "scanfeat/preprocessing/motion.h"
 #include "scanfeat/segmentation/segmenters.h"
 #ifdef SCANFEAT_PYTHON_RENDER
 #include "scanfeat/visualization/landmark_renderer.h"
@@ -225,7 +227,7 @@ struct Record {
 
 class Extractor {
  public:
-  explicit Extractor(const LandmarkParams& p) {
+  explicit Extractor(const LandmarkParams& p) : params_(p) {
     const Status s = ex_.setParams(p);
     if (!s.ok()) throw py::value_error(s.message);
   }
@@ -276,13 +278,19 @@ class Extractor {
     r.time_us = ex_.lastTimeUs();
     return r;
   }
+  // As the command: de-skew (when the parameters ask for it) from the record's velocities or
+  // from the odometry of the previous record of the same source.
   Result extractRecord(const Record& rec) {
     Result r;
     Status s;
     {
       py::gil_scoped_release unlocked;
-      s = rec.in.polar() ? ex_.extract(rec.in.record, std::nullopt, r.landmarks)
-                         : ex_.extract(*rec.in.cloud, std::nullopt, r.landmarks);
+      if (rec.in.polar()) {
+        const auto twist = motion_.update(rec.in.source, rec.in.record, params_.preprocess);
+        s = ex_.extract(rec.in.record, twist, r.landmarks);
+      } else {
+        s = ex_.extract(*rec.in.cloud, std::nullopt, r.landmarks);
+      }
     }
     if (!s.ok()) throwInput(rec.in.position(), s.message);
     r.beams = static_cast<int>(ex_.scan().beams());
@@ -292,7 +300,9 @@ class Extractor {
   ScanExtractor& raw() { return ex_; }
 
  private:
+  LandmarkParams params_;
   ScanExtractor ex_;
+  MotionTracker motion_;
 };
 
 template <typename Kind>
@@ -419,6 +429,10 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def("extract_points", &Extractor::extractPoints, "xy"_a)
       .def("extract_record", &Extractor::extractRecord, "record"_a);
 
+  // Where the extractor reads an array's data: the array's own buffer for C-contiguous
+  // float64 input (no copy), a converted copy otherwise.
+  m.def("_buffer_address",
+        [](const Array& a) { return reinterpret_cast<std::uintptr_t>(a.data()); });
   m.def(
       "_read", &readAll, "path"_a, "topic"_a = "", "format"_a = "");
 

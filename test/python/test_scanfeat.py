@@ -13,7 +13,7 @@ import pytest
 import scanfeat
 
 SRC = os.environ.get("SCANFEAT_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
-BIN = os.environ.get("SCANFEAT_BIN")
+BIN = os.environ.get("SCANFEAT_BIN", os.path.join(SRC, "build", "scanfeat"))
 WRITE_BAG = os.environ.get("SCANFEAT_WRITE_BAG")
 LOG = os.path.join(SRC, "data", "carmen", "intel-corrected-excerpt.log")
 
@@ -78,13 +78,84 @@ def test_segmenters_by_name_split_two_walls_at_different_depths():
         assert seg.tolist() == [[0, 99], [100, 199]], method
 
 
-@pytest.mark.skipif(BIN is None, reason="SCANFEAT_BIN not set (ctest sets it)")
-def test_to_dict_is_the_commands_json():
-    out = subprocess.run([BIN, "extract", LOG, "--no-timing"], check=True, capture_output=True,
+SHARED = os.path.join(SRC, "..", "shared", "data")
+DATA_FILES = sorted(
+    [os.path.join(SRC, "data", d, f) for d in ("laboratory", "corridor", "real", "carmen")
+     for f in os.listdir(os.path.join(SRC, "data", d)) if f.endswith((".pcd", ".log"))] +
+    ([os.path.join(SHARED, d, f) for d in ("carmen", "rosbag")
+      for f in os.listdir(os.path.join(SHARED, d))] if os.path.isdir(SHARED) else []))
+# The option sets of scripts/output-digest.sh: CLI options and the same as parameters.
+OPTION_SETS = [
+    ([], {}),
+    (["--ellipses", "--segmenter", "ada", "--deskew"],
+     {"circles": {"ellipses": True}, "segmenter": "ada", "preprocess": {"deskew": True}}),
+    (["--classifier", "iav", "--line-fit", "lrm", "--median", "3"],
+     {"segmentation": {"classifier": "iav"}, "lines": {"method": "lrm"},
+      "preprocess": {"median_window": 3}}),
+]
+
+
+def command_json(files, options):
+    out = subprocess.run([BIN, "extract", "--no-timing"] + options + files, capture_output=True,
                          text=True).stdout.splitlines()
+    return [json.loads(line) for line in out]
+
+
+@pytest.mark.parametrize("k", range(len(OPTION_SETS)))
+def test_to_dict_is_the_commands_json_on_all_data(k):
+    # The same landmarks, every number to the bit (JSON of both sides from the same writer, the
+    # parameters set once as CLI options and once as Params), on data/ and the shared logs.
+    options, params = OPTION_SETS[k]
+    files = DATA_FILES if k == 0 else [f for f in DATA_FILES if "/data/" in f]
+    ex_params = scanfeat.Params(params)
+    mine = []
+    for f in files:
+        ex = scanfeat.Extractor(ex_params)  # the command starts each file afresh as well
+        mine += [ex.extract_record(rec).to_dict(timing=False) for rec in scanfeat.read(f)]
+    want = command_json(files, options)
+    assert len(mine) == len(want) > 0
+    assert mine == want
+
+
+def test_ranges_are_read_in_place():
+    r = np.linspace(1.0, 2.0, 361)
+    assert scanfeat._scanfeat._buffer_address(r) == r.ctypes.data  # no copy
+    f32 = r.astype(np.float32)
+    assert scanfeat._scanfeat._buffer_address(f32) != f32.ctypes.data  # converted
+    lm = scanfeat.Extractor().extract(r[::2], -1.5, 0.02)  # a strided view is converted too
+    assert lm.beams == 181
+
+
+def read_or_extract(path):
     ex = scanfeat.Extractor()
-    mine = [ex.extract_record(rec).to_dict(timing=False) for rec in scanfeat.read(LOG)]
-    assert mine == [json.loads(line) for line in out]
+    for rec in scanfeat.read(path):
+        ex.extract_record(rec)
+
+
+def bad_rows():
+    rows = []
+    with open(os.path.join(SRC, "test", "data", "bad", "EXPECTED.tsv")) as f:
+        for line in f:
+            if line.startswith("#") or not line.strip():
+                continue
+            name, mode, message = line.rstrip("\n").split("\t")
+            rows.append((name, mode, message))
+    return rows
+
+
+@pytest.mark.parametrize("name,mode,message", bad_rows())
+def test_every_malformed_file_raises_with_its_reason(name, mode, message):
+    path = os.path.join(SRC, "test", "data", "bad", name)
+    if mode == "config":
+        with pytest.raises(ValueError) as e:
+            scanfeat.Params.from_yaml(path)
+        assert message in str(e.value)
+        return
+    with pytest.raises(scanfeat.InputError) as e:
+        read_or_extract(path)
+    where, why = e.value.args
+    assert name in where
+    assert message.split(name + ":")[-1].strip() in where + ": " + why
 
 
 def test_params_validate_with_the_yaml_readers_messages(tmp_path):
@@ -189,9 +260,14 @@ def test_examples_run(tmp_path):
     subprocess.run(["/usr/bin/python3", os.path.join(ex, "plot_log.py"), LOG, str(png)], check=True,
                    env=env, capture_output=True, timeout=300)
     assert png.read_bytes()[:4] == b"\x89PNG"
-    logs = [LOG, os.path.join(SRC, "data", "carmen", "aces-corrected-excerpt.log")]
-    subprocess.run(["/usr/bin/python3", os.path.join(ex, "dask_batch.py"), str(tmp_path / "out")] +
-                   logs, check=True, env=env, capture_output=True, timeout=300)
+    # Dask, two workers, on the shared logs (the bundled excerpts where they are absent): each
+    # output file is what the command writes for that log.
+    logs = ([os.path.join(SHARED, "carmen", f) for f in sorted(os.listdir(os.path.join(SHARED, "carmen")))]
+            if os.path.isdir(SHARED) else
+            [LOG, os.path.join(SRC, "data", "carmen", "aces-corrected-excerpt.log")])
+    subprocess.run(["/usr/bin/python3", os.path.join(ex, "dask_batch.py"), str(tmp_path / "out"),
+                    "--workers", "2"] + logs, check=True, env=env, capture_output=True, timeout=600)
     for log in logs:
-        lines = (tmp_path / "out" / (os.path.basename(log) + ".jsonl")).read_text().splitlines()
-        assert len(lines) == 30
+        got = (tmp_path / "out" / (os.path.basename(log) + ".jsonl")).read_bytes()
+        want = subprocess.run([BIN, "extract", "--no-timing", log], capture_output=True).stdout
+        assert got == want and len(got) > 0
