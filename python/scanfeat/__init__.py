@@ -173,13 +173,14 @@ def fit_circle(xy, method="lm", params=None):
     return _NS(**_scanfeat._fit_circle(xy, method, _params(params)))
 
 
-def render(record, path, params=None, title=None):
-    """Draw a scan from read() with its landmarks into a PNG (off-screen; starts a virtual X
-    display if there is none). Only where the library was built with VTK (can_render)."""
+def render(record, landmarks, path, params=None, title=None):
+    """Draw a scan from read() with landmarks extracted from it (Extractor.extract_record) into
+    a PNG, off-screen (a virtual X display is started if there is none). `params`: those of the
+    extraction, for the clusters drawn. Only where the library was built with VTK (can_render)."""
     if not can_render:
         raise RuntimeError("scanfeat was built without the visualization module (VTK)")
-    ex = _scanfeat._Extractor(_params(params))
-    _scanfeat._render(ex, record, str(path), title or "%s  scan %d" % (record.source, record.index))
+    _scanfeat._render(record, landmarks._r, str(path),
+                      title or "%s  scan %d" % (record.source, record.index), _params(params))
 
 
 def kinds():

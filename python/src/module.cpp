@@ -498,25 +498,29 @@ PYBIND11_MODULE(_scanfeat, m) {
   m.attr("_can_render") = true;
   m.def(
       "_render",
-      [](Extractor& ex, const Record& rec, const std::string& path, const std::string& title) {
-        Landmarks lm;
+      [](const Record& rec, const Result& result, const std::string& path,
+         const std::string& title, const LandmarkParams& p) {
         Status s;
         {
           py::gil_scoped_release unlocked;
-          ScanExtractor& e = ex.raw();
-          s = rec.in.polar() ? e.extract(rec.in.record, std::nullopt, lm)
-                             : e.extract(*rec.in.cloud, std::nullopt, lm);
+          // The scan and its clusters as the extraction saw them (same parameters), under the
+          // landmarks given.
+          ScanExtractor ex(p);
+          s = rec.in.polar() ? ex.buildScan(rec.in.record, std::nullopt)
+                             : ex.buildScan(*rec.in.cloud, std::nullopt);
           if (s.ok()) {
+            BreakpointSegmentation seg;
+            runSegmenter(ex.scan(), p.segmenter, p.noise, seg);
             ScanView view;
-            makeScanView(e.scan(), e.pipeline().segmentation(), lm, view);
+            makeScanView(ex.scan(), seg, result.landmarks, view);
             view.title = title;
             LandmarkRenderer renderer;
             s = renderer.render(view, path);
           }
         }
-        if (!s.ok()) throwInput(rec.in.position(), s.message);
+        if (!s.ok()) throwInput(path, s.message);
       },
-      "extractor"_a, "record"_a, "path"_a, "title"_a);
+      "record"_a, "landmarks"_a, "path"_a, "title"_a, "params"_a);
 #else
   m.attr("_can_render") = false;
 #endif

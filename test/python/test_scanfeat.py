@@ -249,7 +249,8 @@ def test_points_and_ranges_give_the_same_lines():
 @pytest.mark.skipif(not scanfeat.can_render, reason="built without VTK")
 def test_render_writes_a_png(tmp_path):
     out = tmp_path / "scan.png"
-    scanfeat.render(scanfeat.read(LOG)[0], out)
+    rec = scanfeat.read(LOG)[0]
+    scanfeat.render(rec, scanfeat.Extractor().extract_record(rec), out)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
