@@ -460,15 +460,20 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
       Color color;
       int kind;  // 0 line, 1 ring, 2 square, 3 diamond, 4 triangle, 5 dot
     };
-    std::vector<Entry> entries = {{"line segment", LandmarkColors::line(), 0},
-                                  {"circle", LandmarkColors::circle(), 1},
-                                  {"ellipse", LandmarkColors::ellipse(), 1},
-                                  {"real corner", LandmarkColors::realCorner(), 2},
-                                  {"virtual corner", LandmarkColors::virtualCorner(), 3},
-                                  {"edge", LandmarkColors::edge(), 4},
-                                  {"readings (by segment)", kPalette[0], 5}};
+    // Only the types the picture shows.
+    const Landmarks& lm = view.landmarks;
+    bool real = false, virt = false;
+    for (const Corner& c : lm.corners) (c.type == CornerType::real ? real : virt) = true;
+    std::vector<Entry> entries;
+    if (!lm.lines.empty()) entries.push_back({"line segment", LandmarkColors::line(), 0});
+    if (!lm.circles.empty()) entries.push_back({"circle", LandmarkColors::circle(), 1});
+    if (!lm.ellipses.empty()) entries.push_back({"ellipse", LandmarkColors::ellipse(), 1});
+    if (real) entries.push_back({"real corner", LandmarkColors::realCorner(), 2});
+    if (virt) entries.push_back({"virtual corner", LandmarkColors::virtualCorner(), 3});
+    if (!lm.edges.empty()) entries.push_back({"edge", LandmarkColors::edge(), 4});
+    entries.push_back({"readings (by segment)", kPalette[0], 5});
     if (view.ghosts.size() > 0) entries.push_back({view.ghost_label, {0, 0, 0}, 1});
-    if (o.covariances) {
+    if (o.covariances && lm.size() > 0) {
       char buf[64];
       if (o.covariance_scale != 1.0)
         std::snprintf(buf, sizeof buf, "%.0f %% confidence (x%g)", 100 * o.confidence,

@@ -99,6 +99,20 @@ TEST(Render, CornerSceneShowsEachLandmarkInItsColourWhereItIs) {
     EXPECT_TRUE(im.near(r.toPixel(q), LandmarkColors::line(), 2) ||
                 im.near(r.toPixel(q2), LandmarkColors::line(), 2));
   }
+  // The legend (top right) lists the types drawn only: lines and a real corner (and edges
+  // where the walls end in free space), no circle, ellipse or virtual corner.
+  auto inLegend = [&](const Eigen::Vector3d& colour) {
+    for (int row = 0; row < im.h / 3; ++row)
+      for (int col = im.w * 3 / 4; col < im.w; ++col)
+        if ((im.at(col, row) - colour).cwiseAbs().maxCoeff() < 0.12) return true;
+    return false;
+  };
+  EXPECT_TRUE(inLegend(LandmarkColors::line()));
+  EXPECT_TRUE(inLegend(LandmarkColors::realCorner()));
+  EXPECT_FALSE(inLegend(LandmarkColors::circle()));
+  EXPECT_FALSE(inLegend(LandmarkColors::ellipse()));
+  EXPECT_FALSE(inLegend(LandmarkColors::virtualCorner()));
+  EXPECT_EQ(inLegend(LandmarkColors::edge()), !lm.edges.empty());
   // The sensor's marker at the origin; empty space (no landmark) stays white.
   EXPECT_TRUE(im.near(r.toPixel({0.0, 0.0}), {0.1, 0.1, 0.1}, 2));
   EXPECT_FALSE(im.near(r.toPixel({1.5, -1.0}), LandmarkColors::line(), 3));
