@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "scanfeat/math.h"
 #include "scanfeat/visualization/display.h"
@@ -180,13 +181,33 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.window->SetSize(o.width, o.height);
   im.renderer->RemoveAllViewProps();
 
-  // View: the readings and the sensor, with a margin, keeping the aspect ratio.
+  // View: the sensor, every landmark and the readings, with a margin, keeping the aspect
+  // ratio. Readings beyond 1.5 times the 95th percentile of the ranges (a few far returns) are
+  // left outside, so that they do not shrink the scene.
   Eigen::Vector2d lo(0, 0), hi(0, 0);
+  auto extend = [&](const Eigen::Vector2d& p, double r = 0.0) {
+    if (!p.allFinite() || !std::isfinite(r)) return;
+    const Eigen::Vector2d d(r, r);
+    lo = lo.cwiseMin(p - d);
+    hi = hi.cwiseMax(p + d);
+  };
+  std::vector<double> ranges;
   for (const auto& p : view.points)
-    if (p.allFinite()) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
+    if (p.allFinite()) ranges.push_back(p.norm());
+  double keep = std::numeric_limits<double>::infinity();
+  if (ranges.size() >= 20) {
+    const auto q = ranges.begin() + static_cast<long>(0.95 * (ranges.size() - 1));
+    std::nth_element(ranges.begin(), q, ranges.end());
+    keep = 1.5 * *q;
+  }
+  for (const auto& p : view.points)
+    if (p.allFinite() && p.norm() <= keep) extend(p);
+  const Landmarks& lm = view.landmarks;
+  for (const auto& l : lm.lines) extend(l.p0), extend(l.p1);
+  for (const auto& c : lm.circles) extend({c.xc, c.yc}, c.rho);
+  for (const auto& e : lm.ellipses) extend({e.xc, e.yc}, e.a);
+  for (const auto& c : lm.corners) extend({c.x, c.y});
+  for (const auto& e : lm.edges) extend({e.x, e.y});
   lo.array() -= o.margin;
   hi.array() += o.margin;
   im.centre = 0.5 * (lo + hi);

@@ -146,6 +146,26 @@ TEST(Render, CirclesEdgesAndVirtualCornersHaveTheirColours) {
     EXPECT_TRUE(im.near(r.toPixel({e.x, e.y}), LandmarkColors::edge(), 1));
 }
 
+// Two far returns (80 m) among 4 m of wall readings leave the wall the scene: it spans most of
+// the picture's width instead of a twentieth, and the far readings fall outside.
+TEST(Render, FarReturnsDoNotShrinkTheScene) {
+  ScanView v;
+  for (int i = 0; i <= 100; ++i) v.points.push_back({3.0, -2.0 + 0.04 * i});
+  v.points.push_back({80.0, 5.0});
+  v.points.push_back({-60.0, 70.0});
+  v.segment.assign(v.points.size(), 0);
+  RenderOptions o;
+  o.width = 800;
+  o.height = 600;
+  LandmarkRenderer r(o);
+  const std::string png = (fs::temp_directory_path() / "scanfeat_render_far.png").string();
+  ASSERT_TRUE(r.render(v, png).ok());
+  const double span = (r.toPixel({3.0, 2.0}) - r.toPixel({3.0, -2.0})).norm();
+  EXPECT_GT(span, 0.6 * o.height);
+  const Eigen::Vector2d far = r.toPixel({80.0, 5.0});
+  EXPECT_TRUE(far.x() < 0 || far.x() >= o.width || far.y() < 0 || far.y() >= o.height);
+}
+
 TEST(Render, BadRequestsGiveReasons) {
   LandmarkRenderer r;
   ScanView empty;
