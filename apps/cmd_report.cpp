@@ -223,10 +223,12 @@ int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n,
   });
   co = ChartOptions();
   co.title = "Extraction time per scan";
-  co.x_label = "time [us]";
+  co.x_label = "time [us] (log scale)";
+  co.log_x = true;
   co.y_label = "scans";
   chart("charts/time.png",
         [&](const std::string& where) { return histogramChart(times, 40, co, where); });
+  co.log_x = false;
   co.title = "Landmarks in all scans";
   co.x_label = "";
   co.y_label = "count";

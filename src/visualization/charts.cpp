@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "scanfeat/visualization/display.h"
@@ -109,29 +110,57 @@ Status lineChart(const std::vector<ChartSeries>& series, const ChartOptions& o,
   return write(view, chart, o, path);
 }
 
-Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& o,
-                      const std::string& path) {
-  if (bins < 1 || bins > 1000)
-    return Status::error(StatusCode::invalid_parameter, "bins must lie in [1, 1000]");
+void histogramBins(const std::vector<double>& values, int bins, bool log_bins,
+                   std::vector<double>& centres, std::vector<double>& counts) {
   std::vector<double> v;
   for (double x : values)
-    if (std::isfinite(x)) v.push_back(x);
+    if (std::isfinite(x) && (!log_bins || x > 0)) v.push_back(log_bins ? std::log10(x) : x);
   double lo = 0, hi = 1;
   if (!v.empty()) {
     lo = *std::min_element(v.begin(), v.end());
     hi = *std::max_element(v.begin(), v.end());
   }
   if (!(hi > lo)) hi = lo + 1;
-  std::vector<double> counts(bins, 0.0);
+  counts.assign(bins, 0.0);
   for (double x : v) counts[std::min(bins - 1, static_cast<int>((x - lo) / (hi - lo) * bins))] += 1;
+  centres.resize(bins);
+  for (int b = 0; b < bins; ++b) {
+    centres[b] = lo + (b + 0.5) * (hi - lo) / bins;
+    if (log_bins) centres[b] = std::pow(10.0, centres[b]);
+  }
+}
+
+Status histogramChart(const std::vector<double>& values, int bins, const ChartOptions& o,
+                      const std::string& path) {
+  if (bins < 1 || bins > 1000)
+    return Status::error(StatusCode::invalid_parameter, "bins must lie in [1, 1000]");
+  std::vector<double> centres, counts;
+  histogramBins(values, bins, o.log_x, centres, counts);
   Status s = check(o, path);
   if (!s.ok()) return s;
   vtkNew<vtkContextView> view;
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
-  std::vector<double> centres(bins);
-  for (int b = 0; b < bins; ++b) centres[b] = lo + (b + 0.5) * (hi - lo) / bins;
-  const auto t = xyTable("bin", "count", centres, counts);
+  // A log axis is drawn as a linear one over log10 of the values (VTK's bars do not follow a
+  // log axis), with ticks at 1, 2, 5 times the powers of ten labelled by their value.
+  std::vector<double> xs = centres;
+  if (o.log_x) {
+    for (double& x : xs) x = std::log10(x);
+    vtkNew<vtkDoubleArray> ticks;
+    vtkNew<vtkStringArray> labels;
+    const double lo = xs.front(), hi = xs.back();
+    for (int e = static_cast<int>(std::floor(lo)) - 1; e <= static_cast<int>(std::ceil(hi)); ++e)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double t = e + std::log10(m);
+        if (t < lo - 0.5 * (hi - lo) / bins || t > hi + 0.5 * (hi - lo) / bins) continue;
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", m * std::pow(10.0, e));
+        ticks->InsertNextValue(t);
+        labels->InsertNextValue(buf);
+      }
+    chart->GetAxis(vtkAxis::BOTTOM)->SetCustomTickPositions(ticks, labels);
+  }
+  const auto t = xyTable("bin", "count", xs, counts);
   vtkPlot* p = chart->AddPlot(vtkChart::BAR);
   p->SetInputData(t, 0, 1);
   p->SetColor(kColors[0][0], kColors[0][1], kColors[0][2], 255);

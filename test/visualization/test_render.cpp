@@ -177,6 +177,26 @@ TEST(Render, BadRequestsGiveReasons) {
   EXPECT_FALSE(small.render(empty, (fs::temp_directory_path() / "x.png").string()).ok());
 }
 
+// 99 scans of 10-20 us and one of 10 ms: equal bins put the 99 into one; bins of equal ratio
+// spread them over several.
+TEST(Charts, LogBinsSpreadFastScansBesideASlowOne) {
+  std::vector<double> t;
+  for (int i = 0; i < 99; ++i) t.push_back(10.0 + 0.1 * i);
+  t.push_back(10000.0);
+  std::vector<double> centres, counts;
+  histogramBins(t, 40, false, centres, counts);
+  EXPECT_EQ(counts[0], 99);
+  EXPECT_EQ(counts[39], 1);
+  histogramBins(t, 40, true, centres, counts);
+  int used = 0;
+  for (double c : counts) used += c > 0 ? 1 : 0;
+  EXPECT_GE(used, 4);
+  EXPECT_NEAR(centres[0], std::pow(10.0, 1 + 0.5 * 3 / 40.0), 1e-9);  // 10^(1 + 3 / 80)
+  double total = 0;
+  for (double c : counts) total += c;
+  EXPECT_EQ(total, 100);
+}
+
 TEST(Charts, WriteNonBlankPicturesOfTheAskedSize) {
   const std::string dir = fs::temp_directory_path().string();
   ChartOptions o;
