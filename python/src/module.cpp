@@ -102,101 +102,83 @@ LandmarkParams paramsFrom(const py::dict& d) {
   return p;
 }
 
-// Landmarks as numpy arrays per type, plus the JSON Lines object (to_dict).
-template <int D>
-py::array_t<double> covs(std::size_t n) {
-  return py::array_t<double>({n, static_cast<std::size_t>(D), static_cast<std::size_t>(D)});
+// Landmarks as numpy arrays per type: one column per field.
+template <typename T, typename V, typename F>
+py::array_t<T> column(const std::vector<V>& v, F field) {
+  py::array_t<T> a(v.size());
+  auto m = a.template mutable_unchecked<1>();
+  for (std::size_t i = 0; i < v.size(); ++i) m(i) = static_cast<T>(field(v[i]));
+  return a;
+}
+// (n, 2) from a field giving two values.
+template <typename T, typename V, typename F>
+py::array_t<T> pairs(const std::vector<V>& v, F field) {
+  py::array_t<T> a({v.size(), std::size_t{2}});
+  auto m = a.template mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto [x, y] = field(v[i]);
+    m(i, 0) = static_cast<T>(x), m(i, 1) = static_cast<T>(y);
+  }
+  return a;
+}
+// (n, D, D) covariances.
+template <typename V>
+py::array_t<double> covariances(const std::vector<V>& v) {
+  const auto D = static_cast<std::size_t>(decltype(V::cov)::RowsAtCompileTime);
+  py::array_t<double> a({v.size(), D, D});
+  auto m = a.template mutable_unchecked<3>();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t r = 0; r < D; ++r)
+      for (std::size_t c = 0; c < D; ++c) m(i, r, c) = v[i].cov(r, c);
+  return a;
+}
+// The fields every curve and line has: readings and fit quality.
+template <typename V>
+void rangeFields(const std::vector<V>& v, py::dict& d) {
+  d["first"] = column<int>(v, [](const V& x) { return x.first; });
+  d["last"] = column<int>(v, [](const V& x) { return x.last; });
+  d["n"] = column<int>(v, [](const V& x) { return x.n; });
+  d["rms"] = column<double>(v, [](const V& x) { return x.rms; });
+  d["cov"] = covariances(v);
 }
 
 py::dict landmarkArrays(const Landmarks& lm) {
-  py::dict out;
-  {
-    const auto& v = lm.lines;
-    const std::size_t n = v.size();
-    py::array_t<double> th(n), d(n), rms(n), p0({n, std::size_t{2}}), p1({n, std::size_t{2}});
-    py::array_t<int> first(n), last(n), cnt(n);
-    auto cov = covs<2>(n);
-    auto c = cov.mutable_unchecked<3>();
-    for (std::size_t i = 0; i < n; ++i) {
-      th.mutable_at(i) = v[i].theta, d.mutable_at(i) = v[i].d, rms.mutable_at(i) = v[i].rms;
-      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
-      for (int k = 0; k < 2; ++k) p0.mutable_at(i, k) = v[i].p0[k], p1.mutable_at(i, k) = v[i].p1[k];
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) c(i, a, b) = v[i].cov(a, b);
-    }
-    out["lines"] = py::dict("theta"_a = th, "d"_a = d, "cov"_a = cov, "p0"_a = p0, "p1"_a = p1,
-                            "first"_a = first, "last"_a = last, "n"_a = cnt, "rms"_a = rms);
-  }
-  {
-    const auto& v = lm.circles;
-    const std::size_t n = v.size();
-    py::array_t<double> xc(n), yc(n), rho(n), rms(n);
-    py::array_t<int> first(n), last(n), cnt(n);
-    auto cov = covs<3>(n);
-    auto c = cov.mutable_unchecked<3>();
-    for (std::size_t i = 0; i < n; ++i) {
-      xc.mutable_at(i) = v[i].xc, yc.mutable_at(i) = v[i].yc, rho.mutable_at(i) = v[i].rho;
-      rms.mutable_at(i) = v[i].rms;
-      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
-    }
-    out["circles"] = py::dict("xc"_a = xc, "yc"_a = yc, "rho"_a = rho, "cov"_a = cov,
-                              "first"_a = first, "last"_a = last, "n"_a = cnt, "rms"_a = rms);
-  }
-  {
-    const auto& v = lm.ellipses;
-    const std::size_t n = v.size();
-    py::array_t<double> xc(n), yc(n), a_(n), b_(n), phi(n), rms(n);
-    py::array_t<int> first(n), last(n), cnt(n);
-    auto cov = covs<5>(n);
-    auto c = cov.mutable_unchecked<3>();
-    for (std::size_t i = 0; i < n; ++i) {
-      xc.mutable_at(i) = v[i].xc, yc.mutable_at(i) = v[i].yc, a_.mutable_at(i) = v[i].a;
-      b_.mutable_at(i) = v[i].b, phi.mutable_at(i) = v[i].phi, rms.mutable_at(i) = v[i].rms;
-      first.mutable_at(i) = v[i].first, last.mutable_at(i) = v[i].last, cnt.mutable_at(i) = v[i].n;
-      for (int a = 0; a < 5; ++a)
-        for (int b = 0; b < 5; ++b) c(i, a, b) = v[i].cov(a, b);
-    }
-    out["ellipses"] = py::dict("xc"_a = xc, "yc"_a = yc, "a"_a = a_, "b"_a = b_, "phi"_a = phi,
-                               "cov"_a = cov, "first"_a = first, "last"_a = last, "n"_a = cnt,
-                               "rms"_a = rms);
-  }
-  {
-    const auto& v = lm.corners;
-    const std::size_t n = v.size();
-    py::array_t<double> x(n), y(n), alpha(n);
-    py::array_t<int> lines({n, std::size_t{2}});
-    py::list type;
-    auto cov = covs<3>(n);
-    auto c = cov.mutable_unchecked<3>();
-    for (std::size_t i = 0; i < n; ++i) {
-      x.mutable_at(i) = v[i].x, y.mutable_at(i) = v[i].y, alpha.mutable_at(i) = v[i].alpha;
-      lines.mutable_at(i, 0) = v[i].line_a, lines.mutable_at(i, 1) = v[i].line_b;
-      type.append(v[i].type == CornerType::real ? "real" : "virtual");
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
-    }
-    out["corners"] = py::dict("x"_a = x, "y"_a = y, "alpha"_a = alpha, "cov"_a = cov,
-                              "type"_a = py::array(type).attr("astype")("U7"), "lines"_a = lines);
-  }
-  {
-    const auto& v = lm.edges;
-    const std::size_t n = v.size();
-    py::array_t<double> x(n), y(n), alpha(n);
-    py::array_t<int> index(n), line(n);
-    auto cov = covs<3>(n);
-    auto c = cov.mutable_unchecked<3>();
-    for (std::size_t i = 0; i < n; ++i) {
-      x.mutable_at(i) = v[i].x, y.mutable_at(i) = v[i].y, alpha.mutable_at(i) = v[i].alpha;
-      index.mutable_at(i) = v[i].index, line.mutable_at(i) = v[i].line;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) c(i, a, b) = v[i].cov(a, b);
-    }
-    out["edges"] = py::dict("x"_a = x, "y"_a = y, "alpha"_a = alpha, "cov"_a = cov,
-                            "index"_a = index, "line"_a = line);
-  }
-  return out;
+  using L = LineSegment;
+  using C = CircleSegment;
+  using E = EllipseSegment;
+  py::dict lines, circles, ellipses, corners, edges;
+  lines["theta"] = column<double>(lm.lines, [](const L& x) { return x.theta; });
+  lines["d"] = column<double>(lm.lines, [](const L& x) { return x.d; });
+  lines["p0"] = pairs<double>(lm.lines, [](const L& x) { return std::pair(x.p0.x(), x.p0.y()); });
+  lines["p1"] = pairs<double>(lm.lines, [](const L& x) { return std::pair(x.p1.x(), x.p1.y()); });
+  rangeFields(lm.lines, lines);
+  circles["xc"] = column<double>(lm.circles, [](const C& x) { return x.xc; });
+  circles["yc"] = column<double>(lm.circles, [](const C& x) { return x.yc; });
+  circles["rho"] = column<double>(lm.circles, [](const C& x) { return x.rho; });
+  rangeFields(lm.circles, circles);
+  ellipses["xc"] = column<double>(lm.ellipses, [](const E& x) { return x.xc; });
+  ellipses["yc"] = column<double>(lm.ellipses, [](const E& x) { return x.yc; });
+  ellipses["a"] = column<double>(lm.ellipses, [](const E& x) { return x.a; });
+  ellipses["b"] = column<double>(lm.ellipses, [](const E& x) { return x.b; });
+  ellipses["phi"] = column<double>(lm.ellipses, [](const E& x) { return x.phi; });
+  rangeFields(lm.ellipses, ellipses);
+  corners["x"] = column<double>(lm.corners, [](const Corner& x) { return x.x; });
+  corners["y"] = column<double>(lm.corners, [](const Corner& x) { return x.y; });
+  corners["alpha"] = column<double>(lm.corners, [](const Corner& x) { return x.alpha; });
+  corners["cov"] = covariances(lm.corners);
+  corners["lines"] =
+      pairs<int>(lm.corners, [](const Corner& x) { return std::pair(x.line_a, x.line_b); });
+  py::list type;
+  for (const Corner& c : lm.corners) type.append(c.type == CornerType::real ? "real" : "virtual");
+  corners["type"] = py::array(type).attr("astype")("U7");
+  edges["x"] = column<double>(lm.edges, [](const Edge& x) { return x.x; });
+  edges["y"] = column<double>(lm.edges, [](const Edge& x) { return x.y; });
+  edges["alpha"] = column<double>(lm.edges, [](const Edge& x) { return x.alpha; });
+  edges["cov"] = covariances(lm.edges);
+  edges["index"] = column<int>(lm.edges, [](const Edge& x) { return x.index; });
+  edges["line"] = column<int>(lm.edges, [](const Edge& x) { return x.line; });
+  return py::dict("lines"_a = lines, "circles"_a = circles, "ellipses"_a = ellipses,
+                  "corners"_a = corners, "edges"_a = edges);
 }
 
 // One extraction: the landmarks, the scan's beam count and time, for arrays and to_dict.

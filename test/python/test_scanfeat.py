@@ -272,3 +272,21 @@ def test_examples_run(tmp_path):
         got = (tmp_path / "out" / (os.path.basename(log) + ".jsonl")).read_bytes()
         want = subprocess.run([BIN, "extract", "--no-timing", log], capture_output=True).stdout
         assert got == want and len(got) > 0
+
+
+def test_arrays_hold_what_the_json_holds():
+    ex = scanfeat.Extractor({"circles": {"ellipses": True}})
+    for rec in scanfeat.read(LOG):
+        lm = ex.extract_record(rec)
+        d = lm.to_dict()
+        assert lm.lines.theta.tolist() == [x["theta"] for x in d["lines"]]
+        assert lm.lines.cov.tolist() == [x["cov"] for x in d["lines"]]
+        assert lm.lines.p0.tolist() == [x["p0"] for x in d["lines"]]
+        assert lm.lines.first.tolist() == [x["first"] for x in d["lines"]]
+        assert lm.circles.rho.tolist() == [x["rho"] for x in d["circles"]]
+        assert lm.circles.cov.tolist() == [x["cov"] for x in d["circles"]]
+        assert lm.ellipses.a.tolist() == [x["a"] for x in d["ellipses"]]
+        assert lm.corners.type.tolist() == [x["type"] for x in d["corners"]]
+        assert lm.corners.lines.tolist() == [x["lines"] for x in d["corners"]]
+        assert lm.edges.index.tolist() == [x["index"] for x in d["edges"]]
+        assert lm.edges.line.tolist() == [x["line"] for x in d["edges"]]
