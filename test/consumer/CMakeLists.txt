@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # A project outside scanfeat's tree that uses the installed package.
 cmake_minimum_required(VERSION 3.16)
-project(scanfeat_consumer LANGUAGES C CXX)
+project(scanfeat_consumer LANGUAGES CXX)  # C is not needed, even with VTK behind visualization
 set(CMAKE_CXX_STANDARD 17)
 find_package(scanfeat REQUIRED)
 add_executable(consumer main.cpp)
