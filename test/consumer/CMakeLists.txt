@@ -6,3 +6,6 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(scanfeat REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE scanfeat::scanfeat scanfeat::visualization)
+# Another point type through the impl headers.
+add_executable(other_point_type other_point_type.cpp)
+target_link_libraries(other_point_type PRIVATE scanfeat::core)
