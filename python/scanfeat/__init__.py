@@ -149,10 +149,12 @@ class Extractor:
 
 
 def read(path, topic=None, format=None):
-    """The scans of a PCD, CARMEN, ROS 1 bag or range (CSV) file, as a list of records (ranges,
-    angle_min, angle_increment, time_increment, stamp, pose, odometry, velocity, source, index;
-    clouds: xy). Raises InputError at the first bad scan, naming the file and the reason."""
-    return _scanfeat._read(str(path), topic or "", format or "")
+    """Iterate over the scans of a PCD, CARMEN, ROS 1 bag or range (CSV) file as records
+    (ranges, angle_min, angle_increment, time_increment, stamp, pose, odometry, velocity,
+    source, index; clouds: xy). The file is read on a thread of its own, a few scans ahead, so a
+    large log is never all in memory (``list(read(path))`` when it should be). Raises InputError
+    at the first bad scan, naming the file and the reason, after the scans before it."""
+    return _scanfeat._ScanIterator(str(path), topic or "", format or "")
 
 
 def segment(ranges, angle_min, angle_increment, method="abd", params=None):

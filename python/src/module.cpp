@@ -2,12 +2,16 @@
 // The Python module scanfeat._scanfeat (pybind11): the library's extraction path, the
 // segmenters and fitters by name, the readers and, where built, the off-screen picture. The
 // package scanfeat (python/scanfeat/__init__.py) wraps it.
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -320,29 +324,96 @@ py::array_t<double> matrix(const double* m, int rows, int cols) {
   return a;
 }
 
-py::list readAll(const std::string& path, const std::string& topic, const std::string& format) {
-  io::ReadOptions ro;
-  ro.topic = topic;
-  if (!format.empty() && !io::formatFromName(format, ro.format))
-    throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
-  std::vector<io::ScanInput> all;
-  std::string err_where, err_why;
-  Status s;
-  {
-    py::gil_scoped_release unlocked;
-    s = io::readScans(
-        path, ro, [&](io::ScanInput& in) { all.push_back(in); },
-        [&](const std::string& where, const std::string& why) {
-          err_where = where, err_why = why;
-          return false;
-        });
+// The scans of a file, read on a thread of their own into a short queue: iterating a large log
+// holds a few scans, not the file's. An abandoned iterator stops the reading.
+class ScanIterator {
+ public:
+  ScanIterator(const std::string& path, const std::string& topic, const std::string& format)
+      : path_(path) {
+    ro_.topic = topic;
+    if (!format.empty() && !io::formatFromName(format, ro_.format))
+      throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
+    ro_.stop = [this] { return stop_.load(); };
+    thread_ = std::thread([this] { run(); });
   }
-  if (!err_why.empty()) throwInput(err_where, err_why);
-  if (!s.ok()) throwInput(path, s.message);
-  py::list out;
-  for (auto& in : all) out.append(Record{std::move(in)});
-  return out;
-}
+  ~ScanIterator() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  Record next() {
+    io::ScanInput in;
+    bool got = false;
+    {
+      py::gil_scoped_release unlocked;
+      std::unique_lock<std::mutex> l(m_);
+      cv_.wait(l, [this] { return !queue_.empty() || done_; });
+      if (!queue_.empty()) {
+        in = std::move(queue_.front());
+        queue_.pop_front();
+        got = true;
+        cv_.notify_all();
+      }
+    }
+    if (!got) {
+      if (!why_.empty()) {
+        const std::string where = where_, why = why_;
+        why_.clear();
+        throwInput(where, why);
+      }
+      throw py::stop_iteration();
+    }
+    return Record{std::move(in)};
+  }
+
+ private:
+  struct Stop {};
+  void run() {
+    Status s;
+    try {
+      s = io::readScans(
+          path_, ro_,
+          [this](io::ScanInput& in) {
+            std::unique_lock<std::mutex> l(m_);
+            cv_.wait(l, [this] { return queue_.size() < kQueue || stop_; });
+            if (stop_) throw Stop{};
+            // Take the scan's buffers; the reader keeps naming its file in `in`.
+            queue_.push_back(std::move(in));
+            const io::ScanInput& taken = queue_.back();
+            in.path = taken.path;
+            in.source = taken.source;
+            in.index = taken.index;
+            in.cloud.reset();
+            cv_.notify_all();
+          },
+          [this](const std::string& where, const std::string& why) {
+            std::lock_guard<std::mutex> l(m_);
+            where_ = where, why_ = why;
+            return false;
+          });
+    } catch (const Stop&) {
+    } catch (const std::exception& e) {
+      s = Status::error(StatusCode::io_error, e.what());
+    }
+    std::lock_guard<std::mutex> l(m_);
+    if (!s.ok() && why_.empty() && !stop_) where_ = path_, why_ = s.message;
+    done_ = true;
+    cv_.notify_all();
+  }
+  static constexpr std::size_t kQueue = 16;
+  std::string path_;
+  io::ReadOptions ro_;
+  std::thread thread_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<io::ScanInput> queue_;
+  std::atomic<bool> stop_{false};
+  bool done_ = false;
+  std::string where_, why_;
+};
 
 }  // namespace
 
@@ -415,8 +486,11 @@ PYBIND11_MODULE(_scanfeat, m) {
   // float64 input (no copy), a converted copy otherwise.
   m.def("_buffer_address",
         [](const Array& a) { return reinterpret_cast<std::uintptr_t>(a.data()); });
-  m.def(
-      "_read", &readAll, "path"_a, "topic"_a = "", "format"_a = "");
+  py::class_<ScanIterator>(m, "_ScanIterator")
+      .def(py::init<const std::string&, const std::string&, const std::string&>(), "path"_a,
+           "topic"_a = "", "format"_a = "")
+      .def("__iter__", [](ScanIterator& it) -> ScanIterator& { return it; })
+      .def("__next__", &ScanIterator::next);
 
   m.def(
       "_segment",

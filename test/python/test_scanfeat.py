@@ -175,20 +175,20 @@ def test_params_validate_with_the_yaml_readers_messages(tmp_path):
 
 
 def test_readers_give_records_of_every_format(tmp_path):
-    recs = scanfeat.read(LOG)
+    recs = list(scanfeat.read(LOG))
     assert len(recs) == 30 and recs[0].ranges.shape == (180,) and recs[0].pose is not None
-    pcd = scanfeat.read(os.path.join(SRC, "data", "laboratory", "scan_0000.pcd"))
+    pcd = list(scanfeat.read(os.path.join(SRC, "data", "laboratory", "scan_0000.pcd")))
     assert len(pcd) == 1 and pcd[0].is_cloud and pcd[0].xy.shape[1] == 2
     csv = tmp_path / "s.csv"
     csv.write_text("# angle_min_deg = -90\n# angle_increment_deg = 1\n" +
                    ",".join(["2.0"] * 181) + "\n")
-    c = scanfeat.read(csv)
+    c = list(scanfeat.read(csv))
     assert len(c) == 1 and c[0].ranges.shape == (181,)
     np.testing.assert_allclose(c[0].angle_min, -np.pi / 2)
     if WRITE_BAG:
         bag = tmp_path / "t.bag"
         subprocess.run([WRITE_BAG, str(bag)], check=True)
-        b = scanfeat.read(bag)
+        b = list(scanfeat.read(bag))
         assert len(b) > 0 and ":" in b[0].source
         assert len(scanfeat.Extractor().extract_record(b[0]).to_dict()["lines"]) >= 0
 
@@ -196,11 +196,22 @@ def test_readers_give_records_of_every_format(tmp_path):
 def test_bad_files_raise_input_error_naming_them():
     bad = os.path.join(SRC, "test", "data", "bad", "carmen_bad_range.log")
     with pytest.raises(scanfeat.InputError) as e:
-        scanfeat.read(bad)
+        list(scanfeat.read(bad))
     where, why = e.value.args
     assert "carmen_bad_range.log" in where and "range 1 is not a number" in why
     with pytest.raises(scanfeat.InputError):
-        scanfeat.read(os.path.join(SRC, "no-such-file.log"))
+        next(scanfeat.read(os.path.join(SRC, "no-such-file.log")))
+    # The scans before the damage come first: a truncated log yields its two complete scans.
+    got = []
+    with pytest.raises(scanfeat.InputError):
+        for rec in scanfeat.read(os.path.join(SRC, "test", "data", "bad", "carmen_truncated.log")):
+            got.append(rec.index)
+    assert got == [0, 1]
+    # An iterator left early stops its reader (no hang at exit).
+    big = os.path.join(SHARED, "carmen", "intel-corrected.log")
+    it = scanfeat.read(big if os.path.isfile(big) else LOG)
+    assert next(it).index == 0
+    del it
 
 
 def test_bad_arrays_raise_value_error():
@@ -216,7 +227,7 @@ def test_bad_arrays_raise_value_error():
 
 
 def test_threads_give_the_sequential_results():
-    recs = scanfeat.read(LOG)
+    recs = list(scanfeat.read(LOG))
     ex = scanfeat.Extractor()
     want = [ex.extract_record(r).to_dict(timing=False) for r in recs]
     got = [None] * len(recs)
@@ -249,7 +260,7 @@ def test_points_and_ranges_give_the_same_lines():
 @pytest.mark.skipif(not scanfeat.can_render, reason="built without VTK")
 def test_render_writes_a_png(tmp_path):
     out = tmp_path / "scan.png"
-    rec = scanfeat.read(LOG)[0]
+    rec = next(scanfeat.read(LOG))
     scanfeat.render(rec, scanfeat.Extractor().extract_record(rec), out)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
