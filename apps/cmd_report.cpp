@@ -240,10 +240,62 @@ int writeCharts(const ReportOptions& o, ReportStats st, std::size_t n,
   return failures;
 }
 
+// With several sources: a table of each source's counts and times, and each source's own
+// landmarks-per-scan chart (charts/source-K.png), so that logs are not run together.
+int perSourceSection(const ReportOptions& o, const std::vector<ScanSummary>& scans,
+                     std::string& out) {
+  std::vector<std::string> sources;
+  for (const auto& m : scans)
+    if (std::find(sources.begin(), sources.end(), m.source) == sources.end())
+      sources.push_back(m.source);
+  out.clear();
+  if (sources.size() < 2) return 0;
+  int failures = 0;
+  std::ostringstream f, charts;
+  char buf[512];
+  f << "<h2>Per source</h2>\n<table><tr><th class=l>source</th><th>scans</th><th>failed</th>"
+       "<th>lines</th><th>circles</th><th>ellipses</th><th>real corners</th>"
+       "<th>virtual corners</th><th>edges</th><th>median [us]</th><th>p99 [us]</th></tr>\n";
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    std::vector<ScanSummary> mine;
+    for (const auto& m : scans)
+      if (m.source == sources[k]) mine.push_back(m);
+    ReportStats st = reportStats(mine);
+    const double good = static_cast<double>(st.times.size());
+    const double* t = st.tot;
+    auto per = [&](double v) { return good > 0 ? v / good : 0.0; };
+    std::snprintf(buf, sizeof buf,
+                  "<td>%zu</td><td>%zu</td><td>%.2f</td><td>%.2f</td><td>%.2f</td><td>%.2f</td>"
+                  "<td>%.2f</td><td>%.2f</td><td>%.1f</td><td>%.1f</td>",
+                  mine.size(), mine.size() - st.times.size(), per(t[0]), per(t[1]), per(t[2]),
+                  per(t[3]), per(t[4]), per(t[5]), quantile(st.times, 0.5),
+                  quantile(st.times, 0.99));
+    f << "<tr><td class=l>" << html(sources[k]) << "</td>" << buf << "</tr>\n";
+    const std::string name = "charts/source-" + std::to_string(k) + ".png";
+    ChartOptions co;
+    co.title = "Landmarks per scan: " + sources[k];
+    co.x_label = "scan (in input order)";
+    co.y_label = "count";
+    co.width = 1000;
+    const Status cs = writeReplacing((fs::path(o.dir) / name).string(), [&](const std::string& w) {
+      return lineChart({st.sl, st.sc, st.sr, st.sv, st.se}, co, w);
+    });
+    if (cs.ok()) {
+      charts << "<p><img src=\"" << name << "\" alt=\"" << html(sources[k]) << "\"></p>\n";
+    } else {
+      reportError((fs::path(o.dir) / name).string(), cs.message);
+      ++failures;
+    }
+  }
+  f << "</table>\n<p>Landmarks are per processed scan.</p>\n" << charts.str();
+  out = f.str();
+  return failures;
+}
+
 // The page itself.
 std::string reportPage(const std::vector<std::string>& files, const std::vector<ScanSummary>& scans,
                        const ReportStats& st, const std::vector<std::string>& chart_errors,
-                       const LandmarkParams& params) {
+                       const LandmarkParams& params, const std::string& per_source) {
   const std::vector<double>& times = st.times;
   const double* tot = st.tot;
   const std::size_t n = scans.size(), good = times.size();
@@ -285,6 +337,7 @@ std::string reportPage(const std::vector<std::string>& files, const std::vector<
   for (const char* c : {"charts/counts.png", "charts/time.png", "charts/totals.png"})
     if (std::find(chart_errors.begin(), chart_errors.end(), c) == chart_errors.end())
       f << "<p><img src=\"" << c << "\" alt=\"" << c << "\"></p>\n";
+  f << per_source;
   f << "<h2>Pictures</h2>\n<div class=gallery>\n";
   for (const auto& m : scans)
     if (!m.image.empty())
@@ -343,9 +396,12 @@ int runReport(const ReportOptions& o) {
   const ReportStats st = reportStats(scans);
   std::vector<std::string> chart_errors;
   failures += writeCharts(o, st, scans.size(), chart_errors);
+  std::string per_source;
+  failures += perSourceSection(o, scans, per_source);
   const std::size_t n = scans.size();
   const std::string page = (fs::path(o.dir) / "index.html").string();
-  const Status written = replaceFileWith(page, reportPage(files, scans, st, chart_errors, params));
+  const Status written =
+      replaceFileWith(page, reportPage(files, scans, st, chart_errors, params, per_source));
   if (!written.ok()) {
     reportError(page, written.message);
     return 2;

@@ -46,6 +46,12 @@ check "report: counts, timing, parameters and the table of all scans" \
 for c in counts time totals; do
   check "chart $c not blank" "'$png' '$work/report/charts/$c.png' 0 0 0.005 > /dev/null"
 done
+# Fifteen sources (ten PCD files, five logs): a row and a chart of its own for each.
+check "report: a per-source table with a row per source" \
+  "grep -q '<h2>Per source</h2>' '$work/report/index.html' && [ \$(sed -n '/<h2>Per source/,/<\/table>/p' '$work/report/index.html' | grep -c '<tr><td class=l>') -eq 15 ]"
+check "report: a chart per source, not blank" "[ -f '$work/report/charts/source-14.png' ] && '$png' '$work/report/charts/source-14.png' 0 0 0.005 > /dev/null"
+"$bin" report "$src/data/carmen/intel-corrected-excerpt.log" -o "$work/one" --images 0 2> /dev/null
+check "report of one source: no per-source section" "! grep -q 'Per source' '$work/one/index.html'"
 browser=$(command -v chromium || command -v chromium-browser || true)
 check "chromium is installed" "[ -n '$browser' ]"
 if [ -n "$browser" ]; then
