@@ -34,6 +34,11 @@
 namespace scanfeat {
 
 namespace {
+// Share of the picture's width kept for the legend, beside the data rather than over them.
+constexpr double kLegendShare = 0.22;
+}  // namespace
+
+namespace {
 
 using Color = Eigen::Vector3d;
 
@@ -210,9 +215,12 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   for (const auto& e : lm.edges) extend({e.x, e.y});
   lo.array() -= o.margin;
   hi.array() += o.margin;
-  im.centre = 0.5 * (lo + hi);
+  // The legend has the right kLegendShare of the picture to itself: the data fill the rest.
   const double aspect = static_cast<double>(o.width) / o.height;
-  im.scale = std::max(0.5 * (hi.y() - lo.y()), 0.5 * (hi.x() - lo.x()) / aspect);
+  const double data_share = o.legend ? 1.0 - kLegendShare : 1.0;
+  im.scale = std::max(0.5 * (hi.y() - lo.y()), 0.5 * (hi.x() - lo.x()) / (aspect * data_share));
+  im.centre = 0.5 * (lo + hi);
+  im.centre.x() += (1.0 - data_share) * im.scale * aspect;  // data centred left of the legend
   const double px = 2.0 * im.scale / o.height;  // metres per pixel
   const double half_w = im.scale * aspect;
   Frame f;
@@ -533,9 +541,9 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
     }
     legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
     const double height = 0.035 * entries.size();
-    legend->GetPositionCoordinate()->SetValue(0.78, 0.98 - height);
+    legend->GetPositionCoordinate()->SetValue(1.0 - kLegendShare + 0.005, 0.98 - height);
     legend->GetPosition2Coordinate()->SetCoordinateSystemToNormalizedViewport();
-    legend->GetPosition2Coordinate()->SetValue(0.21, height);
+    legend->GetPosition2Coordinate()->SetValue(kLegendShare - 0.015, height);
     legend->UseBackgroundOn();
     legend->SetBackgroundColor(1, 1, 1);
     legend->SetBackgroundOpacity(0.9);

@@ -113,6 +113,9 @@ TEST(Render, CornerSceneShowsEachLandmarkInItsColourWhereItIs) {
   EXPECT_FALSE(inLegend(LandmarkColors::ellipse()));
   EXPECT_FALSE(inLegend(LandmarkColors::virtualCorner()));
   EXPECT_EQ(inLegend(LandmarkColors::edge()), !lm.edges.empty());
+  // ... and the legend sits beside the data, not over them.
+  for (const auto& l : lm.lines)
+    for (const Eigen::Vector2d& p : {l.p0, l.p1}) EXPECT_LT(r.toPixel(p).x(), 0.78 * im.w);
   // The sensor's marker at the origin; empty space (no landmark) stays white.
   EXPECT_TRUE(im.near(r.toPixel({0.0, 0.0}), {0.1, 0.1, 0.1}, 2));
   EXPECT_FALSE(im.near(r.toPixel({1.5, -1.0}), LandmarkColors::line(), 3));
