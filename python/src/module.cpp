@@ -52,7 +52,8 @@ YAML::Node toYaml(const py::handle& o) {
   if (py::isinstance<py::dict>(o)) {
     YAML::Node n(YAML::NodeType::Map);
     for (auto kv : py::reinterpret_borrow<py::dict>(o)) {
-      if (!py::isinstance<py::str>(kv.first)) throw py::value_error("parameter keys must be strings");
+      if (!py::isinstance<py::str>(kv.first))
+        throw py::value_error("parameter keys must be strings");
       n[kv.first.cast<std::string>()] = toYaml(kv.second);
     }
     return n;
@@ -228,10 +229,12 @@ class Extractor {
       // Beam times on a regular grid: their least-squares step.
       const double* t = times->data();
       double sb = 0, st = 0, sbb = 0, sbt = 0;
-      for (std::size_t i = 0; i < n; ++i) sb += i, st += t[i], sbb += double(i) * i, sbt += i * t[i];
+      for (std::size_t i = 0; i < n; ++i)
+        sb += i, st += t[i], sbb += double(i) * i, sbt += i * t[i];
       const double den = n * sbb - sb * sb;
       if (n >= 2 && den > 0) dt = (n * sbt - sb * st) / den;
-      if (!std::isfinite(dt) || dt < 0) throw py::value_error("times must increase with the beam index");
+      if (!std::isfinite(dt) || dt < 0)
+        throw py::value_error("times must increase with the beam index");
     }
     std::optional<Twist> tw;
     if (twist) tw = Twist{(*twist)[0], (*twist)[1], (*twist)[2]};
@@ -252,7 +255,8 @@ class Extractor {
     cloud.resize(static_cast<std::size_t>(xy.shape(0)));
     auto a = xy.unchecked<2>();
     for (std::size_t i = 0; i < cloud.size(); ++i)
-      cloud[i].x = static_cast<float>(a(i, 0)), cloud[i].y = static_cast<float>(a(i, 1)), cloud[i].z = 0;
+      cloud[i].x = static_cast<float>(a(i, 0)), cloud[i].y = static_cast<float>(a(i, 1)),
+      cloud[i].z = 0;
     Result r;
     Status s;
     {
@@ -420,10 +424,9 @@ class ScanIterator {
 PYBIND11_MODULE(_scanfeat, m) {
   m.doc() = "scanfeat: natural landmarks with covariances from 2D laser scans (C++ core)";
   py::object exc_base = py::module_::import("builtins").attr("Exception");
-  input_error = py::reinterpret_steal<py::object>(
-      PyErr_NewExceptionWithDoc("scanfeat.InputError",
-                                "A file could not be read: args are (where, reason).",
-                                exc_base.ptr(), nullptr));
+  input_error = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "scanfeat.InputError", "A file could not be read: args are (where, reason).", exc_base.ptr(),
+      nullptr));
   m.attr("InputError") = input_error;
 
   m.def(
@@ -523,8 +526,8 @@ PYBIND11_MODULE(_scanfeat, m) {
       [](const Array& xy, const std::string& method, const LandmarkParams& p) {
         const LineFitter k = kindFrom<LineFitter>(method, "line fitter");
         const Points q = pointsOf(xy);
-        const LineFit f = fitLineWithCovariance(k, q.x.data(), q.y.data(), q.r.data(),
-                                                q.phi.data(), static_cast<int>(q.x.size()), p.noise);
+        const LineFit f = fitLineWithCovariance(k, q.x.data(), q.y.data(), q.r.data(), q.phi.data(),
+                                                static_cast<int>(q.x.size()), p.noise);
         if (!f.status.ok()) throw py::value_error(f.status.message);
         return py::dict("theta"_a = f.theta, "d"_a = f.d, "cov"_a = matrix(f.cov.data(), 2, 2),
                         "p0"_a = py::make_tuple(f.p0.x(), f.p0.y()),
@@ -554,8 +557,8 @@ PYBIND11_MODULE(_scanfeat, m) {
   m.attr("_can_render") = true;
   m.def(
       "_render",
-      [](const Record& rec, const Result& result, const std::string& path,
-         const std::string& title, const LandmarkParams& p) {
+      [](const Record& rec, const Result& result, const std::string& path, const std::string& title,
+         const LandmarkParams& p) {
         Status s;
         {
           py::gil_scoped_release unlocked;

@@ -58,8 +58,8 @@ double LandmarkPipeline::meanLineVariance(int first, int last, double cc, double
                                           double ss) const {
   const Scan& s = *scan_;
   const int a = first, b = last + 1;
-  const double radial =
-      cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) + ss * ((b - a) - (s.scc[b] - s.scc[a]));
+  const double radial = cc * (s.scc[b] - s.scc[a]) + 2 * cs * (s.scs[b] - s.scs[a]) +
+                        ss * ((b - a) - (s.scc[b] - s.scc[a]));
   const NoiseModel& nm = params_.noise;
   double var = nm.sigma_range * nm.sigma_range * radial;
   if (nm.sigma_bearing > 0) {
@@ -146,10 +146,9 @@ void LandmarkPipeline::prepareEllipseMoments(const Cluster& c) {
 // and fails with it; the Halir-Flusser fitter reports it, so its size bounds (with round-off
 // slack) are exact there, while the iterative fitters move the axes: for them only an ellipse
 // twice too large or half too small is ruled out. The residual test uses Taubin's estimate of
-// the Sampson residuals with a margin (4 times the chi-square bound on their sum, 16 for the
-// iterative fitters, whose range residuals exceed the distances at oblique incidence): a run
-// rejected here is one the fit's own test would reject by far. Short runs are left to the
-// fit: it is as cheap.
+// the Sampson residuals (within a factor of two of them on arcs, tested) with a margin: 4 times
+// the chi-square bound on their sum, 16 for the iterative fitters, whose range residuals exceed
+// the distances at oblique incidence. Short runs are left to the fit: it is as cheap.
 bool LandmarkPipeline::ellipseRuledOut(int first, int last) const {
   constexpr int kShortRun = 64;
   const int n = last - first + 1;
@@ -189,15 +188,11 @@ bool LandmarkPipeline::ellipseConsistent(int first, int last) const {
   int m = n;
   if (n > kEllipseTestReadings) {
     const int stride = (n + kEllipseTestReadings - 1) / kEllipseTestReadings;
-    sample_.clear();
-    for (int k = first; k <= last; k += stride) sample_.push_back(k);
-    m = static_cast<int>(sample_.size());
+    m = (n + stride - 1) / stride;
     sample_xyrp_.resize(4 * static_cast<std::size_t>(m));
     double* out = sample_xyrp_.data();
-    for (int i = 0; i < m; ++i) {
-      const int k = sample_[i];
+    for (int i = 0, k = first; i < m; ++i, k += stride)
       out[i] = s.x[k], out[m + i] = s.y[k], out[2 * m + i] = s.r[k], out[3 * m + i] = s.phi[k];
-    }
     x = out, y = out + m, r = out + 2 * m, phi = out + 3 * m;
   }
   const EllipseFit e = fitEllipseBy(params_.circles.ellipse_method, x, y, r, phi, m);

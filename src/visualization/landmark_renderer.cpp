@@ -221,7 +221,7 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   im.scale = std::max(0.5 * (hi.y() - lo.y()), 0.5 * (hi.x() - lo.x()) / (aspect * data_share));
   im.centre = 0.5 * (lo + hi);
   im.centre.x() += (1.0 - data_share) * im.scale * aspect;  // data centred left of the legend
-  const double px = 2.0 * im.scale / o.height;  // metres per pixel
+  const double px = 2.0 * im.scale / o.height;              // metres per pixel
   const double half_w = im.scale * aspect;
   Frame f;
   f.px = px;

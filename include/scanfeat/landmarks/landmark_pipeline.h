@@ -81,8 +81,7 @@ class LandmarkPipeline {
   /// to each piece boundary of raw_, so that a union's algebraic ellipse costs O(1).
   std::vector<ConicMoments> conic_prefix_;
   int conic_base_ = 0;
-  mutable std::vector<int> sample_;          ///< readings of a long run's ellipse test
-  mutable std::vector<double> sample_xyrp_;  ///< their x, y, r, phi
+  mutable std::vector<double> sample_xyrp_;  ///< x, y, r, phi of a long run's ellipse test
 };
 
 }  // namespace scanfeat
