@@ -41,16 +41,23 @@ def overhead(data, rounds=200):
     return w, c
 
 
-def throughput(data, threads, seconds=3.0):
+def throughput(data, threads, batch, seconds=3.0):
+    """Scans per second of `threads` threads, an extractor each, calling extract() per scan
+    (batch False) or extract_many() on the whole excerpt (batch True)."""
     counts = [0] * threads
     stop = time.perf_counter() + seconds
+    rows = [r for r, _, _ in data]
+    a0, inc = data[0][1], data[0][2]
 
     def work(k):
         ex = scanfeat.Extractor()
         n = 0
         while time.perf_counter() < stop:
-            for r, a0, inc in data:
-                ex.extract(r, a0, inc)
+            if batch:
+                ex.extract_many(rows, a0, inc)
+            else:
+                for r, a, i in data:
+                    ex.extract(r, a, i)
             n += len(data)
         counts[k] = n
 
@@ -68,10 +75,12 @@ def main():
     w, c = overhead(data)
     print("361-beam CSAIL scans: Python call %.1f us, C++ extraction %.1f us, overhead %.1f us "
           "(%.1f %%)" % (w, c, w - c, 100 * (w - c) / c))
-    one = throughput(data, 1)
-    four = throughput(data, 4)
-    print("threads: 1 -> %.0f scans/s, 4 -> %.0f scans/s (%.2fx) on %d cores"
-          % (one, four, four / one, os.cpu_count()))
+    for batch in (False, True):
+        one = throughput(data, 1, batch)
+        four = throughput(data, 4, batch)
+        print("%s: 1 thread %.0f scans/s, 4 threads %.0f scans/s (%.2fx) on %d cores"
+              % ("extract_many, 30 scans a call" if batch else "extract, one scan a call", one,
+                 four, four / one, os.cpu_count()))
 
 
 if __name__ == "__main__":

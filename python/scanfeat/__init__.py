@@ -137,6 +137,13 @@ class Extractor:
         `times` [s] per beam and `twist` (vx, vy, omega) enable de-skew (pre-processing)."""
         return Landmarks(self._ex.extract(ranges, angle_min, angle_increment, times, twist))
 
+    def extract_many(self, scans, angle_min, angle_increment):
+        """Landmarks of many scans of one geometry (a sequence of 1-D arrays or the rows of a 2-D
+        array), in one call: the GIL is released once for all of them, so threads that each
+        call this scale with the cores where one call per scan cannot (bench/RESULTS.md)."""
+        return [Landmarks(r) for r in self._ex.extract_many(list(scans), angle_min,
+                                                             angle_increment)]
+
     def extract_points(self, xy):
         """Landmarks of an ordered (N, 2) array of points in the sensor frame, NaN rows for no
         return (bearings from the points)."""

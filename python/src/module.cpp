@@ -249,6 +249,29 @@ class Extractor {
     r.time_us = ex_.lastTimeUs();
     return r;
   }
+  // Many scans of one geometry in one call: the GIL is released once for all of them, so that
+  // threads calling this scale with the cores (one call per scan hands the GIL over twice per
+  // scan).
+  std::vector<Result> extractMany(const std::vector<Array>& scans, double angle_min,
+                                  double angle_increment) {
+    for (const Array& a : scans)
+      if (a.ndim() != 1) throw py::value_error("every scan's ranges must be a 1-D array");
+    std::vector<Result> out(scans.size());
+    std::vector<Status> st(scans.size());
+    {
+      py::gil_scoped_release unlocked;
+      for (std::size_t k = 0; k < scans.size(); ++k) {
+        const auto n = static_cast<std::size_t>(scans[k].shape(0));
+        st[k] = ex_.extract(scans[k].data(), n, angle_min, angle_increment, 0.0, std::nullopt,
+                            out[k].landmarks);
+        out[k].beams = static_cast<int>(n);
+        out[k].time_us = ex_.lastTimeUs();
+      }
+    }
+    for (std::size_t k = 0; k < st.size(); ++k)
+      if (!st[k].ok()) throw py::value_error("scan " + std::to_string(k) + ": " + st[k].message);
+    return out;
+  }
   Result extractPoints(const Array& xy) {
     if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("xy must be an (N, 2) array");
     pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -482,6 +505,7 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def(py::init<const LandmarkParams&>())
       .def("extract", &Extractor::extract, "ranges"_a, "angle_min"_a, "angle_increment"_a,
            "times"_a = py::none(), "twist"_a = py::none())
+      .def("extract_many", &Extractor::extractMany, "scans"_a, "angle_min"_a, "angle_increment"_a)
       .def("extract_points", &Extractor::extractPoints, "xy"_a)
       .def("extract_record", &Extractor::extractRecord, "record"_a);
 

@@ -301,3 +301,16 @@ def test_arrays_hold_what_the_json_holds():
         assert lm.corners.lines.tolist() == [x["lines"] for x in d["corners"]]
         assert lm.edges.index.tolist() == [x["index"] for x in d["edges"]]
         assert lm.edges.line.tolist() == [x["line"] for x in d["edges"]]
+
+
+def test_extract_many_equals_one_call_per_scan():
+    recs = list(scanfeat.read(LOG))
+    ex = scanfeat.Extractor()
+    one = [ex.extract(r.ranges, r.angle_min, r.angle_increment).to_dict(timing=False)
+           for r in recs]
+    many = ex.extract_many([r.ranges for r in recs], recs[0].angle_min, recs[0].angle_increment)
+    assert [m.to_dict(timing=False) for m in many] == one
+    rows = np.stack([r.ranges for r in recs])  # the rows of a 2-D array
+    assert len(ex.extract_many(rows, recs[0].angle_min, recs[0].angle_increment)) == len(recs)
+    with pytest.raises(ValueError, match="scan 1"):
+        ex.extract_many([recs[0].ranges, np.full(5, np.nan)], 0.0, 0.01)
