@@ -107,7 +107,7 @@ if(TARGET _scanfeat AND SCANFEAT_BUILD_APPS)
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCANFEAT_BIN=$<TARGET_FILE:scanfeat_app>;SCANFEAT_WRITE_BAG=$<TARGET_FILE:write_test_bag>;SCANFEAT_SOURCE_DIR=${PROJECT_SOURCE_DIR};${SCANFEAT_RENDER_ENV}")
+      "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_BINARY_DIR}/python;SCANFEAT_BIN=$<TARGET_FILE:scanfeat_app>;SCANFEAT_WRITE_BAG=$<TARGET_FILE:write_test_bag>;SCANFEAT_SOURCE_DIR=${PROJECT_SOURCE_DIR};${SCANFEAT_RENDER_ENV}")
   endif()
 endif()
 # Module include order (no cycles) and licence identifiers.
