@@ -94,16 +94,9 @@ class Pool {
 // Thrown from the reader's callback to stop reading when the run is asked to stop.
 struct StopReading {};
 
-// Move a scan as read into a batch item. Swap rather than copy the big buffers; the reader
-// refills its own.
+// Move a scan as read into a batch item (its buffers swapped, io::takeScan).
 void takeInput(BatchItem& it, io::ScanInput& in, std::size_t file) {
-  std::swap(it.in, in);
-  in.path = it.in.path;
-  in.source = it.in.source;
-  in.index = it.in.index;
-  // The reader's next scan must not inherit the cloud of a PCD scan this item held before (a
-  // log after a PCD would be taken for a cloud).
-  in.cloud.reset();
+  io::takeScan(in, it.in);
   it.file = file;
   it.status = Status::success();
   it.read_error = false;

@@ -203,9 +203,8 @@ Status extractInput(ScanExtractor& ex, io::ScanInput& in, const std::optional<Tw
   const Status built = buildInputScan(ex, in, twist);
   // A huge input (10^6 beams: 8 MB of ranges, 32 MB of cloud) is not needed once its scan is
   // built: give it back before the pipeline's buffers grow beside it.
-  constexpr std::size_t kKeepBeams = std::size_t{1} << 16;
-  if (in.record.ranges.capacity() > kKeepBeams) std::vector<double>().swap(in.record.ranges);
-  if (in.cloud && in.cloud->points.capacity() > kKeepBeams)
+  if (in.record.ranges.capacity() > kReuseBeams) std::vector<double>().swap(in.record.ranges);
+  if (in.cloud && in.cloud->points.capacity() > kReuseBeams)
     decltype(in.cloud->points)().swap(in.cloud->points);
   const Status s = ex.extractBuilt(built, out);
   time_us = ex.lastTimeUs();

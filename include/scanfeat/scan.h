@@ -89,12 +89,16 @@ constexpr double kMaxRange = 1e4;                             ///< [m]
 /// scanFromPoints refuse larger scans). About 2 000 times a 2D scanner's; processing one such
 /// scan takes ~170 MB (bytes per beam: docs/reliability.md).
 constexpr std::size_t kMaxScanBeams = 1000000;
+/// Buffers grown for a scan of more beams than this are given back once it is done (by the
+/// readers, the scan builders and ScanExtractor::releaseLargeBuffers) instead of being kept for
+/// the next scan: a warm pipeline keeps ~150 bytes a beam.
+constexpr std::size_t kReuseBeams = std::size_t{1} << 16;
 inline bool usableRange(double r) { return r >= kMinRange && r <= kMaxRange; }
 
 /// Build a scan from polar readings (NaN, infinite, or outside [kMinRange, kMaxRange] = no return).
 /// Checks: non-empty, at least one valid reading, positive increment.
-Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
-                      double angle_increment, Scan& scan);
+Status scanFromRanges(const double* ranges, std::size_t n, double angle_min, double angle_increment,
+                      Scan& scan);
 inline Status scanFromRanges(const std::vector<double>& ranges, double angle_min,
                              double angle_increment, Scan& scan) {
   return scanFromRanges(ranges.data(), ranges.size(), angle_min, angle_increment, scan);

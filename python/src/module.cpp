@@ -407,13 +407,8 @@ class ScanIterator {
             std::unique_lock<std::mutex> l(m_);
             cv_.wait(l, [this] { return queue_.size() < kQueue || stop_; });
             if (stop_) throw Stop{};
-            // Take the scan's buffers; the reader keeps naming its file in `in`.
-            queue_.push_back(std::move(in));
-            const io::ScanInput& taken = queue_.back();
-            in.path = taken.path;
-            in.source = taken.source;
-            in.index = taken.index;
-            in.cloud.reset();
+            queue_.emplace_back();
+            io::takeScan(in, queue_.back());
             cv_.notify_all();
           },
           [this](const std::string& where, const std::string& why) {

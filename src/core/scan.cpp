@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <tuple>
 
 #include "scanfeat/math.h"
 
@@ -117,8 +118,8 @@ Status finishReadings(Scan& scan, std::size_t m) {
 }
 }  // namespace
 
-Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
-                      double angle_increment, Scan& scan) {
+Status scanFromRanges(const double* ranges, std::size_t n, double angle_min, double angle_increment,
+                      Scan& scan) {
   if (n == 0) return Status::error(StatusCode::invalid_input, "empty scan (0 beams)");
   if (n > kMaxScanBeams) return tooManyBeams(n);
   if (!(angle_increment > 0.0) || !std::isfinite(angle_increment) || !std::isfinite(angle_min))
@@ -142,26 +143,32 @@ Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
     std::vector<double> phi, c, s;
   };
   thread_local BeamTable t;
-  // A huge scan's table would cost 24 bytes a beam for as long as the thread lives: beyond
-  // kMaxTableBeams the bearings are computed in place (the same values).
-  constexpr std::size_t kMaxTableBeams = std::size_t{1} << 16;
-  if (n > kMaxTableBeams) {
+  // Written by index into arrays sized for every beam, then cut to the readings; bearing(i)
+  // gives beam i's angle, cosine and sine.
+  auto readings = [&](auto bearing) {
     resizeReadings(scan, n);
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const double rr = ranges[i];
       if (!usableRange(rr)) continue;
-      const double phi = angle_min + angle_increment * static_cast<double>(i);
+      const auto [phi, c, s] = bearing(i);
       scan.valid[i] = 1;
       scan.beam[m] = static_cast<int>(i);
       scan.r[m] = rr;
       scan.phi[m] = phi;
-      scan.x[m] = rr * std::cos(phi);
-      scan.y[m] = rr * std::sin(phi);
+      scan.x[m] = rr * c;
+      scan.y[m] = rr * s;
       ++m;
     }
     return finishReadings(scan, m);
-  }
+  };
+  // A huge scan's table would cost 24 bytes a beam for as long as the thread lives: there the
+  // bearings are computed in place (the same values).
+  if (n > kReuseBeams)
+    return readings([&](std::size_t i) {
+      const double phi = angle_min + angle_increment * static_cast<double>(i);
+      return std::tuple(phi, std::cos(phi), std::sin(phi));
+    });
   if (t.phi.size() != n || t.angle_min != angle_min || t.angle_increment != angle_increment) {
     t.angle_min = angle_min;
     t.angle_increment = angle_increment;
@@ -174,21 +181,7 @@ Status scanFromRanges(const double* ranges, std::size_t n, double angle_min,
       t.s[i] = std::sin(t.phi[i]);
     }
   }
-  // Written by index into arrays sized for every beam, then cut to the readings.
-  resizeReadings(scan, n);
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double rr = ranges[i];
-    if (!usableRange(rr)) continue;
-    scan.valid[i] = 1;
-    scan.beam[m] = static_cast<int>(i);
-    scan.r[m] = rr;
-    scan.phi[m] = t.phi[i];
-    scan.x[m] = rr * t.c[i];
-    scan.y[m] = rr * t.s[i];
-    ++m;
-  }
-  return finishReadings(scan, m);
+  return readings([&](std::size_t i) { return std::tuple(t.phi[i], t.c[i], t.s[i]); });
 }
 
 Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,

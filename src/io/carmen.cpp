@@ -228,7 +228,7 @@ namespace {
 struct LineTokens {
   std::vector<std::string_view>& tok;
   ~LineTokens() {
-    if (tok.capacity() > (std::size_t{1} << 16)) std::vector<std::string_view>().swap(tok);
+    if (tok.capacity() > kReuseBeams) std::vector<std::string_view>().swap(tok);
   }
 };
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 
 #include "line_reader.h"
 #include "stream_readers.h"
@@ -181,6 +182,14 @@ Status readCarmenDeferred(
 }
 
 }  // namespace
+
+void takeScan(ScanInput& in, ScanInput& taken) {
+  std::swap(taken, in);
+  in.path = taken.path;
+  in.source = taken.source;
+  in.index = taken.index;
+  in.cloud.reset();
+}
 
 Status readScans(const std::string& path, const ReadOptions& o,
                  const std::function<void(ScanInput&)>& on_scan,

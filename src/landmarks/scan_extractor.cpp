@@ -67,27 +67,20 @@ Status ScanExtractor::buildScan(const double* ranges, std::size_t n, double angl
 Status ScanExtractor::extract(const double* ranges, std::size_t n, double angle_min,
                               double angle_increment, double time_increment,
                               const std::optional<Twist>& twist, Landmarks& out) {
-  out.clear();
-  const double t0 = detail::steadyMicroseconds();
-  return run(buildScan(ranges, n, angle_min, angle_increment, time_increment, twist), out, t0);
+  return extractBuilt(buildScan(ranges, n, angle_min, angle_increment, time_increment, twist), out);
 }
 
-Status ScanExtractor::run(const Status& built, Landmarks& out, double t0) {
-  const Status s = built.ok() ? pipeline_.run(*current_, out) : built;
-  time_us_ = detail::steadyMicroseconds() - t0;
-  return s;
-}
-
+// The time covers the build too: it runs from the start of the last buildScan().
 Status ScanExtractor::extractBuilt(const Status& built, Landmarks& out) {
   out.clear();
-  return run(built, out, build_t0_);
+  const Status s = built.ok() ? pipeline_.run(*current_, out) : built;
+  time_us_ = detail::steadyMicroseconds() - build_t0_;
+  return s;
 }
 
 Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist,
                               Landmarks& out) {
-  out.clear();
-  const double t0 = detail::steadyMicroseconds();
-  return run(buildScan(rec, twist), out, t0);
+  return extractBuilt(buildScan(rec, twist), out);
 }
 
 }  // namespace scanfeat

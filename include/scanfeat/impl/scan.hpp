@@ -39,7 +39,7 @@ Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
       detail::collectPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n, scan);
   // A huge cloud's scratch goes before the prefix sums are made (and would otherwise stay for
   // the thread's life).
-  if (n > (std::size_t{1} << 16)) {
+  if (n > kReuseBeams) {
     std::vector<double>().swap(px);
     std::vector<double>().swap(py);
     std::vector<double>().swap(pb);

@@ -54,6 +54,12 @@ struct ReadOptions {
   std::function<bool()> stop;
 };
 
+/// Take the scan a reader handed to its callback in `in`, swapping buffers with `taken` (the
+/// reader then refills `taken`'s old ones instead of allocating), while `in` keeps naming the
+/// file, source and index for the reader's next scan and holds no cloud (a log scan after a PCD
+/// scan would otherwise be taken for that cloud).
+void takeScan(ScanInput& in, ScanInput& taken);
+
 /// Every scan of one file, in order. Problems go to `on_error` as (position, reason):
 /// reading goes on if it returns true and stops otherwise. Returns an error when the file
 /// cannot be read at all (missing, unknown format, no scan).

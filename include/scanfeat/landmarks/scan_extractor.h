@@ -63,12 +63,10 @@ class ScanExtractor {
   /// Give back the buffers the last scan grew if it had more than `keep_beams` beams (a warm
   /// extractor keeps them, about 200 bytes a beam, so as not to allocate for the next scan).
   /// scan() and pipeline() are empty afterwards; the parameters stay.
-  void releaseLargeBuffers(std::size_t keep_beams = std::size_t{1} << 16);
+  void releaseLargeBuffers(std::size_t keep_beams = kReuseBeams);
 
  private:
   Status preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist);
-  /// The pipeline on the scan just built (when `built` is ok), and the time since t0.
-  Status run(const Status& built, Landmarks& out, double t0);
 
   LandmarkParams params_;
   LandmarkPipeline pipeline_;

@@ -20,9 +20,7 @@ template <typename PointT>
 Status ScanExtractor::extract(const pcl::PointCloud<PointT>& cloud,
                               const std::optional<Twist>& twist, Landmarks& out,
                               const pcl::Indices* indices) {
-  out.clear();
-  const double t0 = detail::steadyMicroseconds();
-  return run(buildScan(cloud, twist, indices), out, t0);
+  return extractBuilt(buildScan(cloud, twist, indices), out);
 }
 
 }  // namespace scanfeat
