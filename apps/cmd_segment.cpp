@@ -131,7 +131,7 @@ void setupSegment(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", o->output, "output file; stdout if omitted");
   cmd->add_option("--segmenter", o->segmenter,
-                  "abd, dietmayer, santos, lee, kf, segments, ada, a comma list, or all")
+                  kindNames<SegmenterKind>() + ", a comma list, or all")
       ->capture_default_str();
   cmd->add_flag("!--no-timing", o->timing, "leave time_us out of the output");
   cmd->add_flag("--summary", o->summary,

@@ -9,14 +9,55 @@
 
 namespace scanfeat {
 
-/// The first-stage scan segmenters (segmentation/segmenters.h).
-enum class SegmenterKind { abd, dietmayer, santos, lee, kf, segments, ada };
+// The registry: one line per method. Adding a segmenter or a fitter is its code (a parameter
+// struct, or a fitting function) and one line here; the enumeration, the names, the
+// configuration section, the command-line choices, the dispatch and the PCL instantiations
+// follow from these lists (docs/architecture.md shows the diff of an example).
+//
+// X(id, Params): a segmenter after the ABD. `id` is the SegmenterKind value and its name (the
+// configuration section, the --segmenter value); `Params` its parameter struct in
+// segmentation/segmenters.h, with `name`, `validate`, `fields()` (configuration keys) and
+// `segment(scan, common, noise, out)`.
+#define SCANFEAT_SEGMENTERS(X)         \
+  X(dietmayer, DietmayerParams)        \
+  X(santos, SantosParams)              \
+  X(lee, LeeParams)                    \
+  X(kf, KalmanBreakpointParams)        \
+  X(segments, SegmentsParams)          \
+  X(ada, AdaParams)
+// X(id, "name", function): a fitter. The function is called with the richest of the argument
+// lists it accepts: (x, y, r, phi, n, noise[, circle options]), (x, y, r, phi, n) or (x, y, n)
+// (fitting/fit_by_method.cpp).
+#define SCANFEAT_LINE_FITTERS(X) \
+  X(tls, "tls", fitLineTLS)      \
+  X(lrm, "lrm", fitLineLRM)      \
+  X(siadat, "siadat", fitLineSiadat) \
+  X(svd, "svd", fitLineSVD)      \
+  X(qr, "qr", fitLineQR)
+#define SCANFEAT_CIRCLE_FITTERS(X)                                  \
+  X(lm, "lm", fitCircleLM)                                          \
+  X(gander_algebraic, "gander-algebraic", fitCircleGanderAlgebraic) \
+  X(gander_geometric, "gander-geometric", fitCircleGanderGeometric) \
+  X(vandorpe, "vandorpe", fitCircleVandorpe)                        \
+  X(guivant, "guivant", fitCircleGuivantNearest)                    \
+  X(guivant_mean, "guivant-mean", fitCircleGuivantMean)
+// Ellipses: without covariance the plainest argument list is taken, with covariance
+// (x, y, r, phi, n, noise).
+#define SCANFEAT_ELLIPSE_FITTERS(X)                                   \
+  X(halir_flusser, "halir-flusser", fitEllipseHalirFlusser)           \
+  X(gander_geometric, "gander-geometric", fitEllipseGanderGeometric)  \
+  X(range, "range", fitEllipseRange)
+
+#define SCANFEAT_KIND_VALUE(id, ...) id,
+/// The first-stage scan segmenters (segmentation/segmenters.h): the ABD, then the registry's.
+enum class SegmenterKind { abd, SCANFEAT_SEGMENTERS(SCANFEAT_KIND_VALUE) };
 /// The line fitters (fitting/line_fit.h, fitting/line_fitters.h).
-enum class LineFitter { tls, lrm, siadat, svd, qr };
+enum class LineFitter { SCANFEAT_LINE_FITTERS(SCANFEAT_KIND_VALUE) };
 /// The circle fitters (fitting/circle_fit.h, fitting/circle_fitters.h).
-enum class CircleFitter { lm, gander_algebraic, gander_geometric, vandorpe, guivant, guivant_mean };
+enum class CircleFitter { SCANFEAT_CIRCLE_FITTERS(SCANFEAT_KIND_VALUE) };
 /// The ellipse fitters (fitting/ellipse_fit.h).
-enum class EllipseFitter { halir_flusser, gander_geometric, range };
+enum class EllipseFitter { SCANFEAT_ELLIPSE_FITTERS(SCANFEAT_KIND_VALUE) };
+#undef SCANFEAT_KIND_VALUE
 /// How a piece between corners is told to be a line or a curve (features/curvature_segmentation.h).
 enum class PieceClassifier { fit, curvature, iav };
 

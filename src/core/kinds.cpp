@@ -14,43 +14,38 @@ using Names = std::vector<std::pair<Kind, const char*>>;
 template <typename Kind>
 const Names<Kind>& names();
 
+#define SCANFEAT_NAMED(id, name, ...) {K::id, name},
+#define SCANFEAT_SELF_NAMED(id, ...) {K::id, #id},
+
 template <>
 const Names<SegmenterKind>& names() {
   using K = SegmenterKind;
-  static const Names<K> n = {
-      {K::abd, "abd"}, {K::dietmayer, "dietmayer"}, {K::santos, "santos"}, {K::lee, "lee"},
-      {K::kf, "kf"},   {K::segments, "segments"},   {K::ada, "ada"}};
+  static const Names<K> n = {{K::abd, "abd"}, SCANFEAT_SEGMENTERS(SCANFEAT_SELF_NAMED)};
   return n;
 }
 
 template <>
 const Names<LineFitter>& names() {
   using K = LineFitter;
-  static const Names<K> n = {
-      {K::tls, "tls"}, {K::lrm, "lrm"}, {K::siadat, "siadat"}, {K::svd, "svd"}, {K::qr, "qr"}};
+  static const Names<K> n = {SCANFEAT_LINE_FITTERS(SCANFEAT_NAMED)};
   return n;
 }
 
 template <>
 const Names<CircleFitter>& names() {
   using K = CircleFitter;
-  static const Names<K> n = {{K::lm, "lm"},
-                             {K::gander_algebraic, "gander-algebraic"},
-                             {K::gander_geometric, "gander-geometric"},
-                             {K::vandorpe, "vandorpe"},
-                             {K::guivant, "guivant"},
-                             {K::guivant_mean, "guivant-mean"}};
+  static const Names<K> n = {SCANFEAT_CIRCLE_FITTERS(SCANFEAT_NAMED)};
   return n;
 }
 
 template <>
 const Names<EllipseFitter>& names() {
   using K = EllipseFitter;
-  static const Names<K> n = {{K::halir_flusser, "halir-flusser"},
-                             {K::gander_geometric, "gander-geometric"},
-                             {K::range, "range"}};
+  static const Names<K> n = {SCANFEAT_ELLIPSE_FITTERS(SCANFEAT_NAMED)};
   return n;
 }
+#undef SCANFEAT_NAMED
+#undef SCANFEAT_SELF_NAMED
 
 template <>
 const Names<PieceClassifier>& names() {

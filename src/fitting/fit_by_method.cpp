@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/fitting/fit_by_method.h"
 
+#include <type_traits>
+#include <utility>
+
 #include "scanfeat/fitting/circle_fitters.h"
 #include "scanfeat/fitting/line_fitters.h"
 #include "scanfeat/fitting/propagation.h"
@@ -8,14 +11,56 @@
 
 namespace scanfeat {
 
+namespace {
+
+// A registered fitter's name as a callable object, so that the argument lists it accepts can be
+// asked for (an overloaded function's name is not a value).
+#define SCANFEAT_CALLABLE(f)                                      \
+  [](auto&&... a) -> decltype(f(std::forward<decltype(a)>(a)...)) { \
+    return f(std::forward<decltype(a)>(a)...);                    \
+  }
+
+struct FitArgs {
+  const double *x, *y, *r, *phi;
+  int n;
+  const NoiseModel& noise;
+};
+
+// The registry's rule (kinds.h): the richest argument list the fitter accepts.
+template <typename F, typename... Extra>
+auto callRichest(F f, const FitArgs& a, const Extra&... extra) {
+  if constexpr (std::is_invocable_v<F, const double*, const double*, const double*, const double*,
+                                    int, const NoiseModel&, const Extra&...>)
+    return f(a.x, a.y, a.r, a.phi, a.n, a.noise, extra...);
+  else if constexpr (std::is_invocable_v<F, const double*, const double*, const double*,
+                                         const double*, int, const NoiseModel&>)
+    return f(a.x, a.y, a.r, a.phi, a.n, a.noise);
+  else if constexpr (std::is_invocable_v<F, const double*, const double*, const double*,
+                                         const double*, int>)
+    return f(a.x, a.y, a.r, a.phi, a.n);
+  else
+    return f(a.x, a.y, a.n);
+}
+
+// Ellipses without covariance: the plainest argument list.
+template <typename F>
+auto callPlainest(F f, const FitArgs& a) {
+  if constexpr (std::is_invocable_v<F, const double*, const double*, int>)
+    return f(a.x, a.y, a.n);
+  else
+    return f(a.x, a.y, a.r, a.phi, a.n);
+}
+
+}  // namespace
+
 LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* r,
                   const double* phi, int n, const NoiseModel& noise) {
+  const FitArgs a{x, y, r, phi, n, noise};
   switch (m) {
-    case LineFitter::tls: return fitLineTLS(x, y, r, phi, n, noise);
-    case LineFitter::lrm: return fitLineLRM(x, y, n);
-    case LineFitter::siadat: return fitLineSiadat(x, y, n);
-    case LineFitter::svd: return fitLineSVD(x, y, n);
-    case LineFitter::qr: return fitLineQR(x, y, n);
+#define SCANFEAT_LINE_CASE(id, name, function) \
+  case LineFitter::id: return callRichest(SCANFEAT_CALLABLE(function), a);
+    SCANFEAT_LINE_FITTERS(SCANFEAT_LINE_CASE)
+#undef SCANFEAT_LINE_CASE
   }
   return {};
 }
@@ -23,13 +68,12 @@ LineFit fitLineBy(LineFitter m, const double* x, const double* y, const double* 
 CircleFit fitCircleBy(CircleFitter m, const double* x, const double* y, const double* r,
                       const double* phi, int n, const NoiseModel& noise,
                       const CircleFitOptions& o) {
+  const FitArgs a{x, y, r, phi, n, noise};
   switch (m) {
-    case CircleFitter::lm: return fitCircleLM(x, y, r, phi, n, noise, o);
-    case CircleFitter::gander_algebraic: return fitCircleGanderAlgebraic(x, y, n);
-    case CircleFitter::gander_geometric: return fitCircleGanderGeometric(x, y, r, phi, n, noise);
-    case CircleFitter::vandorpe: return fitCircleVandorpe(x, y, n);
-    case CircleFitter::guivant: return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
-    case CircleFitter::guivant_mean: return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
+#define SCANFEAT_CIRCLE_CASE(id, name, function) \
+  case CircleFitter::id: return callRichest(SCANFEAT_CALLABLE(function), a, o);
+    SCANFEAT_CIRCLE_FITTERS(SCANFEAT_CIRCLE_CASE)
+#undef SCANFEAT_CIRCLE_CASE
   }
   return {};
 }
@@ -82,10 +126,13 @@ CircleFit fitCircleWithCovariance(CircleFitter m, const double* x, const double*
 
 EllipseFit fitEllipseBy(EllipseFitter m, const double* x, const double* y, const double* r,
                         const double* phi, int n) {
+  const NoiseModel unused;
+  const FitArgs a{x, y, r, phi, n, unused};
   switch (m) {
-    case EllipseFitter::halir_flusser: return fitEllipseHalirFlusser(x, y, n);
-    case EllipseFitter::gander_geometric: return fitEllipseGanderGeometric(x, y, n);
-    case EllipseFitter::range: return fitEllipseRange(x, y, r, phi, n);
+#define SCANFEAT_ELLIPSE_CASE(id, name, function) \
+  case EllipseFitter::id: return callPlainest(SCANFEAT_CALLABLE(function), a);
+    SCANFEAT_ELLIPSE_FITTERS(SCANFEAT_ELLIPSE_CASE)
+#undef SCANFEAT_ELLIPSE_CASE
   }
   return {};
 }
@@ -94,9 +141,10 @@ EllipseFit fitEllipseWithCovariance(EllipseFitter m, const double* x, const doub
                                     const double* r, const double* phi, int n,
                                     const NoiseModel& noise) {
   switch (m) {
-    case EllipseFitter::halir_flusser: return fitEllipseHalirFlusser(x, y, r, phi, n, noise);
-    case EllipseFitter::gander_geometric: return fitEllipseGanderGeometric(x, y, r, phi, n, noise);
-    case EllipseFitter::range: return fitEllipseRange(x, y, r, phi, n, noise);
+#define SCANFEAT_ELLIPSE_CASE(id, name, function) \
+  case EllipseFitter::id: return function(x, y, r, phi, n, noise);
+    SCANFEAT_ELLIPSE_FITTERS(SCANFEAT_ELLIPSE_CASE)
+#undef SCANFEAT_ELLIPSE_CASE
   }
   return {};
 }

@@ -90,9 +90,28 @@ Key numbers(Ref ref) {
           }};
 }
 
-const std::map<std::string, std::map<std::string, Key>>& keys() {
+using Sections = std::map<std::string, std::map<std::string, Key>>;
+
+// A registered segmenter's section (kinds.h): its name, with its parameter struct's fields.
+template <typename Params>
+void addSegmenterSection(Sections& k, const char* name, Params SegmenterParams::*params) {
+  auto& section = k[name];
+  for (const ParamField<Params>& f : Params::fields()) {
+    auto ref = [params, m = f.member](LandmarkParams& p) -> double& { return p.segmenter.*params.*m; };
+    section[f.key] = f.degrees ? degrees(ref) : plain<double>(ref);
+  }
+}
+
+Sections segmenterSections(Sections k) {
+#define SCANFEAT_SECTION(id, Params) addSegmenterSection(k, #id, &SegmenterParams::id);
+  SCANFEAT_SEGMENTERS(SCANFEAT_SECTION)
+#undef SCANFEAT_SECTION
+  return k;
+}
+
+const Sections& keys() {
   using P = LandmarkParams;
-  static const std::map<std::string, std::map<std::string, Key>> k = {
+  static const Sections k = segmenterSections({
       {"noise",
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
@@ -121,23 +140,6 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
          plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.min_cluster_points; })},
         {"max_gap_beams",
          plain<int>([](P& p) -> int& { return p.segmenter.breakpoints.max_gap_beams; })}}},
-      {"dietmayer",
-       {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.dietmayer.c0; })}}},
-      {"santos",
-       {{"c0", plain<double>([](P& p) -> double& { return p.segmenter.santos.c0; })},
-        {"beta_deg", degrees([](P& p) -> double& { return p.segmenter.santos.beta; })}}},
-      {"lee",
-       {{"threshold", plain<double>([](P& p) -> double& { return p.segmenter.lee.threshold; })}}},
-      {"kf",
-       {{"q", plain<double>([](P& p) -> double& { return p.segmenter.kf.q; })},
-        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.kf.alpha; })}}},
-      {"segments",
-       {{"q_range", plain<double>([](P& p) -> double& { return p.segmenter.segments.q_range; })},
-        {"q_angle", plain<double>([](P& p) -> double& { return p.segmenter.segments.q_angle; })},
-        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.segments.alpha; })}}},
-      {"ada",
-       {{"q_slope", plain<double>([](P& p) -> double& { return p.segmenter.ada.q_slope; })},
-        {"alpha", plain<double>([](P& p) -> double& { return p.segmenter.ada.alpha; })}}},
       {"curvature",
        {{"k_min", plain<int>([](P& p) -> int& { return p.curvature.k_min; })},
         {"k_max", plain<int>([](P& p) -> int& { return p.curvature.k_max; })},
@@ -205,7 +207,7 @@ const std::map<std::string, std::map<std::string, Key>>& keys() {
        {{"enabled", plain<bool>([](P& p) -> bool& { return p.edges.enabled; })},
         {"same_line_distance",
          plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })}}},
-  };
+  });
   return k;
 }
 

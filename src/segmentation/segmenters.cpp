@@ -438,32 +438,54 @@ void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& commo
 
 // ---- registry ----
 
+#define SCANFEAT_FIELDS(Params, ...)                                        \
+  const std::vector<ParamField<Params>>& Params::fields() {                 \
+    static const std::vector<ParamField<Params>> f = {__VA_ARGS__};         \
+    return f;                                                               \
+  }
+SCANFEAT_FIELDS(DietmayerParams, {"c0", &DietmayerParams::c0})
+SCANFEAT_FIELDS(SantosParams, {"c0", &SantosParams::c0}, {"beta_deg", &SantosParams::beta, true})
+SCANFEAT_FIELDS(LeeParams, {"threshold", &LeeParams::threshold})
+SCANFEAT_FIELDS(KalmanBreakpointParams, {"q", &KalmanBreakpointParams::q},
+                {"alpha", &KalmanBreakpointParams::alpha})
+SCANFEAT_FIELDS(SegmentsParams, {"q_range", &SegmentsParams::q_range},
+                {"q_angle", &SegmentsParams::q_angle}, {"alpha", &SegmentsParams::alpha})
+SCANFEAT_FIELDS(AdaParams, {"q_slope", &AdaParams::q_slope}, {"alpha", &AdaParams::alpha})
+#undef SCANFEAT_FIELDS
+
+#define SCANFEAT_SEGMENT(Params, function)                                                  \
+  void Params::segment(const Scan& s, const BreakpointParams& common, const NoiseModel& noise, \
+                       BreakpointSegmentation& out) const {                                \
+    function(s, *this, common, noise, out);                                                 \
+  }
+SCANFEAT_SEGMENT(DietmayerParams, segmentDietmayer)
+SCANFEAT_SEGMENT(SantosParams, segmentSantos)
+SCANFEAT_SEGMENT(LeeParams, segmentLee)
+SCANFEAT_SEGMENT(KalmanBreakpointParams, segmentKalman)
+SCANFEAT_SEGMENT(SegmentsParams, segmentSegments)
+SCANFEAT_SEGMENT(AdaParams, segmentAda)
+#undef SCANFEAT_SEGMENT
+
 Status SegmenterParams::validate(double inc) const {
-  using K = Kind;
   if (Status s = breakpoints.validateShared(); !s.ok()) return s;
   switch (kind) {
-    case K::abd: return breakpoints.validate(inc);
-    case K::dietmayer: return dietmayer.validate(inc);
-    case K::santos: return santos.validate(inc);
-    case K::lee: return lee.validate(inc);
-    case K::kf: return kf.validate(inc);
-    case K::segments: return segments.validate(inc);
-    case K::ada: return ada.validate(inc);
+    case Kind::abd: return breakpoints.validate(inc);
+#define SCANFEAT_VALIDATE(id, Params) \
+  case Kind::id: return id.validate(inc);
+      SCANFEAT_SEGMENTERS(SCANFEAT_VALIDATE)
+#undef SCANFEAT_VALIDATE
   }
   return Status::success();
 }
 
 void runSegmenter(const Scan& s, const SegmenterParams& p, const NoiseModel& noise,
                   BreakpointSegmentation& out) {
-  using K = SegmenterParams::Kind;
   switch (p.kind) {
-    case K::abd: segmentAdaptiveBreakpoints(s, p.breakpoints, noise, out); break;
-    case K::dietmayer: segmentDietmayer(s, p.dietmayer, p.breakpoints, noise, out); break;
-    case K::santos: segmentSantos(s, p.santos, p.breakpoints, noise, out); break;
-    case K::lee: segmentLee(s, p.lee, p.breakpoints, noise, out); break;
-    case K::kf: segmentKalman(s, p.kf, p.breakpoints, noise, out); break;
-    case K::segments: segmentSegments(s, p.segments, p.breakpoints, noise, out); break;
-    case K::ada: segmentAda(s, p.ada, p.breakpoints, noise, out); break;
+    case SegmenterKind::abd: segmentAdaptiveBreakpoints(s, p.breakpoints, noise, out); break;
+#define SCANFEAT_RUN(id, Params) \
+  case SegmenterKind::id: p.id.segment(s, p.breakpoints, noise, out); break;
+      SCANFEAT_SEGMENTERS(SCANFEAT_RUN)
+#undef SCANFEAT_RUN
   }
 }
 

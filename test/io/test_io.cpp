@@ -5,10 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scanfeat/fitting/circle_fitters.h"
+#include "scanfeat/fitting/fit_by_method.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/io/json.h"
 #include "scanfeat/io/pcd.h"
@@ -266,4 +270,111 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
+}
+
+// The registry (kinds.h): every registered segmenter has its name, its configuration section
+// with each of its fields (degrees where marked), and runs by kind.
+TEST(Registry, EverySegmenterIsNamedConfiguredAndRun) {
+  int count = 0;
+  auto check = [&](SegmenterKind kind, const char* id, auto member) {
+    ++count;
+    SegmenterKind parsed = SegmenterKind::abd;
+    ASSERT_TRUE(fromString(id, parsed)) << id;
+    EXPECT_EQ(parsed, kind);
+    EXPECT_STREQ(toString(kind), id);
+    using Params = std::decay_t<decltype(LandmarkParams().segmenter.*member)>;
+    ASSERT_FALSE(Params::fields().empty()) << id;
+    for (const ParamField<Params>& f : Params::fields()) {
+      LandmarkParams p;
+      const double stored = p.segmenter.*member.*f.member;
+      // Half the default, written as a file has it (degrees where marked).
+      const double written = 0.5 * (f.degrees ? rad2deg(stored) : stored);
+      std::ostringstream os;
+      os.precision(17);
+      os << id << ":\n  " << f.key << ": " << written;
+      ASSERT_TRUE(io::parseParamsYaml(os.str(), p).ok()) << os.str();
+      const double expect = f.degrees ? deg2rad(written) : written;
+      EXPECT_NEAR(p.segmenter.*member.*f.member, expect, 1e-12 * std::fabs(expect)) << id << "."
+                                                                                     << f.key;
+      EXPECT_NE(io::paramsToYaml(p).find(std::string(f.key) + ":"), std::string::npos);
+    }
+    // Run by kind on a two-wall scan: two clusters apart at the jump.
+    LandmarkParams p;
+    p.segmenter.kind = kind;
+    std::vector<double> ranges(181, 2.0);
+    for (int i = 90; i < 181; ++i) ranges[i] = 4.0;
+    Scan scan;
+    ASSERT_TRUE(scanFromRanges(ranges.data(), ranges.size(), -kPi / 2, kPi / 180, scan).ok());
+    ASSERT_TRUE(p.segmenter.validate(scan.angle_increment).ok()) << id;
+    BreakpointSegmentation seg;
+    runSegmenter(scan, p.segmenter, p.noise, seg);
+    EXPECT_GE(seg.clusters.size(), 2u) << id;
+  };
+#define SCANFEAT_CHECK(id, Params) check(SegmenterKind::id, #id, &SegmenterParams::id);
+  SCANFEAT_SEGMENTERS(SCANFEAT_CHECK)
+#undef SCANFEAT_CHECK
+  EXPECT_EQ(count + 1, static_cast<int>(allKinds<SegmenterKind>().size()));  // + the ABD
+}
+
+// Every registered fitter has its name and fits by kind: a noise-free line and circle exactly.
+TEST(Registry, EveryFitterIsNamedAndFits) {
+  std::vector<double> x, y, r, phi;
+  for (int i = 0; i < 40; ++i) {  // the line x = 2 (theta 0, d 2), seen from the origin
+    phi.push_back(-0.4 + 0.02 * i);
+    r.push_back(2.0 / std::cos(phi.back()));
+    x.push_back(r.back() * std::cos(phi.back()));
+    y.push_back(r.back() * std::sin(phi.back()));
+  }
+  NoiseModel noise;
+  for (LineFitter m : allKinds<LineFitter>()) {
+    LineFitter parsed = LineFitter::qr;
+    ASSERT_TRUE(fromString(toString(m), parsed));
+    EXPECT_EQ(parsed, m);
+    const LineFit f = fitLineBy(m, x.data(), y.data(), r.data(), phi.data(), 40, noise);
+    ASSERT_TRUE(f.status.ok()) << toString(m);
+    EXPECT_NEAR(std::fabs(wrapAngle(f.theta)), 0.0, 1e-9) << toString(m);
+    EXPECT_NEAR(f.d, 2.0, 1e-9) << toString(m);
+  }
+  x.clear(), y.clear(), r.clear(), phi.clear();
+  const double cx = 3.0, cy = 0.5, rho = 0.4;
+  for (int i = 0; i < 31; ++i) {  // the near side of the circle, as a scanner sees it
+    const double a = kPi - 1.0 + 2.0 * i / 30.0 + std::atan2(cy, cx);
+    x.push_back(cx + rho * std::cos(a));
+    y.push_back(cy + rho * std::sin(a));
+    r.push_back(std::hypot(x.back(), y.back()));
+    phi.push_back(std::atan2(y.back(), x.back()));
+  }
+  for (CircleFitter m : allKinds<CircleFitter>()) {
+    CircleFitter parsed = CircleFitter::lm;
+    ASSERT_TRUE(fromString(toString(m), parsed));
+    EXPECT_EQ(parsed, m);
+    const CircleFit f = fitCircleBy(m, x.data(), y.data(), r.data(), phi.data(), 31, noise);
+    ASSERT_TRUE(f.status.ok()) << toString(m);
+    if (m == CircleFitter::lm || m == CircleFitter::gander_algebraic ||
+        m == CircleFitter::gander_geometric) {
+      EXPECT_NEAR(f.xc, cx, 1e-6) << toString(m);
+      EXPECT_NEAR(f.yc, cy, 1e-6) << toString(m);
+      EXPECT_NEAR(f.rho, rho, 1e-6) << toString(m);
+      continue;
+    }
+    // Vandorpe's and Guivant's fits are approximations (biased by design, test_fitters.cpp):
+    // the kind runs the same function on the right arguments.
+    const CircleFit direct =
+        m == CircleFitter::vandorpe ? fitCircleVandorpe(x.data(), y.data(), 31)
+        : m == CircleFitter::guivant
+            ? fitCircleGuivant(r.data(), phi.data(), 31, GuivantCentre::nearest)
+            : fitCircleGuivant(r.data(), phi.data(), 31, GuivantCentre::mean);
+    EXPECT_EQ(f.xc, direct.xc) << toString(m);
+    EXPECT_EQ(f.yc, direct.yc) << toString(m);
+    EXPECT_EQ(f.rho, direct.rho) << toString(m);
+  }
+  for (EllipseFitter m : allKinds<EllipseFitter>()) {
+    EllipseFitter parsed = EllipseFitter::range;
+    ASSERT_TRUE(fromString(toString(m), parsed));
+    EXPECT_EQ(parsed, m);
+    const EllipseFit f = fitEllipseBy(m, x.data(), y.data(), r.data(), phi.data(), 31);
+    ASSERT_TRUE(f.status.ok()) << toString(m);
+    EXPECT_NEAR(f.xc, cx, 1e-4) << toString(m);
+    EXPECT_NEAR(f.yc, cy, 1e-4) << toString(m);
+  }
 }

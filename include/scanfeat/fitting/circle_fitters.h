@@ -31,5 +31,15 @@ CircleFit fitCircleGanderGeometric(const double* x, const double* y, const doubl
 /// r_min + rho (`nearest`, eq. 32) or on the mean bearing at r_mean + rho / 2 (eq. 33).
 enum class GuivantCentre { nearest, mean };
 CircleFit fitCircleGuivant(const double* r, const double* phi, int n, GuivantCentre centre);
+/// The two registered forms of Guivant's fit (kinds.h: guivant, guivant-mean), in the
+/// registry's argument list (the points are not used: the fit works on ranges and bearings).
+inline CircleFit fitCircleGuivantNearest(const double*, const double*, const double* r,
+                                         const double* phi, int n) {
+  return fitCircleGuivant(r, phi, n, GuivantCentre::nearest);
+}
+inline CircleFit fitCircleGuivantMean(const double*, const double*, const double* r,
+                                      const double* phi, int n) {
+  return fitCircleGuivant(r, phi, n, GuivantCentre::mean);
+}
 
 }  // namespace scanfeat

@@ -15,11 +15,28 @@
 
 namespace scanfeat {
 
+/// A configuration key of a segmenter's parameters (its section is the segmenter's name):
+/// the member it sets, in degrees where `degrees` (the member holds radians).
+template <typename Params>
+struct ParamField {
+  const char* key;
+  double Params::*member;
+  bool degrees = false;
+};
+
+// The members every registered segmenter's parameter struct declares (kinds.h,
+// SCANFEAT_SEGMENTERS): its configuration keys, its check and its run.
+#define SCANFEAT_SEGMENTER_MEMBERS(Params)                                                  \
+  static const std::vector<ParamField<Params>>& fields();                                  \
+  Status validate(double angle_increment) const;                                          \
+  void segment(const Scan& scan, const BreakpointParams& common, const NoiseModel& noise, \
+               BreakpointSegmentation& out) const;
+
 /// Dietmayer et al. 2001 (eq. 3-4): split if D > C0 + C1 min(r_i, r_i+1), C1 = sqrt(2(1 - cos da)).
 struct DietmayerParams {
   static constexpr const char* name = "dietmayer";
   double c0 = 0.1;  ///< [m] noise allowance
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(DietmayerParams)
 };
 /// The threshold for two readings at ranges ri, rj, dphi apart.
 double dietmayerThreshold(double ri, double rj, double dphi, const DietmayerParams& p);
@@ -30,7 +47,7 @@ struct SantosParams {
   static constexpr const char* name = "santos";
   double c0 = 0.1;              ///< [m]
   double beta = deg2rad(60.0);  ///< [rad] auxiliary angle, (0, 90) deg
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(SantosParams)
 };
 double santosThreshold(double ri, double rj, double dphi, const SantosParams& p);
 
@@ -39,7 +56,7 @@ double santosThreshold(double ri, double rj, double dphi, const SantosParams& p)
 struct LeeParams {
   static constexpr const char* name = "lee";
   double threshold = 0.05;  ///< dimensionless
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(LeeParams)
 };
 double leeRatio(double ri, double rj);
 
@@ -49,7 +66,7 @@ struct KalmanBreakpointParams {
   static constexpr const char* name = "kf";
   double q = 300.0;     ///< [1/rad^3] white-noise acceleration density of r(phi), relative to r^2
   double alpha = 1e-4;  ///< gate false-alarm probability
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(KalmanBreakpointParams)
 };
 
 /// SEGMENTS (Roumeliotis & Bekey 2000, Table 1): EKF with state [r, phi], phi the angle
@@ -59,7 +76,7 @@ struct SegmentsParams {
   double q_range = 1e-6;  ///< [m^2] process noise of r per step (surface roughness)
   double q_angle = 3.0;   ///< process noise of cot(phi) per step (corners, curvature)
   double alpha = 1e-4;
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(SegmentsParams)
 };
 
 /// ADA (Adams 2001, eq. 13): the exact planar prediction r_{k+2} = r_k r_{k+1} /
@@ -70,7 +87,7 @@ struct AdaParams {
   static constexpr const char* name = "ada";
   double q_slope = 3e-4;  ///< process noise of u per step, relative to u^2
   double alpha = 1e-4;
-  Status validate(double angle_increment) const;
+  SCANFEAT_SEGMENTER_MEMBERS(AdaParams)
 };
 
 // Each segmenter: clusters of at least `common.min_cluster_points` readings; a gap of at most
@@ -101,12 +118,9 @@ struct SegmenterParams {
   using Kind = SegmenterKind;  ///< names in kinds.h
   Kind kind = Kind::abd;
   BreakpointParams breakpoints;  ///< ABD parameters, and min_cluster_points / max_gap_beams for all
-  DietmayerParams dietmayer;
-  SantosParams santos;
-  LeeParams lee;
-  KalmanBreakpointParams kf;
-  SegmentsParams segments;
-  AdaParams ada;
+#define SCANFEAT_SEGMENTER_MEMBER(id, Params) Params id;
+  SCANFEAT_SEGMENTERS(SCANFEAT_SEGMENTER_MEMBER)  // dietmayer, santos, lee, kf, segments, ada
+#undef SCANFEAT_SEGMENTER_MEMBER
   Status validate(double angle_increment) const;
 };
 

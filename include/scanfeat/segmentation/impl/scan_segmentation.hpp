@@ -44,33 +44,6 @@ Status AdaptiveBreakpointSegmentation<PointT>::segmentScan(
   return Status::success();
 }
 
-namespace detail {
-inline void runMethod(const Scan& s, const DietmayerParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentDietmayer(s, p, c, n, o);
-}
-inline void runMethod(const Scan& s, const SantosParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentSantos(s, p, c, n, o);
-}
-inline void runMethod(const Scan& s, const LeeParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentLee(s, p, c, n, o);
-}
-inline void runMethod(const Scan& s, const KalmanBreakpointParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentKalman(s, p, c, n, o);
-}
-inline void runMethod(const Scan& s, const SegmentsParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentSegments(s, p, c, n, o);
-}
-inline void runMethod(const Scan& s, const AdaParams& p, const BreakpointParams& c,
-                      const NoiseModel& n, BreakpointSegmentation& o) {
-  segmentAda(s, p, c, n, o);
-}
-}  // namespace detail
-
 template <typename PointT, typename Params>
 Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan,
                                                        std::vector<std::pair<int, int>>& ranges) {
@@ -78,7 +51,7 @@ Status MethodSegmentation<PointT, Params>::segmentScan(const Scan& scan,
   if (s.ok()) s = params_.validate(scan.angle_increment);
   if (s.ok()) s = common_.validateShared();
   if (!s.ok()) return s;
-  detail::runMethod(scan, params_, common_, noise_, result_);
+  params_.segment(scan, common_, noise_, result_);
   ranges.clear();
   for (const auto& c : result_.clusters) ranges.emplace_back(c.first, c.last);
   return Status::success();
