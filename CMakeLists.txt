@@ -38,6 +38,7 @@ scanfeat_add_layer(scanfeat_core core
   src/core/scan.cpp
   src/core/math.cpp
   src/core/kinds.cpp
+  src/core/laser_scan.cpp
   src/core/instantiations.cpp
   src/segmentation/adaptive_breakpoint.cpp
   src/segmentation/segmenters.cpp
@@ -71,12 +72,23 @@ scanfeat_add_layer(scanfeat_io io
   src/io/pcd.cpp
   src/io/carmen.cpp
   src/io/rosbag.cpp
+  src/io/ros2bag.cpp
+  src/io/decompress.cpp
   src/io/json.cpp
   src/io/config.cpp
   src/io/csv.cpp
   src/io/scan_reader.cpp
 )
-target_link_libraries(scanfeat_io PUBLIC scanfeat_core PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+# Bags: ROS 1 chunks (bz2, lz4), MCAP chunks (lz4, zstd; CRC-32 by zlib), rosbag2 SQLite files. Linked by
+# path, so that a static scanfeat_io carries them in its link interface without find modules.
+foreach(lib bz2 lz4 zstd sqlite3 z)
+  find_library(SCANFEAT_LIB_${lib} NAMES ${lib})
+  if(NOT SCANFEAT_LIB_${lib})
+    message(FATAL_ERROR "lib${lib} not found (scripts/deps.sh installs libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev zlib1g-dev)")
+  endif()
+endforeach()
+target_link_libraries(scanfeat_io PUBLIC scanfeat_core PRIVATE ${PCL_IO_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json
+  ${SCANFEAT_LIB_bz2} ${SCANFEAT_LIB_lz4} ${SCANFEAT_LIB_zstd} ${SCANFEAT_LIB_sqlite3} ${SCANFEAT_LIB_z})
 
 scanfeat_add_layer(scanfeat_simulation simulation
   src/simulation/scene.cpp

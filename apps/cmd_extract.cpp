@@ -85,6 +85,7 @@ int runExtract(const ExtractOptions& opt) {
     rec.scan = it.in.index;
     rec.stamp = it.in.record.stamp;
     rec.pose = it.in.record.pose;
+    rec.frame_id = it.in.record.frame_id;
     rec.beams = static_cast<int>(e.scan().beams());
     rec.time_us = it.time_us;
     rec.timing = opt.timing;

@@ -105,7 +105,7 @@ Status ParamOptions::build(LandmarkParams& params) const {
 
 void InputOptions::add(CLI::App& cmd) {
   cmd.add_option("--format", format,
-                 "input format: auto (default: from extension and content), pcd, carmen, bag, csv");
+                 "input format: auto (default: from extension and content), pcd, carmen, bag, csv, mcap, db3");
   cmd.add_option("--topic", topic,
                  "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   cmd.add_flag("--keep-going", keep_going,
@@ -128,7 +128,7 @@ Status InputOptions::build(io::ReadOptions& o) const {
   o.topic = topic;
   if (!io::formatFromName(format, o.format))
     return Status::error(StatusCode::invalid_parameter,
-                         "--format: unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
+                         "--format: unknown format '" + format + "' (auto, pcd, carmen, bag, csv, mcap, db3)");
   return Status::success();
 }
 
@@ -140,14 +140,14 @@ int expandInputs(const std::vector<std::string>& inputs, std::vector<std::string
     if (fs::is_directory(in, ec)) {
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(in, ec)) {
-        const std::string ext = e.path().extension().string();
-        if (e.is_regular_file() &&
-            (ext == ".pcd" || ext == ".log" || ext == ".clf" || ext == ".bag" || ext == ".csv"))
+        // Every extension a format has, but .txt: a directory's notes are often .txt files.
+        if (e.is_regular_file() && e.path().extension() != ".txt" &&
+            io::formatFromExtension(e.path().string()) != io::InputFormat::automatic)
           found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
       if (found.empty()) {
-        reportError(in, "directory contains no .pcd, .log, .clf, .bag or .csv files");
+        reportError(in, "directory contains no .pcd, .log, .clf, .bag, .mcap, .db3 or .csv files");
         ++problems;
       }
       files.insert(files.end(), found.begin(), found.end());

@@ -22,6 +22,8 @@ struct LaserScanRecord {
   int line = 0;      ///< line number in the file (0 for binary formats)
   long offset = 0;   ///< byte offset of the message in the file
   std::string type;  ///< message type (FLASER, ROBOTLASER1, ...) or bag topic
+  std::string frame_id;            ///< the sensor's frame (ROS header.frame_id), if known
+  std::vector<float> intensities;  ///< one per beam (with `ranges`), or empty
 };
 
 }  // namespace scanfeat

@@ -91,9 +91,9 @@ class Landmarks:
 
     _KINDS = ("lines", "circles", "ellipses", "corners", "edges")
 
-    def __init__(self, result, source="", index=0, stamp=None, pose=None):
+    def __init__(self, result, source="", index=0, stamp=None, pose=None, frame_id=""):
         self._r = result
-        self._meta = (source, index, stamp, pose)
+        self._meta = (source, index, stamp, pose, frame_id)
         self.beams = result.beams
         self.time_us = result.time_us
 
@@ -113,8 +113,8 @@ class Landmarks:
     def to_json(self, timing=True):
         """The JSON Lines line `scanfeat extract` writes for this scan (docs/schema.json), byte
         for byte (with timing=False as `--no-timing` writes it), without the newline."""
-        source, index, stamp, pose = self._meta
-        return self._r.json(source, index, stamp, pose, timing)
+        source, index, stamp, pose, frame_id = self._meta
+        return self._r.json(source, index, stamp, pose, frame_id, timing)
 
     def to_dict(self, timing=True):
         """The JSON Lines object `scanfeat extract` writes for this scan (docs/schema.json)."""
@@ -152,13 +152,14 @@ class Extractor:
     def extract_record(self, record):
         """Landmarks of a scan from read(), with its source, index, stamp and pose."""
         r = self._ex.extract_record(record)
-        return Landmarks(r, record.source, record.index, record.stamp, record.pose)
+        return Landmarks(r, record.source, record.index, record.stamp, record.pose,
+                         record.frame_id)
 
 
 def read(path, topic=None, format=None):
-    """Iterate over the scans of a PCD, CARMEN, ROS 1 bag or range (CSV) file as records
-    (ranges, angle_min, angle_increment, time_increment, stamp, pose, odometry, velocity,
-    source, index; clouds: xy). The file is read on a thread of its own, a few scans ahead, so a
+    """Iterate over the scans of a PCD, CARMEN, ROS 1 bag, ROS 2 bag (MCAP, .db3) or range (CSV)
+    file as records (ranges, angle_min, angle_increment, time_increment, stamp, pose, odometry,
+    velocity, frame_id, intensities, source, index; clouds: xy). The file is read on a thread of its own, a few scans ahead, so a
     large log is never all in memory (``list(read(path))`` when it should be). Raises InputError
     at the first bad scan, naming the file and the reason, after the scans before it."""
     return _scanfeat._ScanIterator(str(path), topic or "", format or "")

@@ -29,6 +29,8 @@ class Record:
     pose: Optional[Tuple[float, float, float]]
     odometry: Optional[Tuple[float, float, float]]
     velocity: Optional[Tuple[float, float]]
+    frame_id: str
+    intensities: Optional[npt.NDArray[np.float32]]
 
 class Landmarks:
     lines: Any

@@ -192,9 +192,11 @@ struct Result {
   int beams = 0;
   double time_us = 0.0;
   std::string json(const std::string& source, int index, std::optional<double> stamp,
-                   std::optional<std::array<double, 3>> pose, bool timing) const {
+                   std::optional<std::array<double, 3>> pose, const std::string& frame_id,
+                   bool timing) const {
     io::ScanRecord rec;
     rec.source = source;
+    rec.frame_id = frame_id;
     rec.scan = index;
     rec.stamp = stamp;
     rec.pose = pose;
@@ -359,7 +361,7 @@ class ScanIterator {
       : path_(path) {
     ro_.topic = topic;
     if (!format.empty() && !io::formatFromName(format, ro_.format))
-      throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv)");
+      throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv, mcap, db3)");
     ro_.stop = [this] { return stop_.load(); };
     thread_ = std::thread([this] { run(); });
   }
@@ -464,7 +466,8 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def_readonly("beams", &Result::beams)
       .def_readonly("time_us", &Result::time_us)
       .def("arrays", [](const Result& r) { return landmarkArrays(r.landmarks); })
-      .def("json", &Result::json, "source"_a, "index"_a, "stamp"_a, "pose"_a, "timing"_a);
+      .def("json", &Result::json, "source"_a, "index"_a, "stamp"_a, "pose"_a, "frame_id"_a,
+           "timing"_a);
 
   py::class_<Record>(m, "_Record")
       .def_property_readonly("source", [](const Record& r) { return io::toValidUtf8(r.in.source); })
@@ -494,7 +497,13 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def_property_readonly("stamp", [](const Record& r) { return r.in.record.stamp; })
       .def_property_readonly("pose", [](const Record& r) { return r.in.record.pose; })
       .def_property_readonly("odometry", [](const Record& r) { return r.in.record.odometry; })
-      .def_property_readonly("velocity", [](const Record& r) { return r.in.record.velocity; });
+      .def_property_readonly("velocity", [](const Record& r) { return r.in.record.velocity; })
+      .def_property_readonly("frame_id", [](const Record& r) { return r.in.record.frame_id; })
+      .def_property_readonly("intensities", [](const Record& r) -> py::object {
+        const auto& v = r.in.record.intensities;
+        if (v.empty()) return py::none();
+        return py::array_t<float>(v.size(), v.data());
+      });
 
   py::class_<Extractor>(m, "_Extractor")
       .def(py::init<const LandmarkParams&>())

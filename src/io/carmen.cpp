@@ -103,6 +103,8 @@ bool parseFlaser(const std::vector<std::string_view>& t, const CarmenOptions& o,
   r.angle_min = -kPi / 2;
   r.angle_increment = (n == 181 || n == 361) ? kPi / (n - 1) : kPi / n;
   r.time_increment = 0.0;
+  r.frame_id.clear();
+  r.intensities.clear();
   return true;
 }
 
@@ -148,6 +150,16 @@ bool parseLaserHeader(const std::vector<std::string_view>& t, LaserScanRecord& r
     return false;
   }
   r.time_increment = 0.0;
+  r.frame_id.clear();
+  // Remissions, when there is one per beam, are the scan's intensities.
+  r.intensities.clear();
+  if (m == n && t.size() >= next) {
+    r.intensities.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      double rem = 0.0;
+      r.intensities[k] = number(t[9 + n + 1 + k], rem) ? static_cast<float>(rem) : std::nanf("");
+    }
+  }
   r.pose.reset();
   r.odometry.reset();
   r.velocity.reset();

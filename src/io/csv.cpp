@@ -161,6 +161,8 @@ Status readRangeLines(LineReader& f, const std::function<void(const LaserScanRec
         g.has_inc ? g.angle_increment : ((n % 2 == 1 && n > 1) ? kPi / (n - 1) : kPi / n);
     rec.line = lineno;
     rec.offset = f.offset();
+    rec.frame_id.clear();
+    rec.intensities.clear();
     on_scan(rec);
     ++scans;
   }

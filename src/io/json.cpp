@@ -318,6 +318,7 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
   w.open('{');
   w.key("beams"), w.integer(rec.beams);
   putLandmarks(w, lm);
+  if (!rec.frame_id.empty()) w.key("frame_id"), w.string(rec.frame_id);
   if (rec.pose) {
     w.key("pose");
     w.open('[');

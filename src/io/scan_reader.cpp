@@ -13,6 +13,7 @@
 #include "stream_readers.h"
 #include "scanfeat/io/csv.h"
 #include "scanfeat/io/pcd.h"
+#include "scanfeat/io/ros2bag.h"
 #include "scanfeat/io/rosbag.h"
 
 namespace fs = std::filesystem;
@@ -31,6 +32,10 @@ bool formatFromName(const std::string& name, InputFormat& f) {
     f = InputFormat::rosbag;
   else if (name == "csv" || name == "ranges" || name == "txt")
     f = InputFormat::ranges;
+  else if (name == "mcap")
+    f = InputFormat::mcap;
+  else if (name == "db3" || name == "sqlite")
+    f = InputFormat::db3;
   else
     return false;
   return true;
@@ -43,13 +48,11 @@ const char* formatName(InputFormat f) {
     case InputFormat::carmen: return "carmen";
     case InputFormat::rosbag: return "bag";
     case InputFormat::ranges: return "csv";
+    case InputFormat::mcap: return "mcap";
+    case InputFormat::db3: return "db3";
   }
   return "?";
 }
-
-namespace {
-
-constexpr std::size_t kHeadBytes = 511;  // what format detection looks at
 
 InputFormat formatFromExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -58,8 +61,15 @@ InputFormat formatFromExtension(const std::string& path) {
   if (ext == ".log" || ext == ".clf") return InputFormat::carmen;
   if (ext == ".bag") return InputFormat::rosbag;
   if (ext == ".csv" || ext == ".txt") return InputFormat::ranges;
+  if (ext == ".mcap") return InputFormat::mcap;
+  if (ext == ".db3") return InputFormat::db3;
   return InputFormat::automatic;
 }
+
+namespace {
+
+constexpr std::size_t kHeadBytes = 511;  // what format detection looks at
+
 
 // The first bytes of a stream, as many as detection looks at (fewer only at its end).
 std::string readHead(std::FILE* f) {
@@ -78,6 +88,10 @@ Status formatFromHead(const std::string& h, InputFormat& format) {
   format = InputFormat::automatic;
   if (h.compare(0, 13, "#ROSBAG V2.0\n") == 0)
     format = InputFormat::rosbag;
+  else if (h.compare(0, 8, "\x89MCAP0\r\n") == 0)
+    format = InputFormat::mcap;
+  else if (h.compare(0, 16, std::string("SQLite format 3\0", 16)) == 0)
+    format = InputFormat::db3;
   else if (h.find("\nVERSION") != std::string::npos || h.compare(0, 7, "VERSION") == 0 ||
            h.compare(0, 5, "# .PC") == 0)
     format = InputFormat::pcd;
@@ -103,8 +117,8 @@ Status formatFromHead(const std::string& h, InputFormat& format) {
   }
   if (format == InputFormat::automatic)
     return Status::error(StatusCode::io_error,
-                         "unrecognised format (expected PCD, a CARMEN log, a ROS bag or a range "
-                         "file; see --format)");
+                         "unrecognised format (expected PCD, a CARMEN log, a ROS 1 bag, a ROS 2 "
+                         "bag (MCAP or .db3) or a range file; see --format)");
   return Status::success();
 }
 
@@ -219,9 +233,11 @@ Status readScans(const std::string& path, const ReadOptions& o,
       opened = true;
     }
   }
-  if (!regular && (format == InputFormat::pcd || format == InputFormat::rosbag))
+  const bool bag = format == InputFormat::rosbag || format == InputFormat::mcap ||
+                   format == InputFormat::db3;
+  if (!regular && (format == InputFormat::pcd || bag))
     return Status::error(StatusCode::io_error,
-                         std::string(format == InputFormat::pcd ? "a PCD file" : "a ROS bag") +
+                         std::string(format == InputFormat::pcd ? "a PCD file" : "a bag") +
                              " cannot be read from a pipe or a device (it is read in several "
                              "passes): give the file itself");
   if (!opened && (format == InputFormat::carmen || format == InputFormat::ranges)) {
@@ -256,21 +272,26 @@ Status readScans(const std::string& path, const ReadOptions& o,
       if (once.stopped()) return Status::error(StatusCode::io_error, "interrupted");
       return s;
     }
-    case InputFormat::rosbag: {
+    case InputFormat::rosbag:
+    case InputFormat::mcap:
+    case InputFormat::db3: {
       std::map<std::string, int> per_topic;
       const std::string file = in.source;
-      return readRosbag(
-          path, o.topic,
-          [&](const LaserScanRecord& rec) {
-            in.record = rec;
-            in.source = file + ":" + rec.type;
-            in.index = per_topic[rec.type]++;
-            in.line = 0;
-            on_scan(in);
-          },
-          [&](long offset, const std::string& why) {
-            return on_error(path + " (byte " + std::to_string(offset) + ")", why);
-          });
+      auto scan = [&](const LaserScanRecord& rec) {
+        in.record = rec;
+        in.source = file + ":" + rec.type;
+        in.index = per_topic[rec.type]++;
+        in.line = 0;
+        on_scan(in);
+      };
+      auto error = [&](const std::string& where, const std::string& why) {
+        return on_error(path + " (" + where + ")", why);
+      };
+      if (format == InputFormat::mcap) return readMcap(path, o.topic, scan, error);
+      if (format == InputFormat::db3) return readRosbag2Sqlite(path, o.topic, scan, error);
+      return readRosbag(path, o.topic, scan, [&](long offset, const std::string& why) {
+        return error("byte " + std::to_string(offset), why);
+      });
     }
     case InputFormat::automatic: break;
   }

@@ -2,6 +2,7 @@
 #include "scanfeat/landmarks/scan_extractor.h"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "scanfeat/landmarks/impl/scan_extractor.hpp"
@@ -44,8 +45,8 @@ Status ScanExtractor::preprocess(const Status& built, double input_beam_time,
   if (!built.ok() || !params_.preprocess.enabled()) return built;
   const PreprocessParams& p = params_.preprocess;
   double beam_time = p.beam_time;
-  if (!(beam_time > 0)) beam_time = input_beam_time;
-  if (!(beam_time > 0)) beam_time = p.rotation_period * raw_.angle_increment / (2.0 * kPi);
+  if (!(beam_time > 0)) beam_time = std::isfinite(input_beam_time) ? input_beam_time : 0.0;
+  if (beam_time == 0) beam_time = p.rotation_period * raw_.angle_increment / (2.0 * kPi);
   Status s = preprocessScan(p, raw_, twist, beam_time, pre_);
   if (s.ok()) current_ = &pre_;
   return s;

@@ -102,11 +102,14 @@ Status preprocessScan(const PreprocessParams& p, const Scan& in, const std::opti
   out.reset(in.beams());
   out.angle_min = in.angle_min;
   out.angle_increment = in.angle_increment;
-  const bool move = p.deskew && twist && beam_time > 0;
+  const bool move = p.deskew && twist && beam_time != 0;
+  // A negative beam time: the beams were taken last to first (a reversed LaserScan,
+  // laser_scan.h), so the first beam taken is the last one here.
+  const bool reversed = beam_time < 0;
   int ref = 0;
   const int n = static_cast<int>(in.beams());
   if (p.reference == PreprocessParams::Reference::middle) ref = (n - 1) / 2;
-  if (p.reference == PreprocessParams::Reference::last) ref = n - 1;
+  if ((p.reference == PreprocessParams::Reference::last) != reversed) ref = n - 1;
   double last_phi = -1e300;
   for (std::size_t k = 0; k < m; ++k) {
     if (!usableRange(r[k])) continue;

@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Input formats: CARMEN message types, range files, format detection.
+// Input formats: CARMEN message types, range files, format detection, ROS 1 and ROS 2 bags.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <algorithm>
 
 #include <gtest/gtest.h>
 
 #include "scanfeat/io/carmen.h"
 #include "scanfeat/io/csv.h"
 #include "scanfeat/io/scan_reader.h"
+#include "scanfeat/laser_scan.h"
 #include "scanfeat/math.h"
 
 namespace scanfeat {
@@ -167,6 +171,141 @@ TEST(ScanReader, DeferredCarmenScansMatchParsedOnes) {
   }
   EXPECT_EQ(direct[1].line, 4);
   EXPECT_EQ(direct[1].position(), path + ":4");
+}
+
+
+// The bags of test/data/bags were written by independent implementations
+// (scripts/bag-fixtures/make_fixtures.mjs: @mcap/core, @foxglove/rosmsg*-serialization, sql.js,
+// compressjs, lz4js, wasm-zstd) from the scans of scans.csv: each reads back scan for scan.
+std::vector<io::ScanInput> readAll(const std::string& path, const std::string& topic = "") {
+  io::ReadOptions o;
+  o.topic = topic;
+  std::vector<io::ScanInput> all;
+  const Status s = io::readScans(
+      path, o, [&](io::ScanInput& in) { all.push_back(in); },
+      [&](const std::string& where, const std::string& why) {
+        ADD_FAILURE() << where << ": " << why;
+        return true;
+      });
+  EXPECT_TRUE(s.ok()) << path << ": " << s.message;
+  return all;
+}
+
+const std::string kBags = std::string(SCANFEAT_SOURCE_DIR) + "/test/data/bags/";
+
+TEST(Bags, EveryBagReadsAsItsRangeFile) {
+  const auto csv = readAll(kBags + "scans.csv");
+  ASSERT_EQ(csv.size(), 6u);
+  for (const char* name : {"scans-bz2.bag", "scans-lz4.bag", "scans.mcap", "scans-lz4.mcap",
+                           "scans-zstd.mcap", "scans.db3"}) {
+    SCOPED_TRACE(name);
+    const auto bag = readAll(kBags + name);
+    ASSERT_EQ(bag.size(), csv.size());
+    for (std::size_t k = 0; k < bag.size(); ++k) {
+      const LaserScanRecord &a = bag[k].record, &b = csv[k].record;
+      EXPECT_EQ(bag[k].source, std::string(name) + ":/scan");
+      EXPECT_EQ(bag[k].index, static_cast<int>(k));
+      ASSERT_EQ(a.ranges.size(), b.ranges.size());
+      for (std::size_t i = 0; i < a.ranges.size(); ++i) {
+        if (std::isnan(b.ranges[i]))
+          EXPECT_TRUE(std::isnan(a.ranges[i])) << "scan " << k << " beam " << i;
+        else
+          EXPECT_EQ(a.ranges[i], b.ranges[i]) << "scan " << k << " beam " << i;
+      }
+      EXPECT_EQ(a.angle_min, b.angle_min);
+      EXPECT_EQ(a.angle_increment, b.angle_increment);
+      ASSERT_TRUE(a.stamp && b.stamp);
+      EXPECT_NEAR(*a.stamp, *b.stamp, 1e-6);
+      EXPECT_EQ(a.frame_id, "base_laser");
+      EXPECT_EQ(a.intensities.size(), a.ranges.size());
+      EXPECT_NEAR(a.time_increment, 1.0 / 75 / 360, 1e-9);
+    }
+  }
+}
+
+TEST(Bags, AWrongTopicListsTheBagsLaserScanTopics) {
+  for (const char* name : {"scans-lz4.bag", "scans-zstd.mcap", "scans.db3"}) {
+    SCOPED_TRACE(name);
+    io::ReadOptions o;
+    o.topic = "/laser";
+    const Status s = io::readScans(
+        kBags + name, o, [](io::ScanInput&) { FAIL(); },
+        [](const std::string&, const std::string&) { return true; });
+    EXPECT_FALSE(s.ok());
+    EXPECT_NE(s.message.find("/scan"), std::string::npos) << s.message;
+    EXPECT_EQ(readAll(kBags + name, "/scan").size(), 6u);
+  }
+}
+
+// Corrupt compressed chunks and cut files are reported (never a crash or a silent success).
+TEST(Bags, DamagedBagsAreReportedWithTheirPlace) {
+  for (const char* name : {"scans-bz2.bag", "scans-lz4.bag", "scans-lz4.mcap", "scans-zstd.mcap"}) {
+    SCOPED_TRACE(name);
+    std::ifstream in(kBags + name, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Flip bytes in the middle of the first chunk's data; and cut the file in half.
+    std::string flipped = bytes;
+    const std::size_t at = std::string(name).find(".bag") != std::string::npos ? 4300 : 700;
+    for (std::size_t i = at; i < at + 64; ++i) flipped[i] = static_cast<char>(~flipped[i]);
+    for (const std::string& damaged : {flipped, bytes.substr(0, bytes.size() / 2)}) {
+      const std::string path = writeFile(std::string("damaged_") + name, damaged);
+      int errors = 0, scans = 0;
+      io::ReadOptions o;
+      io::readScans(
+          path, o, [&](io::ScanInput&) { ++scans; },
+          [&](const std::string& where, const std::string&) {
+            EXPECT_NE(where.find("(byte "), std::string::npos) << where;
+            ++errors;
+            return true;
+          });
+      EXPECT_GE(errors, 1);
+      EXPECT_LT(scans, 6);
+    }
+  }
+}
+
+// ROS semantics (laser_scan.h): limits, infinities, and a negative increment taken by reversing.
+TEST(LaserScanMessage, RangeLimitsInfinitiesAndReversedBeams) {
+  LaserScan m;
+  m.angle_min = 0.5;
+  m.angle_increment = -0.01;
+  m.time_increment = 1e-4;
+  m.range_min = 0.2;
+  m.range_max = 10.0;
+  m.frame_id = "laser_upside_down";
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
+  m.ranges = {1.0f, 0.1f, 11.0f, inf, -inf, nan, 0.2f, 10.0f};
+  m.intensities = {1, 2, 3, 4, 5, 6, 7, 8};
+  LaserScanRecord r;
+  ASSERT_TRUE(laserScanToRecord(m, r).ok());
+  ASSERT_EQ(r.ranges.size(), 8u);
+  // Reversed: record beam j is message beam 7 - j, bearings increasing.
+  EXPECT_DOUBLE_EQ(r.angle_min, 0.5 - 0.07);
+  EXPECT_DOUBLE_EQ(r.angle_increment, 0.01);
+  EXPECT_DOUBLE_EQ(r.time_increment, -1e-4);
+  EXPECT_EQ(r.ranges[7], 1.0);
+  EXPECT_EQ(r.ranges[0], 10.0f);  // range_max itself is a return
+  EXPECT_EQ(r.ranges[1], 0.2f);   // and so is range_min
+  for (int j : {2, 3, 4, 5, 6}) EXPECT_TRUE(std::isnan(r.ranges[j])) << j;
+  EXPECT_EQ(r.intensities, (std::vector<float>{8, 7, 6, 5, 4, 3, 2, 1}));
+  EXPECT_EQ(r.frame_id, "laser_upside_down");
+  // The same scan the right way up gives the same readings at the same bearings.
+  LaserScan up = m;
+  up.angle_min = 0.5 - 0.07;
+  up.angle_increment = 0.01;
+  std::reverse(up.ranges.begin(), up.ranges.end());
+  std::reverse(up.intensities.begin(), up.intensities.end());
+  LaserScanRecord u;
+  ASSERT_TRUE(laserScanToRecord(up, u).ok());
+  for (std::size_t j = 0; j < 8; ++j)
+    EXPECT_TRUE(u.ranges[j] == r.ranges[j] || (std::isnan(u.ranges[j]) && std::isnan(r.ranges[j])));
+  EXPECT_DOUBLE_EQ(u.time_increment, 1e-4);
+  // Intensities that do not follow the ranges are dropped; a zero increment is refused.
+  m.intensities = {1, 2};
+  ASSERT_TRUE(laserScanToRecord(m, r).ok());
+  EXPECT_TRUE(r.intensities.empty());
+  m.angle_increment = 0;
+  EXPECT_FALSE(laserScanToRecord(m, r).ok());
 }
 
 }  // namespace

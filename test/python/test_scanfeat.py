@@ -193,6 +193,20 @@ def test_readers_give_records_of_every_format(tmp_path):
         assert len(scanfeat.Extractor().extract_record(b[0]).to_dict()["lines"]) >= 0
 
 
+def test_ros2_bags_give_frame_and_intensities():
+    bags = os.path.join(SRC, "test", "data", "bags")
+    csv = list(scanfeat.read(os.path.join(bags, "scans.csv")))
+    for name in ("scans.mcap", "scans-zstd.mcap", "scans.db3", "scans-lz4.bag"):
+        recs = list(scanfeat.read(os.path.join(bags, name)))
+        assert [r.source for r in recs] == [name + ":/scan"] * 6
+        for r, c in zip(recs, csv):
+            np.testing.assert_array_equal(r.ranges, c.ranges)  # NaN where no return
+            assert r.frame_id == "base_laser" and r.intensities.shape == r.ranges.shape
+        d = scanfeat.Extractor().extract_record(recs[0]).to_dict()
+        assert d["frame_id"] == "base_laser" and d["source"] == name + ":/scan"
+    assert csv[0].frame_id == "" and csv[0].intensities is None
+
+
 def test_bad_files_raise_input_error_naming_them():
     bad = os.path.join(SRC, "test", "data", "bad", "carmen_bad_range.log")
     with pytest.raises(scanfeat.InputError) as e:

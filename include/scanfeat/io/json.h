@@ -25,6 +25,7 @@ struct ScanRecord {
   std::optional<std::array<double, 3>>
       pose;  ///< (x, y, theta) of the sensor, when the input has one
   int beams = 0;
+  std::string frame_id;  ///< the sensor's frame (ROS header.frame_id); written when not empty
   double time_us = 0.0;  ///< extraction time of this scan
   bool timing = true;    ///< write time_us (off: the same input gives the same bytes)
 };

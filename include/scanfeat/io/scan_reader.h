@@ -15,20 +15,23 @@
 namespace scanfeat {
 namespace io {
 
-enum class InputFormat { automatic, pcd, carmen, rosbag, ranges };
+enum class InputFormat { automatic, pcd, carmen, rosbag, ranges, mcap, db3 };
 
-/// "auto", "pcd", "carmen", "bag", "csv" (also "ranges", "txt").
+/// "auto", "pcd", "carmen", "bag", "csv", "mcap", "db3" (also "ranges", "txt", "sqlite").
 bool formatFromName(const std::string& name, InputFormat& format);
 const char* formatName(InputFormat format);
+/// The format a file name's extension names (case-insensitive), `automatic` for none.
+InputFormat formatFromExtension(const std::string& path);
 
-/// The format of a file: by extension (.pcd; .log, .clf; .bag; .csv, .txt), else by its first
-/// bytes (a PCD header, the ROS bag magic line, a CARMEN message keyword, a line of numbers).
+/// The format of a file: by extension (.pcd; .log, .clf; .bag; .csv, .txt; .mcap; .db3), else
+/// by its first bytes (a PCD header, the ROS bag magic line, the MCAP magic, the SQLite header,
+/// a CARMEN message keyword, a line of numbers).
 Status detectFormat(const std::string& path, InputFormat& format);
 
 /// One scan of an input file.
 struct ScanInput {
   std::string path;    ///< as given
-  std::string source;  ///< file name without directory; "file:topic" for bags
+  std::string source;  ///< file name without directory; "file:topic" for bags (ROS 1 and 2)
   int index = 0;       ///< scan index within the source, from 0
   int line = 0;        ///< text formats: line of the scan (0 otherwise)
   /// The scan in polar form (every format but PCD), with stamp, poses and velocities.

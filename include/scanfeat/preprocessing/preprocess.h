@@ -27,7 +27,8 @@ struct PreprocessParams {
   /// Where the twist comes from: the log's velocities (ROBOTLASER tv, rv), the difference of
   /// consecutive odometry poses, or the first of these the input has (automatic).
   Motion motion = Motion::automatic;
-  /// [s] time between beams; 0 = the input's (ROS time_increment), else from rotation_period.
+  /// [s] time between beams; 0 = the input's (ROS time_increment; negative where the beams were
+  /// taken last to first), else from rotation_period.
   double beam_time = 0.0;
   /// [s] time of one mirror revolution, for inputs without beam timing (SICK LMS: 1/75 s).
   double rotation_period = 1.0 / 75.0;
