@@ -87,7 +87,7 @@ int runSegment(const SegmentOptions& o) {
           if (o.timing) j["time_us"] = t;
           nlohmann::json segs = nlohmann::json::array();
           for (const auto& c : seg.clusters)
-            segs.push_back({scan.beam[c.first], scan.beam[c.last]});
+            segs.push_back({scan.inputBeam(scan.beam[c.first]), scan.inputBeam(scan.beam[c.last])});
           j["segments"] = std::move(segs);
           out.write(j.dump() + '\n');
         }

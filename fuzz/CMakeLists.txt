@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Fuzz targets. With clang and SCANFEAT_FUZZ_ENGINE=ON they link libFuzzer (scripts/fuzz.sh);
 # otherwise each links a replay driver and the test suite runs it over the committed corpus.
-set(SCANFEAT_FUZZ_TARGETS carmen pcd rosbag csv config pipeline)
+set(SCANFEAT_FUZZ_TARGETS carmen pcd rosbag mcap csv config pipeline)
 foreach(t ${SCANFEAT_FUZZ_TARGETS})
   if(SCANFEAT_FUZZ_ENGINE)
     add_executable(fuzz_${t} fuzz_${t}.cpp)

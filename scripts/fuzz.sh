@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(carmen pcd rosbag csv config pipeline)
+[ ${#targets[@]} -eq 0 ] && targets=(carmen pcd rosbag mcap csv config pipeline)
 bash scripts/deps.sh
 need=()
 for p in clang libclang-rt-14-dev; do

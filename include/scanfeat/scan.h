@@ -64,8 +64,18 @@ struct Scan {
   // sxx + syy).
   std::vector<double> szx, szy, szz;
 
+  /// Beam b here is beam (b + beam_offset) mod beams() of the input: a scan that covers the
+  /// full circle is started at a break (rotateScan), so that nothing is cut at its seam.
+  int beam_offset = 0;
+
   std::size_t beams() const { return valid.size(); }
   std::size_t readings() const { return r.size(); }
+  /// The input's index of beam b.
+  int inputBeam(int b) const {
+    if (beam_offset == 0) return b;
+    const int n = static_cast<int>(beams());
+    return (b + beam_offset) % n;
+  }
 
   /// Reset to n beams with no readings (keeps capacity).
   void reset(std::size_t n);
@@ -118,6 +128,14 @@ Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
 /// optional per-beam bearings (null, or NaN entries, to estimate them from x, y).
 Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
                       Scan& scan);
+
+/// Whether the beams cover the full circle once: n increments make 2 pi within half of one (a
+/// 360-degree scanner; the beam after the last would be the first).
+bool coversFullCircle(const Scan& scan);
+/// The scan started at beam s (0 <= s < beams), in place: beam b becomes beam (b - s) mod n,
+/// the bearings of the beams before s move on by 2 pi so that they keep increasing, and
+/// beam_offset records the shift. For a scan that covers the full circle.
+void rotateScan(Scan& scan, int s);
 
 namespace detail {
 /// scanFromPoints without the prefix sums (Scan::finalize is left to the caller), so that a

@@ -46,6 +46,7 @@ Status NoiseModel::validate() const {
 
 void Scan::reset(std::size_t n) {
   valid.assign(n, 0);
+  beam_offset = 0;
   beam.clear();
   r.clear();
   phi.clear();
@@ -87,6 +88,37 @@ void Scan::finalize() {
     sxy[k + 1] = axy += xk * yk;
     syy[k + 1] = ayy += yk * yk;
   }
+}
+
+bool coversFullCircle(const Scan& scan) {
+  const double n = static_cast<double>(scan.beams());
+  return scan.beams() >= 3 &&
+         std::fabs(n * scan.angle_increment - 2.0 * kPi) <= 0.5 * scan.angle_increment;
+}
+
+void rotateScan(Scan& scan, int s) {
+  const int n = static_cast<int>(scan.beams());
+  const std::size_t m = scan.readings();
+  // In place (a scan may have 10^6 beams): the readings from beam s on come first, then those
+  // before it, a turn further on.
+  const std::size_t first = static_cast<std::size_t>(
+      std::lower_bound(scan.beam.begin(), scan.beam.end(), s) - scan.beam.begin());
+  std::rotate(scan.beam.begin(), scan.beam.begin() + first, scan.beam.end());
+  for (auto* v : {&scan.r, &scan.phi, &scan.x, &scan.y})
+    std::rotate(v->begin(), v->begin() + first, v->end());
+  std::rotate(scan.valid.begin(), scan.valid.begin() + s, scan.valid.end());
+  const std::size_t moved = m - first;  // readings that were at or after beam s
+  for (std::size_t k = 0; k < m; ++k) {
+    if (k < moved) {
+      scan.beam[k] -= s;
+    } else {
+      scan.beam[k] += n - s;
+      scan.phi[k] += 2.0 * kPi;
+    }
+  }
+  scan.angle_min += scan.angle_increment * s;
+  scan.beam_offset = (scan.beam_offset + s) % n;
+  scan.finalize();
 }
 
 namespace {

@@ -152,7 +152,7 @@ bool parseLaserScan(const char* d, std::size_t n, LaserScan& msg, std::string& w
       return false;
     }
     v.resize(count);
-    std::memcpy(v.data(), d + p, std::size_t(count) * 4);
+    if (count > 0) std::memcpy(v.data(), d + p, std::size_t(count) * 4);
     p += std::size_t(count) * 4;
     return true;
   };

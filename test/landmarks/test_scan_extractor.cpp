@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The library's extraction path: records and clouds, pre-processing, validating constructors.
+// The library's extraction path: records and clouds, pre-processing, validating constructors,
+// 360-degree scans joined at their seam.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <stdexcept>
 
 #include "scanfeat/landmarks/landmark_extractor.h"
+#include "scanfeat/landmarks/landmark_pipeline.h"
 #include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/preprocessing/motion.h"
 #include "test_helpers.h"
@@ -122,6 +127,148 @@ TEST(MotionTracker, RobotLaserVelocitiesMoveToTheSensorMount) {
   ASSERT_TRUE(t.has_value());
   EXPECT_NEAR(t->omega, 1.0, 1e-12);
   EXPECT_NEAR(std::hypot(t->vx, t->vy), 0.3, 1e-12);  // |v| = omega x lever arm
+}
+
+
+// ---- 360-degree scans: the seam is joined ----
+
+// A room x in [-4, 5], y in [-3, 3] with round posts, seen by a 720-beam scanner at the origin
+// whose first beam is `seam` + half a step (the seam lies between the last and the first beam).
+struct Post {
+  double x, y, r;
+};
+std::vector<double> ringRanges(double seam, const std::vector<Post>& posts, double sigma,
+                               std::mt19937* rng, double& angle_min, double& inc) {
+  const int n = 720;
+  inc = 2.0 * kPi / n;
+  angle_min = seam + 0.5 * inc;
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> r(n);
+  for (int i = 0; i < n; ++i) {
+    const double ph = angle_min + inc * i, c = std::cos(ph), s = std::sin(ph);
+    double t = 1e9;
+    if (c > 1e-12) t = std::min(t, 5.0 / c);
+    if (c < -1e-12) t = std::min(t, -4.0 / c);
+    if (s > 1e-12) t = std::min(t, 3.0 / s);
+    if (s < -1e-12) t = std::min(t, -3.0 / s);
+    for (const Post& p : posts) {
+      const double b = p.x * c + p.y * s, q = b * b - (p.x * p.x + p.y * p.y - p.r * p.r);
+      if (q >= 0 && b - std::sqrt(q) > 0) t = std::min(t, b - std::sqrt(q));
+    }
+    r[i] = t + (rng ? noise(*rng) : 0.0);
+  }
+  return r;
+}
+
+const LineSegment* lineNear(const Landmarks& lm, double theta, double d) {
+  for (const auto& l : lm.lines)
+    if (std::fabs(wrapAngle(l.theta - theta)) < 0.05 && std::fabs(l.d - d) < 0.05) return &l;
+  return nullptr;
+}
+int linesNear(const Landmarks& lm, double theta, double d) {
+  int k = 0;
+  for (const auto& l : lm.lines)
+    if (std::fabs(wrapAngle(l.theta - theta)) < 0.05 && std::fabs(l.d - d) < 0.05) ++k;
+  return k;
+}
+
+TEST(FullCircle, AWallAcrossTheSeamIsOneLine) {
+  double a0, inc;
+  const std::vector<Post> front = {{2.0, 0.5, 0.3}};  // parts the readings: a break to cut at
+  const auto r = ringRanges(kPi, front, 0.0, nullptr, a0, inc);
+  ScanExtractor ex;
+  Landmarks lm;
+  ASSERT_TRUE(ex.extract(r.data(), r.size(), a0, inc, 0.0, std::nullopt, lm).ok());
+  EXPECT_TRUE(coversFullCircle(ex.scan()));
+  EXPECT_NE(ex.scan().beam_offset, 0);
+  // The back wall x = -4 (theta pi, d 4) is one line, its beams from the end round to the start.
+  EXPECT_EQ(linesNear(lm, kPi, 4.0), 1);
+  const LineSegment* back = lineNear(lm, kPi, 4.0);
+  ASSERT_NE(back, nullptr);
+  EXPECT_GT(back->first, back->last);
+  EXPECT_NEAR(back->p0.x(), -4.0, 1e-6);
+  EXPECT_NEAR(back->p1.x(), -4.0, 1e-6);
+  EXPECT_GT(std::fabs(back->p0.y() - back->p1.y()), 5.0);  // nearly corner to corner (6 m)
+  // Without the join the pipeline cuts it in two at the seam.
+  Scan plain;
+  ASSERT_TRUE(scanFromRanges(r.data(), r.size(), a0, inc, plain).ok());
+  LandmarkPipeline pipe;
+  Landmarks cut;
+  ASSERT_TRUE(pipe.run(plain, cut).ok());
+  EXPECT_EQ(linesNear(cut, kPi, 4.0), 2);
+  // The other landmarks are those of the same room with its seam elsewhere (the side wall).
+  double b0, binc;
+  const auto r2 = ringRanges(-kPi / 2 + 0.3, front, 0.0, nullptr, b0, binc);
+  Landmarks lm2;
+  ASSERT_TRUE(ex.extract(r2.data(), r2.size(), b0, binc, 0.0, std::nullopt, lm2).ok());
+  EXPECT_EQ(lm.lines.size(), lm2.lines.size());
+  EXPECT_EQ(lm.corners.size(), lm2.corners.size());
+  EXPECT_EQ(lm.circles.size(), lm2.circles.size());
+  EXPECT_EQ(lm.edges.size(), lm2.edges.size());
+}
+
+TEST(FullCircle, APostAndACornerAcrossTheSeamAreFound) {
+  double a0, inc;
+  // A post behind the scanner, centred on the seam, and a post in front for a break.
+  const auto r =
+      ringRanges(kPi, {{2.0, 0.5, 0.3}, {-2.5, 0.0, 0.3}}, 0.0, nullptr, a0, inc);
+  ScanExtractor ex;
+  Landmarks lm;
+  ASSERT_TRUE(ex.extract(r.data(), r.size(), a0, inc, 0.0, std::nullopt, lm).ok());
+  int behind = 0;
+  for (const auto& c : lm.circles)
+    if (std::hypot(c.xc + 2.5, c.yc) < 0.01 && std::fabs(c.rho - 0.3) < 0.01) {
+      ++behind;
+      EXPECT_GT(c.first, c.last);
+    }
+  EXPECT_EQ(behind, 1);
+  // The room alone (one closed loop of readings, no break) with its seam at the corner (-4, 3):
+  // the cut goes to the sharpest turn, and every wall is one line.
+  const auto room = ringRanges(std::atan2(3.0, -4.0), {}, 0.0, nullptr, a0, inc);
+  ASSERT_TRUE(ex.extract(room.data(), room.size(), a0, inc, 0.0, std::nullopt, lm).ok());
+  EXPECT_EQ(linesNear(lm, kPi, 4.0), 1);
+  EXPECT_EQ(linesNear(lm, 0.0, 5.0), 1);
+  EXPECT_EQ(linesNear(lm, kPi / 2, 3.0), 1);
+  EXPECT_EQ(linesNear(lm, -kPi / 2, 3.0), 1);
+  int corners = 0;
+  for (const auto& c : lm.corners)
+    if (c.type == CornerType::real) ++corners;
+  // Four corners; the one at the cut has no line after it in the scan, so three at least.
+  EXPECT_GE(corners, 3);
+}
+
+// The line across the seam is as honest as any other: NEES of (theta, d) over 400 noisy scans.
+TEST(FullCircle, TheJoinedLineHasTheNeesOfAnyOther) {
+  std::mt19937 rng(20261215);
+  const std::vector<Post> front = {{2.0, 0.5, 0.3}};
+  double nees_back = 0, nees_side = 0;
+  int n_back = 0, n_side = 0;
+  ScanExtractor ex;
+  Landmarks lm;
+  auto nees = [](const LineSegment& l, double theta, double d) {
+    const Eigen::Vector2d e(wrapAngle(l.theta - theta), l.d - d);
+    return e.dot(l.cov.inverse() * e);
+  };
+  for (int t = 0; t < 400; ++t) {
+    double a0, inc;
+    const auto r = ringRanges(kPi, front, 0.01, &rng, a0, inc);
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), a0, inc, 0.0, std::nullopt, lm).ok());
+    if (const LineSegment* b = lineNear(lm, kPi, 4.0); b && linesNear(lm, kPi, 4.0) == 1)
+      nees_back += nees(*b, kPi, 4.0), ++n_back;
+    if (const LineSegment* s = lineNear(lm, kPi / 2, 3.0); s)
+      nees_side += nees(*s, kPi / 2, 3.0), ++n_side;
+  }
+  EXPECT_GE(n_back, 390);
+  EXPECT_GE(n_side, 390);
+  const double back = nees_back / n_back / 2, side = nees_side / n_side / 2;
+  EXPECT_GT(back, 0.8);
+  EXPECT_LT(back, 1.25);
+  EXPECT_GT(side, 0.8);
+  EXPECT_LT(side, 1.25);
+  RecordProperty("nees_back", std::to_string(back));
+  RecordProperty("nees_side", std::to_string(side));
+  std::printf("NEES/dof: line across the seam %.3f, side wall %.3f (%d, %d scans)\n", back, side,
+              n_back, n_side);
 }
 
 }  // namespace

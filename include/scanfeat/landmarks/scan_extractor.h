@@ -54,7 +54,9 @@ class ScanExtractor {
   /// two steps, so that a caller can free a large input in between. lastTimeUs() covers both.
   Status extractBuilt(const Status& built, Landmarks& out);
 
-  /// The scan of the last call (after pre-processing).
+  /// The scan of the last call (after pre-processing). A scan that covers the full circle
+  /// (coversFullCircle) starts at a break (Scan::beam_offset says where): the landmarks' beam
+  /// indices are the input's, and one across the seam has first > last.
   const Scan& scan() const { return *current_; }
   const LandmarkPipeline& pipeline() const { return pipeline_; }
   /// [us] building the scan and the pipeline in the last extract() (reading excluded).
@@ -67,10 +69,14 @@ class ScanExtractor {
 
  private:
   Status preprocess(const Status& built, double input_beam_time, const std::optional<Twist>& twist);
+  /// A scan that covers the full circle, started at a break (in place), so that a wall, a corner or
+  /// a circle across the first and last beams is seen whole.
+  void joinSeam();
 
   LandmarkParams params_;
   LandmarkPipeline pipeline_;
   Scan raw_, pre_;
+  BreakpointSegmentation seam_segmentation_;
   const Scan* current_ = &raw_;
   double time_us_ = 0.0;
   double build_t0_ = 0.0;  ///< [us] start of the last buildScan()
