@@ -49,17 +49,24 @@ void ParamOptions::add(CLI::App& cmd, bool pipeline) {
                  "median filter of the ranges over this many beams (odd >= 3; 0 = off)");
   cmd.add_flag("--deskew", deskew,
                "correct the robot's motion during each scan (log velocities or odometry)");
+  cmd.add_option("--sensor-pose", sensor_pose,
+                 "clouds: the sensor's pose in the cloud's frame, X,Y,THETA_DEG (m, m, deg), for "
+                 "a cloud moved out of the sensor frame (default: the PCD VIEWPOINT)");
+  cmd.add_option("--cloud-step", cloud_step,
+                 "clouds without their no-return points: the beams' angular step [deg] (default: "
+                 "from the points)");
   if (!pipeline) return;
   cmd.add_option("--segmenter", segmenter,
                  "first stage: " + kindNames<SegmenterKind>() + " (default abd, or the config's)");
   cmd.add_flag("--ellipses", ellipses,
                "report a curve segment as an ellipse when an ellipse explains it better");
-  cmd.add_option("--line-fit", line_fit, "line fitter: tls (default), lrm, siadat, svd, qr");
+  cmd.add_option("--line-fit", line_fit,
+                 "line fitter: " + kindNames<LineFitter>() + " (default tls, or the config's)");
   cmd.add_option("--classifier", classifier,
-                 "line/curve classifier: fit (default), curvature, iav");
+                 "line/curve classifier: " + kindNames<PieceClassifier>() +
+                     " (default fit, or the config's)");
   cmd.add_option("--circle-fit", circle_fit,
-                 "circle fitter: lm (default), gander-algebraic, gander-geometric, vandorpe, "
-                 "guivant, guivant-mean");
+                 "circle fitter: " + kindNames<CircleFitter>() + " (default lm, or the config's)");
 }
 
 namespace {
@@ -95,6 +102,16 @@ Status ParamOptions::build(LandmarkParams& params) const {
                    params.segmentation.classifier);
   if (s.ok()) s = kindOption("--circle-fit", "circles.method", circle_fit, params.circles.method);
   if (!s.ok()) return s;
+  if (!sensor_pose.empty()) {
+    double v[3];
+    char tail = 0;
+    if (std::sscanf(sensor_pose.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3)
+      return Status::error(StatusCode::invalid_parameter,
+                           "--sensor-pose: '" + sensor_pose +
+                               "' is not X,Y,THETA_DEG (three numbers, e.g. 0.3,0,180)");
+    params.cloud.sensor_pose = std::array<double, 3>{v[0], v[1], deg2rad(v[2])};
+  }
+  if (cloud_step) params.cloud.angle_increment = deg2rad(*cloud_step);
   if (median) params.preprocess.median_window = *median;
   if (deskew) params.preprocess.deskew = true;
   s = params.validate();

@@ -30,6 +30,8 @@ struct ParamOptions {
   bool ellipses = false;
   std::optional<int> median;
   bool deskew = false;
+  std::string sensor_pose;          ///< "x,y,theta_deg"
+  std::optional<double> cloud_step;  ///< [deg]
   /// `pipeline`: also the pipeline's options (the segment command has its own --segmenter and
   /// runs no fitter, so its help does not list them).
   void add(CLI::App& cmd, bool pipeline = true);

@@ -4,6 +4,8 @@
 /// Scan model: an ordered 2D scan in beam order, its angular geometry and the noise model.
 #include <cstddef>
 #include <cstdint>
+#include <array>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -114,15 +116,32 @@ inline Status scanFromRanges(const std::vector<double>& ranges, double angle_min
   return scanFromRanges(ranges.data(), ranges.size(), angle_min, angle_increment, scan);
 }
 
+/// How a cloud becomes a scan, for clouds as PCL pipelines leave them.
+struct CloudOptions {
+  /// The sensor's pose (x [m], y [m], theta [rad]) in the cloud's frame, for a cloud that was
+  /// moved out of the sensor frame (into a robot's base frame, say): its points are moved back
+  /// first. Unset: the cloud's own sensor pose (PCD VIEWPOINT, pcl::PointCloud::sensor_origin_
+  /// and sensor_orientation_) when `use_viewpoint` and it is not the identity.
+  std::optional<std::array<double, 3>> sensor_pose;
+  bool use_viewpoint = true;
+  /// [rad] the beams' angular step, for a cloud whose no-return points were removed (a NaN-free
+  /// cloud): its points are put on the beams of that grid. 0 = estimated from the points.
+  double angle_increment = 0.0;
+  Status validate() const;
+};
+
 /// Build a scan from an organised cloud in beam order (NaN = no return). The range and
 /// bearing fields are used when the point type has them; otherwise they are computed from
 /// x, y and the angular step is estimated from the valid beams. If indices is non-null,
 /// beams not listed are treated as no-returns.
+/// A cloud whose no-return points were removed (bearings with gaps of whole steps) is put on
+/// its beam grid: the scan then has the grid's beams, and beam indices count grid steps from the
+/// first point, not points. With `options`, a cloud is first moved into the sensor frame.
 /// Rejects: an empty cloud, a cloud without valid readings, bearings that do not increase
-/// with the beam index, repeated points (zero angular step) and irregular bearings.
+/// with the beam index, repeated points (zero angular step) and bearings on no regular grid.
 template <typename PointT>
 Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
-                     const pcl::Indices* indices = nullptr);
+                     const pcl::Indices* indices = nullptr, const CloudOptions* options = nullptr);
 
 /// Lower-level form used by scanFromCloud: n beams with x, y (NaN = no return) and
 /// optional per-beam bearings (null, or NaN entries, to estimate them from x, y).
@@ -141,7 +160,12 @@ namespace detail {
 /// scanFromPoints without the prefix sums (Scan::finalize is left to the caller), so that a
 /// caller can free its input arrays first.
 Status collectPoints(const double* px, const double* py, const double* bearings, std::size_t n,
-                     Scan& scan);
+                     Scan& scan, double grid_step = 0.0);
+/// The sensor pose (x, y, theta) in the cloud's frame that options and the cloud's viewpoint
+/// (origin, orientation quaternion w, x, y, z) give; nullopt for none (the identity). An error
+/// for a viewpoint that is not level (a 2D scan's sensor turns about z only).
+Status cloudSensorPose(const CloudOptions* options, const double origin[3], const double q[4],
+                       std::optional<std::array<double, 3>>& pose);
 }  // namespace detail
 
 }  // namespace scanfeat

@@ -9,7 +9,7 @@
 
 #define PCL_INSTANTIATE_scanFromCloud(T)                                                 \
   template scanfeat::Status scanfeat::scanFromCloud<T>(const pcl::PointCloud<T>&, Scan&, \
-                                                       const pcl::Indices*);
+                                                       const pcl::Indices*, const CloudOptions*);
 PCL_INSTANTIATE(scanFromCloud, SCANFEAT_POINT_TYPES)
 
 // PCL ships PCLBase compiled for its own point types only.

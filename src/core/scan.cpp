@@ -121,6 +121,49 @@ void rotateScan(Scan& scan, int s) {
   scan.finalize();
 }
 
+Status CloudOptions::validate() const {
+  if (!(angle_increment >= 0.0 && angle_increment < kPi))
+    return Status::error(StatusCode::invalid_parameter,
+                         "cloud.angle_increment_deg must lie in [0, 180) (0 = from the points)");
+  if (sensor_pose)
+    for (double v : *sensor_pose)
+      if (!std::isfinite(v) || std::fabs(v) > kMaxRange)
+        return Status::error(StatusCode::invalid_parameter,
+                             "cloud.sensor_pose must be three finite numbers [x, y, theta_deg]");
+  return Status::success();
+}
+
+namespace detail {
+
+Status cloudSensorPose(const CloudOptions* options, const double origin[3], const double q[4],
+                       std::optional<std::array<double, 3>>& pose) {
+  pose.reset();
+  if (options && options->sensor_pose) {
+    pose = options->sensor_pose;
+    return Status::success();
+  }
+  if (options && !options->use_viewpoint) return Status::success();
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(norm > 0) || !std::isfinite(norm) || !std::isfinite(origin[0]) ||
+      !std::isfinite(origin[1]) || !std::isfinite(origin[2]))
+    return Status::error(StatusCode::invalid_input,
+                         "the cloud's viewpoint (PCD VIEWPOINT) is not a pose: give the sensor "
+                         "pose instead (--sensor-pose x,y,theta_deg, or cloud.sensor_pose)");
+  const double w = q[0] / norm, x = q[1] / norm, y = q[2] / norm, z = q[3] / norm;
+  // The sensor's z axis in the cloud's frame: level and upright means (0, 0, 1).
+  if (1.0 - 2.0 * (x * x + y * y) < std::cos(deg2rad(1.0)))
+    return Status::error(StatusCode::invalid_input,
+                         "the cloud's viewpoint (PCD VIEWPOINT) tilts the sensor by more than 1 "
+                         "deg or turns it upside down: a 2D scan's sensor turns about z only (give --sensor-pose "
+                         "x,y,theta_deg, or cloud.use_viewpoint: false to ignore it)");
+  const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+  if (origin[0] == 0 && origin[1] == 0 && std::fabs(yaw) < 1e-12) return Status::success();
+  pose = std::array<double, 3>{origin[0], origin[1], yaw};
+  return Status::success();
+}
+
+}  // namespace detail
+
 namespace {
 // What makes a cloud acceptable, for the messages that refuse one.
 constexpr const char* kCloudAdvice =
@@ -216,6 +259,52 @@ Status scanFromRanges(const double* ranges, std::size_t n, double angle_min, dou
   return readings([&](std::size_t i) { return std::tuple(t.phi[i], t.c[i], t.s[i]); });
 }
 
+namespace {
+
+// Put the readings on the beams of a regular grid of `step` (0: the median spacing of
+// consecutive readings), the first reading on beam 0, when each lies within a quarter step of
+// a grid beam of its own; the scan then has the grid's beams. False (the scan as it was) if not.
+bool onBeamGrid(Scan& scan, double step) {
+  const std::size_t m = scan.readings();
+  if (m < 2) return false;
+  if (!(step > 0)) {
+    thread_local std::vector<double> d;
+    d.resize(m - 1);
+    for (std::size_t k = 1; k < m; ++k) d[k - 1] = scan.phi[k] - scan.phi[k - 1];
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    step = d[d.size() / 2];
+    if (!(step > 0)) return false;
+  }
+  thread_local std::vector<int> b;
+  b.resize(m);
+  const double p0 = scan.phi[0];
+  for (std::size_t k = 0; k < m; ++k) {
+    const double g = (scan.phi[k] - p0) / step;
+    if (!(g < static_cast<double>(kMaxScanBeams))) return false;
+    b[k] = static_cast<int>(std::lround(g));
+    if (std::fabs(g - b[k]) > 0.25 || (k > 0 && b[k] <= b[k - 1])) return false;
+  }
+  // The least-squares grid through the readings (no round-off of the step adds up).
+  double sb = 0, sp = 0, sbb = 0, sbp = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const double p = scan.phi[k] - p0;
+    sb += b[k], sp += p, sbb += double(b[k]) * b[k], sbp += b[k] * p;
+  }
+  const double den = m * sbb - sb * sb, fit = den > 0 ? (m * sbp - sb * sp) / den : step;
+  if (fit > 0 && std::fabs(fit - step) <= 0.01 * step) step = fit;
+  const std::size_t beams = static_cast<std::size_t>(b[m - 1]) + 1;
+  scan.valid.assign(beams, 0);
+  for (std::size_t k = 0; k < m; ++k) {
+    scan.beam[k] = b[k];
+    scan.valid[b[k]] = 1;
+  }
+  scan.angle_increment = step;
+  scan.angle_min = p0 + (sp - step * sb) / m;
+  return true;
+}
+
+}  // namespace
+
 Status scanFromPoints(const double* px, const double* py, const double* bearings, std::size_t n,
                       Scan& scan) {
   const Status s = detail::collectPoints(px, py, bearings, n, scan);
@@ -226,7 +315,7 @@ Status scanFromPoints(const double* px, const double* py, const double* bearings
 namespace detail {
 
 Status collectPoints(const double* px, const double* py, const double* bearings, std::size_t n,
-                     Scan& scan) {
+                     Scan& scan, double grid_step) {
   if (n == 0) return Status::error(StatusCode::invalid_input, "empty cloud (0 points)");
   if (n > kMaxScanBeams) return tooManyBeams(n);
   scan.reset(n);
@@ -326,12 +415,15 @@ Status collectPoints(const double* px, const double* py, const double* bearings,
       }
     }
   }
+  // A cloud whose no-return points were removed: its readings lie on a grid with gaps.
+  if (offGrid() < m && onBeamGrid(scan, grid_step)) return Status::success();
   if (const std::size_t k = offGrid(); k < m) {
     const double expect = scan.angle_min + scan.angle_increment * scan.beam[k];
     std::ostringstream os;
     os << "irregular bearings: beam " << scan.beam[k] << " is at " << rad2deg(scan.phi[k])
        << " deg, expected " << rad2deg(expect) << " deg from the angular step "
-       << rad2deg(scan.angle_increment) << " deg" << kCloudAdvice;
+       << rad2deg(scan.angle_increment) << " deg, and the points lie on no grid of one angular step"
+       << kCloudAdvice;
     return Status::error(StatusCode::invalid_input, os.str());
   }
   return Status::success();

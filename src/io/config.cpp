@@ -90,6 +90,28 @@ Key numbers(Ref ref) {
           }};
 }
 
+// An optional pose [x, y, theta_deg] (YAML sequence; null or absent: none).
+template <typename Ref>
+Key pose(Ref ref) {
+  return {[ref](const YAML::Node& n, LandmarkParams& p) {
+            if (n.IsNull()) {
+              ref(p).reset();
+              return;
+            }
+            if (!n.IsSequence() || n.size() != 3)
+              throw std::invalid_argument("must be [x, y, theta_deg] (m, m, deg) or null");
+            const auto v = n.as<std::vector<double>>();
+            ref(p) = std::array<double, 3>{v[0], v[1], deg2rad(v[2])};
+          },
+          [ref](const LandmarkParams& p) -> std::string {
+            const auto& v = ref(const_cast<LandmarkParams&>(p));
+            if (!v) return "null";
+            std::ostringstream os;
+            os << "[" << (*v)[0] << ", " << (*v)[1] << ", " << rad2deg((*v)[2]) << "]";
+            return os.str();
+          }};
+}
+
 using Sections = std::map<std::string, std::map<std::string, Key>>;
 
 // A registered segmenter's section (kinds.h): its name, with its parameter struct's fields.
@@ -115,6 +137,13 @@ const Sections& keys() {
       {"noise",
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
+      {"cloud",
+       {{"sensor_pose", pose([](P& p) -> std::optional<std::array<double, 3>>& {
+           return p.cloud.sensor_pose;
+         })},
+        {"use_viewpoint", plain<bool>([](P& p) -> bool& { return p.cloud.use_viewpoint; })},
+        {"angle_increment_deg",
+         degrees([](P& p) -> double& { return p.cloud.angle_increment; })}}},
       {"preprocess",
        {{"median_window", plain<int>([](P& p) -> int& { return p.preprocess.median_window; })},
         {"range_bias",

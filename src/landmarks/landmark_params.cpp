@@ -14,6 +14,7 @@ Status LandmarkParams::validate() const {
   Status s = noise.validate();
   if (!s.ok()) return s;
   if (!(s = preprocess.validate()).ok()) return s;
+  if (!(s = cloud.validate()).ok()) return s;
   const BreakpointParams& breakpoints = segmenter.breakpoints;
   if (!(breakpoints.lambda > 0 && breakpoints.lambda < kPi / 2))
     return bad("breakpoints.lambda must lie in (0, 90) deg");

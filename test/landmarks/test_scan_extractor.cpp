@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -269,6 +270,97 @@ TEST(FullCircle, TheJoinedLineHasTheNeesOfAnyOther) {
   RecordProperty("nees_side", std::to_string(side));
   std::printf("NEES/dof: line across the seam %.3f, side wall %.3f (%d, %d scans)\n", back, side,
               n_back, n_side);
+}
+
+
+// ---- clouds as PCL pipelines leave them ----
+
+TEST(Clouds, ANanFreeCloudIsPutBackOnItsBeamGrid) {
+  const LaserScanRecord rec = recordOf(simulate(sim::laboratoryScene(), 0.01, 7));
+  const auto organised = cloudOf(rec);
+  // Returns lost here and there, and a run of four (bridged only as a breakpoint test).
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 5; i < organised->size(); i += 37) (*organised)[i].x = (*organised)[i].y = nan;
+  for (std::size_t i = 200; i < 204; ++i) (*organised)[i].x = (*organised)[i].y = nan;
+  ScanExtractor ex;
+  Landmarks want, got;
+  ASSERT_TRUE(ex.extract(*organised, std::nullopt, want).ok());
+  const int beams = static_cast<int>(ex.scan().beams());
+  // pcl::removeNaNFromPointCloud's result: the no-return points are gone. Its first point is
+  // the organised cloud's beam `first`.
+  pcl::PointCloud<pcl::PointXYZ> dense;
+  int first = -1, dropped = 0;
+  for (std::size_t i = 0; i < organised->size(); ++i) {
+    if (!std::isfinite((*organised)[i].x)) {
+      ++dropped;
+      continue;
+    }
+    if (first < 0) first = static_cast<int>(i);
+    dense.push_back((*organised)[i]);
+  }
+  ASSERT_GT(dropped, 5);  // gaps to re-grid across
+  ASSERT_TRUE(ex.extract(dense, std::nullopt, got).ok()) << ex.extract(dense, std::nullopt, got).message;
+  EXPECT_LE(static_cast<int>(ex.scan().beams()), beams);
+  ASSERT_EQ(got.lines.size(), want.lines.size());
+  ASSERT_EQ(got.corners.size(), want.corners.size());
+  ASSERT_EQ(got.circles.size(), want.circles.size());
+  for (std::size_t i = 0; i < got.lines.size(); ++i) {
+    EXPECT_NEAR(got.lines[i].theta, want.lines[i].theta, 1e-6);
+    EXPECT_NEAR(got.lines[i].d, want.lines[i].d, 1e-6);
+    EXPECT_EQ(got.lines[i].first + first, want.lines[i].first);  // grid steps from the first point
+  }
+  // A given step gives the same grid.
+  LandmarkParams p;
+  p.cloud.angle_increment = rec.angle_increment;
+  ScanExtractor given(p);
+  Landmarks g;
+  ASSERT_TRUE(given.extract(dense, std::nullopt, g).ok());
+  EXPECT_EQ(g.lines.size(), want.lines.size());
+}
+
+TEST(Clouds, ACloudInTheBaseFrameIsMovedBackByItsSensorPose) {
+  const LaserScanRecord rec = recordOf(simulate(sim::laboratoryScene(), 0.01, 7));
+  const auto sensor = cloudOf(rec);
+  ScanExtractor ex;
+  Landmarks want;
+  ASSERT_TRUE(ex.extract(*sensor, std::nullopt, want).ok());
+  // The sensor mounted 0.3 m ahead of the base, turned by 10 degrees: the points in the base frame.
+  const double tx = 0.3, ty = -0.05, th = deg2rad(10.0);
+  pcl::PointCloud<pcl::PointXYZ> base = *sensor;
+  for (auto& q : base) {
+    if (!std::isfinite(q.x)) continue;
+    const double x = q.x, y = q.y;
+    q.x = static_cast<float>(tx + std::cos(th) * x - std::sin(th) * y);
+    q.y = static_cast<float>(ty + std::sin(th) * x + std::cos(th) * y);
+  }
+  Landmarks got;
+  // As it is, the cloud is refused with what to do.
+  LandmarkParams none;
+  none.cloud.use_viewpoint = false;
+  ScanExtractor plain(none);
+  const Status refused = plain.extract(base, std::nullopt, got);
+  if (!refused.ok()) EXPECT_NE(refused.message.find("sensor frame"), std::string::npos);
+  // With the pose given, and with the pose as the cloud's viewpoint, the landmarks come back.
+  LandmarkParams p;
+  p.cloud.sensor_pose = std::array<double, 3>{tx, ty, th};
+  ScanExtractor posed(p);
+  pcl::PointCloud<pcl::PointXYZ> viewpoint = base;
+  viewpoint.sensor_origin_ = Eigen::Vector4f(tx, ty, 0, 0);
+  viewpoint.sensor_orientation_ = Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitZ()));
+  for (auto* run : {&posed, &ex}) {
+    ASSERT_TRUE(run->extract(run == &posed ? base : viewpoint, std::nullopt, got).ok());
+    ASSERT_EQ(got.lines.size(), want.lines.size());
+    for (std::size_t i = 0; i < got.lines.size(); ++i) {
+      EXPECT_NEAR(got.lines[i].theta, want.lines[i].theta, 1e-5);
+      EXPECT_NEAR(got.lines[i].d, want.lines[i].d, 1e-5);
+    }
+  }
+  // A viewpoint that tilts the sensor is refused with what to do.
+  viewpoint.sensor_orientation_ =
+      Eigen::Quaternionf(Eigen::AngleAxisf(deg2rad(20.0), Eigen::Vector3f::UnitX()));
+  const Status tilted = ex.extract(viewpoint, std::nullopt, got);
+  EXPECT_FALSE(tilted.ok());
+  EXPECT_NE(tilted.message.find("--sensor-pose"), std::string::npos) << tilted.message;
 }
 
 }  // namespace

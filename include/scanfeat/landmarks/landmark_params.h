@@ -66,6 +66,8 @@ struct EdgeRules {
 
 struct LandmarkParams {
   NoiseModel noise;
+  /// Clouds as PCL pipelines leave them: moved out of the sensor frame, no-returns removed.
+  CloudOptions cloud;
   /// Stages before segmentation (median filter, range bias, de-skew), applied by the
   /// command-line tools and by whoever builds the Scan; off by default.
   PreprocessParams preprocess;

@@ -13,7 +13,7 @@ template <typename PointT>
 Status ScanExtractor::buildScan(const pcl::PointCloud<PointT>& cloud,
                                 const std::optional<Twist>& twist, const pcl::Indices* indices) {
   build_t0_ = detail::steadyMicroseconds();
-  return preprocess(scanFromCloud(cloud, raw_, indices), 0.0, twist);
+  return preprocess(scanFromCloud(cloud, raw_, indices, &params_.cloud), 0.0, twist);
 }
 
 template <typename PointT>
