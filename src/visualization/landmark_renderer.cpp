@@ -47,6 +47,7 @@ const Color kPalette[] = {{0.55, 0.55, 0.80}, {0.85, 0.60, 0.35}, {0.45, 0.70, 0
                           {0.80, 0.50, 0.65}, {0.55, 0.70, 0.85}, {0.70, 0.65, 0.40},
                           {0.60, 0.45, 0.75}, {0.45, 0.65, 0.65}};
 const Color kUnsegmented(0.6, 0.6, 0.6);
+const Color kFarReading(0.55, 0.1, 0.1);
 
 // Polylines, polygons and vertices of one colour and style, gathered and drawn as one actor.
 struct Shape {
@@ -158,6 +159,7 @@ struct LandmarkRenderer::Frame {
   double step = 0.0;          // grid step [m]
   double marker = 0.0;        // half size of the markers [m]
   double q1 = 0.0, q2 = 0.0;  // chi-square quantiles of the confidence, 1 and 2 degrees of freedom
+  Eigen::Vector2d lo, hi;     // the data's part of the view (the legend's is beside it) [m]
 };
 
 Status LandmarkRenderer::render(const ScanView& view, const std::string& png_path) {
@@ -230,8 +232,11 @@ Status LandmarkRenderer::render(const ScanView& view, const std::string& png_pat
   f.marker = 7 * px;
   f.q1 = chiSquareQuantile(1, 1.0 - o.confidence);
   f.q2 = chiSquareQuantile(2, 1.0 - o.confidence);
+  f.lo = {im.centre.x() - half_w, im.centre.y() - im.scale};
+  f.hi = {im.centre.x() - half_w + 2.0 * half_w * data_share, im.centre.y() + im.scale};
   if (o.grid) drawGrid(f);
   drawReadings(view);
+  far_readings_ = drawFarReadings(view, f);
   drawLines(view.landmarks, f);
   drawCurves(view.landmarks, f);
   drawPointLandmarks(view.landmarks, f);
@@ -306,6 +311,41 @@ void LandmarkRenderer::drawReadings(const ScanView& view) {
     a->GetProperty()->SetLighting(false);
     im.renderer->AddActor(a);
   }
+}
+
+// Readings the view leaves out (beyond 1.5 times the 95th percentile of the ranges): an arrow
+// at the border where the beam leaves the view, pointing at them, one per degree of bearing.
+bool LandmarkRenderer::drawFarReadings(const ScanView& view, const Frame& f) {
+  Impl& im = *impl_;
+  const double inset = 6 * f.px, len = 22 * f.px, head = 6 * f.px;
+  const Eigen::Vector2d lo = f.lo.array() + inset, hi = f.hi.array() - inset;
+  std::vector<char> drawn(360, 0);
+  Shape arrows;
+  bool any = false;
+  for (const auto& p : view.points) {
+    if (!p.allFinite() || ((p.array() >= f.lo.array()).all() && (p.array() <= f.hi.array()).all()))
+      continue;
+    const double r = p.norm();
+    if (!(r > 0)) continue;
+    const Eigen::Vector2d u = p / r;
+    int bin = static_cast<int>(std::floor(rad2deg(std::atan2(u.y(), u.x())) + 180.0));
+    bin = std::min(359, std::max(0, bin));
+    if (drawn[bin]) continue;
+    // Where the beam from the sensor (the origin, inside the view) leaves the view.
+    double t = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 2; ++a) {
+      if (u[a] > 1e-12) t = std::min(t, hi[a] / u[a]);
+      if (u[a] < -1e-12) t = std::min(t, lo[a] / u[a]);
+    }
+    if (!std::isfinite(t) || t <= len) continue;
+    drawn[bin] = 1;
+    any = true;
+    const Eigen::Vector2d tip = t * u, tail = tip - len * u, n(-u.y(), u.x());
+    arrows.polyline({tail, tip}, 0.2);
+    arrows.polyline({tip - head * u + head * n, tip, tip - head * u - head * n}, 0.2);
+  }
+  if (any) im.renderer->AddActor(arrows.actor(kFarReading, 2.5));
+  return any;
 }
 
 void LandmarkRenderer::drawLines(const Landmarks& lm, const Frame& f) {
@@ -500,7 +540,14 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
     if (real) entries.push_back({"real corner", LandmarkColors::realCorner(), 2});
     if (virt) entries.push_back({"virtual corner", LandmarkColors::virtualCorner(), 3});
     if (!lm.edges.empty()) entries.push_back({"edge", LandmarkColors::edge(), 4});
-    entries.push_back({"readings (by segment)", kPalette[0], 5});
+    // The readings' colours: one per segment (the palette repeats), grey outside every segment.
+    bool unsegmented = false;
+    for (std::size_t k = 0; k < view.points.size(); ++k)
+      if (view.points[k].allFinite() && (k >= view.segment.size() || view.segment[k] < 0))
+        unsegmented = true;
+    entries.push_back({"readings, a colour per segment", kPalette[0], 5});
+    if (unsegmented) entries.push_back({"readings in no segment", kUnsegmented, 5});
+    if (far_readings_) entries.push_back({"far readings (off the view)", kFarReading, 0});
     if (view.ghosts.size() > 0) entries.push_back({view.ghost_label, {0, 0, 0}, 1});
     if (o.covariances && lm.size() > 0) {
       char buf[64];

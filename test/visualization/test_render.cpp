@@ -167,6 +167,21 @@ TEST(Render, FarReturnsDoNotShrinkTheScene) {
   EXPECT_GT(span, 0.6 * o.height);
   const Eigen::Vector2d far = r.toPixel({80.0, 5.0});
   EXPECT_TRUE(far.x() < 0 || far.x() >= o.width || far.y() < 0 || far.y() >= o.height);
+  // Each far return is an arrow at the border where its beam leaves the view (left of the
+  // legend), in the far readings' colour.
+  const Image im = load(png);
+  const Eigen::Vector3d arrow(0.55, 0.1, 0.1);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(80.0, 5.0), Eigen::Vector2d(-60.0, 70.0)}) {
+    const Eigen::Vector2d a = r.toPixel({0, 0}), b = r.toPixel(p.normalized() * 0.5);
+    const Eigen::Vector2d u = (b - a).normalized();
+    bool found = false;
+    for (double t = 0; !found; t += 1.0) {
+      const Eigen::Vector2d q = a + t * u;
+      if (q.x() < 0 || q.y() < 0 || q.x() >= 0.78 * o.width || q.y() >= o.height) break;
+      found = im.near(q, arrow, 1);
+    }
+    EXPECT_TRUE(found) << p.transpose();
+  }
 }
 
 TEST(Render, BadRequestsGiveReasons) {

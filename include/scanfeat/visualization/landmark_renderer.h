@@ -58,6 +58,7 @@ class LandmarkRenderer {
   // The layers of a picture, in drawing order, then the off-screen capture.
   void drawGrid(const Frame& f);
   void drawReadings(const ScanView& view);
+  bool drawFarReadings(const ScanView& view, const Frame& f);
   void drawLines(const Landmarks& lm, const Frame& f);
   void drawCurves(const Landmarks& lm, const Frame& f);
   void drawPointLandmarks(const Landmarks& lm, const Frame& f);
@@ -66,6 +67,7 @@ class LandmarkRenderer {
   Status capture(const std::string& png_path);
   RenderOptions options_;
   std::unique_ptr<Impl> impl_;
+  bool far_readings_ = false;  ///< the picture being drawn has readings off the view
 };
 
 }  // namespace scanfeat
