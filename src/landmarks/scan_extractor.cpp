@@ -32,6 +32,7 @@ Status ScanExtractor::setParams(const LandmarkParams& p) {
 }
 
 void ScanExtractor::releaseLargeBuffers(std::size_t keep_beams) {
+  if (message_.ranges.capacity() > keep_beams) message_ = LaserScanRecord();
   if (raw_.beam.capacity() <= keep_beams && pre_.beam.capacity() <= keep_beams) return;
   raw_ = Scan();
   pre_ = Scan();
@@ -145,6 +146,19 @@ Status ScanExtractor::extractBuilt(const Status& built, Landmarks& out) {
 Status ScanExtractor::extract(const LaserScanRecord& rec, const std::optional<Twist>& twist,
                               Landmarks& out) {
   return extractBuilt(buildScan(rec, twist), out);
+}
+
+Status ScanExtractor::extract(const LaserScan& message, const std::optional<Twist>& twist,
+                              Landmarks& out) {
+  const double t0 = detail::steadyMicroseconds();
+  Status s = laserScanToRecord(message, message_);
+  if (!s.ok()) {
+    out.clear();
+    return s;
+  }
+  s = extractBuilt(buildScan(message_, twist), out);
+  time_us_ += build_t0_ - t0;  // the conversion is part of the build
+  return s;
 }
 
 }  // namespace scanfeat

@@ -12,6 +12,8 @@ bag="$src/../shared/data/rosbag"
 "$bin" extract "$src/data/carmen" --ellipses --segmenter ada --deskew -o "$work/extract-options.jsonl"
 "$bin" extract "$src/data/real" --no-timing -o "$work/extract-no-timing.jsonl"
 [ -d "$bag" ] && "$bin" extract "$bag" -o "$work/extract-bag.jsonl"
+# ROS 1 (bz2, lz4) and ROS 2 (MCAP, .db3) bags: records with frame_id.
+"$bin" extract "$src/test/data/bags" -o "$work/extract-bags.jsonl"
 "$bin" segment "$src/data/carmen" -o "$work/segment.jsonl"
 "$bin" segment --segmenter all "$src/data/real" -o "$work/segment-all.jsonl"
 /usr/bin/python3 "$src/test/apps/schema_test.py" "$src/docs/schema.json" "$work"/*.jsonl

@@ -131,6 +131,32 @@ TEST(MotionTracker, RobotLaserVelocitiesMoveToTheSensorMount) {
 }
 
 
+// A LaserScan message upside down (negative increment) gives the landmarks of the same scan
+// the right way up, with the same beam indices counted from the message's last beam.
+TEST(ScanExtractor, AnUpsideDownLaserScanGivesTheSameLandmarks) {
+  const LaserScanRecord rec = recordOf(simulate(sim::laboratoryScene(), 0.01, 7));
+  const std::size_t n = rec.ranges.size();
+  LaserScan up, down;
+  up.angle_min = rec.angle_min;
+  up.angle_increment = rec.angle_increment;
+  up.range_min = 0.05;
+  up.range_max = 30.0;
+  for (double r : rec.ranges) up.ranges.push_back(static_cast<float>(r));
+  down = up;
+  down.angle_min = rec.angle_min + rec.angle_increment * (n - 1);
+  down.angle_increment = -rec.angle_increment;
+  std::reverse(down.ranges.begin(), down.ranges.end());
+  ScanExtractor ex;
+  Landmarks a, b;
+  ASSERT_TRUE(ex.extract(up, std::nullopt, a).ok());
+  ASSERT_TRUE(ex.extract(down, std::nullopt, b).ok());
+  EXPECT_GT(ex.lastTimeUs(), 0.0);
+  expectSameLandmarks(a, b, 1e-9);
+  for (std::size_t i = 0; i < a.lines.size(); ++i) EXPECT_EQ(a.lines[i].first, b.lines[i].first);
+  down.angle_increment = 0;
+  EXPECT_FALSE(ex.extract(down, std::nullopt, b).ok());
+}
+
 // ---- 360-degree scans: the seam is joined ----
 
 // A room x in [-4, 5], y in [-3, 3] with round posts, seen by a 720-beam scanner at the origin

@@ -10,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
+#include "scanfeat/laser_scan.h"
 #include "scanfeat/laser_scan_record.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
 #include "scanfeat/preprocessing/preprocess.h"
@@ -31,6 +32,8 @@ class ScanExtractor {
   /// Landmarks of a polar scan. The beam time for de-skew is PreprocessParams::beam_time, else
   /// the record's time_increment, else the rotation period's share of one beam.
   Status extract(const LaserScanRecord& record, const std::optional<Twist>& twist, Landmarks& out);
+  /// Landmarks of a ROS-shaped message (laser_scan.h: range limits, a negative increment, ...).
+  Status extract(const LaserScan& message, const std::optional<Twist>& twist, Landmarks& out);
   /// Landmarks of n ranges [m] on the bearings angle_min + i * angle_increment (NaN, infinite or
   /// out of [kMinRange, kMaxRange] = no return), read in place; time_increment [s] between
   /// beams for de-skew (0 = unknown).
@@ -77,6 +80,7 @@ class ScanExtractor {
   LandmarkPipeline pipeline_;
   Scan raw_, pre_;
   BreakpointSegmentation seam_segmentation_;
+  LaserScanRecord message_;  ///< the last LaserScan message, converted
   const Scan* current_ = &raw_;
   double time_us_ = 0.0;
   double build_t0_ = 0.0;  ///< [us] start of the last buildScan()
