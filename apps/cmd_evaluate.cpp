@@ -168,7 +168,7 @@ int runEvaluate(const EvaluateOptions& o) {
     if (!kinds.empty()) {
       failures +=
           forEachScan({(fs::path(o.dir) / file).string()}, {}, true, [&](io::ScanInput& in) {
-            if (!in.cloud || !scanFromCloud(*in.cloud, scan).ok()) return;
+            if (!in.cloud || !scanFromCloud(*in.cloud, scan, nullptr, &params.cloud).ok()) return;
             for (std::size_t m = 0; m < kinds.size(); ++m) {
               SegmenterParams sp = params.segmenter;
               sp.kind = kinds[m];

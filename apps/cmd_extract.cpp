@@ -86,6 +86,7 @@ int runExtract(const ExtractOptions& opt) {
     rec.stamp = it.in.record.stamp;
     rec.pose = it.in.record.pose;
     rec.frame_id = it.in.record.frame_id;
+    if (it.in.polar()) rec.intensities = &it.in.record.intensities;
     rec.beams = static_cast<int>(e.scan().beams());
     rec.time_us = it.time_us;
     rec.timing = opt.timing;

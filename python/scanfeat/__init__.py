@@ -91,9 +91,11 @@ class Landmarks:
 
     _KINDS = ("lines", "circles", "ellipses", "corners", "edges")
 
-    def __init__(self, result, source="", index=0, stamp=None, pose=None, frame_id=""):
+    def __init__(self, result, source="", index=0, stamp=None, pose=None, frame_id="",
+                 intensities=None):
         self._r = result
-        self._meta = (source, index, stamp, pose, frame_id)
+        self._meta = (source, index, stamp, pose, frame_id,
+                      [] if intensities is None else intensities)
         self.beams = result.beams
         self.time_us = result.time_us
 
@@ -113,8 +115,8 @@ class Landmarks:
     def to_json(self, timing=True):
         """The JSON Lines line `scanfeat extract` writes for this scan (docs/schema.json), byte
         for byte (with timing=False as `--no-timing` writes it), without the newline."""
-        source, index, stamp, pose, frame_id = self._meta
-        return self._r.json(source, index, stamp, pose, frame_id, timing)
+        source, index, stamp, pose, frame_id, intensities = self._meta
+        return self._r.json(source, index, stamp, pose, frame_id, intensities, timing)
 
     def to_dict(self, timing=True):
         """The JSON Lines object `scanfeat extract` writes for this scan (docs/schema.json)."""
@@ -153,7 +155,7 @@ class Extractor:
         """Landmarks of a scan from read(), with its source, index, stamp and pose."""
         r = self._ex.extract_record(record)
         return Landmarks(r, record.source, record.index, record.stamp, record.pose,
-                         record.frame_id)
+                         record.frame_id, record.intensities)
 
 
 def read(path, topic=None, format=None):

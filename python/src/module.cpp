@@ -193,10 +193,11 @@ struct Result {
   double time_us = 0.0;
   std::string json(const std::string& source, int index, std::optional<double> stamp,
                    std::optional<std::array<double, 3>> pose, const std::string& frame_id,
-                   bool timing) const {
+                   const std::vector<float>& intensities, bool timing) const {
     io::ScanRecord rec;
     rec.source = source;
     rec.frame_id = frame_id;
+    rec.intensities = &intensities;
     rec.scan = index;
     rec.stamp = stamp;
     rec.pose = pose;
@@ -467,7 +468,7 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def_readonly("time_us", &Result::time_us)
       .def("arrays", [](const Result& r) { return landmarkArrays(r.landmarks); })
       .def("json", &Result::json, "source"_a, "index"_a, "stamp"_a, "pose"_a, "frame_id"_a,
-           "timing"_a);
+           "intensities"_a, "timing"_a);
 
   py::class_<Record>(m, "_Record")
       .def_property_readonly("source", [](const Record& r) { return io::toValidUtf8(r.in.source); })

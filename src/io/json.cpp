@@ -155,14 +155,35 @@ class Writer {
   bool first_ = true;
 };
 
-// The five landmark arrays as members of the object being written (keys sorted).
-void putLandmarks(Writer& w, const Landmarks& lm) {
+// The mean of the finite intensities of beams first..last (round the end of a full-circle scan
+// when first > last); NaN for none.
+double meanIntensity(const std::vector<float>& v, int first, int last) {
+  const int n = static_cast<int>(v.size());
+  if (first < 0 || last < 0 || first >= n || last >= n) return std::nan("");
+  double sum = 0;
+  int k = 0;
+  for (int b = first;; b = (b + 1) % n) {
+    if (std::isfinite(v[b])) sum += v[b], ++k;
+    if (b == last) break;
+  }
+  return k ? sum / k : std::nan("");
+}
+
+// The five landmark arrays as members of the object being written (keys sorted). With the
+// scan's intensities, lines, circles, ellipses and edges get their readings' mean intensity.
+void putLandmarks(Writer& w, const Landmarks& lm, const std::vector<float>* intensities = nullptr) {
+  auto intensity = [&](int first, int last) {
+    if (!intensities || intensities->empty()) return;
+    const double v = meanIntensity(*intensities, first, last);
+    if (std::isfinite(v)) w.key("intensity"), w.number(v);
+  };
   w.key("circles");
   w.open('[');
   for (const auto& c : lm.circles) {
     w.open('{');
     w.key("cov"), w.matrix(c.cov);
     w.key("first"), w.integer(c.first);
+    intensity(c.first, c.last);
     w.key("last"), w.integer(c.last);
     w.key("n"), w.integer(c.n);
     w.key("rho"), w.number(c.rho);
@@ -196,6 +217,7 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("alpha"), w.number(e.alpha);
     w.key("cov"), w.matrix(e.cov);
     w.key("index"), w.integer(e.index);
+    intensity(e.index, e.index);
     w.key("line"), w.integer(e.line);
     w.key("x"), w.number(e.x);
     w.key("y"), w.number(e.y);
@@ -210,6 +232,7 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("b"), w.number(e.b);
     w.key("cov"), w.matrix(e.cov);
     w.key("first"), w.integer(e.first);
+    intensity(e.first, e.last);
     w.key("last"), w.integer(e.last);
     w.key("phi"), w.number(e.phi);
     w.key("xc"), w.number(e.xc);
@@ -224,6 +247,7 @@ void putLandmarks(Writer& w, const Landmarks& lm) {
     w.key("cov"), w.matrix(l.cov);
     w.key("d"), w.number(l.d);
     w.key("first"), w.integer(l.first);
+    intensity(l.first, l.last);
     w.key("last"), w.integer(l.last);
     w.key("n"), w.integer(l.n);
     w.key("p0"), w.point(l.p0.x(), l.p0.y());
@@ -317,7 +341,7 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
   Writer w(out);
   w.open('{');
   w.key("beams"), w.integer(rec.beams);
-  putLandmarks(w, lm);
+  putLandmarks(w, lm, rec.intensities);
   if (!rec.frame_id.empty()) w.key("frame_id"), w.string(rec.frame_id);
   if (rec.pose) {
     w.key("pose");

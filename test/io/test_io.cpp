@@ -272,6 +272,29 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
 }
 
+// A landmark's "intensity" is the mean of its beams' intensities, round the end of a full-circle
+// scan when first > last, and absent without intensities.
+TEST(Json, LandmarksCarryTheirBeamsMeanIntensity) {
+  Landmarks lm;
+  LineSegment l;
+  l.first = 1, l.last = 3;
+  lm.lines.push_back(l);
+  l.first = 4, l.last = 0;  // across the seam: beams 4 and 0
+  lm.lines.push_back(l);
+  Edge e;
+  e.index = 2;
+  lm.edges.push_back(e);
+  const std::vector<float> inten = {10, 20, std::nanf(""), 40, 50};
+  io::ScanRecord rec;
+  rec.intensities = &inten;
+  const auto j = nlohmann::json::parse(io::toJsonLine(rec, lm));
+  EXPECT_DOUBLE_EQ(j["lines"][0]["intensity"].get<double>(), 30.0);  // 20 and 40 (NaN left out)
+  EXPECT_DOUBLE_EQ(j["lines"][1]["intensity"].get<double>(), 30.0);  // 50 and 10
+  EXPECT_FALSE(j["edges"][0].contains("intensity"));                // only a NaN
+  rec.intensities = nullptr;
+  EXPECT_FALSE(nlohmann::json::parse(io::toJsonLine(rec, lm))["lines"][0].contains("intensity"));
+}
+
 // The registry (kinds.h): every registered segmenter has its name, its configuration section
 // with each of its fields (degrees where marked), and runs by kind.
 TEST(Registry, EverySegmenterIsNamedConfiguredAndRun) {

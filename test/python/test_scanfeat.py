@@ -204,6 +204,11 @@ def test_ros2_bags_give_frame_and_intensities():
             assert r.frame_id == "base_laser" and r.intensities.shape == r.ranges.shape
         d = scanfeat.Extractor().extract_record(recs[0]).to_dict()
         assert d["frame_id"] == "base_laser" and d["source"] == name + ":/scan"
+        # Every landmark's mean intensity, as the command writes it.
+        ex = scanfeat.Extractor()
+        mine = [ex.extract_record(r).to_dict(timing=False) for r in recs]
+        assert mine == command_json([os.path.join(bags, name)], [])
+        assert all("intensity" in l for l in mine[0]["lines"])
     assert csv[0].frame_id == "" and csv[0].intensities is None
 
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "scanfeat/landmarks/landmarks.h"
 #include "scanfeat/status.h"
@@ -26,6 +27,9 @@ struct ScanRecord {
       pose;  ///< (x, y, theta) of the sensor, when the input has one
   int beams = 0;
   std::string frame_id;  ///< the sensor's frame (ROS header.frame_id); written when not empty
+  /// The input's intensities per beam (ROS intensities, CARMEN remissions), or null: lines,
+  /// circles, ellipses and edges then get the mean intensity of their beams ("intensity").
+  const std::vector<float>* intensities = nullptr;
   double time_us = 0.0;  ///< extraction time of this scan
   bool timing = true;    ///< write time_us (off: the same input gives the same bytes)
 };
