@@ -34,6 +34,10 @@ struct LaserScan {
   std::vector<float> intensities;           ///< device units; empty or one per range
 };
 
+/// The message's seven float32 fields, in its order: angle_min, angle_max, angle_increment,
+/// time_increment, scan_time, range_min, range_max (what the bag readers decode).
+void setLaserScanFloats(LaserScan& msg, const float f[7]);
+
 /// The record of a message (see the file's comment); an error (the record unchanged but for its
 /// buffers) if the angles cannot describe a scan or there are more ranges than a scan may have.
 /// `rec.type`, `line` and `offset` are left to the reader.

@@ -76,8 +76,7 @@ const valid = (r) => Number.isFinite(r) && r >= RANGE_MIN && r <= RANGE_MAX && r
 }
 
 // ---- message definitions ----
-const ROS1_LASERSCAN = `Header header
-float32 angle_min
+const LASERSCAN_FIELDS = `float32 angle_min
 float32 angle_max
 float32 angle_increment
 float32 time_increment
@@ -86,23 +85,16 @@ float32 range_min
 float32 range_max
 float32[] ranges
 float32[] intensities
-================================================================================
+`;
+const ROS1_LASERSCAN = `Header header
+${LASERSCAN_FIELDS}================================================================================
 MSG: std_msgs/Header
 uint32 seq
 time stamp
 string frame_id
 `;
 const ROS2_LASERSCAN = `std_msgs/Header header
-float32 angle_min
-float32 angle_max
-float32 angle_increment
-float32 time_increment
-float32 scan_time
-float32 range_min
-float32 range_max
-float32[] ranges
-float32[] intensities
-================================================================================
+${LASERSCAN_FIELDS}================================================================================
 MSG: std_msgs/Header
 builtin_interfaces/Time stamp
 string frame_id

@@ -9,6 +9,16 @@
 
 namespace scanfeat {
 
+void setLaserScanFloats(LaserScan& msg, const float f[7]) {
+  msg.angle_min = f[0];
+  msg.angle_max = f[1];
+  msg.angle_increment = f[2];
+  msg.time_increment = f[3];
+  msg.scan_time = f[4];
+  msg.range_min = f[5];
+  msg.range_max = f[6];
+}
+
 Status laserScanToRecord(const LaserScan& msg, LaserScanRecord& rec) {
   const std::size_t n = msg.ranges.size();
   if (!std::isfinite(msg.angle_min) || !std::isfinite(msg.angle_increment) ||

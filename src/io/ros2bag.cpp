@@ -131,13 +131,7 @@ bool parseLaserScanCdr(const unsigned char* data, std::size_t n, LaserScan& msg,
   else if (!floats(msg.intensities, "intensities"))
     return false;
   msg.stamp = sec + 1e-9 * nsec;
-  msg.angle_min = f[0];
-  msg.angle_max = f[1];
-  msg.angle_increment = f[2];
-  msg.time_increment = f[3];
-  msg.scan_time = f[4];
-  msg.range_min = f[5];
-  msg.range_max = f[6];
+  setLaserScanFloats(msg, f);
   return true;
 }
 
