@@ -234,9 +234,9 @@ void setupEvaluate(CLI::App& app) {
                   "JSON Lines from 'scanfeat extract' (default: extract here)");
   cmd->add_option("--json", o->json_out, "also write the statistics as JSON to this file");
   cmd->add_flag("--misses", o->misses, "list every missed landmark and false positive");
-  cmd->add_option("--segmenters", o->segmenters,
-                  "compare segmenters instead (comma list of " + kindNames<SegmenterKind>() +
-                      ", or all)");
+  cmd->add_option(
+      "--segmenters", o->segmenters,
+      "compare segmenters instead (comma list of " + kindNames<SegmenterKind>() + ", or all)");
   o->params.add(*cmd);
   cmd->callback([o]() {
     const int rc = runEvaluate(*o);

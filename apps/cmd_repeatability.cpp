@@ -26,6 +26,7 @@ struct RepeatOptions {
   std::string failures_dir;
   int max_failures = 4;
   std::optional<double> tol_line_distance, tol_point;
+  std::string rule = "sampled";
   ParamOptions params;
   InputOptions input;
 };
@@ -34,6 +35,33 @@ struct Failure {
   double misses = 0;  // missed lines and real corners: the types with a target
   ScanView view;
 };
+
+// The table of the rule that counts every line (--rule all): per source and over all of them.
+void printLineRule(const std::vector<std::string>& order,
+                   std::map<std::string, eval::LineRuleStats>& per_source,
+                   std::map<std::string, long>& without_pose) {
+  const eval::LineRule rule;
+  std::printf(
+      "Lines found again in the next scan, counting every line: a line of scan k+1 within "
+      "%.0f deg of it passes within %.0f cm of its segment's midpoint.\n\n",
+      rad2deg(rule.angle), 100 * rule.distance);
+  std::printf(
+      "| source | scan pairs | share found again | found again per scan | not found "
+      "again per scan |\n|---|---:|---:|---:|---:|\n");
+  eval::LineRuleStats all;
+  auto row = [](const std::string& name, const eval::LineRuleStats& st) {
+    std::printf("| %s | %ld | %.3f | %.2f | %.2f |\n", name.c_str(), st.pairs, st.share(),
+                st.foundPerScan(), st.notFoundPerScan());
+  };
+  for (const auto& src : order) {
+    if (without_pose.count(src)) continue;
+    const auto& st = per_source[src];
+    row(src, st);
+    all.pairs += st.pairs, all.found += st.found, all.not_found += st.not_found;
+  }
+  if (order.size() > 1) row("all", all);
+  std::printf("\n");
+}
 
 // The tables: per source (and all), the share found again; the real corners not found again.
 void printTables(const std::vector<std::string>& order,
@@ -113,6 +141,8 @@ int runRepeat(const RepeatOptions& o) {
   MotionTracker motion;
   std::vector<std::string> order;
   std::map<std::string, eval::RepeatabilityStats> per_source;
+  std::map<std::string, eval::LineRuleStats> by_rule;
+  const bool every_line = o.rule == "all";
   std::map<std::string, long> without_pose;
   std::string prev_source;
   Landmarks prev;
@@ -150,6 +180,7 @@ int runRepeat(const RepeatOptions& o) {
       std::vector<Eigen::Vector2d> pts(sc.readings());
       for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = Eigen::Vector2d(sc.x[k], sc.y[k]);
       eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
+      if (every_line) eval::countLinesByRule(moved, lm, eval::LineRule(), by_rule[in.source]);
       std::size_t missed_real = 0;
       for (const auto& c : missed.corners) missed_real += c.type == CornerType::real;
       const double score = static_cast<double>(missed.lines.size() + missed_real);
@@ -174,6 +205,9 @@ int runRepeat(const RepeatOptions& o) {
     prev_pose = pose;
     have_prev = true;
   });
+  std::fflush(stdout);
+  if (every_line) printLineRule(order, by_rule, without_pose);
+  std::fflush(stdout);
   printTables(order, per_source, without_pose);
   if (!o.failures_dir.empty()) {
     std::error_code ec;
@@ -213,6 +247,11 @@ void setupRepeatability(CLI::App& app) {
                   "line tolerance on d [m] (default 0.10)");
   cmd->add_option("--point-distance", o->tol_point,
                   "real corner and edge tolerance [m] (default 0.15)");
+  cmd->add_option("--rule", o->rule,
+                  "sampled: among the landmarks the next scan samples (and all); all: also every "
+                  "line, found again within 3 deg and 10 cm of its segment's midpoint")
+      ->check(CLI::IsMember({"sampled", "all"}))
+      ->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

@@ -62,9 +62,9 @@ void ParamOptions::add(CLI::App& cmd, bool pipeline) {
                "report a curve segment as an ellipse when an ellipse explains it better");
   cmd.add_option("--line-fit", line_fit,
                  "line fitter: " + kindNames<LineFitter>() + " (default tls, or the config's)");
-  cmd.add_option("--classifier", classifier,
-                 "line/curve classifier: " + kindNames<PieceClassifier>() +
-                     " (default fit, or the config's)");
+  cmd.add_option(
+      "--classifier", classifier,
+      "line/curve classifier: " + kindNames<PieceClassifier>() + " (default fit, or the config's)");
   cmd.add_option("--circle-fit", circle_fit,
                  "circle fitter: " + kindNames<CircleFitter>() + " (default lm, or the config's)");
 }
@@ -121,8 +121,9 @@ Status ParamOptions::build(LandmarkParams& params) const {
 }
 
 void InputOptions::add(CLI::App& cmd) {
-  cmd.add_option("--format", format,
-                 "input format: auto (default: from extension and content), pcd, carmen, bag, csv, mcap, db3");
+  cmd.add_option(
+      "--format", format,
+      "input format: auto (default: from extension and content), pcd, carmen, bag, csv, mcap, db3");
   cmd.add_option("--topic", topic,
                  "ROS bags: the sensor_msgs/LaserScan topic (default: every LaserScan topic)");
   cmd.add_flag("--keep-going", keep_going,
@@ -144,8 +145,9 @@ int usageError(const Status& s) {
 Status InputOptions::build(io::ReadOptions& o) const {
   o.topic = topic;
   if (!io::formatFromName(format, o.format))
-    return Status::error(StatusCode::invalid_parameter,
-                         "--format: unknown format '" + format + "' (auto, pcd, carmen, bag, csv, mcap, db3)");
+    return Status::error(
+        StatusCode::invalid_parameter,
+        "--format: unknown format '" + format + "' (auto, pcd, carmen, bag, csv, mcap, db3)");
   return Status::success();
 }
 

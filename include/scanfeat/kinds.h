@@ -18,21 +18,21 @@ namespace scanfeat {
 // configuration section, the --segmenter value); `Params` its parameter struct in
 // segmentation/segmenters.h, with `name`, `validate`, `fields()` (configuration keys) and
 // `segment(scan, common, noise, out)`.
-#define SCANFEAT_SEGMENTERS(X)         \
-  X(dietmayer, DietmayerParams)        \
-  X(santos, SantosParams)              \
-  X(lee, LeeParams)                    \
-  X(kf, KalmanBreakpointParams)        \
-  X(segments, SegmentsParams)          \
+#define SCANFEAT_SEGMENTERS(X)  \
+  X(dietmayer, DietmayerParams) \
+  X(santos, SantosParams)       \
+  X(lee, LeeParams)             \
+  X(kf, KalmanBreakpointParams) \
+  X(segments, SegmentsParams)   \
   X(ada, AdaParams)
 // X(id, "name", function): a fitter. The function is called with the richest of the argument
 // lists it accepts: (x, y, r, phi, n, noise[, circle options]), (x, y, r, phi, n) or (x, y, n)
 // (fitting/fit_by_method.cpp).
-#define SCANFEAT_LINE_FITTERS(X) \
-  X(tls, "tls", fitLineTLS)      \
-  X(lrm, "lrm", fitLineLRM)      \
+#define SCANFEAT_LINE_FITTERS(X)     \
+  X(tls, "tls", fitLineTLS)          \
+  X(lrm, "lrm", fitLineLRM)          \
   X(siadat, "siadat", fitLineSiadat) \
-  X(svd, "svd", fitLineSVD)      \
+  X(svd, "svd", fitLineSVD)          \
   X(qr, "qr", fitLineQR)
 #define SCANFEAT_CIRCLE_FITTERS(X)                                  \
   X(lm, "lm", fitCircleLM)                                          \
@@ -43,9 +43,9 @@ namespace scanfeat {
   X(guivant_mean, "guivant-mean", fitCircleGuivantMean)
 // Ellipses: without covariance the plainest argument list is taken, with covariance
 // (x, y, r, phi, n, noise).
-#define SCANFEAT_ELLIPSE_FITTERS(X)                                   \
-  X(halir_flusser, "halir-flusser", fitEllipseHalirFlusser)           \
-  X(gander_geometric, "gander-geometric", fitEllipseGanderGeometric)  \
+#define SCANFEAT_ELLIPSE_FITTERS(X)                                  \
+  X(halir_flusser, "halir-flusser", fitEllipseHalirFlusser)          \
+  X(gander_geometric, "gander-geometric", fitEllipseGanderGeometric) \
   X(range, "range", fitEllipseRange)
 
 #define SCANFEAT_KIND_VALUE(id, ...) id,

@@ -24,11 +24,11 @@
 namespace scanfeat {
 
 struct LaserScan {
-  double stamp = 0.0;    ///< [s] header.stamp
-  std::string frame_id;  ///< header.frame_id
+  double stamp = 0.0;                                              ///< [s] header.stamp
+  std::string frame_id;                                            ///< header.frame_id
   double angle_min = 0.0, angle_max = 0.0, angle_increment = 0.0;  ///< [rad]
-  double time_increment = 0.0;  ///< [s] between beams (0 = unknown)
-  double scan_time = 0.0;       ///< [s] between scans (0 = unknown)
+  double time_increment = 0.0;              ///< [s] between beams (0 = unknown)
+  double scan_time = 0.0;                   ///< [s] between scans (0 = unknown)
   double range_min = 0.0, range_max = 0.0;  ///< [m]
   std::vector<float> ranges;                ///< [m]
   std::vector<float> intensities;           ///< device units; empty or one per range

@@ -18,10 +18,10 @@ struct LaserScanRecord {
   std::optional<std::array<double, 3>> pose;      ///< laser pose (x, y, theta) if the log has one
   std::optional<std::array<double, 3>> odometry;  ///< raw odometry pose of the robot, if logged
   std::optional<std::array<double, 2>>
-      velocity;      ///< (tv [m/s], rv [rad/s]) of the robot, if logged
-  int line = 0;      ///< line number in the file (0 for binary formats)
-  long offset = 0;   ///< byte offset of the message in the file
-  std::string type;  ///< message type (FLASER, ROBOTLASER1, ...) or bag topic
+      velocity;                    ///< (tv [m/s], rv [rad/s]) of the robot, if logged
+  int line = 0;                    ///< line number in the file (0 for binary formats)
+  long offset = 0;                 ///< byte offset of the message in the file
+  std::string type;                ///< message type (FLASER, ROBOTLASER1, ...) or bag topic
   std::string frame_id;            ///< the sensor's frame (ROS header.frame_id), if known
   std::vector<float> intensities;  ///< one per beam (with `ranges`), or empty
 };

@@ -362,7 +362,8 @@ class ScanIterator {
       : path_(path) {
     ro_.topic = topic;
     if (!format.empty() && !io::formatFromName(format, ro_.format))
-      throw py::value_error("unknown format '" + format + "' (auto, pcd, carmen, bag, csv, mcap, db3)");
+      throw py::value_error("unknown format '" + format +
+                            "' (auto, pcd, carmen, bag, csv, mcap, db3)");
     ro_.stop = [this] { return stop_.load(); };
     thread_ = std::thread([this] { run(); });
   }

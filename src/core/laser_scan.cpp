@@ -27,10 +27,9 @@ Status laserScanToRecord(const LaserScan& msg, LaserScanRecord& rec) {
                          "LaserScan angle_min / angle_increment unusable (angle_increment must "
                          "be finite and not 0)");
   if (n > kMaxScanBeams)
-    return Status::error(StatusCode::invalid_input,
-                         "LaserScan of " + std::to_string(n) +
-                             " ranges, more than a scan may have (" +
-                             std::to_string(kMaxScanBeams) + ")");
+    return Status::error(StatusCode::invalid_input, "LaserScan of " + std::to_string(n) +
+                                                        " ranges, more than a scan may have (" +
+                                                        std::to_string(kMaxScanBeams) + ")");
   const bool reversed = msg.angle_increment < 0;
   // The limits are applied as given; a message whose limits are not numbers has no return.
   const double lo = msg.range_min, hi = msg.range_max;

@@ -154,8 +154,9 @@ Status cloudSensorPose(const CloudOptions* options, const double origin[3], cons
   if (1.0 - 2.0 * (x * x + y * y) < std::cos(deg2rad(1.0)))
     return Status::error(StatusCode::invalid_input,
                          "the cloud's viewpoint (PCD VIEWPOINT) tilts the sensor by more than 1 "
-                         "deg or turns it upside down: a 2D scan's sensor turns about z only (give --sensor-pose "
-                         "x,y,theta_deg, or cloud.use_viewpoint: false to ignore it)");
+                         "deg or turns it upside down: a 2D scan's sensor turns about z only "
+                         "(give --sensor-pose x,y,theta_deg, or cloud.use_viewpoint: false to "
+                         "ignore it)");
   const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
   if (origin[0] == 0 && origin[1] == 0 && std::fabs(yaw) < 1e-12) return Status::success();
   pose = std::array<double, 3>{origin[0], origin[1], yaw};

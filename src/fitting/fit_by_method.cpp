@@ -15,9 +15,9 @@ namespace {
 
 // A registered fitter's name as a callable object, so that the argument lists it accepts can be
 // asked for (an overloaded function's name is not a value).
-#define SCANFEAT_CALLABLE(f)                                      \
+#define SCANFEAT_CALLABLE(f)                                        \
   [](auto&&... a) -> decltype(f(std::forward<decltype(a)>(a)...)) { \
-    return f(std::forward<decltype(a)>(a)...);                    \
+    return f(std::forward<decltype(a)>(a)...);                      \
   }
 
 struct FitArgs {

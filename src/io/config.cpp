@@ -119,7 +119,9 @@ template <typename Params>
 void addSegmenterSection(Sections& k, const char* name, Params SegmenterParams::*params) {
   auto& section = k[name];
   for (const ParamField<Params>& f : Params::fields()) {
-    auto ref = [params, m = f.member](LandmarkParams& p) -> double& { return p.segmenter.*params.*m; };
+    auto ref = [params, m = f.member](LandmarkParams& p) -> double& {
+      return p.segmenter.*params.*m;
+    };
     section[f.key] = f.degrees ? degrees(ref) : plain<double>(ref);
   }
 }
@@ -138,12 +140,10 @@ const Sections& keys() {
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
         {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
       {"cloud",
-       {{"sensor_pose", pose([](P& p) -> std::optional<std::array<double, 3>>& {
-           return p.cloud.sensor_pose;
-         })},
+       {{"sensor_pose",
+         pose([](P& p) -> std::optional<std::array<double, 3>>& { return p.cloud.sensor_pose; })},
         {"use_viewpoint", plain<bool>([](P& p) -> bool& { return p.cloud.use_viewpoint; })},
-        {"angle_increment_deg",
-         degrees([](P& p) -> double& { return p.cloud.angle_increment; })}}},
+        {"angle_increment_deg", degrees([](P& p) -> double& { return p.cloud.angle_increment; })}}},
       {"preprocess",
        {{"median_window", plain<int>([](P& p) -> int& { return p.preprocess.median_window; })},
         {"range_bias",

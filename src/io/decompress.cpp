@@ -25,10 +25,9 @@ Status decompressLz4Frame(const char* data, std::size_t n, char* out, std::size_
   got = 0;
   while (true) {
     std::size_t dst = capacity - got, src = n - in_pos;
-    const std::size_t hint = LZ4F_decompress(ctx.get(), out + got, &dst, data + in_pos, &src,
-                                             nullptr);
-    if (LZ4F_isError(hint))
-      return bad(std::string("is corrupt (") + LZ4F_getErrorName(hint) + ")");
+    const std::size_t hint =
+        LZ4F_decompress(ctx.get(), out + got, &dst, data + in_pos, &src, nullptr);
+    if (LZ4F_isError(hint)) return bad(std::string("is corrupt (") + LZ4F_getErrorName(hint) + ")");
     got += dst;
     in_pos += src;
     if (hint == 0) return Status::success();  // the frame is complete

@@ -66,19 +66,19 @@ struct TopicFilter {
   bool accepts(const std::string& topic) const { return wanted.empty() || wanted == topic; }
   Status none() const {
     if (wanted.empty() || lasers.empty())
-      return Status::error(StatusCode::io_error, "no sensor_msgs/msg/LaserScan messages in the bag");
+      return Status::error(StatusCode::io_error,
+                           "no sensor_msgs/msg/LaserScan messages in the bag");
     std::string list;
     for (const auto& t : lasers) list += (list.empty() ? "" : ", ") + t;
     return Status::error(StatusCode::io_error, "no sensor_msgs/msg/LaserScan messages on topic " +
-                                                   wanted + " (the bag's LaserScan topics: " +
-                                                   list + ")");
+                                                   wanted +
+                                                   " (the bag's LaserScan topics: " + list + ")");
   }
 };
 
 }  // namespace
 
-bool parseLaserScanCdr(const unsigned char* data, std::size_t n, LaserScan& msg,
-                       std::string& why) {
+bool parseLaserScanCdr(const unsigned char* data, std::size_t n, LaserScan& msg, std::string& why) {
   if (n < 4) {
     why = "message shorter than its CDR header";
     return false;
@@ -155,9 +155,9 @@ class McapReader {
       const std::uint8_t op = c.get<std::uint8_t>();
       const std::uint64_t len = c.get<std::uint64_t>();
       if (!c.ok || len > n - c.at) {
-        report(where, "record runs past the end" +
-                          std::string(chunk_at == npos ? " of the file (truncated MCAP)"
-                                                       : " of its chunk"));
+        report(where, "record runs past the end" + std::string(chunk_at == npos
+                                                                   ? " of the file (truncated MCAP)"
+                                                                   : " of its chunk"));
         return false;
       }
       Cursor r{b + c.at, static_cast<std::size_t>(len)};
@@ -217,11 +217,10 @@ class McapReader {
     return false;
   }
 
-  void message(const unsigned char* d, std::size_t n, const std::string& topic,
-               std::size_t where) {
+  void message(const unsigned char* d, std::size_t n, const std::string& topic, std::size_t where) {
     std::string why;
     Status s = parseLaserScanCdr(d, n, msg_, why) ? laserScanToRecord(msg_, rec_)
-                                                   : Status::error(StatusCode::invalid_input, why);
+                                                  : Status::error(StatusCode::invalid_input, why);
     if (!s.ok()) {
       report(where, topic + ": " + s.message);
       return;
@@ -267,16 +266,16 @@ class McapReader {
     std::size_t got = 0;
     const char* src = reinterpret_cast<const char*>(data);
     char* dst = reinterpret_cast<char*>(inflated_.data());
-    Status s = compression == "lz4"    ? decompressLz4Frame(src, n, dst, inflated_.size(), got)
-               : compression == "zstd" ? decompressZstd(src, n, dst, inflated_.size(), got)
-                                       : Status::error(StatusCode::invalid_input,
-                                                       "compressed with '" + compression +
-                                                           "' (MCAP chunks are read "
-                                                           "uncompressed, lz4 or zstd)");
+    Status s = compression == "lz4" ? decompressLz4Frame(src, n, dst, inflated_.size(), got)
+               : compression == "zstd"
+                   ? decompressZstd(src, n, dst, inflated_.size(), got)
+                   : Status::error(StatusCode::invalid_input, "compressed with '" + compression +
+                                                                  "' (MCAP chunks are read "
+                                                                  "uncompressed, lz4 or zstd)");
     if (s.ok() && got != size)
-      s = Status::error(StatusCode::invalid_input,
-                        "decompresses to " + std::to_string(got) + " bytes, its header says " +
-                            std::to_string(size));
+      s = Status::error(StatusCode::invalid_input, "decompresses to " + std::to_string(got) +
+                                                       " bytes, its header says " +
+                                                       std::to_string(size));
     if (s.ok() && !crcMatches(inflated_.data(), got))
       s = Status::error(StatusCode::invalid_input, "fails its CRC (damaged)");
     if (!s.ok()) {

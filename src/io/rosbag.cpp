@@ -108,14 +108,14 @@ Status decompressChunk(const std::string& compression, const char* data, std::si
     Status s = decompressLz4Frame(data, n, out.data(), out.size(), got);
     if (!s.ok()) return Status::error(s.code, "lz4 chunk " + s.message);
   } else {
-    return Status::error(StatusCode::invalid_input,
-                         "chunk compressed with '" + compression +
-                             "' (a ROS bag's chunks are none, bz2 or lz4)");
+    return Status::error(
+        StatusCode::invalid_input,
+        "chunk compressed with '" + compression + "' (a ROS bag's chunks are none, bz2 or lz4)");
   }
   if (got != size)
-    return Status::error(StatusCode::invalid_input,
-                         "chunk decompresses to " + std::to_string(got) + " bytes, its header says " +
-                             std::to_string(size));
+    return Status::error(StatusCode::invalid_input, "chunk decompresses to " + std::to_string(got) +
+                                                        " bytes, its header says " +
+                                                        std::to_string(size));
   return Status::success();
 }
 

@@ -70,7 +70,6 @@ namespace {
 
 constexpr std::size_t kHeadBytes = 511;  // what format detection looks at
 
-
 // The first bytes of a stream, as many as detection looks at (fewer only at its end).
 std::string readHead(std::FILE* f) {
   std::string h(kHeadBytes, '\0');
@@ -233,8 +232,8 @@ Status readScans(const std::string& path, const ReadOptions& o,
       opened = true;
     }
   }
-  const bool bag = format == InputFormat::rosbag || format == InputFormat::mcap ||
-                   format == InputFormat::db3;
+  const bool bag =
+      format == InputFormat::rosbag || format == InputFormat::mcap || format == InputFormat::db3;
   if (!regular && (format == InputFormat::pcd || bag))
     return Status::error(StatusCode::io_error,
                          std::string(format == InputFormat::pcd ? "a PCD file" : "a bag") +

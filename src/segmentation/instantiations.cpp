@@ -7,7 +7,7 @@
 #include "scanfeat/point_types.h"
 #include "scanfeat/segmentation/impl/scan_segmentation.hpp"
 
-#define PCL_INSTANTIATE_ScanSegmentation(T) \
+#define PCL_INSTANTIATE_ScanSegmentation(T)     \
   template class scanfeat::ScanSegmentation<T>; \
   template class scanfeat::AdaptiveBreakpointSegmentation<T>;
 PCL_INSTANTIATE(ScanSegmentation, SCANFEAT_POINT_TYPES)

@@ -438,10 +438,10 @@ void segmentAda(const Scan& s, const AdaParams& p, const BreakpointParams& commo
 
 // ---- registry ----
 
-#define SCANFEAT_FIELDS(Params, ...)                                        \
-  const std::vector<ParamField<Params>>& Params::fields() {                 \
-    static const std::vector<ParamField<Params>> f = {__VA_ARGS__};         \
-    return f;                                                               \
+#define SCANFEAT_FIELDS(Params, ...)                                \
+  const std::vector<ParamField<Params>>& Params::fields() {         \
+    static const std::vector<ParamField<Params>> f = {__VA_ARGS__}; \
+    return f;                                                       \
   }
 SCANFEAT_FIELDS(DietmayerParams, {"c0", &DietmayerParams::c0})
 SCANFEAT_FIELDS(SantosParams, {"c0", &SantosParams::c0}, {"beta_deg", &SantosParams::beta, true})
@@ -453,10 +453,10 @@ SCANFEAT_FIELDS(SegmentsParams, {"q_range", &SegmentsParams::q_range},
 SCANFEAT_FIELDS(AdaParams, {"q_slope", &AdaParams::q_slope}, {"alpha", &AdaParams::alpha})
 #undef SCANFEAT_FIELDS
 
-#define SCANFEAT_SEGMENT(Params, function)                                                  \
+#define SCANFEAT_SEGMENT(Params, function)                                                     \
   void Params::segment(const Scan& s, const BreakpointParams& common, const NoiseModel& noise, \
-                       BreakpointSegmentation& out) const {                                \
-    function(s, *this, common, noise, out);                                                 \
+                       BreakpointSegmentation& out) const {                                    \
+    function(s, *this, common, noise, out);                                                    \
   }
 SCANFEAT_SEGMENT(DietmayerParams, segmentDietmayer)
 SCANFEAT_SEGMENT(SantosParams, segmentSantos)

@@ -318,6 +318,10 @@ render_env=(env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --segmenter kf --ellipses > /dev/null; rc2=$?
 "${render_env[@]}" "$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses --images 0 -o "$work/optsreport" 2> /dev/null; rc3=$?
 check "render, repeatability, report accept --segmenter and --ellipses" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ]"
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all > "$work/rule.md"; rc=$?
+check "repeatability --rule all: every line, found again per scan and not" "[ $rc -eq 0 ] && grep -q '| intel-corrected-excerpt.log | [0-9]* | 0\.[0-9]* | [0-9.]* | [0-9.]* |' '$work/rule.md'"
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule most > /dev/null 2>&1; rc=$?
+check "repeatability --rule with an unknown rule: usage error" "[ $rc -eq 2 ]"
 check "segment --help lists no fitter option" "! \"$bin\" segment --help | grep -q -- '--line-fit\|--circle-fit\|--ellipses'"
 "$bin" extract "$src/data/real" --segmenter magic 2> "$work/segname.err"; rc=$?
 check "an unknown segmenter lists the choices" "[ $rc -eq 2 ] && grep -q \"unknown segmenter 'magic' (known: abd, dietmayer, santos, lee, kf, segments, ada)\" '$work/segname.err'"

@@ -79,5 +79,44 @@ TEST(Repeatability, ConsecutiveSimulatedScansFindTheirLandmarksAgain) {
   EXPECT_LE(st.sampled[eval::kLine], st.seen[eval::kLine]);
 }
 
+// The rule that counts every line: within 3 deg, and within 10 cm of the moved segment's
+// midpoint, however far the line's normal foot point is (a short wall seen far off its normal).
+TEST(Repeatability, EveryLineRuleMeasuresAtTheSegmentsMidpoint) {
+  auto segment = [](Eigen::Vector2d a, Eigen::Vector2d b) {
+    LineSegment l;
+    l.p0 = a, l.p1 = b;
+    const Eigen::Vector2d t = (b - a).normalized(), n(-t.y(), t.x());
+    l.theta = std::atan2(n.y(), n.x());
+    l.d = n.dot(a);
+    if (l.d < 0) l.theta = wrapAngle(l.theta + kPi), l.d = -l.d;
+    return l;
+  };
+  // A 1 m wall from (8, 2) to (9, 2.2): its normal foot point is far from it.
+  const LineSegment prev = segment({8, 2}, {9, 2.2});
+  const Eigen::Vector2d mid(8.5, 2.1),
+      dir = (Eigen::Vector2d(9, 2.2) - Eigen::Vector2d(8, 2)).normalized();
+  auto turned = [&](double deg, double shift) {
+    const double a = deg2rad(deg);
+    const Eigen::Vector2d u(std::cos(a) * dir.x() - std::sin(a) * dir.y(),
+                            std::sin(a) * dir.x() + std::cos(a) * dir.y());
+    const Eigen::Vector2d n(-dir.y(), dir.x());
+    return segment(mid + shift * n - 0.4 * u, mid + shift * n + 0.4 * u);
+  };
+  EXPECT_TRUE(eval::lineFoundAgain(prev, {turned(2.5, 0.0)}));   // turned about the midpoint
+  EXPECT_TRUE(eval::lineFoundAgain(prev, {turned(0.0, 0.09)}));  // 9 cm off
+  EXPECT_FALSE(eval::lineFoundAgain(prev, {turned(0.0, 0.11)}));
+  EXPECT_FALSE(eval::lineFoundAgain(prev, {turned(3.5, 0.0)}));
+  // Counted over a scan pair: the wall is found again, the other line is not.
+  Landmarks a, b;
+  a.lines = {prev, segment({0, 3}, {2, 3})};
+  b.lines = {turned(2.5, 0.0)};
+  eval::LineRuleStats st;
+  eval::countLinesByRule(a, b, eval::LineRule(), st);
+  EXPECT_EQ(st.found, 1);
+  EXPECT_EQ(st.not_found, 1);
+  EXPECT_DOUBLE_EQ(st.foundPerScan(), 1.0);
+  EXPECT_DOUBLE_EQ(st.share(), 0.5);
+}
+
 }  // namespace
 }  // namespace scanfeat

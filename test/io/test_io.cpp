@@ -290,7 +290,7 @@ TEST(Json, LandmarksCarryTheirBeamsMeanIntensity) {
   const auto j = nlohmann::json::parse(io::toJsonLine(rec, lm));
   EXPECT_DOUBLE_EQ(j["lines"][0]["intensity"].get<double>(), 30.0);  // 20 and 40 (NaN left out)
   EXPECT_DOUBLE_EQ(j["lines"][1]["intensity"].get<double>(), 30.0);  // 50 and 10
-  EXPECT_FALSE(j["edges"][0].contains("intensity"));                // only a NaN
+  EXPECT_FALSE(j["edges"][0].contains("intensity"));                 // only a NaN
   rec.intensities = nullptr;
   EXPECT_FALSE(nlohmann::json::parse(io::toJsonLine(rec, lm))["lines"][0].contains("intensity"));
 }
@@ -317,8 +317,8 @@ TEST(Registry, EverySegmenterIsNamedConfiguredAndRun) {
       os << id << ":\n  " << f.key << ": " << written;
       ASSERT_TRUE(io::parseParamsYaml(os.str(), p).ok()) << os.str();
       const double expect = f.degrees ? deg2rad(written) : written;
-      EXPECT_NEAR(p.segmenter.*member.*f.member, expect, 1e-12 * std::fabs(expect)) << id << "."
-                                                                                     << f.key;
+      EXPECT_NEAR(p.segmenter.*member.*f.member, expect, 1e-12 * std::fabs(expect))
+          << id << "." << f.key;
       EXPECT_NE(io::paramsToYaml(p).find(std::string(f.key) + ":"), std::string::npos);
     }
     // Run by kind on a two-wall scan: two clusters apart at the jump.

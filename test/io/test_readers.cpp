@@ -173,7 +173,6 @@ TEST(ScanReader, DeferredCarmenScansMatchParsedOnes) {
   EXPECT_EQ(direct[1].position(), path + ":4");
 }
 
-
 // The bags of test/data/bags were written by independent implementations
 // (scripts/bag-fixtures/make_fixtures.mjs: @mcap/core, @foxglove/rosmsg*-serialization, sql.js,
 // compressjs, lz4js, wasm-zstd) from the scans of scans.csv: each reads back scan for scan.

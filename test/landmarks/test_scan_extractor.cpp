@@ -130,7 +130,6 @@ TEST(MotionTracker, RobotLaserVelocitiesMoveToTheSensorMount) {
   EXPECT_NEAR(std::hypot(t->vx, t->vy), 0.3, 1e-12);  // |v| = omega x lever arm
 }
 
-
 // A LaserScan message upside down (negative increment) gives the landmarks of the same scan
 // the right way up, with the same beam indices counted from the message's last beam.
 TEST(ScanExtractor, AnUpsideDownLaserScanGivesTheSameLandmarks) {
@@ -237,8 +236,7 @@ TEST(FullCircle, AWallAcrossTheSeamIsOneLine) {
 TEST(FullCircle, APostAndACornerAcrossTheSeamAreFound) {
   double a0, inc;
   // A post behind the scanner, centred on the seam, and a post in front for a break.
-  const auto r =
-      ringRanges(kPi, {{2.0, 0.5, 0.3}, {-2.5, 0.0, 0.3}}, 0.0, nullptr, a0, inc);
+  const auto r = ringRanges(kPi, {{2.0, 0.5, 0.3}, {-2.5, 0.0, 0.3}}, 0.0, nullptr, a0, inc);
   ScanExtractor ex;
   Landmarks lm;
   ASSERT_TRUE(ex.extract(r.data(), r.size(), a0, inc, 0.0, std::nullopt, lm).ok());
@@ -298,7 +296,6 @@ TEST(FullCircle, TheJoinedLineHasTheNeesOfAnyOther) {
               n_back, n_side);
 }
 
-
 // ---- clouds as PCL pipelines leave them ----
 
 TEST(Clouds, ANanFreeCloudIsPutBackOnItsBeamGrid) {
@@ -306,7 +303,8 @@ TEST(Clouds, ANanFreeCloudIsPutBackOnItsBeamGrid) {
   const auto organised = cloudOf(rec);
   // Returns lost here and there, and a run of four (bridged only as a breakpoint test).
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t i = 5; i < organised->size(); i += 37) (*organised)[i].x = (*organised)[i].y = nan;
+  for (std::size_t i = 5; i < organised->size(); i += 37)
+    (*organised)[i].x = (*organised)[i].y = nan;
   for (std::size_t i = 200; i < 204; ++i) (*organised)[i].x = (*organised)[i].y = nan;
   ScanExtractor ex;
   Landmarks want, got;
@@ -325,7 +323,8 @@ TEST(Clouds, ANanFreeCloudIsPutBackOnItsBeamGrid) {
     dense.push_back((*organised)[i]);
   }
   ASSERT_GT(dropped, 5);  // gaps to re-grid across
-  ASSERT_TRUE(ex.extract(dense, std::nullopt, got).ok()) << ex.extract(dense, std::nullopt, got).message;
+  ASSERT_TRUE(ex.extract(dense, std::nullopt, got).ok())
+      << ex.extract(dense, std::nullopt, got).message;
   EXPECT_LE(static_cast<int>(ex.scan().beams()), beams);
   ASSERT_EQ(got.lines.size(), want.lines.size());
   ASSERT_EQ(got.corners.size(), want.corners.size());
@@ -372,7 +371,8 @@ TEST(Clouds, ACloudInTheBaseFrameIsMovedBackByItsSensorPose) {
   ScanExtractor posed(p);
   pcl::PointCloud<pcl::PointXYZ> viewpoint = base;
   viewpoint.sensor_origin_ = Eigen::Vector4f(tx, ty, 0, 0);
-  viewpoint.sensor_orientation_ = Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitZ()));
+  viewpoint.sensor_orientation_ =
+      Eigen::Quaternionf(Eigen::AngleAxisf(th, Eigen::Vector3f::UnitZ()));
   for (auto* run : {&posed, &ex}) {
     ASSERT_TRUE(run->extract(run == &posed ? base : viewpoint, std::nullopt, got).ok());
     ASSERT_EQ(got.lines.size(), want.lines.size());

@@ -55,6 +55,29 @@ struct SamplingRule {
   double line_reach = 1.0;  ///< [m]
 };
 
+/// The rule that counts every line, with no sampling condition: a line of scan k, moved into
+/// scan k+1's frame, is found again when a line of scan k+1 lies within `angle` of it and passes
+/// within `distance` of its segment's midpoint.
+struct LineRule {
+  double angle = deg2rad(3.0);  ///< [rad]
+  double distance = 0.10;       ///< [m]
+};
+bool lineFoundAgain(const LineSegment& previous_moved, const std::vector<LineSegment>& next,
+                    const LineRule& rule = {});
+
+/// Lines of scan k counted by LineRule over a log: found again or not, per scan pair.
+struct LineRuleStats {
+  long pairs = 0, found = 0, not_found = 0;
+  double share() const {
+    return found + not_found ? static_cast<double>(found) / (found + not_found) : 0.0;
+  }
+  double foundPerScan() const { return pairs ? static_cast<double>(found) / pairs : 0.0; }
+  double notFoundPerScan() const { return pairs ? static_cast<double>(not_found) / pairs : 0.0; }
+};
+/// Count every line of `previous` (already in the frame of `next`) by the rule.
+void countLinesByRule(const Landmarks& previous, const Landmarks& next, const LineRule& rule,
+                      LineRuleStats& stats);
+
 /// Count the landmarks of `previous` (already in the frame of `next`) found again in `next`,
 /// whose readings are `next_points`; the ones that are not found again although scan k+1
 /// samples them are appended to `missed` if it is non-null.

@@ -10,8 +10,8 @@
 namespace scanfeat {
 
 template <typename PointT>
-Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
-                     const pcl::Indices* indices, const CloudOptions* options) {
+Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan, const pcl::Indices* indices,
+                     const CloudOptions* options) {
   // Scratch buffers are reused across calls (no per-scan allocation once warm).
   thread_local std::vector<double> px, py, pb;
   const std::size_t n = cloud.size();
@@ -50,9 +50,8 @@ Status scanFromCloud(const pcl::PointCloud<PointT>& cloud, Scan& scan,
     for (std::size_t i = 0; i < n; ++i)
       if (!keep[i]) px[i] = py[i] = nan;
   }
-  const Status s =
-      detail::collectPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n, scan,
-                            options ? options->angle_increment : 0.0);
+  const Status s = detail::collectPoints(px.data(), py.data(), has_bearing ? pb.data() : nullptr, n,
+                                         scan, options ? options->angle_increment : 0.0);
   // A huge cloud's scratch goes before the prefix sums are made (and would otherwise stay for
   // the thread's life).
   if (n > kReuseBeams) {

@@ -26,8 +26,8 @@ struct ParamField {
 
 // The members every registered segmenter's parameter struct declares (kinds.h,
 // SCANFEAT_SEGMENTERS): its configuration keys, its check and its run.
-#define SCANFEAT_SEGMENTER_MEMBERS(Params)                                                  \
-  static const std::vector<ParamField<Params>>& fields();                                  \
+#define SCANFEAT_SEGMENTER_MEMBERS(Params)                                                \
+  static const std::vector<ParamField<Params>>& fields();                                 \
   Status validate(double angle_increment) const;                                          \
   void segment(const Scan& scan, const BreakpointParams& common, const NoiseModel& noise, \
                BreakpointSegmentation& out) const;
