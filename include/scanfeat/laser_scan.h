@@ -38,6 +38,11 @@ struct LaserScan {
 /// time_increment, scan_time, range_min, range_max (what the bag readers decode).
 void setLaserScanFloats(LaserScan& msg, const float f[7]);
 
+/// Whether a message array of `count` float32 values fits in the `bytes_left` of the message and
+/// in a scan (kMaxScanBeams); false with the reason, naming the array (`what`), otherwise.
+bool laserScanArrayFits(std::uint64_t count, std::size_t bytes_left, const char* what,
+                        std::string& why);
+
 /// The record of a message (see the file's comment); an error (the record unchanged but for its
 /// buffers) if the angles cannot describe a scan or there are more ranges than a scan may have.
 /// `rec.type`, `line` and `offset` are left to the reader.

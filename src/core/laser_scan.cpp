@@ -19,6 +19,20 @@ void setLaserScanFloats(LaserScan& msg, const float f[7]) {
   msg.range_max = f[6];
 }
 
+bool laserScanArrayFits(std::uint64_t count, std::size_t bytes_left, const char* what,
+                        std::string& why) {
+  if (count > bytes_left / 4) {
+    why = std::string("LaserScan ") + what + " run past the message";
+    return false;
+  }
+  if (count > kMaxScanBeams) {
+    why = "LaserScan of " + std::to_string(count) + " " + what + ", more than a scan may have (" +
+          std::to_string(kMaxScanBeams) + ")";
+    return false;
+  }
+  return true;
+}
+
 Status laserScanToRecord(const LaserScan& msg, LaserScanRecord& rec) {
   const std::size_t n = msg.ranges.size();
   if (!std::isfinite(msg.angle_min) || !std::isfinite(msg.angle_increment) ||

@@ -112,15 +112,11 @@ bool parseLaserScanCdr(const unsigned char* data, std::size_t n, LaserScan& msg,
   auto floats = [&](std::vector<float>& v, const char* what) {
     c.align(4, origin);
     const std::uint32_t count = c.get<std::uint32_t>();
-    if (!c.ok || count > (c.n - c.at) / 4) {
+    if (!c.ok) {
       why = std::string("LaserScan ") + what + " run past the message";
       return false;
     }
-    if (count > kMaxScanBeams) {
-      why = "LaserScan of " + std::to_string(count) + " " + what + ", more than a scan may have (" +
-            std::to_string(kMaxScanBeams) + ")";
-      return false;
-    }
+    if (!laserScanArrayFits(count, c.n - c.at, what, why)) return false;
     v.resize(count);
     for (std::uint32_t i = 0; i < count; ++i) v[i] = c.get<float>();
     return true;

@@ -142,15 +142,11 @@ bool parseLaserScan(const char* d, std::size_t n, LaserScan& msg, std::string& w
   }
   auto floats = [&](std::vector<float>& v, const char* what) {
     std::uint32_t count;
-    if (!take(&count, 4) || p + std::size_t(count) * 4 > n) {
+    if (!take(&count, 4)) {
       why = std::string("LaserScan ") + what + " run past the message";
       return false;
     }
-    if (count > kMaxScanBeams) {
-      why = "LaserScan of " + std::to_string(count) + " " + what + ", more than a scan may have (" +
-            std::to_string(kMaxScanBeams) + ")";
-      return false;
-    }
+    if (!laserScanArrayFits(count, n - p, what, why)) return false;
     v.resize(count);
     if (count > 0) std::memcpy(v.data(), d + p, std::size_t(count) * 4);
     p += std::size_t(count) * 4;
