@@ -41,17 +41,18 @@ void printLineRule(const std::vector<std::string>& order,
                    std::map<std::string, eval::LineRuleStats>& per_source,
                    std::map<std::string, long>& without_pose) {
   const eval::LineRule rule;
-  std::printf(
-      "Lines found again in the next scan, counting every line: a line of scan k+1 within "
-      "%.0f deg of it passes within %.0f cm of its segment's midpoint.\n\n",
-      rad2deg(rule.angle), 100 * rule.distance);
-  std::printf(
-      "| source | scan pairs | share found again | found again per scan | not found "
-      "again per scan |\n|---|---:|---:|---:|---:|\n");
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "Lines found again in the next scan, counting every line: a line of scan k+1 "
+                "within %.0f deg of it passes within %.0f cm of its segment's midpoint.\n\n",
+                rad2deg(rule.angle), 100 * rule.distance);
+  std::cout << buf << "| source | scan pairs | share found again | found again per scan | not "
+                      "found again per scan |\n|---|---:|---:|---:|---:|\n";
   eval::LineRuleStats all;
-  auto row = [](const std::string& name, const eval::LineRuleStats& st) {
-    std::printf("| %s | %ld | %.3f | %.2f | %.2f |\n", name.c_str(), st.pairs, st.share(),
-                st.foundPerScan(), st.notFoundPerScan());
+  auto row = [&buf](const std::string& name, const eval::LineRuleStats& st) {
+    std::snprintf(buf, sizeof buf, " | %ld | %.3f | %.2f | %.2f |\n", st.pairs, st.share(),
+                  st.foundPerScan(), st.notFoundPerScan());
+    std::cout << "| " << name << buf;
   };
   for (const auto& src : order) {
     if (without_pose.count(src)) continue;
@@ -60,7 +61,7 @@ void printLineRule(const std::vector<std::string>& order,
     all.pairs += st.pairs, all.found += st.found, all.not_found += st.not_found;
   }
   if (order.size() > 1) row("all", all);
-  std::printf("\n");
+  std::cout << "\n";
 }
 
 // The tables: per source (and all), the share found again; the real corners not found again.
@@ -205,9 +206,7 @@ int runRepeat(const RepeatOptions& o) {
     prev_pose = pose;
     have_prev = true;
   });
-  std::fflush(stdout);
   if (every_line) printLineRule(order, by_rule, without_pose);
-  std::fflush(stdout);
   printTables(order, per_source, without_pose);
   if (!o.failures_dir.empty()) {
     std::error_code ec;

@@ -320,6 +320,15 @@ render_env=(env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 check "render, repeatability, report accept --segmenter and --ellipses" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ]"
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all > "$work/rule.md"; rc=$?
 check "repeatability --rule all: every line, found again per scan and not" "[ $rc -eq 0 ] && grep -q '| intel-corrected-excerpt.log | [0-9]* | 0\.[0-9]* | [0-9.]* | [0-9.]* |' '$work/rule.md'"
+"$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" --sensor-pose 0,0,0 > "$work/pose0.jsonl"; rc1=$?
+"$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" > "$work/pose-none.jsonl"; rc2=$?
+check "--sensor-pose 0,0,0 changes nothing" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s '$work/pose0.jsonl' '$work/pose-none.jsonl'"
+"$bin" extract "$src/data/laboratory/scan_0000.pcd" --sensor-pose 1,2 > /dev/null 2> "$work/pose.err"; rc=$?
+check "--sensor-pose not X,Y,THETA_DEG: usage error naming the form" "[ $rc -eq 2 ] && grep -q 'is not X,Y,THETA_DEG' '$work/pose.err'"
+"$bin" extract "$src/data/laboratory/scan_0000.pcd" --cloud-step 200 > /dev/null 2> "$work/step.err"; rc=$?
+check "--cloud-step out of range: usage error" "[ $rc -eq 2 ] && grep -q 'cloud.angle_increment_deg' '$work/step.err'"
+"$bin" extract --no-timing --format mcap "$src/test/data/bags/scans-zstd.mcap" > "$work/mcap.jsonl"; rc=$?
+check "--format mcap reads a ROS 2 bag" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/mcap.jsonl') -eq 6 ]"
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule most > /dev/null 2>&1; rc=$?
 check "repeatability --rule with an unknown rule: usage error" "[ $rc -eq 2 ]"
 check "segment --help lists no fitter option" "! \"$bin\" segment --help | grep -q -- '--line-fit\|--circle-fit\|--ellipses'"
