@@ -15,7 +15,7 @@ option(SCANFEAT_BUILD_APPS "Build the scanfeat command" ON)
 option(SCANFEAT_BUILD_TESTS "Build the tests" ON)
 option(SCANFEAT_BUILD_BENCH "Build the benchmarks" ON)
 
-find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus search registration)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -100,6 +100,26 @@ scanfeat_add_layer(scanfeat_simulation simulation
 )
 target_link_libraries(scanfeat_simulation PUBLIC scanfeat_core PRIVATE nlohmann_json::nlohmann_json)
 
+# Landmark SLAM: association (FLANN k-d tree), EKF and graph (Ceres) back ends, trajectory
+# errors, and the ICP baseline (PCL registration).
+find_package(Ceres 2 REQUIRED)
+scanfeat_add_layer(scanfeat_slam slam
+  src/slam/odometry.cpp
+  src/slam/observation.cpp
+  src/slam/association.cpp
+  src/slam/ekf_slam.cpp
+  src/slam/graph_slam.cpp
+  src/slam/landmark_slam.cpp
+  src/slam/trajectory_error.cpp
+  src/slam/icp_odometry.cpp
+  src/slam/map_quality.cpp
+)
+# FLANN is used from its headers only, found through PCL's search component (FLANN::FLANN).
+# PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen (a false positive).
+set_source_files_properties(src/slam/icp_odometry.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+target_link_libraries(scanfeat_slam PUBLIC scanfeat_core PRIVATE Ceres::ceres FLANN::FLANN
+  ${PCL_REGISTRATION_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
+
 # Off-screen rendering and charts (VTK through an X display; Xvfb is started when needed).
 # Without VTK the rest of the library still builds; pictures, the commands and their tests
 # need it.
@@ -128,7 +148,7 @@ endif()
 
 add_library(scanfeat INTERFACE)
 add_library(scanfeat::scanfeat ALIAS scanfeat)
-target_link_libraries(scanfeat INTERFACE scanfeat_core scanfeat_io scanfeat_simulation)
+target_link_libraries(scanfeat INTERFACE scanfeat_core scanfeat_io scanfeat_simulation scanfeat_slam)
 if(SCANFEAT_HAVE_VISUALIZATION)
   target_link_libraries(scanfeat INTERFACE scanfeat_visualization)
 endif()
@@ -137,10 +157,11 @@ if(SCANFEAT_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(scanfeat_app
     apps/main.cpp apps/common.cpp apps/batch.cpp apps/output.cpp apps/cmd_extract.cpp apps/cmd_simulate.cpp apps/cmd_evaluate.cpp
-    apps/cmd_segment.cpp apps/cmd_render.cpp apps/cmd_report.cpp apps/cmd_repeatability.cpp)
+    apps/cmd_segment.cpp apps/cmd_render.cpp apps/cmd_report.cpp apps/cmd_repeatability.cpp
+    apps/cmd_slam.cpp)
   set_target_properties(scanfeat_app PROPERTIES OUTPUT_NAME scanfeat)
   find_package(Threads REQUIRED)
-  target_link_libraries(scanfeat_app PRIVATE scanfeat scanfeat_visualization CLI11::CLI11 nlohmann_json::nlohmann_json
+  target_link_libraries(scanfeat_app PRIVATE scanfeat scanfeat_slam scanfeat_visualization CLI11::CLI11 nlohmann_json::nlohmann_json
     Threads::Threads)
   target_compile_options(scanfeat_app PRIVATE -Wall -Wextra)
   install(TARGETS scanfeat_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -186,11 +207,11 @@ if(SCANFEAT_BUILD_BENCH)
   endif()
 endif()
 
-# Package config so that find_package(scanfeat [COMPONENTS core io simulation visualization])
+# Package config so that find_package(scanfeat [COMPONENTS core io simulation slam visualization])
 # works after cmake --install; each component has its own targets file, so a user of core
 # needs none of the others' dependencies.
 include(CMakePackageConfigHelpers)
-set(SCANFEAT_COMPONENTS core io simulation)
+set(SCANFEAT_COMPONENTS core io simulation slam)
 if(SCANFEAT_HAVE_VISUALIZATION)
   list(APPEND SCANFEAT_COMPONENTS visualization)
 endif()

@@ -16,6 +16,7 @@
 #include "scanfeat/io/pcd.h"
 #include "scanfeat/simulation/scenes.h"
 #include "scanfeat/simulation/simulator.h"
+#include "scanfeat/slam/odometry.h"
 
 namespace fs = std::filesystem;
 
@@ -36,7 +37,22 @@ struct SimulateOptions {
   double dropout = 0.0;
   double mixed = 0.0;
   unsigned seed = 1;
+  bool carmen = false;
+  std::string odometry_noise = "0.01,0.001,0.01,0.001";
 };
+
+// One FLASER line: the ranges (no return as 81.91, the logs' code), the true sensor pose, the
+// odometry pose and a timestamp.
+std::string flaserLine(const sim::SimulatedScan& s, const slam::Pose& odo, double stamp) {
+  std::ostringstream os;
+  os << std::fixed << "FLASER " << s.ranges.size();
+  os.precision(4);
+  for (double r : s.ranges) os << ' ' << (std::isfinite(r) ? r : 81.91);
+  os.precision(6);
+  os << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.theta << ' ' << odo.x() << ' '
+     << odo.y() << ' ' << odo.z() << ' ' << stamp << " simulator " << stamp << '\n';
+  return os.str();
+}
 
 int runSimulate(const SimulateOptions& o) {
   sim::Scene scene;
@@ -62,6 +78,25 @@ int runSimulate(const SimulateOptions& o) {
     reportError(o.out_dir, "cannot create ground_truth.jsonl");
     return 2;
   }
+  slam::OdometryNoise noise;
+  if (o.carmen) {
+    const Status ns = slam::parseOdometryNoise(o.odometry_noise, noise);
+    if (!ns.ok()) return usageError(ns);
+    if (o.fov_deg != 180.0 || (o.beams != 181 && o.beams != 361 && o.beams != 180 && o.beams != 360)) {
+      std::cerr << "scanfeat: --carmen writes FLASER lines: 180, 181, 360 or 361 beams over "
+                   "180 deg\n";
+      return 2;
+    }
+  }
+  std::ofstream log;
+  if (o.carmen) {
+    log.open(fs::path(o.out_dir) / "scans.log");
+    if (!log) {
+      reportError(o.out_dir, "cannot create scans.log");
+      return 2;
+    }
+  }
+  slam::OdometrySynthesizer odometry(noise, o.seed);
   sim::Simulator simulator(scene, sensor, o.seed);
   const int n = o.scans > 0 ? o.scans : static_cast<int>(scene.trajectory.size());
   for (int k = 0; k < n; ++k) {
@@ -91,9 +126,15 @@ int runSimulate(const SimulateOptions& o) {
     j["marginal_edges"] = s.truth.marginal_edges;
     j["segments"] = s.truth.segments;
     gt << j.dump() << '\n';
+    if (o.carmen)
+      log << flaserLine(s, odometry.next(slam::Pose(pose.x, pose.y, pose.theta)), 0.1 * k);
   }
   std::cerr << "scanfeat: wrote " << n << " scans of scene '" << scene.name << "' to " << o.out_dir
             << "\n";
+  if (o.carmen && !log) {
+    reportError((fs::path(o.out_dir) / "scans.log").string(), "write failed");
+    return 2;
+  }
   return gt ? 0 : 2;
 }
 
@@ -104,7 +145,7 @@ void setupSimulate(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
   cmd->add_option("--scene", o->scene,
-                  "laboratory, corridor, hall, street, wall, circle, corner or virtual-corner")
+                  "laboratory, corridor, hall, street, wall, circle, corner, virtual-corner or floor")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->out_dir,
                   "output directory (scan_NNNN.pcd + ground_truth.jsonl)")
@@ -132,6 +173,12 @@ void setupSimulate(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_flag("--carmen", o->carmen,
+                "also write scans.log: CARMEN FLASER lines with the true pose and noisy odometry "
+                "(for scanfeat slam)");
+  cmd->add_option("--odometry-noise", o->odometry_noise,
+                  "A1,A2,A3,A4 of the odometry motion model for scans.log")
+      ->capture_default_str();
   cmd->callback([o]() {
     const int rc = runSimulate(*o);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -123,6 +123,7 @@ void setupSegment(CLI::App& app);
 void setupRender(CLI::App& app);
 void setupReport(CLI::App& app);
 void setupRepeatability(CLI::App& app);
+void setupSlam(CLI::App& app);
 
 /// Parse "abd", "kf,ada" or "all" into segmenter kinds.
 Status parseSegmenterList(const std::string& text, std::vector<SegmenterParams::Kind>& kinds);

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   scanfeat::app::setupRender(app);
   scanfeat::app::setupReport(app);
   scanfeat::app::setupRepeatability(app);
+  scanfeat::app::setupSlam(app);
   // Tables and configurations go to std::cout: a write error there (a full disk) is reported
   // too, and a closed pipe ends the run with the documented status.
   auto finish = [](int rc) {

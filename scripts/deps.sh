@@ -6,7 +6,7 @@ pkgs=(build-essential cmake pkg-config
       libpcl-dev libeigen3-dev libflann-dev libvtk9-dev
       libgtest-dev libgmock-dev libbenchmark-dev
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
-      libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev zlib1g-dev
+      libbz2-dev liblz4-dev libzstd-dev libsqlite3-dev zlib1g-dev libceres-dev
       xvfb xauth libgl1-mesa-dri libx11-dev fonts-dejavu-core time
       python3-jsonschema
       python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-distributed

@@ -189,8 +189,77 @@ Scene virtualCornerScene() {
   return s;
 }
 
+namespace {
+// A wall from a to b (axis-parallel) with door recesses of 1 m width and 0.4 m depth starting at
+// the given distances from a, dug on the side `into` points to.
+void wallWithRecesses(Polyline& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                      const Eigen::Vector2d& into, std::initializer_list<double> at) {
+  const Eigen::Vector2d u = (b - a).normalized();
+  p.points.push_back(a);
+  for (double t : at) {
+    p.points.push_back(a + t * u);
+    p.points.push_back(a + t * u + 0.4 * into);
+    p.points.push_back(a + (t + 1.0) * u + 0.4 * into);
+    p.points.push_back(a + (t + 1.0) * u);
+  }
+}
+// A closed, axis-parallel rectangle given counter-clockwise from its lower-left corner, with
+// recesses on each side (distances along the side), dug outwards (`outwards` true) or inwards.
+Polyline recessedBox(double x0, double y0, double x1, double y1, bool outwards,
+                     std::initializer_list<double> south, std::initializer_list<double> east,
+                     std::initializer_list<double> north, std::initializer_list<double> west) {
+  Polyline p;
+  p.closed = true;
+  const double s = outwards ? 1.0 : -1.0;
+  wallWithRecesses(p, {x0, y0}, {x1, y0}, {0, -s}, south);
+  wallWithRecesses(p, {x1, y0}, {x1, y1}, {s, 0}, east);
+  wallWithRecesses(p, {x1, y1}, {x0, y1}, {0, s}, north);
+  wallWithRecesses(p, {x0, y1}, {x0, y0}, {-s, 0}, west);
+  return p;
+}
+}  // namespace
+
+Scene floorScene() {
+  Scene s;
+  s.name = "floor";
+  // A 30 x 20 m floor: a ring corridor 2.5 m wide around two blocks of rooms, and a cross
+  // corridor between the blocks; door recesses on every corridor, columns and cabinets.
+  s.polylines.push_back(recessedBox(0, 0, 30, 20, true, {4, 10.5, 18, 24}, {5, 12}, {6, 14, 21},
+                                    {4.5, 13}));
+  s.polylines.push_back(recessedBox(2.5, 2.5, 13.75, 17.5, false, {5}, {3, 10}, {4}, {8}));
+  s.polylines.push_back(recessedBox(16.25, 2.5, 27.5, 17.5, false, {3.5}, {6}, {2, 7}, {4.5, 11}));
+  s.addBox(23.0, 19.6, 1.6, 0.6);   // cabinets against the outer walls
+  s.addBox(29.6, 15.0, 0.6, 1.2);
+  s.addBox(7.0, 0.35, 1.4, 0.5);
+  s.circles.push_back({{0.35, 9.0}, 0.2});  // columns
+  s.circles.push_back({{14.2, 6.0}, 0.15});
+  s.circles.push_back({{15.8, 13.0}, 0.15});
+  s.circles.push_back({{20.0, 2.05}, 0.2});
+  s.circles.push_back({{10.0, 19.6}, 0.25});
+  s.circles.push_back({{29.6, 8.0}, 0.2});
+  // Around the ring, through the cross corridor, and back along the east and south corridors:
+  // every corridor at least once and half of them twice, 0.3 m between scans.
+  const std::vector<Eigen::Vector2d> way = {{8, 1.25},     {28.75, 1.25}, {28.75, 18.75},
+                                            {1.25, 18.75}, {1.25, 1.25},  {15, 1.25},
+                                            {15, 18.75},   {28.75, 18.75}, {28.75, 1.25},
+                                            {8, 1.25}};
+  std::vector<Eigen::Vector2d> pts;
+  for (std::size_t k = 0; k + 1 < way.size(); ++k) {
+    const double len = (way[k + 1] - way[k]).norm();
+    const int n = static_cast<int>(std::round(len / 0.3));
+    for (int i = 0; i < n; ++i) pts.push_back(way[k] + (way[k + 1] - way[k]) * (double(i) / n));
+  }
+  // Heading along the path, smoothed over 1.2 m so that corners are turned, not jumped.
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Eigen::Vector2d d = pts[std::min(k + 2, pts.size() - 1)] - pts[k >= 2 ? k - 2 : 0];
+    s.trajectory.push_back({pts[k].x(), pts[k].y(), std::atan2(d.y(), d.x())});
+  }
+  return s;
+}
+
 std::vector<std::string> sceneNames() {
-  return {"laboratory", "corridor", "hall", "street", "wall", "circle", "corner", "virtual-corner"};
+  return {"laboratory", "corridor", "hall", "street", "wall", "circle", "corner", "virtual-corner",
+          "floor"};
 }
 
 bool sceneByName(const std::string& name, Scene& out) {
@@ -210,6 +279,8 @@ bool sceneByName(const std::string& name, Scene& out) {
     out = cornerScene();
   else if (name == "virtual-corner")
     out = virtualCornerScene();
+  else if (name == "floor")
+    out = floorScene();
   else
     return false;
   return true;

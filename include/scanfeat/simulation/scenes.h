@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file scenes.h
-/// The built-in evaluation scenes, each with a 50-pose trajectory.
+/// The built-in evaluation scenes, each with a 50-pose trajectory (the SLAM floor: 550).
 #include <string>
 #include <vector>
 
@@ -26,8 +26,12 @@ Scene circleScene();
 Scene cornerScene();
 Scene virtualCornerScene();
 
+/// A building floor for SLAM: a ring corridor around two blocks of rooms and a cross corridor,
+/// with door recesses, columns and cabinets; a 550-pose trajectory that drives every corridor
+/// and revisits half of them (loops long enough for odometry to drift).
+Scene floorScene();
 /// Names accepted by sceneByName: laboratory, corridor, hall, street, wall, circle, corner,
-/// virtual-corner.
+/// virtual-corner, floor.
 std::vector<std::string> sceneNames();
 bool sceneByName(const std::string& name, Scene& out);
 

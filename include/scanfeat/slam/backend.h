@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file backend.h
+/// What the SLAM front end (LandmarkSlam) asks of an estimator: the pose and landmark
+/// estimates with their covariances, a prediction by odometry, an update by associated
+/// observations and new landmarks. EkfBackend and GraphBackend implement it.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scanfeat/slam/observation.h"
+#include "scanfeat/slam/odometry.h"
+#include "scanfeat/slam/pose.h"
+
+namespace scanfeat {
+namespace slam {
+
+enum class BackendKind { ekf, graph };
+/// "ekf", "graph".
+bool backendFromName(const std::string& name, BackendKind& out);
+const char* toString(BackendKind k);
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  /// The first pose, with its covariance.
+  virtual void start(const Pose& pose, const Eigen::Matrix3d& cov) = 0;
+  /// A new pose: the last one moved by `step`, whose (rot1, trans, rot2) covariance is
+  /// `step_cov`.
+  virtual void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) = 0;
+  /// The current pose and its covariance.
+  virtual Pose pose() const = 0;
+  virtual Eigen::Matrix3d poseCovariance() const = 0;
+  /// The joint covariance of the current pose and landmarks `ids` (association.h).
+  virtual Eigen::MatrixXd jointCovariance(const std::vector<int>& ids) const = 0;
+  virtual Eigen::Vector3d landmark(int id) const = 0;
+  virtual Eigen::MatrixXd landmarkCovariance(int id) const = 0;
+  virtual int landmarks() const = 0;
+  /// Observations of the current pose paired with the landmarks `ids`.
+  virtual void update(const std::vector<Observation>& obs, const std::vector<int>& ids) = 0;
+  /// A new landmark from an observation of the current pose; returns its id (0, 1, ...).
+  virtual int add(const Observation& obs) = 0;
+  /// The scan is done. Returns true when the estimates moved by more than an update does (a
+  /// graph optimised), so that the map's search index is rebuilt.
+  virtual bool endScan() { return false; }
+  /// The run is done (a graph's last optimisation).
+  virtual void finish() {}
+  /// The estimated pose of every scan so far (filtered for the EKF, smoothed for the graph).
+  virtual std::vector<Pose> trajectory() const = 0;
+};
+
+}  // namespace slam
+}  // namespace scanfeat

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file icp_odometry.h
+/// The scan matcher a PCL user would write, as a baseline: pcl::IterativeClosestPoint of each
+/// scan against the previous one (x, y and heading only), seeded by odometry, and the poses
+/// it chains.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scanfeat/slam/pose.h"
+
+namespace scanfeat {
+namespace slam {
+
+struct IcpParams {
+  double max_correspondence_distance = 0.5;  ///< [m]
+  int max_iterations = 50;
+  double transformation_epsilon = 1e-8;
+  double max_range = 30.0;  ///< [m] readings beyond are left out (far, sparse, noisy)
+};
+
+class IcpOdometry {
+ public:
+  explicit IcpOdometry(const IcpParams& params = IcpParams());
+  ~IcpOdometry();
+  /// The first scan's points (sensor frame) and pose.
+  void start(const std::vector<Eigen::Vector2d>& points, const Pose& pose);
+  /// The next scan: its points and the odometry step since the previous scan, as a relative
+  /// pose in the previous sensor frame. Returns the chained pose; where ICP does not converge
+  /// (or a scan has too few points) the odometry step is taken.
+  Pose next(const std::vector<Eigen::Vector2d>& points, const Pose& odometry_delta);
+  long failures() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slam
+}  // namespace scanfeat

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file observation.h
+/// A scan's landmarks as SLAM observations, and the measurement model of each landmark class:
+/// the observation a pose predicts of a landmark held in the world frame, and a new landmark
+/// from an observation, each with its Jacobians.
+///
+/// World landmarks: a line as (theta, d) of x cos(theta) + y sin(theta) = d; a point (real
+/// corner, virtual corner, edge) as (x, y); a circle as (x, y, rho).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/slam/pose.h"
+
+namespace scanfeat {
+namespace slam {
+
+enum class LandmarkClass { line, real_corner, virtual_corner, edge, circle };
+constexpr int kLandmarkClasses = 5;
+const char* toString(LandmarkClass c);
+/// Parameters of a landmark of the class: 2, or 3 for a circle.
+inline int dimension(LandmarkClass c) { return c == LandmarkClass::circle ? 3 : 2; }
+
+/// One landmark of a scan, in the sensor frame.
+struct Observation {
+  LandmarkClass cls = LandmarkClass::line;
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();  ///< first dimension(cls) entries are used
+  Eigen::Matrix3d R = Eigen::Matrix3d::Zero();  ///< its covariance (same block)
+  Eigen::Vector2d p0 = Eigen::Vector2d::Zero(), p1 = Eigen::Vector2d::Zero();  ///< line ends
+  double direction = 0.0;  ///< corners: bisector; edges: the wall's normal angle
+  int source = -1;         ///< index into the landmark list of its type in Landmarks
+  int dim() const { return dimension(cls); }
+};
+
+/// Which landmarks of a scan are used, and the least a line must be to count.
+struct ObservationOptions {
+  bool lines = true, corners = true, virtual_corners = true, edges = true, circles = true;
+  int line_min_points = 8;
+  double line_min_length = 0.5;  ///< [m]
+  /// Landmarks whose covariance is not positive definite (or has a variance above this) are
+  /// left out: they cannot be gated.
+  double max_variance = 1.0;
+};
+
+/// The observations of a scan's landmarks. A corner both of whose lines are observations is
+/// left out: it is a function of them, and as a third observation it would count their
+/// information twice (the estimate would be overconfident).
+void makeObservations(const Landmarks& landmarks, const ObservationOptions& options,
+                      std::vector<Observation>& out);
+
+/// The observation `pose` predicts of the world landmark `l` of class `cls` (first dimension(cls)
+/// entries of h), with its Jacobians with respect to the pose (dim x 3) and to the landmark
+/// (dim x dim) when asked. A line whose predicted d is negative is reported with d >= 0 (theta
+/// turned by pi), as the extractor reports lines.
+void predictObservation(LandmarkClass cls, const Pose& pose, const Eigen::Vector3d& l,
+                        Eigen::Vector3d& h, Eigen::Matrix3d* d_pose = nullptr,
+                        Eigen::Matrix3d* d_landmark = nullptr);
+
+/// z - h for the class (angles wrapped).
+Eigen::Vector3d innovation(LandmarkClass cls, const Eigen::Vector3d& z, const Eigen::Vector3d& h);
+
+/// The world landmark an observation from `pose` gives, with Jacobians with respect to the
+/// pose (dim x 3) and to the observation (dim x dim) when asked.
+void landmarkFromObservation(LandmarkClass cls, const Pose& pose, const Eigen::Vector3d& z,
+                             Eigen::Vector3d& l, Eigen::Matrix3d* d_pose = nullptr,
+                             Eigen::Matrix3d* d_z = nullptr);
+
+/// A line (theta, d) with d >= 0; `flipped` says whether theta was turned by pi.
+Eigen::Vector3d normaliseLine(const Eigen::Vector3d& l, bool* flipped = nullptr);
+
+}  // namespace slam
+}  // namespace scanfeat

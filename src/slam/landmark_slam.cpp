@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "scanfeat/slam/landmark_slam.h"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "scanfeat/slam/ekf_slam.h"
+
+namespace scanfeat {
+namespace slam {
+
+Status SlamParams::validate() const {
+  Status s = association.validate();
+  if (s.ok()) s = odometry.validate();
+  if (s.ok()) s = graph.validate();
+  if (s.ok() && !(confirm_sightings >= 1 && confirm_sightings <= 100))
+    s = Status::error(StatusCode::invalid_parameter, "confirm sightings must be in [1, 100]");
+  if (s.ok() && !(tentative_scans >= 1 && tentative_scans <= 1000))
+    s = Status::error(StatusCode::invalid_parameter, "tentative scans must be in [1, 1000]");
+  return s;
+}
+
+LandmarkSlam::LandmarkSlam(const SlamParams& params)
+    : params_(params), index_(params.association.line_sample_spacing) {
+  const Status s = params.validate();
+  if (!s.ok()) throw std::invalid_argument(s.message);
+  if (params.backend == BackendKind::graph)
+    backend_.reset(new GraphBackend(params.graph));
+  else
+    backend_.reset(new EkfBackend());
+}
+
+LandmarkSlam::~LandmarkSlam() = default;
+
+void LandmarkSlam::start(const Pose& pose, const Eigen::Matrix3d& cov) {
+  backend_->start(pose, cov);
+  map_.clear();
+  tentative_.clear();
+  index_ = LandmarkIndex(params_.association.line_sample_spacing);
+  started_ = true;
+  scan_ = 0;
+}
+
+namespace {
+
+// The shape of a new landmark in the world frame: a line's extent on the line, a point's place.
+MapLandmark shapeOf(const Observation& o, const Pose& pose, const Eigen::Vector3d& mean) {
+  MapLandmark m;
+  m.cls = o.cls;
+  m.mean = mean;
+  m.seen = 1;
+  m.direction = wrapAngle(o.direction + pose.z());
+  if (o.cls == LandmarkClass::line) {
+    const Eigen::Vector2d n(std::cos(mean.x()), std::sin(mean.x())), u(-n.y(), n.x());
+    const Eigen::Vector2d f = mean.y() * n;
+    m.e0 = f + u * u.dot(toParent(pose, o.p0) - f);
+    m.e1 = f + u * u.dot(toParent(pose, o.p1) - f);
+  } else {
+    m.e0 = m.e1 = mean.head<2>();
+  }
+  return m;
+}
+
+}  // namespace
+
+void LandmarkSlam::extend(MapLandmark& m, const Observation& o, const Pose& pose) const {
+  if (m.cls != LandmarkClass::line) {
+    m.e0 = m.e1 = m.mean.head<2>();
+    return;
+  }
+  const Eigen::Vector2d n(std::cos(m.mean.x()), std::sin(m.mean.x())), u(-n.y(), n.x());
+  const Eigen::Vector2d f = m.mean.y() * n;
+  double t[4] = {u.dot(m.e0 - f), u.dot(m.e1 - f), u.dot(toParent(pose, o.p0) - f),
+                 u.dot(toParent(pose, o.p1) - f)};
+  const double lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
+  m.e0 = f + lo * u;
+  m.e1 = f + hi * u;
+}
+
+void LandmarkSlam::refreshMap(const std::vector<int>& ids) {
+  for (int id : ids) {
+    MapLandmark& m = map_[id];
+    const Eigen::Vector3d mean = backend_->landmark(id);
+    if (m.cls == LandmarkClass::line) {
+      // Keep the extent on the moved line.
+      const Eigen::Vector2d n(std::cos(mean.x()), std::sin(mean.x())), u(-n.y(), n.x());
+      const Eigen::Vector2d f = mean.y() * n;
+      m.e0 = f + u * u.dot(m.e0 - f);
+      m.e1 = f + u * u.dot(m.e1 - f);
+    } else {
+      m.e0 = m.e1 = mean.head<2>();
+    }
+    m.mean = mean;
+  }
+}
+
+void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landmarks,
+                           ScanUpdate& out) {
+  if (!started_) start(Pose::Zero());
+  out = ScanUpdate();
+  if (scan_ > 0) backend_->predict(odometry, stepCovariance(odometry, params_.odometry));
+  makeObservations(landmarks, params_.observations, obs_);
+  out.observations = static_cast<int>(obs_.size());
+  const Pose pose = backend_->pose();
+  associate(
+      obs_, pose, backend_->poseCovariance(), map_, index_,
+      [this](const std::vector<int>& ids) { return backend_->jointCovariance(ids); },
+      params_.association, out.association);
+  std::vector<Observation> matched;
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < obs_.size(); ++i)
+    if (out.association.match[i] >= 0) {
+      matched.push_back(obs_[i]);
+      ids.push_back(out.association.match[i]);
+    }
+  out.matched = static_cast<int>(matched.size());
+  if (!matched.empty()) {
+    backend_->update(matched, ids);
+    // Every landmark is correlated with the pose: all of them moved.
+    std::vector<int> all(map_.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    refreshMap(all);
+    const Pose updated = backend_->pose();
+    for (std::size_t k = 0; k < matched.size(); ++k) {
+      MapLandmark& m = map_[ids[k]];
+      ++m.seen;
+      extend(m, matched[k], updated);
+      index_.update(ids[k], m);
+    }
+  }
+  handleUnmatched(obs_, out.association.match, out);
+  if (backend_->endScan()) {
+    std::vector<int> all(map_.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    refreshMap(all);
+    index_.rebuild(map_);
+  }
+  out.pose = backend_->pose();
+  out.cov = backend_->poseCovariance();
+  ++scan_;
+}
+
+void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
+                                   const std::vector<int>& match, ScanUpdate& out) {
+  const Pose pose = backend_->pose();
+  const Eigen::Matrix3d pose_cov = backend_->poseCovariance();
+  std::vector<char> taken(tentative_.size(), 0);
+  std::vector<Tentative> fresh;
+  std::vector<std::size_t> confirmed;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (match[i] >= 0) continue;
+    const Observation& o = obs[i];
+    const int dim = o.dim();
+    const double gate = chiSquareQuantile(dim, 1.0 - params_.association.gate_probability);
+    // The closest tentative of the class that passes the gate (pose and tentative taken as
+    // independent: a generous gate, as the tentative's covariance includes the pose's).
+    int best = -1;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < tentative_.size(); ++t) {
+      const Tentative& tv = tentative_[t];
+      if (taken[t] || tv.obs.cls != o.cls) continue;
+      MapLandmark ml = tv.shape;
+      ml.mean = tv.mean;
+      Eigen::MatrixXd C = Eigen::MatrixXd::Zero(3 + dim, 3 + dim);
+      C.topLeftCorner<3, 3>() = pose_cov;
+      C.bottomRightCorner(dim, dim) = tv.cov.topLeftCorner(dim, dim);
+      // Lines must also overlap, points face alike (the map's shape rule).
+      if (!shapeCompatible(o, pose, ml, params_.association)) continue;
+      const double d2 = individualDistance(o, pose, ml, C);
+      if (d2 < gate && d2 < best_d2) best = static_cast<int>(t), best_d2 = d2;
+    }
+    Eigen::Vector3d l;
+    Eigen::Matrix3d gx, gz;
+    landmarkFromObservation(o.cls, pose, o.z, l, &gx, &gz);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    cov.topLeftCorner(dim, dim) =
+        gx.topRows(dim) * pose_cov * gx.topRows(dim).transpose() +
+        gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
+            gz.topLeftCorner(dim, dim).transpose();
+    if (best >= 0) {
+      Tentative& tv = tentative_[best];
+      taken[best] = 1;
+      ++tv.sightings;
+      tv.last_scan = scan_;
+      tv.obs = o;
+      MapLandmark shape = shapeOf(o, pose, l);
+      if (o.cls == LandmarkClass::line) {
+        shape.e0 = tv.shape.e0, shape.e1 = tv.shape.e1;
+        extend(shape, o, pose);
+      }
+      tv.shape = shape;
+      tv.mean = l;
+      tv.cov = cov;
+      if (tv.sightings >= params_.confirm_sightings) confirmed.push_back(best);
+      continue;
+    }
+    Tentative tv;
+    tv.obs = o;
+    tv.mean = l;
+    tv.cov = cov;
+    tv.shape = shapeOf(o, pose, l);
+    tv.sightings = 1;
+    tv.last_scan = scan_;
+    if (params_.confirm_sightings <= 1) {
+      tentative_.push_back(tv);
+      taken.push_back(1);
+      confirmed.push_back(tentative_.size() - 1);
+    } else {
+      fresh.push_back(tv);
+    }
+  }
+  // Confirmed tentatives enter the map, initialised from their latest sighting (this scan).
+  for (std::size_t t : confirmed) {
+    Tentative& tv = tentative_[t];
+    const int id = backend_->add(tv.obs);
+    MapLandmark m = tv.shape;
+    m.mean = backend_->landmark(id);
+    m.seen = tv.sightings;
+    if (static_cast<int>(map_.size()) <= id) map_.resize(id + 1);
+    map_[id] = m;
+    refreshMap({id});
+    index_.update(id, map_[id]);
+    tv.sightings = -1;  // removed below
+    ++out.added;
+  }
+  std::vector<Tentative> keep;
+  for (auto& tv : tentative_)
+    if (tv.sightings > 0 && scan_ - tv.last_scan < params_.tentative_scans)
+      keep.push_back(std::move(tv));
+  for (auto& tv : fresh) keep.push_back(std::move(tv));
+  tentative_.swap(keep);
+  out.tentative = static_cast<int>(tentative_.size());
+}
+
+std::vector<MapEntry> LandmarkSlam::map() const {
+  std::vector<MapEntry> out(map_.size());
+  for (std::size_t k = 0; k < map_.size(); ++k) {
+    out[k].landmark = map_[k];
+    out[k].landmark.mean = backend_->landmark(static_cast<int>(k));
+    out[k].cov = backend_->landmarkCovariance(static_cast<int>(k));
+  }
+  return out;
+}
+
+void LandmarkSlam::finish() {
+  backend_->finish();
+  std::vector<int> all(map_.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  refreshMap(all);
+}
+
+}  // namespace slam
+}  // namespace scanfeat
