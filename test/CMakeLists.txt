@@ -39,6 +39,10 @@ scanfeat_add_tests(scanfeat_simulation_tests
   SOURCES simulation/test_simulator.cpp evaluation/test_repeatability.cpp
   LIBS scanfeat_simulation)
 
+scanfeat_add_tests(scanfeat_slam_tests
+  SOURCES slam/test_slam.cpp
+  LIBS scanfeat_slam scanfeat_simulation)
+
 # Pictures need VTK and an X display (started by the renderer when there is none).
 # OpenGL drivers that Mesa loads and unloads leave allocations LeakSanitizer cannot attribute
 # (no frames to suppress by): leak checks are off for the tests that render.

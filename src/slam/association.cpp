@@ -324,10 +324,12 @@ void associate(const std::vector<Observation>& obs, const Pose& pose,
   std::vector<std::vector<int>> found(obs.size());
   std::vector<Eigen::Vector2d> pts;
   std::vector<int> order;
+  // A line may continue a map line across a gap of up to line_overlap_margin.
+  const double line_radius = std::max(p.search_radius, p.line_overlap_margin) + (radius - p.search_radius);
   for (std::size_t i = 0; i < obs.size(); ++i) {
     observationSearchPoints(obs[i], pose, p.line_sample_spacing, pts);
     std::vector<int> ids;
-    index.query(pts, radius, ids);
+    index.query(pts, obs[i].cls == LandmarkClass::line ? line_radius : radius, ids);
     for (int id : ids)
       if (id < static_cast<int>(map.size()) && shapeCompatible(obs[i], pose, map[id], p))
         found[i].push_back(id);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/slam/ekf_slam.h"
 
+#include <cmath>
+
 #include <Eigen/Cholesky>
 
 namespace scanfeat {
@@ -14,7 +16,9 @@ bool backendFromName(const std::string& name, BackendKind& out) {
 
 const char* toString(BackendKind k) { return k == BackendKind::graph ? "graph" : "ekf"; }
 
-EkfBackend::EkfBackend() { start(Pose::Zero(), Eigen::Matrix3d::Zero()); }
+EkfBackend::EkfBackend(bool first_estimates) : first_estimates_(first_estimates) {
+  start(Pose::Zero(), Eigen::Matrix3d::Zero());
+}
 
 void EkfBackend::start(const Pose& pose, const Eigen::Matrix3d& cov) {
   x_ = Eigen::VectorXd::Zero(64);
@@ -23,7 +27,8 @@ void EkfBackend::start(const Pose& pose, const Eigen::Matrix3d& cov) {
   n_ = 3;
   P() = Eigen::MatrixXd::Zero(3, 3);
   buf_.topLeftCorner<3, 3>() = cov;
-  cls_.clear(), offset_.clear();
+  cls_.clear(), offset_.clear(), first_.clear(), anchor_.clear();
+  predicted_ = pose;
   trajectory_.assign(1, pose);
 }
 
@@ -38,7 +43,15 @@ void EkfBackend::reserve(int n) {
 
 void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) {
   Eigen::Matrix3d fx, fu;
-  x_.head<3>() = applyStep(x_.head<3>(), step, &fx, &fu);
+  const Pose next = applyStep(x_.head<3>(), step, &fx, &fu);
+  if (first_estimates_) {
+    // First-estimates Jacobian: the heading column from the two predicted positions, not from
+    // the updated one, so that the filter gains no heading information it does not have.
+    fx(0, 2) = -(next.y() - predicted_.y());
+    fx(1, 2) = next.x() - predicted_.x();
+  }
+  predicted_ = next;
+  x_.head<3>() = next;
   auto P = this->P();
   const int m = n_ - 3;
   const Eigen::Matrix3d pxx = P.topLeftCorner<3, 3>();
@@ -51,16 +64,31 @@ void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_c
   trajectory_.push_back(x_.head<3>());
 }
 
-Eigen::Vector3d EkfBackend::landmark(int id) const {
+Eigen::Vector3d EkfBackend::worldForm(int id, Eigen::Matrix2d* jacobian) const {
   Eigen::Vector3d l = Eigen::Vector3d::Zero();
   const int dim = dimension(cls_[id]);
   l.head(dim) = x_.segment(offset_[id], dim);
+  if (jacobian) jacobian->setIdentity();
+  if (cls_[id] != LandmarkClass::line) return l;
+  // d = rho + n(theta) . anchor; then d >= 0.
+  const Eigen::Vector2d& a = anchor_[id];
+  const double c = std::cos(l.x()), s = std::sin(l.x());
+  l.y() += c * a.x() + s * a.y();
+  if (jacobian) (*jacobian)(1, 0) = -s * a.x() + c * a.y();
+  bool flipped = false;
+  l = normaliseLine(l, &flipped);
+  if (flipped && jacobian) jacobian->row(1) *= -1.0;
   return l;
 }
 
+Eigen::Vector3d EkfBackend::landmark(int id) const { return worldForm(id); }
+
 Eigen::MatrixXd EkfBackend::landmarkCovariance(int id) const {
   const int dim = dimension(cls_[id]), o = offset_[id];
-  return P().block(o, o, dim, dim);
+  if (cls_[id] != LandmarkClass::line) return P().block(o, o, dim, dim);
+  Eigen::Matrix2d j;
+  worldForm(id, &j);
+  return j * P().block<2, 2>(o, o) * j.transpose();
 }
 
 Eigen::MatrixXd EkfBackend::jointCovariance(const std::vector<int>& ids) const {
@@ -72,6 +100,18 @@ Eigen::MatrixXd EkfBackend::jointCovariance(const std::vector<int>& ids) const {
   Eigen::MatrixXd C(n, n);
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) C(i, j) = P(idx[i], idx[j]);
+  // Lines to their world form: T C T^T with T the identity but for each line's 2 x 2 block.
+  int r = 3;
+  for (int id : ids) {
+    const int dim = dimension(cls_[id]);
+    if (cls_[id] == LandmarkClass::line) {
+      Eigen::Matrix2d j;
+      worldForm(id, &j);
+      C.middleRows(r, 2) = (j * C.middleRows(r, 2)).eval();
+      C.middleCols(r, 2) = (C.middleCols(r, 2) * j.transpose()).eval();
+    }
+    r += dim;
+  }
   return C;
 }
 
@@ -90,8 +130,20 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
   for (std::size_t k = 0; k < obs.size(); ++k) {
     const Observation& o = obs[k];
     const int dim = o.dim(), off = offset_[ids[k]];
-    Eigen::Vector3d h;
-    predictObservation(o.cls, pose, landmark(ids[k]), h, &hxs[k], &hls[k]);
+    Eigen::Vector3d h, l = Eigen::Vector3d::Zero();
+    l.head(dim) = x_.segment(off, dim);
+    const Eigen::Vector2d& a = anchor_[ids[k]];
+    predictObservation(o.cls, pose, l, h, &hxs[k], &hls[k], a);
+    if (first_estimates_) {
+      // Jacobians at the predicted pose and the landmark's first estimate, on the same side of
+      // the line as the prediction.
+      Eigen::Vector3d hf;
+      predictObservation(o.cls, predicted_, first_[ids[k]], hf, &hxs[k], &hls[k], a);
+      if (o.cls == LandmarkClass::line && std::abs(wrapAngle(hf.x() - h.x())) > kPi / 2) {
+        hxs[k].row(1) *= -1.0;
+        hls[k].row(1) *= -1.0;
+      }
+    }
     v.segment(r, dim) = innovation(o.cls, o.z, h).head(dim);
     R.block(r, r, dim, dim) = o.R.topLeftCorner(dim, dim);
     PHt.middleCols(r, dim).noalias() = P.leftCols(3) * hxs[k].topRows(dim).transpose();
@@ -119,18 +171,9 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
   P.noalias() += K * A.transpose();
   P.noalias() += A * K.transpose();
   x_(2) = wrapAngle(x_(2));
-  // A line keeps d >= 0 (theta turned by pi otherwise), and its angle wrapped.
-  for (std::size_t id = 0; id < cls_.size(); ++id) {
-    if (cls_[id] != LandmarkClass::line) continue;
-    const int o = offset_[id];
-    if (x_(o + 1) < 0.0) {
-      x_(o) += kPi;
-      x_(o + 1) = -x_(o + 1);
-      P.row(o + 1) *= -1.0;
-      P.col(o + 1) *= -1.0;
-    }
-    x_(o) = wrapAngle(x_(o));
-  }
+  // A line's angle stays wrapped (its anchored offset may take either sign).
+  for (std::size_t id = 0; id < cls_.size(); ++id)
+    if (cls_[id] == LandmarkClass::line) x_(offset_[id]) = wrapAngle(x_(offset_[id]));
   trajectory_.back() = x_.head<3>();
 }
 
@@ -139,6 +182,18 @@ int EkfBackend::add(const Observation& o) {
   Eigen::Vector3d l;
   Eigen::Matrix3d gx, gz;
   landmarkFromObservation(o.cls, x_.head<3>(), o.z, l, &gx, &gz);
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
+  Eigen::Matrix3d t = Eigen::Matrix3d::Identity();
+  if (o.cls == LandmarkClass::line) {
+    // The anchor: the foot point of the segment's middle on the line; rho = d - n . anchor.
+    const Eigen::Vector2d n(std::cos(l.x()), std::sin(l.x())), u(-n.y(), n.x());
+    const Eigen::Vector2d mid = toParent(x_.head<3>(), 0.5 * (o.p0 + o.p1));
+    anchor = l.y() * n + u * u.dot(mid);
+    l.y() -= n.dot(anchor);
+    t(1, 0) = -u.dot(anchor);  // d rho / d theta = -(dn/dtheta) . anchor
+  }
+  gx = t * gx;
+  gz = t * gz;
   reserve(n_ + dim);
   const int off = n_;
   const Eigen::MatrixXd G = gx.topRows(dim);
@@ -150,6 +205,8 @@ int EkfBackend::add(const Observation& o) {
   buf_.block(off, off, dim, dim) = G * buf_.topLeftCorner(3, 3) * G.transpose() +
                                    Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
   x_.segment(off, dim) = l.head(dim);
+  first_.push_back(l);
+  anchor_.push_back(anchor);
   n_ += dim;
   cls_.push_back(o.cls);
   offset_.push_back(off);

@@ -202,7 +202,9 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     tv.shape = shapeOf(o, pose, l);
     tv.sightings = 1;
     tv.last_scan = scan_;
-    if (params_.confirm_sightings <= 1) {
+    // The first scan's pose is the map's frame, known exactly: what it sees enters the map at
+    // once, so that the map is tied to that pose rather than to the next one's odometry.
+    if (params_.confirm_sightings <= 1 || scan_ == 0) {
       tentative_.push_back(tv);
       taken.push_back(1);
       confirmed.push_back(tentative_.size() - 1);

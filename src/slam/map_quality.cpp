@@ -22,7 +22,7 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
         const double a0 = u.dot(a.e0), a1 = u.dot(a.e1), b0 = u.dot(b.e0), b1 = u.dot(b.e1);
         const double gap = std::max(std::min(b0, b1) - std::max(a0, a1),
                                     std::min(a0, a1) - std::max(b0, b1));
-        if (gap > p.line_overlap_margin) continue;
+        if (gap > 0.0) continue;
       } else if ((a.mean.head<2>() - b.mean.head<2>()).norm() > p.search_radius) {
         continue;
       }

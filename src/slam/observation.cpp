@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/slam/observation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 namespace scanfeat {
 namespace slam {
@@ -44,6 +46,42 @@ void addPoint(LandmarkClass cls, double x, double y, double alpha, const Eigen::
   out.push_back(ob);
 }
 
+// Lines of one scan that are one line (pieces of a wall either side of a door or a post): the
+// difference of their (theta, d) passes a chi-square gate with the sum of their covariances.
+// They become one observation, the information-weighted mean, spanning both segments, so that
+// one wall is one landmark (a second piece would otherwise start a landmark of its own beside
+// the one the first piece matched).
+void mergeCollinearLines(const ObservationOptions& o, std::vector<Observation>& lines) {
+  const double gate = chiSquareQuantile(2, 1.0 - o.merge_gate_probability);
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < lines.size() && !merged; ++i)
+      for (std::size_t j = i + 1; j < lines.size() && !merged; ++j) {
+        Observation& a = lines[i];
+        const Observation& b = lines[j];
+        Eigen::Vector2d v = b.z.head<2>() - a.z.head<2>();
+        v(0) = wrapAngle(v(0));
+        const Eigen::Matrix2d ra = a.R.topLeftCorner<2, 2>(), rb = b.R.topLeftCorner<2, 2>();
+        if (v.dot((ra + rb).ldlt().solve(v)) >= gate) continue;
+        const Eigen::Matrix2d ia = ra.inverse(), ib = rb.inverse(), r = (ia + ib).inverse();
+        Eigen::Vector2d zb = b.z.head<2>();
+        zb(0) = a.z(0) + v(0);  // on a's side of the angle wrap
+        Eigen::Vector2d z = r * (ia * a.z.head<2>() + ib * zb);
+        z(0) = wrapAngle(z(0));
+        const Eigen::Vector2d n(std::cos(z(0)), std::sin(z(0))), u(-n.y(), n.x());
+        double t[4] = {u.dot(a.p0), u.dot(a.p1), u.dot(b.p0), u.dot(b.p1)};
+        const double lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
+        a.z.head<2>() = z;
+        a.R.topLeftCorner<2, 2>() = r;
+        a.p0 = z(1) * n + lo * u;
+        a.p1 = z(1) * n + hi * u;
+        a.direction = z(0);
+        lines.erase(lines.begin() + static_cast<long>(j));
+        merged = true;
+      }
+  }
+}
+
 }  // namespace
 
 void makeObservations(const Landmarks& lm, const ObservationOptions& o,
@@ -64,14 +102,15 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
       ob.source = static_cast<int>(k);
       out.push_back(ob);
     }
-  // A corner is computed from its two lines: where both are observations it adds no
-  // information of its own, and counted beside them it would be counted twice.
+  // A corner is computed from its two lines: where one of them is an observation the corner
+  // repeats its information, and counted beside it that would be counted twice.
   std::vector<char> line_used(lm.lines.size(), 0);
   for (const auto& ob : out) line_used[ob.source] = 1;
+  if (o.merge_collinear) mergeCollinearLines(o, out);
   auto used = [&](int l) { return l >= 0 && l < static_cast<int>(line_used.size()) && line_used[l]; };
   for (std::size_t k = 0; k < lm.corners.size(); ++k) {
     const Corner& c = lm.corners[k];
-    if (used(c.line_a) && used(c.line_b)) continue;
+    if (used(c.line_a) || used(c.line_b)) continue;
     const bool real = c.type == CornerType::real;
     if (real ? o.corners : o.virtual_corners)
       addPoint(real ? LandmarkClass::real_corner : LandmarkClass::virtual_corner, c.x, c.y, c.alpha,
@@ -80,7 +119,17 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
   if (o.edges)
     for (std::size_t k = 0; k < lm.edges.size(); ++k) {
       const Edge& e = lm.edges[k];
-      addPoint(LandmarkClass::edge, e.x, e.y, e.alpha, e.cov, static_cast<int>(k), o, out);
+      // The end reading is the last beam on the surface: the surface's true end lies up to one
+      // reading spacing further on, a different amount from each viewpoint. As a map point it
+      // gets that spacing's uniform second moment (s^2 / 3) along the surface.
+      Eigen::Matrix3d cov = e.cov;
+      if (e.line >= 0 && e.line < static_cast<int>(lm.lines.size())) {
+        const LineSegment& l = lm.lines[e.line];
+        const double spacing = l.n > 1 ? l.length() / (l.n - 1) : 0.0;
+        const Eigen::Vector2d u(-std::sin(e.alpha), std::cos(e.alpha));
+        cov.topLeftCorner<2, 2>() += spacing * spacing / 3.0 * u * u.transpose();
+      }
+      addPoint(LandmarkClass::edge, e.x, e.y, e.alpha, cov, static_cast<int>(k), o, out);
     }
   if (o.circles)
     for (std::size_t k = 0; k < lm.circles.size(); ++k) {
@@ -108,19 +157,21 @@ Eigen::Vector3d normaliseLine(const Eigen::Vector3d& l, bool* flipped) {
 }
 
 void predictObservation(LandmarkClass cls, const Pose& pose, const Eigen::Vector3d& l,
-                        Eigen::Vector3d& h, Eigen::Matrix3d* hx, Eigen::Matrix3d* hl) {
+                        Eigen::Vector3d& h, Eigen::Matrix3d* hx, Eigen::Matrix3d* hl,
+                        const Eigen::Vector2d& anchor) {
   h.setZero();
   if (hx) hx->setZero();
   if (hl) hl->setZero();
   if (cls == LandmarkClass::line) {
     const double c = std::cos(l.x()), s = std::sin(l.x());
+    const double ax = anchor.x() - pose.x(), ay = anchor.y() - pose.y();
     h.x() = l.x() - pose.z();
-    h.y() = l.y() - pose.x() * c - pose.y() * s;
+    h.y() = l.y() + ax * c + ay * s;
     double sign = 1.0;
     if (h.y() < 0.0) h.x() += kPi, h.y() = -h.y(), sign = -1.0;
     h.x() = wrapAngle(h.x());
     if (hx) *hx << 0, 0, -1, -sign * c, -sign * s, 0, 0, 0, 0;
-    if (hl) *hl << 1, 0, 0, sign * (pose.x() * s - pose.y() * c), sign, 0, 0, 0, 0;
+    if (hl) *hl << 1, 0, 0, sign * (-ax * s + ay * c), sign, 0, 0, 0, 0;
     return;
   }
   const double c = std::cos(pose.z()), s = std::sin(pose.z());

@@ -39,7 +39,9 @@ struct AssociationParams {
   double gate_probability = 0.999;  ///< of the chi-square gates (individual and joint)
   double search_radius = 1.0;       ///< [m] beyond the pose's 3-sigma position uncertainty
   double line_sample_spacing = 0.5; ///< [m] lines enter the k-d tree as points this far apart
-  double line_overlap_margin = 1.0; ///< [m] a line's segment must come this close to the map's
+  /// [m] a line's segment must come this close to the map line's extent (collinear wall pieces
+  /// either side of a door are one line)
+  double line_overlap_margin = 2.0;
   double max_direction_difference = deg2rad(45.0);  ///< corners and edges
   long jcbb_max_nodes = 20000;  ///< search budget per scan; the best hypothesis so far is kept
   Status validate() const;

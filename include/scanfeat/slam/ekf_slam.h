@@ -2,7 +2,8 @@
 #pragma once
 /// \file ekf_slam.h
 /// EKF-SLAM over the current pose and every landmark of the map, with Joseph-form updates and
-/// each landmark's own covariance as its measurement noise.
+/// each landmark's own covariance as its measurement noise. Landmarks and covariances are
+/// handed out in the world form of observation.h (lines as world (theta, d)).
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,7 +15,12 @@ namespace slam {
 
 class EkfBackend : public Backend {
  public:
-  EkfBackend();
+  /// `first_estimates`: Jacobians at the first estimates (Huang, Mourikis and Roumeliotis,
+  /// "Analysis and improvement of the consistency of extended Kalman filter based SLAM", ICRA
+  /// 2008): the motion's at the predicted poses, each landmark's observation at the landmark's
+  /// first estimate. The standard EKF's Jacobians at the latest estimates make heading look
+  /// observable, and the filter grows overconfident in it over a long run.
+  explicit EkfBackend(bool first_estimates = true);
   void start(const Pose& pose, const Eigen::Matrix3d& cov) override;
   void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) override;
   Pose pose() const override { return x_.head<3>(); }
@@ -40,6 +46,15 @@ class EkfBackend : public Backend {
   std::vector<LandmarkClass> cls_;
   std::vector<int> offset_;
   std::vector<Pose> trajectory_;
+  bool first_estimates_ = true;
+  Pose predicted_ = Pose::Zero();        ///< the current pose as predicted, before its update
+  std::vector<Eigen::Vector3d> first_;  ///< each landmark's first estimate
+  /// Lines are held relative to an anchor, the foot point of their first segment's middle:
+  /// held in the world form, a short line's d far from the origin is a lever arm times an
+  /// uncertain angle, too curved for the filter's linearisation. Zero for other classes.
+  std::vector<Eigen::Vector2d> anchor_;
+  /// The world form (theta, d >= 0) of a landmark and the Jacobian from its state to it.
+  Eigen::Vector3d worldForm(int id, Eigen::Matrix2d* jacobian = nullptr) const;
 };
 
 }  // namespace slam

@@ -12,8 +12,8 @@ namespace slam {
 
 /// Landmarks of `map` that duplicate an earlier one: the same class, parameters compatible by
 /// the chi-square gate of `params` on their difference (with the sum of their covariances),
-/// and, for lines, extents within line_overlap_margin of each other; points within
-/// search_radius.
+/// and, for lines, extents that overlap (collinear pieces apart are separate segments of one
+/// line, not duplicates); points within search_radius.
 int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& params);
 
 }  // namespace slam

@@ -37,26 +37,32 @@ struct Observation {
 /// Which landmarks of a scan are used, and the least a line must be to count.
 struct ObservationOptions {
   bool lines = true, corners = true, virtual_corners = true, edges = true, circles = true;
-  int line_min_points = 8;
-  double line_min_length = 0.5;  ///< [m]
+  int line_min_points = 6;
+  double line_min_length = 0.3;  ///< [m]
   /// Landmarks whose covariance is not positive definite (or has a variance above this) are
   /// left out: they cannot be gated.
   double max_variance = 1.0;
+  /// Lines of one scan whose (theta, d) agree by a chi-square gate of this probability are one
+  /// observation (pieces of one wall): one wall, one landmark.
+  bool merge_collinear = true;
+  double merge_gate_probability = 0.999;
 };
 
-/// The observations of a scan's landmarks. A corner both of whose lines are observations is
-/// left out: it is a function of them, and as a third observation it would count their
-/// information twice (the estimate would be overconfident).
+/// The observations of a scan's landmarks. Collinear lines are merged (merge_collinear). A corner one of whose lines is an observation is
+/// left out: it is a function of its lines, and beside them it would count their information
+/// twice (the estimate would be overconfident).
 void makeObservations(const Landmarks& landmarks, const ObservationOptions& options,
                       std::vector<Observation>& out);
 
 /// The observation `pose` predicts of the world landmark `l` of class `cls` (first dimension(cls)
 /// entries of h), with its Jacobians with respect to the pose (dim x 3) and to the landmark
 /// (dim x dim) when asked. A line whose predicted d is negative is reported with d >= 0 (theta
-/// turned by pi), as the extractor reports lines.
+/// turned by pi), as the extractor reports lines. A line may be held relative to an `anchor`
+/// point: n(theta) . (p - anchor) = d (the world form has the anchor at the origin).
 void predictObservation(LandmarkClass cls, const Pose& pose, const Eigen::Vector3d& l,
                         Eigen::Vector3d& h, Eigen::Matrix3d* d_pose = nullptr,
-                        Eigen::Matrix3d* d_landmark = nullptr);
+                        Eigen::Matrix3d* d_landmark = nullptr,
+                        const Eigen::Vector2d& anchor = Eigen::Vector2d::Zero());
 
 /// z - h for the class (angles wrapped).
 Eigen::Vector3d innovation(LandmarkClass cls, const Eigen::Vector3d& z, const Eigen::Vector3d& h);

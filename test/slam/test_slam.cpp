@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The SLAM module: motion and measurement Jacobians against finite differences, the k-d tree
+// and JCBB against brute force, exact recovery on noise-free simulations, and consistency on
+// noisy ones with fixed seeds.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "scanfeat/landmarks/scan_extractor.h"
+#include "scanfeat/simulation/scenes.h"
+#include "scanfeat/simulation/simulator.h"
+#include "scanfeat/slam/association.h"
+#include "scanfeat/slam/ekf_slam.h"
+#include "scanfeat/slam/landmark_slam.h"
+#include "scanfeat/slam/map_quality.h"
+#include "scanfeat/slam/odometry.h"
+#include "scanfeat/slam/trajectory_error.h"
+
+using namespace scanfeat;
+using namespace scanfeat::slam;
+
+namespace {
+
+// Central differences of f: R^n -> R^m at x, with angle outputs wrapped.
+template <typename F>
+Eigen::MatrixXd numericJacobian(F f, const Eigen::VectorXd& x, int m, std::vector<int> angles) {
+  const double h = 1e-6;
+  Eigen::MatrixXd J(m, x.size());
+  for (int j = 0; j < x.size(); ++j) {
+    Eigen::VectorXd a = x, b = x;
+    a(j) += h, b(j) -= h;
+    Eigen::VectorXd d = f(a) - f(b);
+    for (int k : angles) d(k) = wrapAngle(d(k));
+    J.col(j) = d / (2 * h);
+  }
+  return J;
+}
+
+const LandmarkClass kClasses[] = {LandmarkClass::line, LandmarkClass::real_corner,
+                                  LandmarkClass::circle};
+
+}  // namespace
+
+TEST(Odometry, StepJacobiansMatchFiniteDifferences) {
+  const Pose x(1.0, -2.0, 0.7);
+  const OdometryStep s{0.2, 0.5, -0.3};
+  Eigen::Matrix3d dp, ds;
+  applyStep(x, s, &dp, &ds);
+  auto fp = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+    return applyStep(Pose(v(0), v(1), v(2)), s);
+  };
+  auto fs = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+    return applyStep(x, OdometryStep{v(0), v(1), v(2)});
+  };
+  EXPECT_LT((dp - numericJacobian(fp, x, 3, {2})).norm(), 1e-6);
+  EXPECT_LT((ds - numericJacobian(fs, Eigen::Vector3d(0.2, 0.5, -0.3), 3, {2})).norm(), 1e-6);
+}
+
+TEST(Odometry, StepRoundTripsAndBackwardsIsShort) {
+  const Pose a(1, 2, 0.3), b(1.5, 2.4, -0.2);
+  const OdometryStep s = odometryStep(a, b);
+  EXPECT_LT((applyStep(a, s) - b).norm(), 1e-12);
+  const Pose back(1 - 0.3 * std::cos(0.3), 2 - 0.3 * std::sin(0.3), 0.3);
+  const OdometryStep sb = odometryStep(a, back);
+  EXPECT_NEAR(sb.trans, -0.3, 1e-12);
+  EXPECT_NEAR(sb.rot1, 0.0, 1e-12);
+}
+
+TEST(Odometry, SynthesisedNoiseHasTheModelsVariance) {
+  // Straight steps of 0.5 m: translation variance a3 * 0.25, each rotation a2 * 0.25.
+  OdometryNoise n;
+  OdometrySynthesizer syn(n, 7);
+  syn.next(Pose::Zero());
+  double st = 0, sr = 0;
+  const int N = 20000;
+  Pose prev_ref = Pose::Zero(), prev = Pose::Zero();
+  for (int k = 1; k <= N; ++k) {
+    const Pose ref(0.5 * k, 0, 0);
+    const Pose o = syn.next(ref);
+    const OdometryStep s = odometryStep(prev, o);
+    st += std::pow(s.trans - 0.5, 2);
+    sr += std::pow(s.rot1 + s.rot2, 2);
+    prev = o, prev_ref = ref;
+  }
+  EXPECT_NEAR(st / N, n.a3 * 0.25, 0.05 * n.a3 * 0.25);
+  EXPECT_NEAR(sr / N, 2 * n.a2 * 0.25, 0.05 * 2 * n.a2 * 0.25);
+}
+
+TEST(Odometry, ParsesFourCoefficients) {
+  OdometryNoise n;
+  EXPECT_TRUE(parseOdometryNoise("0.1,0.2,0.3,0.4", n).ok());
+  EXPECT_DOUBLE_EQ(n.a4, 0.4);
+  EXPECT_FALSE(parseOdometryNoise("0.1,0.2,0.3", n).ok());
+  EXPECT_FALSE(parseOdometryNoise("0.1,0.2,0.3,-1", n).ok());
+  EXPECT_FALSE(parseOdometryNoise("a,b,c,d", n).ok());
+}
+
+TEST(Observation, MeasurementJacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (LandmarkClass c : kClasses) {
+    const int d = dimension(c);
+    for (int t = 0; t < 50; ++t) {
+      const Pose x(3 * u(rng), 3 * u(rng), kPi * u(rng));
+      Eigen::Vector3d l(kPi * u(rng), 4 + 3 * u(rng), 0.3 + 0.1 * u(rng));
+      if (c != LandmarkClass::line) l.head<2>() = Eigen::Vector2d(5 * u(rng), 5 * u(rng));
+      Eigen::Vector3d h;
+      Eigen::Matrix3d hx, hl;
+      predictObservation(c, x, l, h, &hx, &hl);
+      if (c == LandmarkClass::line && h.y() < 1e-3) continue;  // at the flip
+      const std::vector<int> ang = c == LandmarkClass::line ? std::vector<int>{0} : std::vector<int>{};
+      auto fx = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+        Eigen::Vector3d r;
+        predictObservation(c, Pose(v(0), v(1), v(2)), l, r);
+        return r.head(d);
+      };
+      auto fl = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+        Eigen::Vector3d lv = l, r;
+        lv.head(d) = v;
+        predictObservation(c, x, lv, r);
+        return r.head(d);
+      };
+      EXPECT_LT((hx.topRows(d) - numericJacobian(fx, x, d, ang)).norm(), 1e-5) << toString(c);
+      EXPECT_LT((hl.topLeftCorner(d, d) - numericJacobian(fl, l.head(d), d, ang)).norm(), 1e-5)
+          << toString(c);
+      // The inverse model, and its Jacobians.
+      Eigen::Vector3d back, lz;
+      Eigen::Matrix3d gx, gz;
+      landmarkFromObservation(c, x, h, lz, &gx, &gz);
+      predictObservation(c, x, lz, back);
+      EXPECT_LT(innovation(c, back, h).norm(), 1e-9);
+      auto gxf = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+        Eigen::Vector3d r;
+        landmarkFromObservation(c, Pose(v(0), v(1), v(2)), h, r);
+        return r.head(d);
+      };
+      auto gzf = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+        Eigen::Vector3d z = h, r;
+        z.head(d) = v;
+        landmarkFromObservation(c, x, z, r);
+        return r.head(d);
+      };
+      if (c == LandmarkClass::line && lz.y() < 1e-3) continue;
+      EXPECT_LT((gx.topRows(d) - numericJacobian(gxf, x, d, ang)).norm(), 1e-5) << toString(c);
+      EXPECT_LT((gz.topLeftCorner(d, d) - numericJacobian(gzf, h.head(d), d, ang)).norm(), 1e-5)
+          << toString(c);
+    }
+  }
+}
+
+TEST(Observation, CollinearPiecesOfAWallAreOneObservation) {
+  Landmarks lm;
+  LineSegment a, b, c;
+  a.theta = b.theta = 0.5 * kPi, a.d = 2.0, b.d = 2.004;
+  a.cov = b.cov = Eigen::Vector2d(1e-6, 1e-5).asDiagonal();
+  a.p0 = {-3, 2}, a.p1 = {-1, 2}, b.p0 = {0, 2.004}, b.p1 = {2, 2.004};
+  a.n = b.n = 40;
+  c = a;
+  c.d = 2.5;  // a parallel wall 0.5 m further
+  lm.lines = {a, b, c};
+  std::vector<Observation> obs;
+  makeObservations(lm, ObservationOptions(), obs);
+  ASSERT_EQ(obs.size(), 2u);
+  EXPECT_NEAR(obs[0].z.y(), 2.002, 1e-3);
+  EXPECT_NEAR(std::min(obs[0].p0.x(), obs[0].p1.x()), -3, 1e-2);
+  EXPECT_NEAR(std::max(obs[0].p0.x(), obs[0].p1.x()), 2, 1e-2);
+  EXPECT_NEAR(obs[0].R(1, 1), 0.5e-5, 1e-7);
+}
+
+TEST(Association, KdTreeFindsWhatBruteForceFinds) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 100);
+  std::vector<MapLandmark> map;
+  LandmarkIndex index(0.5);
+  for (int k = 0; k < 2000; ++k) {
+    MapLandmark m;
+    m.cls = k % 3 ? LandmarkClass::real_corner : LandmarkClass::line;
+    m.mean = Eigen::Vector3d(u(rng), u(rng), 0);
+    m.e0 = m.e1 = m.mean.head<2>();
+    if (m.cls == LandmarkClass::line) m.e1 += Eigen::Vector2d(2, 0);
+    map.push_back(m);
+    index.update(k, m);
+  }
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector2d p(u(rng), u(rng));
+    std::vector<int> ids;
+    index.query({p}, 1.5, ids);
+    std::vector<int> brute;
+    for (int k = 0; k < 2000; ++k) {
+      std::vector<Eigen::Vector2d> pts;
+      const auto& m = map[k];
+      const int n = m.cls == LandmarkClass::line ? 4 : 0;  // 2 m at 0.5 m spacing
+      bool near = false;
+      for (int i = 0; i <= n; ++i)
+        near |= ((m.e0 + (m.e1 - m.e0) * (n ? double(i) / n : 0.0)) - p).norm() <= 1.5;
+      if (near) brute.push_back(k);
+    }
+    EXPECT_EQ(ids, brute);
+  }
+}
+
+namespace {
+
+// A small map of corners with a pose, and observations of some of them (plus clutter).
+struct Case {
+  std::vector<MapLandmark> map;
+  Eigen::MatrixXd C;  // joint covariance of pose and every landmark
+  Pose pose;
+  std::vector<Observation> obs;
+};
+
+Case randomCase(std::mt19937& rng, int landmarks, int observed, int clutter) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::normal_distribution<double> g(0, 1);
+  Case c;
+  c.pose = Pose(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+  const int n = 3 + 2 * landmarks;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n) * 0.03;
+  c.C = A * A.transpose() + 1e-3 * Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < landmarks; ++k) {
+    MapLandmark m;
+    m.cls = LandmarkClass::real_corner;
+    // Close together, so that several are individually compatible with one observation.
+    m.mean = Eigen::Vector3d(2 + 0.15 * k, 0.4 * u(rng), 0);
+    m.e0 = m.e1 = m.mean.head<2>();
+    c.map.push_back(m);
+  }
+  for (int k = 0; k < observed + clutter; ++k) {
+    Observation o;
+    o.cls = LandmarkClass::real_corner;
+    o.R.topLeftCorner<2, 2>() = 1e-3 * Eigen::Matrix2d::Identity();
+    Eigen::Vector3d h;
+    if (k < observed) {
+      predictObservation(o.cls, c.pose, c.map[k].mean, h);
+      h.head<2>() += Eigen::Vector2d(0.03 * g(rng), 0.03 * g(rng));
+    } else {
+      h = Eigen::Vector3d(2 + 0.5 * u(rng), 0.5 * u(rng), 0);
+    }
+    o.z = h;
+    o.p0 = o.p1 = h.head<2>();
+    c.obs.push_back(o);
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(Association, JcbbFindsTheBestJointlyCompatibleHypothesis) {
+  std::mt19937 rng(11);
+  AssociationParams p;
+  p.strategy = AssociationStrategy::jcbb;
+  p.search_radius = 10.0;
+  int ambiguous = 0;
+  for (int t = 0; t < 60; ++t) {
+    Case c = randomCase(rng, 5, 3, 1);
+    LandmarkIndex index;
+    for (std::size_t k = 0; k < c.map.size(); ++k) index.update(static_cast<int>(k), c.map[k]);
+    auto cov = [&](const std::vector<int>& ids) {
+      std::vector<int> idx = {0, 1, 2};
+      for (int id : ids) idx.push_back(3 + 2 * id), idx.push_back(4 + 2 * id);
+      Eigen::MatrixXd S(idx.size(), idx.size());
+      for (std::size_t i = 0; i < idx.size(); ++i)
+        for (std::size_t j = 0; j < idx.size(); ++j) S(i, j) = c.C(idx[i], idx[j]);
+      return S;
+    };
+    AssociationResult r;
+    associate(c.obs, c.pose, c.C.topLeftCorner<3, 3>(), c.map, index, cov, p, r);
+    // Brute force over every assignment (each observation: a landmark or none).
+    std::vector<int> all(c.map.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    const Eigen::MatrixXd full = cov(all);
+    const int m = static_cast<int>(c.obs.size()), L = static_cast<int>(c.map.size());
+    int best_pairs = 0;
+    double best_d2 = 0;
+    std::vector<int> a(m, -1);
+    std::function<void(int)> rec = [&](int i) {
+      if (i == m) {
+        std::vector<int> oi, li;
+        for (int k = 0; k < m; ++k)
+          if (a[k] >= 0) oi.push_back(k), li.push_back(a[k]);
+        // Every pair individually compatible, and the whole jointly.
+        for (std::size_t k = 0; k < oi.size(); ++k) {
+          const Eigen::MatrixXd one = cov({li[k]});
+          if (individualDistance(c.obs[oi[k]], c.pose, c.map[li[k]], one) >=
+              chiSquareQuantile(2, 1 - p.gate_probability))
+            return;
+        }
+        // Jointly compatible as JCBB builds a hypothesis: every prefix (in observation order)
+        // passes the gate of its own dimension, the whole one included.
+        double d2 = 0.0;
+        for (std::size_t k = 1; k <= oi.size(); ++k) {
+          const std::vector<int> po(oi.begin(), oi.begin() + k), pl(li.begin(), li.begin() + k);
+          d2 = jointDistance(c.obs, po, pl, c.pose, c.map, all, full);
+          if (d2 >= chiSquareQuantile(2 * static_cast<int>(k), 1 - p.gate_probability)) return;
+        }
+        const int pairs = static_cast<int>(oi.size());
+        if (pairs > best_pairs || (pairs == best_pairs && d2 < best_d2))
+          best_pairs = pairs, best_d2 = d2;
+        return;
+      }
+      for (int l = -1; l < L; ++l) {
+        if (l >= 0 && std::find(a.begin(), a.begin() + i, l) != a.begin() + i) continue;
+        a[i] = l;
+        rec(i + 1);
+      }
+      a[i] = -1;
+    };
+    rec(0);
+    EXPECT_EQ(r.pairings(), best_pairs) << "case " << t;
+    if (r.pairings() == best_pairs) EXPECT_NEAR(r.joint_d2, best_d2, 1e-6 * (1 + best_d2));
+    ambiguous += r.candidates > static_cast<long>(c.obs.size());
+  }
+  EXPECT_GT(ambiguous, 30);  // the cases test a choice, not a lone candidate
+}
