@@ -33,7 +33,8 @@ struct SlamOptions {
   bool reference = true, icp = true;
   int optimise_every = 10, window = 0;
   std::string loss = "huber";
-  std::string use = "lines,corners,virtual-corners,edges,circles";
+  std::string use = "lines,corners,virtual-corners,circles";
+  std::string model_error;
   ParamOptions params;
   InputOptions input;
 };
@@ -159,18 +160,16 @@ nlohmann::json errorJson(const Row& r) {
   return j;
 }
 
-int runSlam(const SlamOptions& o) {
-  LandmarkParams params;
-  io::ReadOptions read;
+// The command's settings: landmark parameters, read options, SLAM parameters and the noise of
+// synthesised odometry.
+Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOptions& read,
+                    slam::SlamParams& sp, slam::OdometryNoise& synth_noise) {
   Status s = buildSettings(o.params, o.input, params, read);
-  slam::SlamParams sp;
   if (s.ok() && !slam::backendFromName(o.backend, sp.backend))
     s = Status::error(StatusCode::invalid_parameter, "--backend must be ekf or graph");
   if (s.ok() && !slam::strategyFromName(o.association, sp.association.strategy))
     s = Status::error(StatusCode::invalid_parameter, "--association must be nn or jcbb");
-  slam::OdometryNoise synth_noise;
-  const bool synthesise = !o.odometry_noise.empty();
-  if (s.ok() && synthesise) s = slam::parseOdometryNoise(o.odometry_noise, synth_noise);
+  if (s.ok() && !o.odometry_noise.empty()) s = slam::parseOdometryNoise(o.odometry_noise, synth_noise);
   if (s.ok()) sp.odometry = synth_noise;
   if (s.ok() && !o.odometry_model.empty()) s = slam::parseOdometryNoise(o.odometry_model, sp.odometry);
   {
@@ -190,10 +189,137 @@ int runSlam(const SlamOptions& o) {
                               "' (lines, corners, virtual-corners, edges, circles)");
     }
   }
+  if (s.ok() && !o.model_error.empty()) {
+    double th = 0, d = 0, pt = 0;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(o.model_error);
+    if (!(in >> th >> c1 >> d >> c2 >> pt) || c1 != ',' || c2 != ',' || !(th >= 0 && d >= 0 && pt >= 0) ||
+        th > 90 || d > 10 || pt > 10)
+      s = Status::error(StatusCode::invalid_parameter,
+                        "--model-error wants THETA_DEG,D_M,POINT_M (each >= 0), got '" + o.model_error + "'");
+    sp.observations.model_sigma_theta = deg2rad(th);
+    sp.observations.model_sigma_d = d;
+    sp.observations.model_sigma_point = pt;
+  }
   sp.graph.optimise_every = o.optimise_every;
   sp.graph.window = o.window;
   sp.graph.loss = o.loss;
   if (s.ok()) s = sp.validate();
+  return s;
+}
+
+// The trajectory, map, error table and picture of every run; returns the problems reported.
+int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
+                 std::vector<std::unique_ptr<Run>>& runs) {
+  int failures = 0;
+  std::ostringstream traj;
+  nlohmann::json maps = nlohmann::json::array(), errors = nlohmann::json::array();
+  std::vector<slam::Pose> render_est, render_ref;
+  std::vector<slam::MapEntry> render_map;
+  for (auto& r : runs) {
+    if (!r->started) continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    r->slam->finish();
+    r->time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::vector<slam::Pose> est = r->slam->trajectory();
+    for (std::size_t k = 0; k < est.size() && k < r->scan.size(); ++k) {
+      nlohmann::json j;
+      j["source"] = r->source;
+      j["scan"] = r->scan[k];
+      if (std::isfinite(r->stamp[k])) j["stamp"] = r->stamp[k];
+      j["pose"] = {est[k].x(), est[k].y(), est[k].z()};
+      j["cov"] = matrixJson(r->cov[k]);
+      j["matched"] = r->matched[k];
+      j["new"] = r->added[k];
+      traj << j.dump() << "\n";
+    }
+    const std::vector<slam::MapEntry> map = r->slam->map();
+    const int dups = slam::countDuplicates(map, sp.association);
+    nlohmann::json mj;
+    mj["source"] = r->source;
+    mj["backend"] = o.backend;
+    mj["landmarks"] = nlohmann::json::array();
+    for (const auto& e : map) {
+      nlohmann::json l;
+      l["type"] = slam::toString(e.landmark.cls);
+      const int dim = slam::dimension(e.landmark.cls);
+      for (int k = 0; k < dim; ++k) l["params"].push_back(e.landmark.mean(k));
+      l["cov"] = matrixJson(e.cov);
+      l["seen"] = e.landmark.seen;
+      if (e.landmark.cls == slam::LandmarkClass::line)
+        l["extent"] = {{e.landmark.e0.x(), e.landmark.e0.y()}, {e.landmark.e1.x(), e.landmark.e1.y()}};
+      mj["landmarks"].push_back(l);
+    }
+    maps.push_back(mj);
+    if (render_est.empty()) {
+      render_est = est;
+      render_map = map;
+      if (r->have_reference) render_ref = r->reference;
+    }
+    if (!o.reference || !r->have_reference) continue;
+    std::vector<Row> rows(1);
+    rows[0].method = "odometry";
+    rows[0].err = slam::trajectoryError(r->odometry, r->reference);
+    if (o.icp) {
+      Row icp;
+      icp.method = "ICP (pcl::IterativeClosestPoint)";
+      icp.err = slam::trajectoryError(r->icp_poses, r->reference);
+      icp.time_s = r->icp_s;
+      rows.push_back(icp);
+    }
+    Row mine;
+    mine.method = std::string(o.backend) + " (" + o.association + ")";
+    mine.err = slam::trajectoryError(est, r->reference);
+    mine.nees = o.backend == "ekf" ? slam::poseNees(est, r->cov, r->reference) : -1.0;
+    mine.landmarks = static_cast<int>(map.size());
+    mine.duplicates = dups;
+    mine.time_s = r->time_s;
+    rows.push_back(mine);
+    printTable(r->source, rows, std::cout);
+    nlohmann::json ej;
+    ej["source"] = r->source;
+    for (const auto& row : rows) ej["methods"].push_back(errorJson(row));
+    errors.push_back(ej);
+  }
+  auto write = [&](const std::string& path, const std::string& text) {
+    if (path.empty()) return;
+    const Status w = replaceFileWith(path, text);
+    if (!w.ok()) reportError(path, w.message), ++failures;
+  };
+  write(o.trajectory, traj.str());
+  write(o.map, maps.dump(1) + "\n");
+  write(o.errors, errors.dump(1) + "\n");
+  if (!o.render.empty() && !render_est.empty()) {
+    ScanView view;
+    for (const auto& p : render_est) view.points.push_back(p.head<2>());
+    view.segment.assign(view.points.size(), 0);
+    view.landmarks = mapAsLandmarks(render_map);
+    for (std::size_t k = 1; k < render_ref.size(); ++k) {
+      LineSegment l;
+      l.p0 = render_ref[k - 1].head<2>(), l.p1 = render_ref[k].head<2>();
+      view.ghosts.lines.push_back(l);
+    }
+    view.ghost_label = "reference trajectory";
+    view.points_label = "estimated trajectory, a dot per scan";
+    view.title = runs.front()->source + ": map (" + o.backend +
+                 ") with 95 % ellipses; dots: estimated trajectory";
+    RenderOptions ro;
+    ro.width = 1600, ro.height = 1200;
+    LandmarkRenderer renderer(ro);
+    const Status w = writeReplacing(
+        o.render, [&](const std::string& where) { return renderer.render(view, where); });
+    if (!w.ok()) reportError(o.render, w.message), ++failures;
+  }
+  return failures;
+}
+
+int runSlam(const SlamOptions& o) {
+  LandmarkParams params;
+  io::ReadOptions read;
+  slam::SlamParams sp;
+  slam::OdometryNoise synth_noise;
+  Status s = slamSettings(o, params, read, sp, synth_noise);
+  const bool synthesise = !o.odometry_noise.empty();
   if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
   const int empty_dirs = expandInputs(o.inputs, files);
@@ -295,103 +421,7 @@ int runSlam(const SlamOptions& o) {
     run->stamp.push_back(in.record.stamp.value_or(std::nan("")));
   });
 
-  std::ostringstream traj;
-  nlohmann::json maps = nlohmann::json::array(), errors = nlohmann::json::array();
-  std::vector<slam::Pose> render_est, render_ref;
-  std::vector<slam::MapEntry> render_map;
-  for (auto& r : runs) {
-    if (!r->started) continue;
-    const auto t0 = std::chrono::steady_clock::now();
-    r->slam->finish();
-    r->time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::vector<slam::Pose> est = r->slam->trajectory();
-    for (std::size_t k = 0; k < est.size() && k < r->scan.size(); ++k) {
-      nlohmann::json j;
-      j["source"] = r->source;
-      j["scan"] = r->scan[k];
-      if (std::isfinite(r->stamp[k])) j["stamp"] = r->stamp[k];
-      j["pose"] = {est[k].x(), est[k].y(), est[k].z()};
-      j["cov"] = matrixJson(r->cov[k]);
-      j["matched"] = r->matched[k];
-      j["new"] = r->added[k];
-      traj << j.dump() << "\n";
-    }
-    const std::vector<slam::MapEntry> map = r->slam->map();
-    const int dups = slam::countDuplicates(map, sp.association);
-    nlohmann::json mj;
-    mj["source"] = r->source;
-    mj["backend"] = o.backend;
-    mj["landmarks"] = nlohmann::json::array();
-    for (const auto& e : map) {
-      nlohmann::json l;
-      l["type"] = slam::toString(e.landmark.cls);
-      const int dim = slam::dimension(e.landmark.cls);
-      for (int k = 0; k < dim; ++k) l["params"].push_back(e.landmark.mean(k));
-      l["cov"] = matrixJson(e.cov);
-      l["seen"] = e.landmark.seen;
-      if (e.landmark.cls == slam::LandmarkClass::line)
-        l["extent"] = {{e.landmark.e0.x(), e.landmark.e0.y()}, {e.landmark.e1.x(), e.landmark.e1.y()}};
-      mj["landmarks"].push_back(l);
-    }
-    maps.push_back(mj);
-    if (render_est.empty()) {
-      render_est = est;
-      render_map = map;
-      if (r->have_reference) render_ref = r->reference;
-    }
-    if (!o.reference || !r->have_reference) continue;
-    std::vector<Row> rows(1);
-    rows[0].method = "odometry";
-    rows[0].err = slam::trajectoryError(r->odometry, r->reference);
-    if (o.icp) {
-      Row icp;
-      icp.method = "ICP (pcl::IterativeClosestPoint)";
-      icp.err = slam::trajectoryError(r->icp_poses, r->reference);
-      icp.time_s = r->icp_s;
-      rows.push_back(icp);
-    }
-    Row mine;
-    mine.method = std::string(o.backend) + " (" + o.association + ")";
-    mine.err = slam::trajectoryError(est, r->reference);
-    mine.nees = o.backend == "ekf" ? slam::poseNees(est, r->cov, r->reference) : -1.0;
-    mine.landmarks = static_cast<int>(map.size());
-    mine.duplicates = dups;
-    mine.time_s = r->time_s;
-    rows.push_back(mine);
-    printTable(r->source, rows, std::cout);
-    nlohmann::json ej;
-    ej["source"] = r->source;
-    for (const auto& row : rows) ej["methods"].push_back(errorJson(row));
-    errors.push_back(ej);
-  }
-  auto write = [&](const std::string& path, const std::string& text) {
-    if (path.empty()) return;
-    const Status w = replaceFileWith(path, text);
-    if (!w.ok()) reportError(path, w.message), ++failures;
-  };
-  write(o.trajectory, traj.str());
-  write(o.map, maps.dump(1) + "\n");
-  write(o.errors, errors.dump(1) + "\n");
-  if (!o.render.empty() && !render_est.empty()) {
-    ScanView view;
-    for (const auto& p : render_est) view.points.push_back(p.head<2>());
-    view.segment.assign(view.points.size(), 0);
-    view.landmarks = mapAsLandmarks(render_map);
-    for (std::size_t k = 1; k < render_ref.size(); ++k) {
-      LineSegment l;
-      l.p0 = render_ref[k - 1].head<2>(), l.p1 = render_ref[k].head<2>();
-      view.ghosts.lines.push_back(l);
-    }
-    view.ghost_label = "reference trajectory";
-    view.title = runs.front()->source + ": map (" + o.backend +
-                 ") with 95 % ellipses; dots: estimated trajectory";
-    RenderOptions ro;
-    ro.width = 1600, ro.height = 1200;
-    LandmarkRenderer renderer(ro);
-    const Status w = writeReplacing(
-        o.render, [&](const std::string& where) { return renderer.render(view, where); });
-    if (!w.ok()) reportError(o.render, w.message), ++failures;
-  }
+  failures += writeOutputs(o, sp, runs);
   return failures ? 2 : 0;
 }
 
@@ -432,6 +462,9 @@ void setupSlam(CLI::App& app) {
   cmd->add_option("--loss", o->loss, "graph: robust loss on observations")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
+  cmd->add_option("--model-error", o->model_error,
+                  "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
+                  "observation's covariance (default 0,0,0)");
   cmd->add_option("--use", o->use, "the landmark types that SLAM observes")->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);

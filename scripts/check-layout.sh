@@ -3,14 +3,14 @@
 # Checks of the source layout (run by ctest as source_layout):
 #  - modules include only modules below them, so that there is no include cycle; the order is
 #      core < preprocessing, segmentation < features < fitting < landmarks
-#        < io, simulation, visualization < evaluation
+#        < io, simulation, visualization, slam < evaluation
 #    (core: include/scanfeat/*.h, include/scanfeat/impl/, src/core/);
 #  - every source file carries an SPDX licence identifier;
 #  - no function (defined at namespace scope) is 150 lines or longer.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 declare -A rank=([core]=0 [preprocessing]=1 [segmentation]=1 [features]=2 [fitting]=3 [landmarks]=4
-                 [io]=5 [simulation]=5 [visualization]=5 [evaluation]=6)
+                 [io]=5 [simulation]=5 [visualization]=5 [slam]=5 [evaluation]=6)
 module_of_file() {  # the module a source or header file belongs to
   case "$1" in
     include/scanfeat/impl/*) echo core ;;

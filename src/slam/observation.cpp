@@ -145,6 +145,14 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
       ob.source = static_cast<int>(k);
       out.push_back(ob);
     }
+  for (auto& ob : out) {
+    if (ob.cls == LandmarkClass::line) {
+      ob.R(0, 0) += o.model_sigma_theta * o.model_sigma_theta;
+      ob.R(1, 1) += o.model_sigma_d * o.model_sigma_d;
+    } else {
+      for (int k = 0; k < ob.dim(); ++k) ob.R(k, k) += o.model_sigma_point * o.model_sigma_point;
+    }
+  }
 }
 
 Eigen::Vector3d normaliseLine(const Eigen::Vector3d& l, bool* flipped) {

@@ -545,7 +545,7 @@ void LandmarkRenderer::drawLegend(const ScanView& view) {
     for (std::size_t k = 0; k < view.points.size(); ++k)
       if (view.points[k].allFinite() && (k >= view.segment.size() || view.segment[k] < 0))
         unsegmented = true;
-    entries.push_back({"readings, a colour per segment", kPalette[0], 5});
+    entries.push_back({view.points_label, kPalette[0], 5});
     if (unsegmented) entries.push_back({"readings in no segment", kUnsegmented, 5});
     if (far_readings_) entries.push_back({"far readings (off the view)", kFarReading, 0});
     if (view.ghosts.size() > 0) entries.push_back({view.ghost_label, {0, 0, 0}, 1});

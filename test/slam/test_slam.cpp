@@ -314,3 +314,154 @@ TEST(Association, JcbbFindsTheBestJointlyCompatibleHypothesis) {
   }
   EXPECT_GT(ambiguous, 30);  // the cases test a choice, not a lone candidate
 }
+
+namespace {
+
+struct SimRun {
+  std::vector<Pose> truth, odometry, estimate;
+  std::vector<Eigen::Matrix3d> cov;
+  std::vector<MapEntry> map;
+  int scans_without_landmarks = 0;
+};
+
+// The floor scene through the extractor and LandmarkSlam: `sigma` range noise, odometry from the
+// true poses with `noise` (all zero: exact), the estimator assuming `model`.
+SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& model,
+                unsigned seed, int scans, BackendKind backend = BackendKind::ekf) {
+  const sim::Scene scene = sim::floorScene();
+  sim::SensorModel sensor;
+  sensor.sigma_range = sigma;
+  sim::Simulator simulator(scene, sensor, seed);
+  ScanExtractor extractor;
+  SlamParams p;
+  p.odometry = model;
+  p.backend = backend;
+  LandmarkSlam slam(p);
+  OdometrySynthesizer synth(noise, seed);
+  SimRun r;
+  Pose last = Pose::Zero();
+  const int n = std::min<int>(scans, static_cast<int>(scene.trajectory.size()));
+  for (int k = 0; k < n; ++k) {
+    const sim::Pose2& q = scene.trajectory[k];
+    const sim::SimulatedScan s = simulator.scan(q);
+    Landmarks lm;
+    extractor.extract(s.ranges.data(), s.ranges.size(), s.angle_min, s.angle_increment, 0.0,
+                      std::nullopt, lm);
+    const Pose truth(q.x, q.y, q.theta), odo = synth.next(truth);
+    ScanUpdate up;
+    if (k == 0) {
+      slam.start(truth);
+      slam.addScan(OdometryStep(), lm, up);
+    } else {
+      slam.addScan(odometryStep(last, odo), lm, up);
+    }
+    last = odo;
+    r.scans_without_landmarks += up.observations == 0;
+    r.truth.push_back(truth);
+    r.odometry.push_back(compose(r.truth.front(), between(r.odometry.empty() ? odo : r.odometry.front(), odo)));
+    if (r.odometry.size() == 1) r.odometry.front() = truth;
+    r.cov.push_back(up.cov);
+  }
+  slam.finish();
+  r.estimate = slam.trajectory();
+  r.map = slam.map();
+  return r;
+}
+
+OdometryNoise exactOdometry() {
+  OdometryNoise n;
+  n.a1 = n.a2 = n.a3 = n.a4 = 0.0;
+  return n;
+}
+
+}  // namespace
+
+TEST(LandmarkSlam, RecoversTheTrajectoryAndMapWithoutNoise) {
+  // Exact ranges and odometry: the estimate stays on the true poses, and every mapped line lies
+  // on the walls of the scene. Not to the micrometre: on noise-free scans the short sides of
+  // door recesses (0.3-0.7 m) are fitted with a reading of the next wall and come out up to
+  // 5 cm and 2 deg off (the extractor's segmentation at corners), which moves the estimate by
+  // millimetres.
+  OdometryNoise model;  // the estimator still assumes noise
+  const SimRun r = runFloor(0.0, exactOdometry(), model, 1, 200);
+  const TrajectoryError e = trajectoryError(r.estimate, r.truth);
+  EXPECT_LT(e.ate_position, 0.015);
+  EXPECT_LT(e.ate_heading, 1e-3);
+  const sim::Scene scene = sim::floorScene();
+  int lines = 0;
+  for (const auto& m : r.map) {
+    if (m.landmark.cls != LandmarkClass::line) continue;
+    ++lines;
+    // Both ends of the mapped extent on a wall (a merged line spans several wall segments).
+    for (const Eigen::Vector2d& p : {m.landmark.e0, m.landmark.e1}) {
+      double best = 1e9;
+      for (const auto& pl : scene.polylines)
+        for (std::size_t s = 0; s < pl.segments(); ++s) {
+          const Eigen::Vector2d a = pl.a(s), b = pl.b(s);
+          const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+          best = std::min(best, (a + t * (b - a) - p).norm());
+        }
+      EXPECT_LT(best, 0.03) << m.landmark.mean.transpose();
+    }
+  }
+  EXPECT_GT(lines, 20);
+}
+
+TEST(LandmarkSlam, EkfIsConsistentAndBeatsOdometryOnTheFloorScene) {
+  // 1 cm range noise, odometry noise (0.01, 0.001, 0.01, 0.001), seed 1, the whole trajectory.
+  const OdometryNoise noise;
+  const SimRun r = runFloor(0.01, noise, noise, 1, 100000);
+  const TrajectoryError e = trajectoryError(r.estimate, r.truth);
+  const TrajectoryError o = trajectoryError(r.odometry, r.truth);
+  EXPECT_LT(e.ate_position, 0.10);
+  EXPECT_LT(e.ate_position, 0.10 * o.ate_position);
+  const double nees = poseNees(r.estimate, r.cov, r.truth);
+  EXPECT_GT(nees, 0.8);
+  EXPECT_LT(nees, 1.5);
+  AssociationParams ap;
+  EXPECT_LE(countDuplicates(r.map, ap), 0.03 * r.map.size());
+}
+
+TEST(LandmarkSlam, GraphBackEndBeatsOdometryOnTheFloorScene) {
+  const OdometryNoise noise;
+  const SimRun r = runFloor(0.01, noise, noise, 1, 100000, BackendKind::graph);
+  const TrajectoryError e = trajectoryError(r.estimate, r.truth);
+  const TrajectoryError o = trajectoryError(r.odometry, r.truth);
+  EXPECT_LT(e.ate_position, 0.10);
+  EXPECT_LT(e.ate_position, 0.10 * o.ate_position);
+}
+
+TEST(LandmarkSlam, AScanWithoutLandmarksIsAPrediction) {
+  LandmarkSlam slam;
+  slam.start(Pose(1, 2, 0.5));
+  ScanUpdate up;
+  slam.addScan(OdometryStep(), Landmarks(), up);
+  slam.addScan(OdometryStep{0.1, 1.0, -0.1}, Landmarks(), up);
+  EXPECT_EQ(up.observations, 0);
+  EXPECT_EQ(slam.mapSize(), 0);
+  EXPECT_LT((up.pose - applyStep(Pose(1, 2, 0.5), OdometryStep{0.1, 1.0, -0.1})).norm(), 1e-12);
+  EXPECT_GT(up.cov.trace(), 0.0);
+  EXPECT_THROW(
+      {
+        SlamParams bad;
+        bad.association.gate_probability = 2.0;
+        LandmarkSlam s(bad);
+      },
+      std::invalid_argument);
+}
+
+TEST(TrajectoryError, MeasuresKnownOffsets) {
+  std::vector<Pose> ref, est;
+  for (int k = 0; k < 20; ++k) {
+    ref.emplace_back(k, 0, 0);
+    est.emplace_back(k, 0.1, 0);  // 10 cm to the side, no relative error
+  }
+  const TrajectoryError e = trajectoryError(est, ref);
+  EXPECT_NEAR(e.ate_position, 0.1, 1e-12);
+  EXPECT_NEAR(e.ate_heading, 0.0, 1e-12);
+  ASSERT_EQ(e.relative.size(), 3u);
+  EXPECT_NEAR(e.relative[0].trans_mean, 0.0, 1e-12);
+  EXPECT_EQ(e.relative[2].pairs, 10);
+  est[10].z() = 0.1;  // one heading off: two 1-pairs see it
+  EXPECT_NEAR(trajectoryError(est, ref).relative[0].rot_mean, 2 * 0.1 / 19, 1e-12);
+}

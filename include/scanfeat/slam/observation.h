@@ -36,12 +36,21 @@ struct Observation {
 
 /// Which landmarks of a scan are used, and the least a line must be to count.
 struct ObservationOptions {
-  bool lines = true, corners = true, virtual_corners = true, edges = true, circles = true;
+  bool lines = true, corners = true, virtual_corners = true, circles = true;
+  /// An edge is the last reading on a surface: where the surface really ends differs from one
+  /// viewpoint to the next by up to a reading spacing, so it is no fixed point of the world (on
+  /// the floor scene edges raise the pose NEES/dof from 1.2 to 26). Off by default.
+  bool edges = false;
   int line_min_points = 6;
   double line_min_length = 0.3;  ///< [m]
   /// Landmarks whose covariance is not positive definite (or has a variance above this) are
   /// left out: they cannot be gated.
   double max_variance = 1.0;
+  /// Model error added to every observation's covariance (real walls are not straight to the
+  /// millimetre, corners not sharp, posts not round); 0 = the extractor's covariance as it is.
+  double model_sigma_theta = 0.0;  ///< [rad] lines
+  double model_sigma_d = 0.0;      ///< [m] lines
+  double model_sigma_point = 0.0;  ///< [m] corners, edges and circle centres (and radii)
   /// Lines of one scan whose (theta, d) agree by a chi-square gate of this probability are one
   /// observation (pieces of one wall): one wall, one landmark.
   bool merge_collinear = true;

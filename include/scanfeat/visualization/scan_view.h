@@ -22,6 +22,7 @@ struct ScanView {
   /// not found again (repeatability failures).
   Landmarks ghosts;
   std::string ghost_label = "not found again";
+  std::string points_label = "readings, a colour per segment";  ///< the legend's name for points
   std::string title;  ///< e.g. "intel.log scan 12"
 };
 
