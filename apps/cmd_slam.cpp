@@ -45,7 +45,7 @@ struct Run {
   std::unique_ptr<slam::LandmarkSlam> slam;
   std::unique_ptr<slam::OdometrySynthesizer> synth;
   slam::IcpOdometry icp;
-  bool have_reference = true, started = false, failed = false;
+  bool have_reference = true, started = false, failed = false, odometry_is_pose = false;
   slam::Pose last_odometry = slam::Pose::Zero(), first_odometry = slam::Pose::Zero();
   slam::Pose start_pose = slam::Pose::Zero();
   std::vector<slam::Pose> reference, odometry, icp_poses;
@@ -357,6 +357,17 @@ int runSlam(const SlamOptions& o) {
       why = has_pose ? "has no odometry; synthesise it from the poses with --odometry-noise "
                        "A1,A2,A3,A4"
                      : "has no odometry and no poses: landmark SLAM needs one of them";
+    // Corrected logs (Radish) repeat the corrected pose in the odometry fields: that is no
+    // odometry, and using it would report the reference against itself.
+    if (why.empty() && !synthesise && has_pose) {
+      const auto &p = *in.record.pose, &q = *in.record.odometry;
+      const bool same = std::abs(p[0] - q[0]) < 1e-9 && std::abs(p[1] - q[1]) < 1e-9 &&
+                        std::abs(p[2] - q[2]) < 1e-9;
+      run->odometry_is_pose = (run->scan.empty() || run->odometry_is_pose) && same;
+      if (run->odometry_is_pose && run->scan.size() == 1)
+        why = "repeats its poses in the odometry fields (a corrected log): synthesise odometry "
+              "with --odometry-noise A1,A2,A3,A4";
+    }
     if (!why.empty()) {
       reportError(in.position(), "scan " + std::to_string(in.index) + " " + why);
       run->failed = true;

@@ -342,5 +342,23 @@ check "--no-timing: no time_us, byte-identical runs" "! grep -q time_us '$work/n
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --line-distance nan > /dev/null 2> "$work/nan.err"; rc=$?
 check "--line-distance nan: refused, not ignored" "[ $rc -eq 2 ] && grep -q -- '--line-distance must be a distance' '$work/nan.err'"
 
+# slam: a log with poses and synthesised odometry gives one trajectory line per scan, a map and
+# the error table; without poses or odometry it is a usage of the data that cannot work: exit 2.
+"$bin" slam "$src/data/carmen/intel-corrected-excerpt.log" --odometry-noise 0.01,0.001,0.01,0.001 --seed 3 \
+  -o "$work/slam.jsonl" --map "$work/slam_map.json" --errors "$work/slam_err.json" > "$work/slam.md" 2> "$work/slam.err"; rc=$?
+check "slam on a CARMEN excerpt exits 0" "[ $rc -eq 0 ]"
+check "slam: one trajectory line per scan" "[ \$(wc -l < '$work/slam.jsonl') -eq 30 ] && grep -q '\"matched\"' '$work/slam.jsonl' && grep -q '\"cov\"' '$work/slam.jsonl'"
+check "slam: the table has odometry, ICP and the estimator" "grep -q '^| odometry' '$work/slam.md' && grep -q '^| ICP' '$work/slam.md' && grep -q '^| ekf (jcbb)' '$work/slam.md'"
+check "slam: map and errors are JSON with landmarks" "grep -q '\"landmarks\"' '$work/slam_map.json' && grep -q '\"ate_position\"' '$work/slam_err.json'"
+"$bin" slam "$src/data/carmen/intel-corrected-excerpt.log" -o "$work/slam2.jsonl" 2> "$work/slam2.err"; rc=$?
+check "slam: poses but no odometry and no --odometry-noise: exit 2, says what to do" "[ $rc -eq 2 ] && grep -q 'intel-corrected-excerpt.log.*--odometry-noise' '$work/slam2.err'"
+"$bin" slam "$src/data/real/intel_0100.pcd" -o "$work/slam3.jsonl" 2> "$work/slam3.err"; rc=$?
+check "slam: a cloud without poses or odometry: exit 2, named" "[ $rc -eq 2 ] && grep -q 'intel_0100.pcd.*no odometry and no poses' '$work/slam3.err'"
+"$bin" slam "$src/data/real/intel_0100.pcd" --odometry-noise 0.1,0.1 -o "$work/slam4.jsonl" 2> "$work/slam4.err"; rc=$?
+check "slam: --odometry-noise with three numbers missing: usage error" "[ $rc -eq 2 ] && grep -q 'A1,A2,A3,A4' '$work/slam4.err'"
+"$bin" simulate --scene floor --carmen --scans 40 -o "$work/floor" 2> /dev/null
+"$bin" slam "$work/floor/scans.log" --backend graph --association nn -o "$work/floor.jsonl" > "$work/floor.md" 2>&1; rc=$?
+check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor.jsonl') -eq 40 ] && grep -q '^| graph (nn)' '$work/floor.md'"
+
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
