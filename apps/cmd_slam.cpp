@@ -124,11 +124,12 @@ struct Row {
 
 void printTable(const std::string& source, const std::vector<Row>& rows, std::ostream& os) {
   os << "\n" << source << ": " << rows.front().err.poses << " poses\n\n"
-     << "| method | ATE position [m] | ATE heading [deg] | RPE 1 [m, deg] | RPE 5 [m, deg] | "
+     << "| method | ATE position [m] | aligned [m] | ATE heading [deg] | RPE 1 [m, deg] | RPE 5 [m, deg] | "
         "RPE 10 [m, deg] | pose NEES/dof | landmarks | duplicates | time [s] |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : rows) {
     os << "| " << r.method << " | " << fmt("%.3f", r.err.ate_position) << " | "
+       << fmt("%.3f", r.err.ate_position_aligned) << " | "
        << fmt("%.2f", rad2deg(r.err.ate_heading)) << " | ";
     for (const auto& e : r.err.relative)
       os << fmt("%.3f", e.trans_mean) << " ± " << fmt("%.3f", e.trans_std) << ", "
@@ -146,6 +147,7 @@ nlohmann::json errorJson(const Row& r) {
   j["poses"] = r.err.poses;
   j["ate_position"] = r.err.ate_position;
   j["ate_heading"] = r.err.ate_heading;
+  j["ate_position_aligned"] = r.err.ate_position_aligned;
   for (const auto& e : r.err.relative)
     j["rpe"].push_back({{"delta", e.delta},
                         {"pairs", e.pairs},

@@ -46,12 +46,12 @@ for seed in range(1, 9):
     print("| %d | %.3f | %.3f | %.2f | %d (%d) | %.3f | %d (%d) |" % (seed, e[0]["ate_position"], e[-1]["ate_position"],
           e[-1]["pose_nees_per_dof"], e[-1]["landmarks"], e[-1]["duplicates"], g[-1]["ate_position"], g[-1]["landmarks"], g[-1]["duplicates"]))
 print("\nShared real logs, synthetic odometry noise (0.01, 0.001, 0.01, 0.001), seed 1, model error 0.5°, 1 cm, 2 cm.\n")
-print("| log | method | ATE position [m] | ATE heading [°] | RPE 10 scans | landmarks | time [s] |")
-print("|---|---|---:|---:|---:|---:|---:|")
+print("| log | method | ATE position [m] | aligned [m] | ATE heading [°] | RPE 10 scans | landmarks | time [s] |")
+print("|---|---|---:|---:|---:|---:|---:|---:|")
 for log in ["intel-corrected", "aces-corrected", "csail-corrected", "orebro-corrected", "mit-csail-robotlaser1"]:
     e, g = load(log + "-ekf.json"), load(log + "-graph.json")
     for m in e[:2] + [e[-1], g[-1]]:
-        print("| %s | %s | %.3f | %.2f | %s | %s | %s |" % (log, m["method"], m["ate_position"], m["ate_heading"] * 57.29578,
+        print("| %s | %s | %.3f | %.3f | %.2f | %s | %s | %s |" % (log, m["method"], m["ate_position"], m["ate_position_aligned"], m["ate_heading"] * 57.29578,
               rpe(m, 10), m.get("landmarks", "-"), "%.2f" % m["time_s"] if "time_s" in m else "-"))
 PY
 cat "$out/summary.md"

@@ -21,6 +21,25 @@ TrajectoryError trajectoryError(const std::vector<Pose>& est, const std::vector<
     sh += dh * dh;
   }
   if (n) e.ate_position = std::sqrt(sp / n), e.ate_heading = std::sqrt(sh / n);
+  if (n) {
+    Eigen::Vector2d ce = Eigen::Vector2d::Zero(), cr = Eigen::Vector2d::Zero();
+    for (std::size_t k = 0; k < n; ++k) ce += est[k].head<2>(), cr += ref[k].head<2>();
+    ce /= static_cast<double>(n), cr /= static_cast<double>(n);
+    double sxx = 0, sxy = 0;  // sum of dot and cross products of the centred positions
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d a = est[k].head<2>() - ce, b = ref[k].head<2>() - cr;
+      sxx += a.dot(b);
+      sxy += a.x() * b.y() - a.y() * b.x();
+    }
+    const double ang = std::atan2(sxy, sxx), c = std::cos(ang), s = std::sin(ang);
+    double sa = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d a = est[k].head<2>() - ce;
+      sa += (Eigen::Vector2d(c * a.x() - s * a.y(), s * a.x() + c * a.y()) + cr - ref[k].head<2>())
+                .squaredNorm();
+    }
+    e.ate_position_aligned = std::sqrt(sa / n);
+  }
   for (int d : deltas) {
     RelativeError r;
     r.delta = d;

@@ -459,6 +459,7 @@ TEST(TrajectoryError, MeasuresKnownOffsets) {
   const TrajectoryError e = trajectoryError(est, ref);
   EXPECT_NEAR(e.ate_position, 0.1, 1e-12);
   EXPECT_NEAR(e.ate_heading, 0.0, 1e-12);
+  EXPECT_NEAR(e.ate_position_aligned, 0.0, 1e-9);  // a shift, taken out by the alignment
   ASSERT_EQ(e.relative.size(), 3u);
   EXPECT_NEAR(e.relative[0].trans_mean, 0.0, 1e-12);
   EXPECT_EQ(e.relative[2].pairs, 10);

@@ -2,8 +2,8 @@
 #pragma once
 /// \file trajectory_error.h
 /// How far an estimated trajectory is from a reference: the absolute trajectory error (RMSE of
-/// position and of heading, pose by pose; both trajectories start at the same pose, so no
-/// alignment is made) and the relative pose error over pose pairs a fixed number of scans
+/// position and of heading, pose by pose; both trajectories start at the same pose; also after
+/// the best rigid alignment) and the relative pose error over pose pairs a fixed number of scans
 /// apart (the relation metric of Kuemmerle et al., Autonomous Robots 27(4), 2009), and the pose
 /// NEES where the estimate has covariances.
 #include <vector>
@@ -26,6 +26,10 @@ struct TrajectoryError {
   long poses = 0;
   double ate_position = 0.0;  ///< [m] RMSE
   double ate_heading = 0.0;   ///< [rad] RMSE
+  /// [m] RMSE of position after the rigid motion that best aligns the estimate with the
+  /// reference (Horn's closed form, as in Sturm et al.'s TUM benchmark): a map that is right but
+  /// turned as a whole by an early heading error scores well here and badly above.
+  double ate_position_aligned = 0.0;
   std::vector<RelativeError> relative;
 };
 
