@@ -17,6 +17,7 @@
 #include "scanfeat/slam/landmark_slam.h"
 #include "scanfeat/slam/map_quality.h"
 #include "scanfeat/slam/trajectory_error.h"
+#include "scanfeat/simulation/scenes.h"
 #include "scanfeat/visualization/landmark_renderer.h"
 
 namespace scanfeat {
@@ -35,6 +36,7 @@ struct SlamOptions {
   std::string loss = "huber";
   std::string use = "lines,corners,virtual-corners,circles";
   std::string model_error;
+  std::string scene;
   ParamOptions params;
   InputOptions input;
 };
@@ -122,6 +124,64 @@ struct Row {
   double time_s = -1.0;
 };
 
+// The landmarks of a built-in scene in the world frame: every wall segment as a line, every
+// vertex between two wall segments as a real corner, every circle.
+std::vector<slam::MapLandmark> sceneLandmarks(const sim::Scene& scene) {
+  std::vector<slam::MapLandmark> out;
+  for (const auto& pl : scene.polylines) {
+    const std::size_t n = pl.segments();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d a = pl.a(k), b = pl.b(k);
+      const Eigen::Vector2d dir = (b - a).normalized(), nrm(-dir.y(), dir.x());
+      slam::MapLandmark l;
+      l.cls = slam::LandmarkClass::line;
+      l.mean = slam::normaliseLine(Eigen::Vector3d(std::atan2(nrm.y(), nrm.x()), nrm.dot(a), 0.0));
+      l.e0 = a, l.e1 = b;
+      out.push_back(l);
+      if (pl.closed || k + 1 < n) {
+        slam::MapLandmark c;
+        c.cls = slam::LandmarkClass::real_corner;
+        c.mean = Eigen::Vector3d(b.x(), b.y(), 0.0);
+        c.e0 = c.e1 = b;
+        out.push_back(c);
+      }
+    }
+  }
+  for (const auto& c : scene.circles) {
+    slam::MapLandmark l;
+    l.cls = slam::LandmarkClass::circle;
+    l.mean = Eigen::Vector3d(c.centre.x(), c.centre.y(), c.radius);
+    l.e0 = l.e1 = c.centre;
+    out.push_back(l);
+  }
+  return out;
+}
+
+// The map against the scene's landmarks, per class.
+nlohmann::json printMapError(const slam::MapError& e, std::ostream& os) {
+  nlohmann::json j = nlohmann::json::array();
+  os << "\nMap against the scene (matched within 0.3 m):\n\n"
+     << "| class | map landmarks | matched | mean abs. error | NEES/dof |\n|---|---:|---:|---|---:|\n";
+  for (int c = 0; c < slam::kLandmarkClasses; ++c) {
+    const auto& pc = e.per_class[c];
+    if (!pc.landmarks) continue;
+    const auto cls = static_cast<slam::LandmarkClass>(c);
+    std::string err;
+    if (cls == slam::LandmarkClass::line)
+      err = fmt("%.3f deg, ", rad2deg(pc.mean_abs_error(0))) + fmt("%.4f m", pc.mean_abs_error(1));
+    else
+      err = fmt("%.4f m, ", pc.mean_abs_error(0)) + fmt("%.4f m", pc.mean_abs_error(1)) +
+            (cls == slam::LandmarkClass::circle ? fmt(", %.4f m", pc.mean_abs_error(2)) : "");
+    os << "| " << slam::toString(cls) << " | " << pc.landmarks << " | " << pc.matched << " | " << err
+       << " | " << fmt("%.2f", pc.nees) << " |\n";
+    j.push_back({{"class", slam::toString(cls)},
+                 {"landmarks", pc.landmarks},
+                 {"matched", pc.matched},
+                 {"nees_per_dof", pc.nees}});
+  }
+  return j;
+}
+
 void printTable(const std::string& source, const std::vector<Row>& rows, std::ostream& os) {
   os << "\n" << source << ": " << rows.front().err.poses << " poses\n\n"
      << "| method | ATE position [m] | aligned [m] | ATE heading [deg] | RPE 1 [m, deg] | RPE 5 [m, deg] | "
@@ -203,6 +263,9 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
     sp.observations.model_sigma_d = d;
     sp.observations.model_sigma_point = pt;
   }
+  sim::Scene scene;
+  if (s.ok() && !o.scene.empty() && !sim::sceneByName(o.scene, scene))
+    s = Status::error(StatusCode::invalid_parameter, "--scene: unknown scene '" + o.scene + "'");
   sp.graph.optimise_every = o.optimise_every;
   sp.graph.window = o.window;
   sp.graph.loss = o.loss;
@@ -281,6 +344,11 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
     nlohmann::json ej;
     ej["source"] = r->source;
     for (const auto& row : rows) ej["methods"].push_back(errorJson(row));
+    if (!o.scene.empty()) {
+      sim::Scene scene;
+      sim::sceneByName(o.scene, scene);
+      ej["map"] = printMapError(slam::mapError(map, sceneLandmarks(scene)), std::cout);
+    }
     errors.push_back(ej);
   }
   auto write = [&](const std::string& path, const std::string& text) {
@@ -478,6 +546,8 @@ void setupSlam(CLI::App& app) {
   cmd->add_option("--model-error", o->model_error,
                   "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
                   "observation's covariance (default 0,0,0)");
+  cmd->add_option("--scene", o->scene,
+                  "a simulated log's scene (floor, ...): the map's errors against its landmarks");
   cmd->add_option("--use", o->use, "the landmark types that SLAM observes")->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);

@@ -17,7 +17,7 @@ trap 'rm -rf "$tmp"' EXIT
 for seed in 1 2 3 4 5 6 7 8; do
   $bin simulate --scene floor --carmen --seed $seed --odometry-noise $noise -o "$tmp/floor-$seed" 2>/dev/null
   for b in ekf graph; do
-    $bin slam "$tmp/floor-$seed/scans.log" --backend $b -o "$out/floor-$seed-$b.jsonl" \
+    $bin slam "$tmp/floor-$seed/scans.log" --backend $b --scene floor -o "$out/floor-$seed-$b.jsonl" \
       --map "$out/floor-$seed-$b-map.json" --errors "$out/floor-$seed-$b.json" > "$out/floor-$seed-$b.md"
   done
 done
@@ -35,16 +35,20 @@ import json, sys, glob, os
 out = sys.argv[1]
 def load(name):
     return json.load(open(os.path.join(out, name)))[0]["methods"]
+def mapnees(name, cls):
+    m = [x for x in json.load(open(os.path.join(out, name)))[0]["map"] if x["class"] == cls]
+    return "%.2f (%d of %d)" % (m[0]["nees_per_dof"], m[0]["matched"], m[0]["landmarks"]) if m else "-"
 def rpe(m, d):
     r = [x for x in m["rpe"] if x["delta"] == d][0]
     return "%.3f ± %.3f m, %.2f ± %.2f°" % (r["trans_mean"], r["trans_std"], r["rot_mean"] * 57.29578, r["rot_std"] * 57.29578)
 print("Simulated floor (554 scans), per seed: ATE position [m] and pose NEES/dof (ekf), ATE of the graph, map size and duplicates.\n")
-print("| seed | odometry ATE | ekf ATE | ekf NEES/dof | ekf landmarks (duplicates) | graph ATE | graph landmarks (duplicates) |")
-print("|---:|---:|---:|---:|---:|---:|---:|")
+print("| seed | odometry ATE | ekf ATE | ekf NEES/dof | ekf map lines NEES/dof (matched) | ekf landmarks (duplicates) | graph ATE | graph landmarks (duplicates) |")
+print("|---:|---:|---:|---:|---:|---:|---:|---:|")
 for seed in range(1, 9):
     e, g = load("floor-%d-ekf.json" % seed), load("floor-%d-graph.json" % seed)
-    print("| %d | %.3f | %.3f | %.2f | %d (%d) | %.3f | %d (%d) |" % (seed, e[0]["ate_position"], e[-1]["ate_position"],
-          e[-1]["pose_nees_per_dof"], e[-1]["landmarks"], e[-1]["duplicates"], g[-1]["ate_position"], g[-1]["landmarks"], g[-1]["duplicates"]))
+    print("| %d | %.3f | %.3f | %.2f | %s | %d (%d) | %.3f | %d (%d) |" % (seed, e[0]["ate_position"], e[-1]["ate_position"],
+          e[-1]["pose_nees_per_dof"], mapnees("floor-%d-ekf.json" % seed, "line"), e[-1]["landmarks"], e[-1]["duplicates"],
+          g[-1]["ate_position"], g[-1]["landmarks"], g[-1]["duplicates"]))
 print("\nShared real logs, synthetic odometry noise (0.01, 0.001, 0.01, 0.001), seed 1, model error 0.5°, 1 cm, 2 cm.\n")
 print("| log | method | ATE position [m] | aligned [m] | ATE heading [°] | RPE 10 scans | landmarks | time [s] |")
 print("|---|---|---:|---:|---:|---:|---:|---:|")

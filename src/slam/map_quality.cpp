@@ -2,6 +2,8 @@
 #include "scanfeat/slam/map_quality.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
@@ -37,6 +39,48 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
     }
   }
   return dups;
+}
+
+MapError mapError(const std::vector<MapEntry>& map, const std::vector<MapLandmark>& truth,
+                  double max_distance) {
+  MapError out;
+  for (const MapEntry& e : map) {
+    const MapLandmark& m = e.landmark;
+    MapError::PerClass& pc = out.per_class[static_cast<int>(m.cls)];
+    ++pc.landmarks;
+    const int dim = dimension(m.cls);
+    const Eigen::MatrixXd C = e.cov.topLeftCorner(dim, dim);
+    Eigen::LLT<Eigen::MatrixXd> llt(C);
+    if (llt.info() != Eigen::Success) continue;
+    const Eigen::Vector2d mid = 0.5 * (m.e0 + m.e1);
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best_v;
+    for (const MapLandmark& t : truth) {
+      if (t.cls != m.cls) continue;
+      if (m.cls == LandmarkClass::line) {
+        // The same wall: parallel within 10 deg, the map segment's middle within max_distance of
+        // the true line, and the two segments overlapping along it.
+        if (std::abs(wrapAngle(m.mean.x() - t.mean.x())) > deg2rad(10.0)) continue;
+        const Eigen::Vector2d n(std::cos(t.mean.x()), std::sin(t.mean.x())), u(-n.y(), n.x());
+        if (std::abs(n.dot(mid) - t.mean.y()) > max_distance) continue;
+        const double a0 = u.dot(t.e0), a1 = u.dot(t.e1), b0 = u.dot(m.e0), b1 = u.dot(m.e1);
+        if (std::min(b0, b1) > std::max(a0, a1) || std::min(a0, a1) > std::max(b0, b1)) continue;
+      } else if ((t.mean.head<2>() - m.mean.head<2>()).norm() > max_distance) {
+        continue;
+      }
+      Eigen::VectorXd v = (m.mean - t.mean).head(dim);
+      if (m.cls == LandmarkClass::line) v(0) = wrapAngle(v(0));
+      const double d2 = v.dot(llt.solve(v));
+      if (d2 < best) best = d2, best_v = v;
+    }
+    if (!std::isfinite(best)) continue;
+    ++pc.matched;
+    pc.mean_abs_error.head(dim) += best_v.cwiseAbs();
+    pc.nees += best / dim;
+  }
+  for (auto& pc : out.per_class)
+    if (pc.matched) pc.mean_abs_error /= pc.matched, pc.nees /= pc.matched;
+  return out;
 }
 
 }  // namespace slam

@@ -16,5 +16,21 @@ namespace slam {
 /// line, not duplicates); points within search_radius.
 int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& params);
 
+/// The map against true landmarks (world frame; lines with their segment as e0, e1): each map
+/// landmark is matched to the true one of its class nearest by Mahalanobis distance (lines:
+/// parallel within 10 deg, the map segment's middle within `max_distance` of the true line and
+/// the segments overlapping; points: within `max_distance`). Per class, the matched count, the mean absolute error of each parameter and
+/// the NEES divided by the dimension.
+struct MapError {
+  struct PerClass {
+    int landmarks = 0, matched = 0;
+    Eigen::Vector3d mean_abs_error = Eigen::Vector3d::Zero();  ///< first dimension(cls) used
+    double nees = 0.0;                                         ///< mean, divided by dim
+  };
+  PerClass per_class[kLandmarkClasses];
+};
+MapError mapError(const std::vector<MapEntry>& map, const std::vector<MapLandmark>& truth,
+                  double max_distance = 0.3);
+
 }  // namespace slam
 }  // namespace scanfeat
