@@ -466,3 +466,35 @@ TEST(TrajectoryError, MeasuresKnownOffsets) {
   est[10].z() = 0.1;  // one heading off: two 1-pairs see it
   EXPECT_NEAR(trajectoryError(est, ref).relative[0].rot_mean, 2 * 0.1 / 19, 1e-12);
 }
+
+TEST(MapQuality, MatchesMapLandmarksToTheTruthAndCountsDuplicates) {
+  // A wall from (0, 2) to (4, 2) and a post; the map has the wall a little off, twice, and the
+  // post.
+  MapLandmark wall;
+  wall.cls = LandmarkClass::line;
+  wall.mean = Eigen::Vector3d(kPi / 2, 2.0, 0.0);
+  wall.e0 = {0, 2}, wall.e1 = {4, 2};
+  MapLandmark post;
+  post.cls = LandmarkClass::circle;
+  post.mean = Eigen::Vector3d(1, -1, 0.2);
+  post.e0 = post.e1 = {1, -1};
+  std::vector<MapEntry> map(3);
+  map[0].landmark = wall;
+  map[0].landmark.mean.y() = 2.01;
+  map[0].cov = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  map[1] = map[0];
+  map[1].landmark.e0 = {1, 2.01}, map[1].landmark.e1 = {3, 2.01};
+  map[2].landmark = post;
+  map[2].landmark.mean.x() = 1.02;
+  map[2].cov = 1e-4 * Eigen::Matrix3d::Identity();
+  const MapError e = mapError(map, {wall, post});
+  const auto& lines = e.per_class[static_cast<int>(LandmarkClass::line)];
+  EXPECT_EQ(lines.landmarks, 2);
+  EXPECT_EQ(lines.matched, 2);
+  EXPECT_NEAR(lines.mean_abs_error(1), 0.01, 1e-12);
+  EXPECT_NEAR(lines.nees, 0.01 * 0.01 / 1e-4 / 2, 1e-9);
+  const auto& circles = e.per_class[static_cast<int>(LandmarkClass::circle)];
+  EXPECT_EQ(circles.matched, 1);
+  EXPECT_NEAR(circles.mean_abs_error(0), 0.02, 1e-12);
+  EXPECT_EQ(countDuplicates(map, AssociationParams()), 1);  // the second wall
+}
