@@ -161,7 +161,8 @@ std::vector<slam::MapLandmark> sceneLandmarks(const sim::Scene& scene) {
 nlohmann::json printMapError(const slam::MapError& e, std::ostream& os) {
   nlohmann::json j = nlohmann::json::array();
   os << "\nMap against the scene (matched within 0.3 m):\n\n"
-     << "| class | map landmarks | matched | mean abs. error | NEES/dof |\n|---|---:|---:|---|---:|\n";
+     << "| class | map landmarks | matched | mean abs. error | NEES/dof "
+        "|\n|---|---:|---:|---|---:|\n";
   for (int c = 0; c < slam::kLandmarkClasses; ++c) {
     const auto& pc = e.per_class[c];
     if (!pc.landmarks) continue;
@@ -172,8 +173,8 @@ nlohmann::json printMapError(const slam::MapError& e, std::ostream& os) {
     else
       err = fmt("%.4f m, ", pc.mean_abs_error(0)) + fmt("%.4f m", pc.mean_abs_error(1)) +
             (cls == slam::LandmarkClass::circle ? fmt(", %.4f m", pc.mean_abs_error(2)) : "");
-    os << "| " << slam::toString(cls) << " | " << pc.landmarks << " | " << pc.matched << " | " << err
-       << " | " << fmt("%.2f", pc.nees) << " |\n";
+    os << "| " << slam::toString(cls) << " | " << pc.landmarks << " | " << pc.matched << " | "
+       << err << " | " << fmt("%.2f", pc.nees) << " |\n";
     j.push_back({{"class", slam::toString(cls)},
                  {"landmarks", pc.landmarks},
                  {"matched", pc.matched},
@@ -183,8 +184,10 @@ nlohmann::json printMapError(const slam::MapError& e, std::ostream& os) {
 }
 
 void printTable(const std::string& source, const std::vector<Row>& rows, std::ostream& os) {
-  os << "\n" << source << ": " << rows.front().err.poses << " poses\n\n"
-     << "| method | ATE position [m] | aligned [m] | ATE heading [deg] | RPE 1 [m, deg] | RPE 5 [m, deg] | "
+  os << "\n"
+     << source << ": " << rows.front().err.poses << " poses\n\n"
+     << "| method | ATE position [m] | aligned [m] | ATE heading [deg] | RPE 1 [m, deg] | RPE 5 "
+        "[m, deg] | "
         "RPE 10 [m, deg] | pose NEES/dof | landmarks | duplicates | time [s] |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : rows) {
@@ -231,20 +234,27 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
     s = Status::error(StatusCode::invalid_parameter, "--backend must be ekf or graph");
   if (s.ok() && !slam::strategyFromName(o.association, sp.association.strategy))
     s = Status::error(StatusCode::invalid_parameter, "--association must be nn or jcbb");
-  if (s.ok() && !o.odometry_noise.empty()) s = slam::parseOdometryNoise(o.odometry_noise, synth_noise);
+  if (s.ok() && !o.odometry_noise.empty())
+    s = slam::parseOdometryNoise(o.odometry_noise, synth_noise);
   if (s.ok()) sp.odometry = synth_noise;
-  if (s.ok() && !o.odometry_model.empty()) s = slam::parseOdometryNoise(o.odometry_model, sp.odometry);
+  if (s.ok() && !o.odometry_model.empty())
+    s = slam::parseOdometryNoise(o.odometry_model, sp.odometry);
   {
     auto& ob = sp.observations;
     ob.lines = ob.corners = ob.virtual_corners = ob.edges = ob.circles = false;
     std::stringstream list(o.use);
     std::string item;
     while (s.ok() && std::getline(list, item, ',')) {
-      if (item == "lines") ob.lines = true;
-      else if (item == "corners") ob.corners = true;
-      else if (item == "virtual-corners") ob.virtual_corners = true;
-      else if (item == "edges") ob.edges = true;
-      else if (item == "circles") ob.circles = true;
+      if (item == "lines")
+        ob.lines = true;
+      else if (item == "corners")
+        ob.corners = true;
+      else if (item == "virtual-corners")
+        ob.virtual_corners = true;
+      else if (item == "edges")
+        ob.edges = true;
+      else if (item == "circles")
+        ob.circles = true;
       else
         s = Status::error(StatusCode::invalid_parameter,
                           "--use: unknown landmark type '" + item +
@@ -255,10 +265,11 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
     double th = 0, d = 0, pt = 0;
     char c1 = 0, c2 = 0;
     std::istringstream in(o.model_error);
-    if (!(in >> th >> c1 >> d >> c2 >> pt) || c1 != ',' || c2 != ',' || !(th >= 0 && d >= 0 && pt >= 0) ||
-        th > 90 || d > 10 || pt > 10)
-      s = Status::error(StatusCode::invalid_parameter,
-                        "--model-error wants THETA_DEG,D_M,POINT_M (each >= 0), got '" + o.model_error + "'");
+    if (!(in >> th >> c1 >> d >> c2 >> pt) || c1 != ',' || c2 != ',' ||
+        !(th >= 0 && d >= 0 && pt >= 0) || th > 90 || d > 10 || pt > 10)
+      s = Status::error(
+          StatusCode::invalid_parameter,
+          "--model-error wants THETA_DEG,D_M,POINT_M (each >= 0), got '" + o.model_error + "'");
     sp.observations.model_sigma_theta = deg2rad(th);
     sp.observations.model_sigma_d = d;
     sp.observations.model_sigma_point = pt;
@@ -312,7 +323,8 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
       l["cov"] = matrixJson(e.cov);
       l["seen"] = e.landmark.seen;
       if (e.landmark.cls == slam::LandmarkClass::line)
-        l["extent"] = {{e.landmark.e0.x(), e.landmark.e0.y()}, {e.landmark.e1.x(), e.landmark.e1.y()}};
+        l["extent"] = {{e.landmark.e0.x(), e.landmark.e0.y()},
+                       {e.landmark.e1.x(), e.landmark.e1.y()}};
       mj["landmarks"].push_back(l);
     }
     maps.push_back(mj);
@@ -435,8 +447,9 @@ int runSlam(const SlamOptions& o) {
                         std::abs(p[2] - q[2]) < 1e-9;
       run->odometry_is_pose = (run->scan.empty() || run->odometry_is_pose) && same;
       if (run->odometry_is_pose && run->scan.size() == 1)
-        why = "repeats its poses in the odometry fields (a corrected log): synthesise odometry "
-              "with --odometry-noise A1,A2,A3,A4";
+        why =
+            "repeats its poses in the odometry fields (a corrected log): synthesise odometry "
+            "with --odometry-noise A1,A2,A3,A4";
     }
     if (!why.empty()) {
       reportError(in.position(), "scan " + std::to_string(in.index) + " " + why);
@@ -526,8 +539,7 @@ void setupSlam(CLI::App& app) {
                   "A1,A2,A3,A4: the odometry noise the estimator assumes (default: "
                   "--odometry-noise, else 0.01,0.001,0.01,0.001)");
   cmd->add_option("--seed", o->seed, "seed of the synthesised odometry")->capture_default_str();
-  cmd->add_option("-o,--output", o->trajectory, "trajectory, one JSON object per scan")
-      ->required();
+  cmd->add_option("-o,--output", o->trajectory, "trajectory, one JSON object per scan")->required();
   cmd->add_option("--map", o->map, "the map's landmarks as JSON");
   cmd->add_option("--render", o->render, "a PNG of the map and trajectories");
   cmd->add_option("--errors", o->errors, "the error table as JSON");

@@ -110,8 +110,8 @@ void LandmarkIndex::update(int id, const MapLandmark& l) {
     ix.a0 = l.e0, ix.a1 = l.e1;
   } else {
     // Only the part of the extent beyond what is indexed.
-    const Eigen::Vector2d u = (ix.a1 - ix.a0).norm() > 1e-9 ? (ix.a1 - ix.a0).normalized()
-                                                            : Eigen::Vector2d(1, 0);
+    const Eigen::Vector2d u =
+        (ix.a1 - ix.a0).norm() > 1e-9 ? (ix.a1 - ix.a0).normalized() : Eigen::Vector2d(1, 0);
     const double t0 = u.dot(l.e0 - ix.a0), t1 = u.dot(l.e1 - ix.a0), len = (ix.a1 - ix.a0).norm();
     const double lo = std::min(t0, t1), hi = std::max(t0, t1);
     const Eigen::Vector2d lo_pt = t0 < t1 ? l.e0 : l.e1, hi_pt = t0 < t1 ? l.e1 : l.e0;
@@ -168,9 +168,7 @@ void observationSearchPoints(const Observation& o, const Pose& pose, double spac
 // ---------------------------------------------------------------------------------------------
 // Compatibility.
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 bool shapeCompatible(const Observation& o, const Pose& pose, const MapLandmark& l,
                      const AssociationParams& p) {
@@ -256,8 +254,14 @@ class Jcbb {
   Jcbb(const std::vector<Observation>& obs, const Pose& pose, const std::vector<MapLandmark>& map,
        const std::vector<int>& order, const Eigen::MatrixXd& C,
        const std::vector<std::vector<Pair>>& candidates, double gate_p, long max_nodes)
-      : obs_(obs), pose_(pose), map_(map), order_(order), C_(C), cand_(candidates),
-        gate_p_(gate_p), max_nodes_(max_nodes) {}
+      : obs_(obs),
+        pose_(pose),
+        map_(map),
+        order_(order),
+        C_(C),
+        cand_(candidates),
+        gate_p_(gate_p),
+        max_nodes_(max_nodes) {}
 
   void run(std::vector<int>& match, double& d2, long& nodes) {
     best_obs_.clear(), best_ids_.clear();
@@ -312,8 +316,8 @@ class Jcbb {
 
 void associate(const std::vector<Observation>& obs, const Pose& pose,
                const Eigen::Matrix3d& pose_cov, const std::vector<MapLandmark>& map,
-               const LandmarkIndex& index, const JointCovariance& cov,
-               const AssociationParams& p, AssociationResult& out) {
+               const LandmarkIndex& index, const JointCovariance& cov, const AssociationParams& p,
+               AssociationResult& out) {
   out = AssociationResult();
   out.match.assign(obs.size(), -1);
   if (obs.empty() || map.empty()) return;
@@ -325,7 +329,8 @@ void associate(const std::vector<Observation>& obs, const Pose& pose,
   std::vector<Eigen::Vector2d> pts;
   std::vector<int> order;
   // A line may continue a map line across a gap of up to line_overlap_margin.
-  const double line_radius = std::max(p.search_radius, p.line_overlap_margin) + (radius - p.search_radius);
+  const double line_radius =
+      std::max(p.search_radius, p.line_overlap_margin) + (radius - p.search_radius);
   for (std::size_t i = 0; i < obs.size(); ++i) {
     observationSearchPoints(obs[i], pose, p.line_sample_spacing, pts);
     std::vector<int> ids;

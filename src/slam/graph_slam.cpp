@@ -115,13 +115,13 @@ struct GraphBackend::Impl {
     double* l = lms[id].data();
     if (o.cls == LandmarkClass::circle) {
       auto* f = new ObservationResidual<3>{o.cls, o.z, sqrtInformation<3>(o.R)};
-      problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ObservationResidual<3>, 3, 3, 3>(f), loss(), x, l);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ObservationResidual<3>, 3, 3, 3>(f),
+                                loss(), x, l);
     } else {
       const Eigen::Matrix2d r = o.R.topLeftCorner<2, 2>();
       auto* f = new ObservationResidual<2>{o.cls, o.z, sqrtInformation<2>(r)};
-      problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<ObservationResidual<2>, 2, 3, 2>(f), loss(), x, l);
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ObservationResidual<2>, 2, 3, 2>(f),
+                                loss(), x, l);
     }
   }
 
@@ -244,8 +244,8 @@ void GraphBackend::update(const std::vector<Observation>& obs, const std::vector
     Eigen::Matrix3d gx, gz;
     landmarkFromObservation(o.cls, x, o.z, l, &gx, &gz);
     const Eigen::MatrixXd Gx = gx.topRows(dim), Gz = gz.topLeftCorner(dim, dim);
-    const Eigen::MatrixXd sight = Gx * im.pose_cov * Gx.transpose() +
-                                  Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
+    const Eigen::MatrixXd sight =
+        Gx * im.pose_cov * Gx.transpose() + Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
     const Eigen::MatrixXd fused =
         (im.lm_cov[ids[k]].topLeftCorner(dim, dim).inverse() + sight.inverse()).inverse();
     if (fused.allFinite()) im.lm_cov[ids[k]].topLeftCorner(dim, dim) = fused;
@@ -269,10 +269,9 @@ int GraphBackend::add(const Observation& o) {
   Eigen::Matrix3d gx, gz;
   landmarkFromObservation(o.cls, pose(), o.z, l, &gx, &gz);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  cov.topLeftCorner(dim, dim) =
-      gx.topRows(dim) * im.pose_cov * gx.topRows(dim).transpose() +
-      gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
-          gz.topLeftCorner(dim, dim).transpose();
+  cov.topLeftCorner(dim, dim) = gx.topRows(dim) * im.pose_cov * gx.topRows(dim).transpose() +
+                                gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
+                                    gz.topLeftCorner(dim, dim).transpose();
   im.lms.push_back({l.x(), l.y(), l.z()});
   im.cls.push_back(o.cls);
   im.lm_cov.push_back(cov);

@@ -36,8 +36,8 @@ IcpOdometry::IcpOdometry(const IcpParams& params) : impl_(new Impl) {
   icp.setTransformationEpsilon(params.transformation_epsilon);
   // The planar estimate (x, y, yaw): points all at z = 0 leave the full 3D one ill-posed.
   icp.setTransformationEstimation(
-      pcl::make_shared<pcl::registration::TransformationEstimation2D<pcl::PointXYZ,
-                                                                     pcl::PointXYZ>>());
+      pcl::make_shared<
+          pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ>>());
 }
 
 IcpOdometry::~IcpOdometry() = default;
@@ -58,7 +58,8 @@ Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& d
     // Source = this scan, target = the previous one: the transform is this scan's pose in the
     // previous sensor frame, which odometry predicts.
     Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();
-    const float c = static_cast<float>(std::cos(delta.z())), s = static_cast<float>(std::sin(delta.z()));
+    const float c = static_cast<float>(std::cos(delta.z())),
+                s = static_cast<float>(std::sin(delta.z()));
     guess(0, 0) = c, guess(0, 1) = -s, guess(1, 0) = s, guess(1, 1) = c;
     guess(0, 3) = static_cast<float>(delta.x()), guess(1, 3) = static_cast<float>(delta.y());
     im.icp.setInputSource(current);

@@ -174,10 +174,9 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     Eigen::Matrix3d gx, gz;
     landmarkFromObservation(o.cls, pose, o.z, l, &gx, &gz);
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    cov.topLeftCorner(dim, dim) =
-        gx.topRows(dim) * pose_cov * gx.topRows(dim).transpose() +
-        gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
-            gz.topLeftCorner(dim, dim).transpose();
+    cov.topLeftCorner(dim, dim) = gx.topRows(dim) * pose_cov * gx.topRows(dim).transpose() +
+                                  gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
+                                      gz.topLeftCorner(dim, dim).transpose();
     if (best >= 0) {
       Tentative& tv = tentative_[best];
       taken[best] = 1;

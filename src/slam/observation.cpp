@@ -107,7 +107,9 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
   std::vector<char> line_used(lm.lines.size(), 0);
   for (const auto& ob : out) line_used[ob.source] = 1;
   if (o.merge_collinear) mergeCollinearLines(o, out);
-  auto used = [&](int l) { return l >= 0 && l < static_cast<int>(line_used.size()) && line_used[l]; };
+  auto used = [&](int l) {
+    return l >= 0 && l < static_cast<int>(line_used.size()) && line_used[l];
+  };
   for (std::size_t k = 0; k < lm.corners.size(); ++k) {
     const Corner& c = lm.corners[k];
     if (used(c.line_a) || used(c.line_b)) continue;

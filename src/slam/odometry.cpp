@@ -94,7 +94,8 @@ Pose OdometrySynthesizer::next(const Pose& reference) {
   }
   OdometryStep step = odometryStep(last_reference_, reference);
   OdometryNoise sampled = noise_;
-  sampled.min_rot_var = sampled.min_trans_var = 0.0;  // the floor is the estimator's, not the robot's
+  sampled.min_rot_var = sampled.min_trans_var =
+      0.0;  // the floor is the estimator's, not the robot's
   const Eigen::Matrix3d q = stepCovariance(step, sampled);
   std::normal_distribution<double> g(0.0, 1.0);
   step.rot1 += std::sqrt(q(0, 0)) * g(rng_);

@@ -142,10 +142,22 @@ if command -v script > /dev/null; then
   check "no progress line when stderr is not a terminal" "[ ! -s '$work/notty.err' ]"
 fi
 
+# Wait (at most 20 s) until process $1 catches SIGINT, so that a signal sent next meets the
+# command's handler, not a process still loading its libraries (slow under the sanitizers).
+wait_handler() {
+  local m
+  for _ in $(seq 200); do
+    m=$(awk '/^SigCgt:/ { print $2 }' "/proc/$1/status" 2> /dev/null) || return 0
+    [ -z "$m" ] && return 0
+    (( 0x$m & 2 )) && return 0
+    sleep 0.1
+  done
+}
+
 # SIGINT: the run stops after the last complete scan, exit 130, no partial line.
 for _ in $(seq 100); do cat "$src"/data/carmen/*.log; done > "$work/many.log"
 "$bin" extract "$work/many.log" --threads 2 -o "$work/int.jsonl" 2> "$work/int.err" & pid=$!
-sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+wait_handler $pid; sleep 0.1; kill -INT $pid; wait $pid; rc=$?
 check "SIGINT: exit 130, said so, only complete lines" "[ $rc -eq 130 ] && grep -q 'interrupted: the output ends with the last complete scan' '$work/int.err' && [ -s '$work/int.jsonl' ] && [ \$(grep -vc '}\$' '$work/int.jsonl') -eq 0 ] && [ \"\$(tail -c 1 '$work/int.jsonl' | od -An -c | tr -d ' ')\" = '\\n' ]"
 
 # Resource bounds: a 20 MB line is skipped with a reason; a 10^6-beam scan is processed.
@@ -300,7 +312,7 @@ check "segment | head -1: the closed pipe ends the run" "grep -q 'output closed 
 # The first SIGINT stops a run that never completes a scan: a FIFO without a writer, /dev/zero.
 stops() {  # stops CMD...: started, interrupted after 0.5 s, ended with 130 within 10 s
   "$@" > /dev/null 2> "$work/stop.err" & local p=$!
-  sleep 0.5; kill -INT $p
+  wait_handler $p; sleep 0.5; kill -INT $p
   for _ in $(seq 100); do kill -0 $p 2> /dev/null || break; sleep 0.1; done
   if kill -0 $p 2> /dev/null; then kill -9 $p; wait $p 2> /dev/null; return 1; fi
   wait $p; [ $? -eq 130 ]

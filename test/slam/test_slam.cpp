@@ -110,7 +110,8 @@ TEST(Observation, MeasurementJacobiansMatchFiniteDifferences) {
       Eigen::Matrix3d hx, hl;
       predictObservation(c, x, l, h, &hx, &hl);
       if (c == LandmarkClass::line && h.y() < 1e-3) continue;  // at the flip
-      const std::vector<int> ang = c == LandmarkClass::line ? std::vector<int>{0} : std::vector<int>{};
+      const std::vector<int> ang =
+          c == LandmarkClass::line ? std::vector<int>{0} : std::vector<int>{};
       auto fx = [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
         Eigen::Vector3d r;
         predictObservation(c, Pose(v(0), v(1), v(2)), l, r);
@@ -326,8 +327,8 @@ struct SimRun {
 
 // The floor scene through the extractor and LandmarkSlam: `sigma` range noise, odometry from the
 // true poses with `noise` (all zero: exact), the estimator assuming `model`.
-SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& model,
-                unsigned seed, int scans, BackendKind backend = BackendKind::ekf) {
+SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& model, unsigned seed,
+                int scans, BackendKind backend = BackendKind::ekf) {
   const sim::Scene scene = sim::floorScene();
   sim::SensorModel sensor;
   sensor.sigma_range = sigma;
@@ -358,7 +359,8 @@ SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& m
     last = odo;
     r.scans_without_landmarks += up.observations == 0;
     r.truth.push_back(truth);
-    r.odometry.push_back(compose(r.truth.front(), between(r.odometry.empty() ? odo : r.odometry.front(), odo)));
+    r.odometry.push_back(
+        compose(r.truth.front(), between(r.odometry.empty() ? odo : r.odometry.front(), odo)));
     if (r.odometry.size() == 1) r.odometry.front() = truth;
     r.cov.push_back(up.cov);
   }

@@ -36,9 +36,9 @@ const char* toString(AssociationStrategy s);
 
 struct AssociationParams {
   AssociationStrategy strategy = AssociationStrategy::jcbb;
-  double gate_probability = 0.999;  ///< of the chi-square gates (individual and joint)
-  double search_radius = 1.0;       ///< [m] beyond the pose's 3-sigma position uncertainty
-  double line_sample_spacing = 0.5; ///< [m] lines enter the k-d tree as points this far apart
+  double gate_probability = 0.999;   ///< of the chi-square gates (individual and joint)
+  double search_radius = 1.0;        ///< [m] beyond the pose's 3-sigma position uncertainty
+  double line_sample_spacing = 0.5;  ///< [m] lines enter the k-d tree as points this far apart
   /// [m] a line's segment must come this close to the map line's extent (collinear wall pieces
   /// either side of a door are one line)
   double line_overlap_margin = 2.0;
@@ -78,10 +78,10 @@ void observationSearchPoints(const Observation& obs, const Pose& pose, double li
                              std::vector<Eigen::Vector2d>& out);
 
 struct AssociationResult {
-  std::vector<int> match;    ///< per observation: map id, or -1
-  double joint_d2 = 0.0;     ///< Mahalanobis distance of the chosen pairings together
-  long candidates = 0;       ///< pairs tested for individual compatibility
-  long nodes = 0;            ///< JCBB: hypotheses visited
+  std::vector<int> match;  ///< per observation: map id, or -1
+  double joint_d2 = 0.0;   ///< Mahalanobis distance of the chosen pairings together
+  long candidates = 0;     ///< pairs tested for individual compatibility
+  long nodes = 0;          ///< JCBB: hypotheses visited
   int pairings() const;
 };
 

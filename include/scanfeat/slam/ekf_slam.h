@@ -47,7 +47,7 @@ class EkfBackend : public Backend {
   std::vector<int> offset_;
   std::vector<Pose> trajectory_;
   bool first_estimates_ = true;
-  Pose predicted_ = Pose::Zero();        ///< the current pose as predicted, before its update
+  Pose predicted_ = Pose::Zero();       ///< the current pose as predicted, before its update
   std::vector<Eigen::Vector3d> first_;  ///< each landmark's first estimate
   /// Lines are held relative to an anchor, the foot point of their first segment's middle:
   /// held in the world form, a short line's d far from the origin is a lever arm times an

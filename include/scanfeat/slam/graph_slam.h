@@ -18,8 +18,8 @@ namespace scanfeat {
 namespace slam {
 
 struct GraphParams {
-  int optimise_every = 10;  ///< scans between solves
-  int window = 0;           ///< poses a solve moves (the latest ones); 0 = all
+  int optimise_every = 10;     ///< scans between solves
+  int window = 0;              ///< poses a solve moves (the latest ones); 0 = all
   std::string loss = "huber";  ///< "none", "huber" or "cauchy", on whitened residuals
   double loss_scale = 3.0;     ///< [sigma] where the robust loss departs from the square
   int max_iterations = 10;     ///< per solve (the last solve: 5 times as many)

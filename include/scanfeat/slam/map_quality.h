@@ -19,8 +19,8 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
 /// The map against true landmarks (world frame; lines with their segment as e0, e1): each map
 /// landmark is matched to the true one of its class nearest by Mahalanobis distance (lines:
 /// parallel within 10 deg, the map segment's middle within `max_distance` of the true line and
-/// the segments overlapping; points: within `max_distance`). Per class, the matched count, the mean absolute error of each parameter and
-/// the NEES divided by the dimension.
+/// the segments overlapping; points: within `max_distance`). Per class, the matched count, the mean
+/// absolute error of each parameter and the NEES divided by the dimension.
 struct MapError {
   struct PerClass {
     int landmarks = 0, matched = 0;

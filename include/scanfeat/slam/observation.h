@@ -57,9 +57,9 @@ struct ObservationOptions {
   double merge_gate_probability = 0.999;
 };
 
-/// The observations of a scan's landmarks. Collinear lines are merged (merge_collinear). A corner one of whose lines is an observation is
-/// left out: it is a function of its lines, and beside them it would count their information
-/// twice (the estimate would be overconfident).
+/// The observations of a scan's landmarks. Collinear lines are merged (merge_collinear). A corner
+/// one of whose lines is an observation is left out: it is a function of its lines, and beside them
+/// it would count their information twice (the estimate would be overconfident).
 void makeObservations(const Landmarks& landmarks, const ObservationOptions& options,
                       std::vector<Observation>& out);
 
