@@ -293,7 +293,7 @@ class Jcbb {
       cur_obs_.push_back(p.obs), cur_ids_.push_back(p.id);
       const int nd = dims + obs_[p.obs].dim();
       const double jd = jointDistance(obs_, cur_obs_, cur_ids_, pose_, map_, order_, C_);
-      if (jd < chiSquareQuantile(nd, 1.0 - gate_p_)) recurse(level + 1, jd, nd);
+      if (jd < gateThreshold(nd, gate_p_)) recurse(level + 1, jd, nd);
       cur_obs_.pop_back(), cur_ids_.pop_back();
       if (nodes_ > max_nodes_) return;
     }
@@ -351,7 +351,7 @@ void associate(const std::vector<Observation>& obs, const Pose& pose,
   std::vector<std::vector<Pair>> cand(obs.size());
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const int dim = obs[i].dim();
-    const double gate = chiSquareQuantile(dim, 1.0 - p.gate_probability);
+    const double gate = gateThreshold(dim, p.gate_probability);
     for (int id : found[i]) {
       const int o = offset[id];
       Eigen::MatrixXd Ci(3 + dim, 3 + dim);

@@ -187,8 +187,7 @@ int EkfBackend::add(const Observation& o) {
   if (o.cls == LandmarkClass::line) {
     // The anchor: the foot point of the segment's middle on the line; rho = d - n . anchor.
     const Eigen::Vector2d n(std::cos(l.x()), std::sin(l.x())), u(-n.y(), n.x());
-    const Eigen::Vector2d mid = toParent(x_.head<3>(), 0.5 * (o.p0 + o.p1));
-    anchor = l.y() * n + u * u.dot(mid);
+    anchor = footOnLine(l, toParent(x_.head<3>(), 0.5 * (o.p0 + o.p1)));
     l.y() -= n.dot(anchor);
     t(1, 0) = -u.dot(anchor);  // d rho / d theta = -(dn/dtheta) . anchor
   }

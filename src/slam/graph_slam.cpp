@@ -240,12 +240,7 @@ void GraphBackend::update(const std::vector<Observation>& obs, const std::vector
                               Hl * im.lm_cov[ids[k]].topLeftCorner(dim, dim) * Hl.transpose();
     v.segment(r, dim) = innovation(o.cls, o.z, h).head(dim);
     // The landmark's covariance, fused with this sighting's (pose uncertainty included).
-    Eigen::Vector3d l;
-    Eigen::Matrix3d gx, gz;
-    landmarkFromObservation(o.cls, x, o.z, l, &gx, &gz);
-    const Eigen::MatrixXd Gx = gx.topRows(dim), Gz = gz.topLeftCorner(dim, dim);
-    const Eigen::MatrixXd sight =
-        Gx * im.pose_cov * Gx.transpose() + Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
+    const Eigen::MatrixXd sight = sightingCovariance(o, x, im.pose_cov).topLeftCorner(dim, dim);
     const Eigen::MatrixXd fused =
         (im.lm_cov[ids[k]].topLeftCorner(dim, dim).inverse() + sight.inverse()).inverse();
     if (fused.allFinite()) im.lm_cov[ids[k]].topLeftCorner(dim, dim) = fused;
@@ -266,12 +261,7 @@ int GraphBackend::add(const Observation& o) {
   Impl& im = *impl_;
   const int dim = o.dim();
   Eigen::Vector3d l;
-  Eigen::Matrix3d gx, gz;
-  landmarkFromObservation(o.cls, pose(), o.z, l, &gx, &gz);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  cov.topLeftCorner(dim, dim) = gx.topRows(dim) * im.pose_cov * gx.topRows(dim).transpose() +
-                                gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
-                                    gz.topLeftCorner(dim, dim).transpose();
+  const Eigen::Matrix3d cov = sightingCovariance(o, pose(), im.pose_cov, &l);
   im.lms.push_back({l.x(), l.y(), l.z()});
   im.cls.push_back(o.cls);
   im.lm_cov.push_back(cov);

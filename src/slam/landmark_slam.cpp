@@ -52,10 +52,8 @@ MapLandmark shapeOf(const Observation& o, const Pose& pose, const Eigen::Vector3
   m.seen = 1;
   m.direction = wrapAngle(o.direction + pose.z());
   if (o.cls == LandmarkClass::line) {
-    const Eigen::Vector2d n(std::cos(mean.x()), std::sin(mean.x())), u(-n.y(), n.x());
-    const Eigen::Vector2d f = mean.y() * n;
-    m.e0 = f + u * u.dot(toParent(pose, o.p0) - f);
-    m.e1 = f + u * u.dot(toParent(pose, o.p1) - f);
+    m.e0 = footOnLine(mean, toParent(pose, o.p0));
+    m.e1 = footOnLine(mean, toParent(pose, o.p1));
   } else {
     m.e0 = m.e1 = mean.head<2>();
   }
@@ -78,21 +76,20 @@ void LandmarkSlam::extend(MapLandmark& m, const Observation& o, const Pose& pose
   m.e1 = f + hi * u;
 }
 
-void LandmarkSlam::refreshMap(const std::vector<int>& ids) {
-  for (int id : ids) {
-    MapLandmark& m = map_[id];
-    const Eigen::Vector3d mean = backend_->landmark(id);
-    if (m.cls == LandmarkClass::line) {
-      // Keep the extent on the moved line.
-      const Eigen::Vector2d n(std::cos(mean.x()), std::sin(mean.x())), u(-n.y(), n.x());
-      const Eigen::Vector2d f = mean.y() * n;
-      m.e0 = f + u * u.dot(m.e0 - f);
-      m.e1 = f + u * u.dot(m.e1 - f);
-    } else {
-      m.e0 = m.e1 = mean.head<2>();
-    }
-    m.mean = mean;
+void LandmarkSlam::refresh(int id) {
+  MapLandmark& m = map_[id];
+  m.mean = backend_->landmark(id);
+  if (m.cls == LandmarkClass::line) {
+    // Keep the extent on the moved line.
+    m.e0 = footOnLine(m.mean, m.e0);
+    m.e1 = footOnLine(m.mean, m.e1);
+  } else {
+    m.e0 = m.e1 = m.mean.head<2>();
   }
+}
+
+void LandmarkSlam::refreshAll() {
+  for (std::size_t k = 0; k < map_.size(); ++k) refresh(static_cast<int>(k));
 }
 
 void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landmarks,
@@ -118,9 +115,7 @@ void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landma
   if (!matched.empty()) {
     backend_->update(matched, ids);
     // Every landmark is correlated with the pose: all of them moved.
-    std::vector<int> all(map_.size());
-    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-    refreshMap(all);
+    refreshAll();
     const Pose updated = backend_->pose();
     for (std::size_t k = 0; k < matched.size(); ++k) {
       MapLandmark& m = map_[ids[k]];
@@ -131,9 +126,7 @@ void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landma
   }
   handleUnmatched(obs_, out.association.match, out);
   if (backend_->endScan()) {
-    std::vector<int> all(map_.size());
-    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-    refreshMap(all);
+    refreshAll();
     index_.rebuild(map_);
   }
   out.pose = backend_->pose();
@@ -152,7 +145,7 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     if (match[i] >= 0) continue;
     const Observation& o = obs[i];
     const int dim = o.dim();
-    const double gate = chiSquareQuantile(dim, 1.0 - params_.association.gate_probability);
+    const double gate = gateThreshold(dim, params_.association.gate_probability);
     // The closest tentative of the class that passes the gate (pose and tentative taken as
     // independent: a generous gate, as the tentative's covariance includes the pose's).
     int best = -1;
@@ -162,21 +155,16 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
       if (taken[t] || tv.obs.cls != o.cls) continue;
       MapLandmark ml = tv.shape;
       ml.mean = tv.mean;
+      // Lines must also overlap, points face alike (the map's shape rule).
+      if (!shapeCompatible(o, pose, ml, params_.association)) continue;
       Eigen::MatrixXd C = Eigen::MatrixXd::Zero(3 + dim, 3 + dim);
       C.topLeftCorner<3, 3>() = pose_cov;
       C.bottomRightCorner(dim, dim) = tv.cov.topLeftCorner(dim, dim);
-      // Lines must also overlap, points face alike (the map's shape rule).
-      if (!shapeCompatible(o, pose, ml, params_.association)) continue;
       const double d2 = individualDistance(o, pose, ml, C);
       if (d2 < gate && d2 < best_d2) best = static_cast<int>(t), best_d2 = d2;
     }
     Eigen::Vector3d l;
-    Eigen::Matrix3d gx, gz;
-    landmarkFromObservation(o.cls, pose, o.z, l, &gx, &gz);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    cov.topLeftCorner(dim, dim) = gx.topRows(dim) * pose_cov * gx.topRows(dim).transpose() +
-                                  gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
-                                      gz.topLeftCorner(dim, dim).transpose();
+    const Eigen::Matrix3d cov = sightingCovariance(o, pose, pose_cov, &l);
     if (best >= 0) {
       Tentative& tv = tentative_[best];
       taken[best] = 1;
@@ -220,7 +208,7 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     m.seen = tv.sightings;
     if (static_cast<int>(map_.size()) <= id) map_.resize(id + 1);
     map_[id] = m;
-    refreshMap({id});
+    refresh(id);
     index_.update(id, map_[id]);
     tv.sightings = -1;  // removed below
     ++out.added;
@@ -246,9 +234,7 @@ std::vector<MapEntry> LandmarkSlam::map() const {
 
 void LandmarkSlam::finish() {
   backend_->finish();
-  std::vector<int> all(map_.size());
-  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-  refreshMap(all);
+  refreshAll();
 }
 
 }  // namespace slam

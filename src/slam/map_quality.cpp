@@ -15,7 +15,7 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
   for (std::size_t j = 1; j < map.size(); ++j) {
     const MapLandmark& b = map[j].landmark;
     const int dim = dimension(b.cls);
-    const double gate = chiSquareQuantile(dim, 1.0 - p.gate_probability);
+    const double gate = gateThreshold(dim, p.gate_probability);
     for (std::size_t i = 0; i < j; ++i) {
       const MapLandmark& a = map[i].landmark;
       if (a.cls != b.cls) continue;

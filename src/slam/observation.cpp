@@ -52,7 +52,7 @@ void addPoint(LandmarkClass cls, double x, double y, double alpha, const Eigen::
 // one wall is one landmark (a second piece would otherwise start a landmark of its own beside
 // the one the first piece matched).
 void mergeCollinearLines(const ObservationOptions& o, std::vector<Observation>& lines) {
-  const double gate = chiSquareQuantile(2, 1.0 - o.merge_gate_probability);
+  const double gate = gateThreshold(2, o.merge_gate_probability);
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t i = 0; i < lines.size() && !merged; ++i)
@@ -155,6 +155,20 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
       for (int k = 0; k < ob.dim(); ++k) ob.R(k, k) += o.model_sigma_point * o.model_sigma_point;
     }
   }
+}
+
+Eigen::Matrix3d sightingCovariance(const Observation& o, const Pose& pose,
+                                   const Eigen::Matrix3d& pose_cov, Eigen::Vector3d* l) {
+  const int dim = o.dim();
+  Eigen::Vector3d lm;
+  Eigen::Matrix3d gx, gz;
+  landmarkFromObservation(o.cls, pose, o.z, lm, &gx, &gz);
+  if (l) *l = lm;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.topLeftCorner(dim, dim) = gx.topRows(dim) * pose_cov * gx.topRows(dim).transpose() +
+                                gz.topLeftCorner(dim, dim) * o.R.topLeftCorner(dim, dim) *
+                                    gz.topLeftCorner(dim, dim).transpose();
+  return cov;
 }
 
 Eigen::Vector3d normaliseLine(const Eigen::Vector3d& l, bool* flipped) {

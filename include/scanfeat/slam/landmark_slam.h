@@ -73,7 +73,9 @@ class LandmarkSlam {
     MapLandmark shape;
     int sightings = 0, last_scan = 0;
   };
-  void refreshMap(const std::vector<int>& ids);
+  /// Take a landmark's estimate from the back end (a line's extent onto the moved line).
+  void refresh(int id);
+  void refreshAll();
   void extend(MapLandmark& m, const Observation& o, const Pose& pose) const;
   void handleUnmatched(const std::vector<Observation>& obs, const std::vector<int>& match,
                        ScanUpdate& out);

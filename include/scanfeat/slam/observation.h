@@ -7,6 +7,7 @@
 ///
 /// World landmarks: a line as (theta, d) of x cos(theta) + y sin(theta) = d; a point (real
 /// corner, virtual corner, edge) as (x, y); a circle as (x, y, rho).
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -81,6 +82,23 @@ Eigen::Vector3d innovation(LandmarkClass cls, const Eigen::Vector3d& z, const Ei
 void landmarkFromObservation(LandmarkClass cls, const Pose& pose, const Eigen::Vector3d& z,
                              Eigen::Vector3d& l, Eigen::Matrix3d* d_pose = nullptr,
                              Eigen::Matrix3d* d_z = nullptr);
+
+/// The world landmark an observation from `pose` gives (in `l` when asked) and its covariance
+/// when the pose's is `pose_cov`, the two independent: Gx pose_cov Gx^T + Gz R Gz^T.
+Eigen::Matrix3d sightingCovariance(const Observation& obs, const Pose& pose,
+                                   const Eigen::Matrix3d& pose_cov, Eigen::Vector3d* l = nullptr);
+
+/// The squared Mahalanobis distance below which a chi-square variable with `dof` degrees of
+/// freedom falls with `probability` (the gates' threshold).
+inline double gateThreshold(int dof, double probability) {
+  return chiSquareQuantile(dof, 1.0 - probability);
+}
+
+/// The foot point of `p` on the world line (theta, d) of `line`.
+inline Eigen::Vector2d footOnLine(const Eigen::Vector3d& line, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d n(std::cos(line.x()), std::sin(line.x()));
+  return p - (n.dot(p) - line.y()) * n;
+}
 
 /// A line (theta, d) with d >= 0; `flipped` says whether theta was turned by pi.
 Eigen::Vector3d normaliseLine(const Eigen::Vector3d& l, bool* flipped = nullptr);
