@@ -174,11 +174,8 @@ bool shapeCompatible(const Observation& o, const Pose& pose, const MapLandmark& 
                      const AssociationParams& p) {
   if (o.cls != l.cls) return false;
   if (o.cls == LandmarkClass::line) {
-    const Eigen::Vector2d u(-std::sin(l.mean.x()), std::cos(l.mean.x()));
-    const double a = u.dot(toParent(pose, o.p0)), b = u.dot(toParent(pose, o.p1));
-    const double c = u.dot(l.e0), d = u.dot(l.e1);
-    const double gap = std::max(std::min(a, b) - std::max(c, d), std::min(c, d) - std::max(a, b));
-    return gap <= p.line_overlap_margin;
+    return segmentGap(l.mean.x(), toParent(pose, o.p0), toParent(pose, o.p1), l.e0, l.e1) <=
+           p.line_overlap_margin;
   }
   if (o.cls == LandmarkClass::circle) return true;
   return std::abs(wrapAngle(o.direction + pose.z() - l.direction)) <= p.max_direction_difference;

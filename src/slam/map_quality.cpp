@@ -20,11 +20,7 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
       const MapLandmark& a = map[i].landmark;
       if (a.cls != b.cls) continue;
       if (a.cls == LandmarkClass::line) {
-        const Eigen::Vector2d u(-std::sin(a.mean.x()), std::cos(a.mean.x()));
-        const double a0 = u.dot(a.e0), a1 = u.dot(a.e1), b0 = u.dot(b.e0), b1 = u.dot(b.e1);
-        const double gap =
-            std::max(std::min(b0, b1) - std::max(a0, a1), std::min(a0, a1) - std::max(b0, b1));
-        if (gap > 0.0) continue;
+        if (segmentGap(a.mean.x(), a.e0, a.e1, b.e0, b.e1) > 0.0) continue;
       } else if ((a.mean.head<2>() - b.mean.head<2>()).norm() > p.search_radius) {
         continue;
       }
@@ -62,10 +58,9 @@ MapError mapError(const std::vector<MapEntry>& map, const std::vector<MapLandmar
         // The same wall: parallel within 10 deg, the map segment's middle within max_distance of
         // the true line, and the two segments overlapping along it.
         if (std::abs(wrapAngle(m.mean.x() - t.mean.x())) > deg2rad(10.0)) continue;
-        const Eigen::Vector2d n(std::cos(t.mean.x()), std::sin(t.mean.x())), u(-n.y(), n.x());
+        const Eigen::Vector2d n(std::cos(t.mean.x()), std::sin(t.mean.x()));
         if (std::abs(n.dot(mid) - t.mean.y()) > max_distance) continue;
-        const double a0 = u.dot(t.e0), a1 = u.dot(t.e1), b0 = u.dot(m.e0), b1 = u.dot(m.e1);
-        if (std::min(b0, b1) > std::max(a0, a1) || std::min(a0, a1) > std::max(b0, b1)) continue;
+        if (segmentGap(t.mean.x(), t.e0, t.e1, m.e0, m.e1) > 0.0) continue;
       } else if ((t.mean.head<2>() - m.mean.head<2>()).norm() > max_distance) {
         continue;
       }

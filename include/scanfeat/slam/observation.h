@@ -7,6 +7,7 @@
 ///
 /// World landmarks: a line as (theta, d) of x cos(theta) + y sin(theta) = d; a point (real
 /// corner, virtual corner, edge) as (x, y); a circle as (x, y, rho).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -98,6 +99,15 @@ inline double gateThreshold(int dof, double probability) {
 inline Eigen::Vector2d footOnLine(const Eigen::Vector3d& line, const Eigen::Vector2d& p) {
   const Eigen::Vector2d n(std::cos(line.x()), std::sin(line.x()));
   return p - (n.dot(p) - line.y()) * n;
+}
+
+/// The gap between segments a0-a1 and b0-b1 along the direction of a line with normal angle
+/// `theta` (negative where they overlap).
+inline double segmentGap(double theta, const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
+                         const Eigen::Vector2d& b0, const Eigen::Vector2d& b1) {
+  const Eigen::Vector2d u(-std::sin(theta), std::cos(theta));
+  const double a = u.dot(a0), b = u.dot(a1), c = u.dot(b0), d = u.dot(b1);
+  return std::max(std::min(a, b) - std::max(c, d), std::min(c, d) - std::max(a, b));
 }
 
 /// A line (theta, d) with d >= 0; `flipped` says whether theta was turned by pi.
