@@ -371,6 +371,13 @@ check "slam: --odometry-noise with three numbers missing: usage error" "[ $rc -e
 "$bin" simulate --scene floor --carmen --scans 40 -o "$work/floor" 2> /dev/null
 "$bin" slam "$work/floor/scans.log" --backend graph --association nn -o "$work/floor.jsonl" > "$work/floor.md" 2>&1; rc=$?
 check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor.jsonl') -eq 40 ] && grep -q '^| graph (nn)' '$work/floor.md'"
+"$bin" slam "$work/floor/scans.log" --scene floor --no-icp --render "$work/floor_map.png" -o "$work/floor2.jsonl" > "$work/floor2.md" 2>&1; rc=$?
+check "slam --scene --render: the map against the scene, and a picture" "[ $rc -eq 0 ] && grep -q 'Map against the scene' '$work/floor2.md' && [ -s '$work/floor_map.png' ]"
+for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'"; do
+  opt=${bad%%|*} msg=${bad#*|}
+  "$bin" slam "$work/floor/scans.log" $opt -o "$work/bad.jsonl" 2> "$work/badopt.err"; rc=$?
+  check "slam $opt: usage error naming it" "[ $rc -eq 2 ] && grep -q \"$msg\" '$work/badopt.err'"
+done
 
 [ $fail -eq 0 ] && echo "cli: all checks passed"
 exit $fail
