@@ -6,6 +6,9 @@ bin=$1 src=$2 work=$3 write_bag=$4 pcd_compress=$5
 rm -rf "$work" && mkdir -p "$work"
 fail=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAILED: $1"; fail=1; fi; }
+# Rendering loads OpenGL drivers whose allocations LeakSanitizer cannot attribute: no leak
+# checks for the commands that draw, as for the picture tests.
+render_env=(env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 # Extract the bundled scans: one JSON line per file, every key of the schema present.
 "$bin" extract "$src/data/laboratory" "$src/data/real" -o "$work/out.jsonl" 2>"$work/err.txt"
@@ -213,8 +216,8 @@ for o in in.log link.log hard.log; do
 done
 "$bin" render "$keep/g.pcd" -o "$keep/g.pcd" 2> "$work/keep.err"; rc=$?
 check "render -o the input: refused, exit 2" "[ $rc -eq 2 ] && grep -q 'g.pcd: is one of the inputs' '$work/keep.err'"
-"$bin" report "$keep/in.log" --images 0 -o "$keep" > /dev/null 2>&1
-"$bin" extract "$keep/g.pcd" "$keep/in.log" --render "$keep" -o "$keep/out.jsonl" 2> /dev/null
+"${render_env[@]}" "$bin" report "$keep/in.log" --images 0 -o "$keep" > /dev/null 2>&1
+"${render_env[@]}" "$bin" extract "$keep/g.pcd" "$keep/in.log" --render "$keep" -o "$keep/out.jsonl" 2> /dev/null
 check "inputs unchanged after every refused or nearby output" "[ \"\$(cat '$keep/in.log' '$keep/g.pcd' | sha256sum)\" = '$sum_before' ] && [ -L '$keep/link.log' ]"
 printf 'old\n' > "$keep/prev.jsonl"
 "$bin" extract "$keep/in.log" -o "$keep/prev.jsonl" > /dev/null; rc=$?
@@ -323,9 +326,6 @@ check "SIGINT inside /dev/zero read as CARMEN with --keep-going: exit 130" "stop
 check "SIGINT during segment: exit 130, said so" "stops '$bin' segment --format carmen --keep-going /dev/zero && grep -q 'interrupted: the output ends with the last complete scan' '$work/stop.err'"
 
 # Every command that extracts takes the same pipeline options; segment's help lists only its own.
-# (Rendering loads OpenGL drivers whose allocations LeakSanitizer cannot attribute: no leak
-# checks for the commands that draw, as for the picture tests.)
-render_env=(env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 "${render_env[@]}" "$bin" render "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses -o "$work/opts.png" 2> /dev/null; rc1=$?
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --segmenter kf --ellipses > /dev/null; rc2=$?
 "${render_env[@]}" "$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --segmenter ada --ellipses --images 0 -o "$work/optsreport" 2> /dev/null; rc3=$?
@@ -371,7 +371,7 @@ check "slam: --odometry-noise with three numbers missing: usage error" "[ $rc -e
 "$bin" simulate --scene floor --carmen --scans 40 -o "$work/floor" 2> /dev/null
 "$bin" slam "$work/floor/scans.log" --backend graph --association nn -o "$work/floor.jsonl" > "$work/floor.md" 2>&1; rc=$?
 check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor.jsonl') -eq 40 ] && grep -q '^| graph (nn)' '$work/floor.md'"
-"$bin" slam "$work/floor/scans.log" --scene floor --no-icp --render "$work/floor_map.png" -o "$work/floor2.jsonl" > "$work/floor2.md" 2>&1; rc=$?
+"${render_env[@]}" "$bin" slam "$work/floor/scans.log" --scene floor --no-icp --render "$work/floor_map.png" -o "$work/floor2.jsonl" > "$work/floor2.md" 2>&1; rc=$?
 check "slam --scene --render: the map against the scene, and a picture" "[ $rc -eq 0 ] && grep -q 'Map against the scene' '$work/floor2.md' && [ -s '$work/floor_map.png' ]"
 for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'"; do
   opt=${bad%%|*} msg=${bad#*|}
