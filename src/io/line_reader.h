@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
-#include <vector>
 
 namespace scanfeat {
 namespace io {
@@ -18,7 +18,10 @@ constexpr std::size_t kMaxLineBytes = 16u << 20;
 
 class LineReader {
  public:
-  explicit LineReader(std::size_t max_line = kMaxLineBytes) : max_(max_line), buf_(1 << 20) {}
+  /// `block`: bytes asked of the file at a time. The buffer is left uninitialised, so a small
+  /// file touches only the pages it fills (zeroing 1 MB per file cost more than reading it).
+  explicit LineReader(std::size_t max_line = kMaxLineBytes, std::size_t block = 1 << 20)
+      : max_(max_line), cap_(block), buf_(new char[block]) {}
   ~LineReader() {
     if (f_) std::fclose(f_);
   }
@@ -33,8 +36,8 @@ class LineReader {
   /// were already read from it (they come first).
   void adopt(std::FILE* f, const std::string& head) {
     f_ = f;
-    if (buf_.size() < head.size()) buf_.resize(head.size());
-    std::memcpy(buf_.data(), head.data(), head.size());
+    if (cap_ < head.size()) buf_.reset(new char[cap_ = head.size()]);
+    std::memcpy(buf_.get(), head.data(), head.size());
     pos_ = 0;
     len_ = head.size();
   }
@@ -47,12 +50,12 @@ class LineReader {
     for (;;) {
       if (pos_ == len_) {
         if (eof_ || !f_) break;
-        // Asked once a block (1 MB): an endless or slow input stops within one block.
+        // Asked once a block (1 MB by default): an endless or slow input stops within one block.
         if (stop_ && *stop_ && (*stop_)()) {
           eof_ = stopped_ = true;
           break;
         }
-        len_ = std::fread(buf_.data(), 1, buf_.size(), f_);
+        len_ = std::fread(buf_.get(), 1, cap_, f_);
         pos_ = 0;
         if (len_ == 0) {
           eof_ = true;
@@ -62,7 +65,7 @@ class LineReader {
           break;
         }
       }
-      const char* b = buf_.data() + pos_;
+      const char* b = buf_.get() + pos_;
       const char* nl = static_cast<const char*>(std::memchr(b, '\n', len_ - pos_));
       const std::size_t n = nl ? static_cast<std::size_t>(nl - b) : len_ - pos_;
       if (!too_long) {
@@ -108,7 +111,8 @@ class LineReader {
   }
   std::FILE* f_ = nullptr;
   std::size_t max_;
-  std::vector<char> buf_;
+  std::size_t cap_;
+  std::unique_ptr<char[]> buf_;
   std::size_t pos_ = 0, len_ = 0;
   std::string carry_;
   bool eof_ = false, error_ = false, stopped_ = false;

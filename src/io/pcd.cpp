@@ -95,7 +95,7 @@ Status checkHeader(const std::string& path) {
     return Status::error(StatusCode::io_error,
                          "PCD header line " + std::to_string(line) + ": " + why);
   };
-  LineReader f(65536);
+  LineReader f(65536, 65536);  // a header is a few hundred bytes
   if (!f.open(path)) return Status::error(StatusCode::io_error, "cannot open file");
   std::string_view view;
   bool too_long;
