@@ -208,6 +208,7 @@ int runEvaluate(const EvaluateOptions& o) {
     }
     evaluation.add(truth, det);
   }
+  for (const auto& l : evaluation.log()) std::cout << l << "\n";
   if (!kinds.empty()) {
     printSegmentationTable(kinds, seg_eval);
     return failures ? 2 : 0;

@@ -54,6 +54,9 @@ check "simulate writes scans and ground truth" "[ -f '$work/sim/scan_0002.pcd' ]
 check "evaluate finds the real corner in every scan" "grep -q '| real corners | 3 | 3 | 1.000' '$work/eval.md'"
 "$bin" extract "$work/sim" -o "$work/sim.jsonl" && "$bin" evaluate "$work/sim" --detections "$work/sim.jsonl" > "$work/eval2.md"
 check "evaluate --detections gives the same table" "diff -q '$work/eval.md' '$work/eval2.md'"
+printf 'edges:\n  enabled: false\n' > "$work/noedges.yaml"
+"$bin" evaluate "$work/sim" --config "$work/noedges.yaml" --misses > "$work/misses.md"
+check "evaluate --misses lists what was missed" "grep -q '^scan 0: missed edge' '$work/misses.md' && grep -q '^| edges | ' '$work/misses.md'"
 "$bin" simulate --scene nowhere -o "$work/x" 2> "$work/scene.err"; rc=$?
 check "unknown scene rejected" "[ $rc -eq 2 ] && grep -q 'unknown scene' '$work/scene.err'"
 
