@@ -37,6 +37,7 @@ scanfeat_add_tests(scanfeat_io_tests
   LIBS scanfeat_io scanfeat_simulation nlohmann_json::nlohmann_json)
 scanfeat_add_tests(scanfeat_simulation_tests
   SOURCES simulation/test_simulator.cpp evaluation/test_repeatability.cpp
+          evaluation/test_evaluator.cpp
   LIBS scanfeat_simulation)
 
 scanfeat_add_tests(scanfeat_slam_tests

@@ -51,12 +51,23 @@ double overlap(const LineSegment& a, const LineSegment& b) {
   return shorter > 0 ? inter / shorter : 0.0;
 }
 
+Eigen::Vector2d midpoint(const LineSegment& g) { return 0.5 * (g.p0 + g.p1); }
+// Standard deviation of that offset for a line with g's covariance: the offset at p is
+// p . n(theta) - d, whose gradient is (t, -1), t the coordinate of p along the line.
+double offsetSigma(const LineSegment& g) {
+  const Eigen::Vector2d p = midpoint(g);
+  const double t = -p.x() * std::sin(g.theta) + p.y() * std::cos(g.theta);
+  const Eigen::Vector2d j(t, -1.0);
+  return std::sqrt(std::max(0.0, j.dot(g.cov * j)));
+}
+
 Match matchLine(const LineSegment& g, const LineSegment& d, const Tolerances& t) {
   Match m;
   const double dth = wrapAngle(d.theta - g.theta), dd = d.d - g.d;
-  if (std::fabs(dth) > t.line_angle || std::fabs(dd) > t.line_distance) return m;
+  const double off = offsetAtMidpoint(g, d);
+  if (std::fabs(dth) > t.line_angle || std::fabs(off) > t.line_distance) return m;
   if (overlap(g, d) < t.line_overlap) return m;
-  m.score = std::fabs(dth) / t.line_angle + std::fabs(dd) / t.line_distance;
+  m.score = std::fabs(dth) / t.line_angle + std::fabs(off) / t.line_distance;
   m.sq = {rad2deg(dth) * rad2deg(dth), dd * dd, 0};
   m.e = Eigen::Vector2d(dth, dd);
   return m;
@@ -86,6 +97,11 @@ Match matchPoint(double gx, double gy, double ga, double dx, double dy, double d
 }
 
 }  // namespace
+
+double offsetAtMidpoint(const LineSegment& a, const LineSegment& b) {
+  const Eigen::Vector2d p = 0.5 * (a.p0 + a.p1);
+  return p.x() * std::cos(b.theta) + p.y() * std::sin(b.theta) - b.d;
+}
 
 bool withinTolerance(const LineSegment& a, const LineSegment& b, const Tolerances& t) {
   return matchLine(a, b, t).score < kInf;
@@ -154,8 +170,7 @@ double maxSigma(const Eigen::Matrix2d& C) {
 }
 
 bool observable(const LineSegment& g, const Tolerances& t) {
-  return 3 * std::sqrt(g.cov(0, 0)) <= t.line_angle &&
-         3 * std::sqrt(g.cov(1, 1)) <= t.line_distance;
+  return 3 * std::sqrt(g.cov(0, 0)) <= t.line_angle && 3 * offsetSigma(g) <= t.line_distance;
 }
 bool observable(const CircleSegment& g, const Tolerances& t) {
   return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <=
@@ -175,7 +190,7 @@ bool observable(const Edge& g, const Tolerances& t) {
 Tolerances widened(const LineSegment& g, Tolerances t) {
   const double k = t.false_positive_sigmas;
   t.line_angle = std::max(t.line_angle, k * std::sqrt(g.cov(0, 0)));
-  t.line_distance = std::max(t.line_distance, k * std::sqrt(g.cov(1, 1)));
+  t.line_distance = std::max(t.line_distance, k * offsetSigma(g));
   return t;
 }
 Tolerances widened(const CircleSegment& g, Tolerances t) {

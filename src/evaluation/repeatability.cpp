@@ -218,12 +218,9 @@ void countType(const std::vector<T>& prev, const std::vector<T>& next,
 
 bool lineFoundAgain(const LineSegment& prev, const std::vector<LineSegment>& next,
                     const LineRule& rule) {
-  const Eigen::Vector2d mid = 0.5 * (prev.p0 + prev.p1);
   for (const LineSegment& l : next) {
     if (std::fabs(wrapAngle(l.theta - prev.theta)) > rule.angle) continue;
-    // Distance of the midpoint from the line x cos(theta) + y sin(theta) = d.
-    if (std::fabs(mid.x() * std::cos(l.theta) + mid.y() * std::sin(l.theta) - l.d) <= rule.distance)
-      return true;
+    if (std::fabs(offsetAtMidpoint(prev, l)) <= rule.distance) return true;
   }
   return false;
 }

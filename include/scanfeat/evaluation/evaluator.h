@@ -32,9 +32,16 @@ struct Tolerances {
   double false_positive_sigmas = 4.0;
 };
 
+/// Signed offset of line b at the midpoint of segment a (b's x cos(theta) + y sin(theta) - d
+/// there): how far b passes from a where a was seen. Lines are compared by it rather than by
+/// the difference of d, which is the angle's error times the lever arm from the normal's foot
+/// point to the segment.
+double offsetAtMidpoint(const LineSegment& a, const LineSegment& b);
+
 /// The matching rule of the evaluation: do two landmarks of one type agree within the
-/// tolerances (lines: angle, distance and overlap; circles: centre and radius; corners and
-/// edges: position)? Corners must also be of one kind.
+/// tolerances (lines: angle, offset at a's midpoint and overlap; circles: centre and radius;
+/// corners and edges: position)? Corners must also be of one kind. `a` is the reference (the
+/// truth).
 bool withinTolerance(const LineSegment& a, const LineSegment& b, const Tolerances& t);
 bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Tolerances& t);
 bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t);
