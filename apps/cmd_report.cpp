@@ -9,10 +9,14 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "batch.h"
 #include "common.h"
 #include "output.h"
 #include "scanfeat/io/config.h"
+#include "scanfeat/math.h"
+#include "slam_run.h"
 #include "scanfeat/visualization/charts.h"
 #include "scanfeat/visualization/landmark_renderer.h"
 
@@ -31,6 +35,8 @@ struct ReportOptions {
   double covariance_scale = 1.0;
   ParamOptions params;
   InputOptions input;
+  bool slam = false;
+  SlamOptions slam_options;  ///< the estimator's; inputs, outputs and parameters are the report's
 };
 
 struct ScanSummary {
@@ -367,6 +373,82 @@ std::string reportPage(const std::vector<std::string>& files, const std::vector<
   return f.str();
 }
 
+// The rows of one log's SLAM error table (errors.json of scanfeat slam) as HTML.
+void slamTable(const nlohmann::json& source, std::ostream& f) {
+  char buf[256];
+  f << "<h3>" << html(source.value("source", ""))
+    << "</h3>\n<table><tr><th class=l>method</th>"
+       "<th>ATE position [m]</th><th>aligned [m]</th><th>ATE heading [deg]</th>";
+  for (int d : {1, 5, 10}) f << "<th>RPE " << d << " [m, deg]</th>";
+  f << "<th>pose NEES/dof</th><th>landmarks</th><th>duplicates</th><th>time [s]</th></tr>\n";
+  for (const auto& m : source.value("methods", nlohmann::json::array())) {
+    std::snprintf(buf, sizeof buf, "<td>%.3f</td><td>%.3f</td><td>%.2f</td>",
+                  m.value("ate_position", 0.0), m.value("ate_position_aligned", 0.0),
+                  rad2deg(m.value("ate_heading", 0.0)));
+    f << "<tr><td class=l>" << html(m.value("method", "")) << "</td>" << buf;
+    for (const auto& e : m.value("rpe", nlohmann::json::array())) {
+      std::snprintf(buf, sizeof buf, "<td>%.3f ± %.3f, %.2f ± %.2f</td>",
+                    e.value("trans_mean", 0.0), e.value("trans_std", 0.0),
+                    rad2deg(e.value("rot_mean", 0.0)), rad2deg(e.value("rot_std", 0.0)));
+      f << buf;
+    }
+    auto cell = [&](const char* key, const char* format) {
+      if (!m.contains(key)) return std::string("<td>-</td>");
+      std::snprintf(buf, sizeof buf, format, m[key].get<double>());
+      return "<td>" + std::string(buf) + "</td>";
+    };
+    f << cell("pose_nees_per_dof", "%.2f") << cell("landmarks", "%.0f")
+      << cell("duplicates", "%.0f") << cell("time_s", "%.3f") << "</tr>\n";
+  }
+  f << "</table>\n";
+}
+
+// With --slam: landmark SLAM over the inputs as scanfeat slam runs it, its outputs in DIR/slam/,
+// and a section with each log's error table and the map. Returns the problems reported.
+int slamSection(const ReportOptions& o, std::string& out) {
+  out.clear();
+  if (!o.slam) return 0;
+  const fs::path dir = fs::path(o.dir) / "slam";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    reportError(dir.string(), "cannot create directory: " + ec.message());
+    return 1;
+  }
+  SlamOptions so = o.slam_options;
+  so.inputs = o.inputs;
+  so.params = o.params;
+  so.input = o.input;
+  so.trajectory = (dir / "trajectory.jsonl").string();
+  so.map = (dir / "map.json").string();
+  so.errors = (dir / "errors.json").string();
+  so.render = (dir / "map.png").string();
+  std::ostringstream tables;  // the same figures go into the page
+  const int rc = runSlam(so, tables);
+  std::ostringstream f;
+  f << "<h2>SLAM</h2>\n<p>Landmark SLAM over each log (<code>scanfeat slam</code>, back end "
+    << html(so.backend) << ", " << html(so.association) << " association";
+  if (!so.odometry_noise.empty())
+    f << ", odometry synthesised from the log's poses with α = " << html(so.odometry_noise)
+      << ", seed " << so.seed;
+  f << "), against odometry alone and an ICP scan matcher. Outputs: "
+       "<a href=\"slam/trajectory.jsonl\">trajectory</a>, <a href=\"slam/map.json\">map</a>, "
+       "<a href=\"slam/errors.json\">errors</a>.</p>\n";
+  nlohmann::json errors;
+  std::ifstream in(so.errors);
+  if (in) errors = nlohmann::json::parse(in, nullptr, false);
+  if (errors.is_array())
+    for (const auto& source : errors) slamTable(source, f);
+  if (rc != 0)
+    f << "<p class=bad>SLAM reported problems (the command's messages say which); the figures "
+         "above cover what it could run.</p>\n";
+  if (fs::exists(so.render))
+    f << "<p><a href=\"slam/map.png\"><img src=\"slam/map.png\" width=\"800\" alt=\"SLAM "
+         "map\"></a></p>\n";
+  out = f.str();
+  return rc != 0;
+}
+
 int runReport(const ReportOptions& o) {
   LandmarkParams params;
   io::ReadOptions read;
@@ -375,6 +457,7 @@ int runReport(const ReportOptions& o) {
     s = Status::error(StatusCode::invalid_parameter, "--threads must lie in [1, 256]");
   if (s.ok() && o.images < 0)
     s = Status::error(StatusCode::invalid_parameter, "--images must be >= 0");
+  if (s.ok() && o.slam) s = checkSlamOptions(o.slam_options);
   if (!s.ok()) return usageError(s);
   std::error_code ec;
   fs::create_directories(fs::path(o.dir) / "scans", ec);
@@ -398,10 +481,12 @@ int runReport(const ReportOptions& o) {
   failures += writeCharts(o, st, scans.size(), chart_errors);
   std::string per_source;
   failures += perSourceSection(o, scans, per_source);
+  std::string slam;
+  failures += slamSection(o, slam);
   const std::size_t n = scans.size();
   const std::string page = (fs::path(o.dir) / "index.html").string();
   const Status written =
-      replaceFileWith(page, reportPage(files, scans, st, chart_errors, params, per_source));
+      replaceFileWith(page, reportPage(files, scans, st, chart_errors, params, per_source + slam));
   if (!written.ok()) {
     reportError(page, written.message);
     return 2;
@@ -427,6 +512,11 @@ void setupReport(CLI::App& app) {
   cmd->add_option("--covariance-scale", o->covariance_scale,
                   "draw covariance ellipses this many times larger")
       ->capture_default_str();
+  cmd->add_flag("--slam", o->slam,
+                "add a SLAM section: landmark SLAM over each log as scanfeat slam runs it, with "
+                "its error table and map (outputs in DIR/slam/); the estimator options below "
+                "are slam's");
+  addSlamEstimatorOptions(*cmd, o->slam_options);
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

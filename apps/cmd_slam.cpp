@@ -13,6 +13,7 @@
 
 #include "common.h"
 #include "output.h"
+#include "slam_run.h"
 #include "scanfeat/slam/icp_odometry.h"
 #include "scanfeat/slam/landmark_slam.h"
 #include "scanfeat/slam/map_quality.h"
@@ -24,22 +25,6 @@ namespace scanfeat {
 namespace app {
 
 namespace {
-
-struct SlamOptions {
-  std::vector<std::string> inputs;
-  std::string backend = "ekf", association = "jcbb";
-  std::string odometry_noise, odometry_model;
-  unsigned seed = 1;
-  std::string trajectory, map, render, errors;
-  bool reference = true, icp = true;
-  int optimise_every = 10, window = 0;
-  std::string loss = "huber";
-  std::string use = "lines,corners,virtual-corners,circles";
-  std::string model_error;
-  std::string scene;
-  ParamOptions params;
-  InputOptions input;
-};
 
 // One source's run: the estimator, the baselines and what the outputs need.
 struct Run {
@@ -286,7 +271,7 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
 
 // The trajectory, map, error table and picture of every run; returns the problems reported.
 int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
-                 std::vector<std::unique_ptr<Run>>& runs) {
+                 std::vector<std::unique_ptr<Run>>& runs, std::ostream& table) {
   int failures = 0;
   std::ostringstream traj;
   nlohmann::json maps = nlohmann::json::array(), errors = nlohmann::json::array();
@@ -352,14 +337,14 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
     mine.duplicates = dups;
     mine.time_s = r->time_s;
     rows.push_back(mine);
-    printTable(r->source, rows, std::cout);
+    printTable(r->source, rows, table);
     nlohmann::json ej;
     ej["source"] = r->source;
     for (const auto& row : rows) ej["methods"].push_back(errorJson(row));
     if (!o.scene.empty()) {
       sim::Scene scene;
       sim::sceneByName(o.scene, scene);
-      ej["map"] = printMapError(slam::mapError(map, sceneLandmarks(scene)), std::cout);
+      ej["map"] = printMapError(slam::mapError(map, sceneLandmarks(scene)), table);
     }
     errors.push_back(ej);
   }
@@ -395,7 +380,17 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
   return failures;
 }
 
-int runSlam(const SlamOptions& o) {
+}  // namespace
+
+Status checkSlamOptions(const SlamOptions& o) {
+  LandmarkParams params;
+  io::ReadOptions read;
+  slam::SlamParams sp;
+  slam::OdometryNoise synth_noise;
+  return slamSettings(o, params, read, sp, synth_noise);
+}
+
+int runSlam(const SlamOptions& o, std::ostream& table) {
   LandmarkParams params;
   io::ReadOptions read;
   slam::SlamParams sp;
@@ -515,30 +510,45 @@ int runSlam(const SlamOptions& o) {
     run->stamp.push_back(in.record.stamp.value_or(std::nan("")));
   });
 
-  failures += writeOutputs(o, sp, runs);
+  failures += writeOutputs(o, sp, runs, table);
   return failures ? 2 : 0;
 }
 
-}  // namespace
+void addSlamEstimatorOptions(CLI::App& cmd, SlamOptions& o) {
+  cmd.add_option("--backend", o.backend, "ekf or graph")
+      ->check(CLI::IsMember({"ekf", "graph"}))
+      ->capture_default_str();
+  cmd.add_option("--association", o.association, "nn (nearest neighbour) or jcbb")
+      ->check(CLI::IsMember({"nn", "jcbb"}))
+      ->capture_default_str();
+  cmd.add_option("--odometry-noise", o.odometry_noise,
+                 "A1,A2,A3,A4: synthesise odometry from the log's poses with this noise (the "
+                 "poses become the reference)");
+  cmd.add_option("--odometry-model", o.odometry_model,
+                 "A1,A2,A3,A4: the odometry noise the estimator assumes (default: "
+                 "--odometry-noise, else 0.01,0.001,0.01,0.001)");
+  cmd.add_option("--seed", o.seed, "seed of the synthesised odometry")->capture_default_str();
+  cmd.add_option("--optimise-every", o.optimise_every, "graph: scans between solves")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd.add_option("--window", o.window, "graph: poses a solve moves (0 = all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--loss", o.loss, "graph: robust loss on observations")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str();
+  cmd.add_option("--model-error", o.model_error,
+                 "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
+                 "observation's covariance (default 0,0,0)");
+  cmd.add_option("--use", o.use, "the landmark types that SLAM observes")->capture_default_str();
+}
 
 void setupSlam(CLI::App& app) {
   auto o = std::make_shared<SlamOptions>();
   CLI::App* cmd = app.add_subcommand(
       "slam", "landmark SLAM over a log: trajectory, map, and the errors against the log's poses");
   cmd->add_option("inputs", o->inputs, "logs (CARMEN, bags) or directories of them")->required();
-  cmd->add_option("--backend", o->backend, "ekf or graph")
-      ->check(CLI::IsMember({"ekf", "graph"}))
-      ->capture_default_str();
-  cmd->add_option("--association", o->association, "nn (nearest neighbour) or jcbb")
-      ->check(CLI::IsMember({"nn", "jcbb"}))
-      ->capture_default_str();
-  cmd->add_option("--odometry-noise", o->odometry_noise,
-                  "A1,A2,A3,A4: synthesise odometry from the log's poses with this noise (the "
-                  "poses become the reference)");
-  cmd->add_option("--odometry-model", o->odometry_model,
-                  "A1,A2,A3,A4: the odometry noise the estimator assumes (default: "
-                  "--odometry-noise, else 0.01,0.001,0.01,0.001)");
-  cmd->add_option("--seed", o->seed, "seed of the synthesised odometry")->capture_default_str();
+  addSlamEstimatorOptions(*cmd, *o);
   cmd->add_option("-o,--output", o->trajectory, "trajectory, one JSON object per scan")->required();
   cmd->add_option("--map", o->map, "the map's landmarks as JSON");
   cmd->add_option("--render", o->render, "a PNG of the map and trajectories");
@@ -546,25 +556,12 @@ void setupSlam(CLI::App& app) {
   cmd->add_flag("--reference,!--no-reference", o->reference,
                 "errors against the log's poses (on where every scan has one)");
   cmd->add_flag("--icp,!--no-icp", o->icp, "run the ICP baseline for the error table");
-  cmd->add_option("--optimise-every", o->optimise_every, "graph: scans between solves")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--window", o->window, "graph: poses a solve moves (0 = all)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--loss", o->loss, "graph: robust loss on observations")
-      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
-      ->capture_default_str();
-  cmd->add_option("--model-error", o->model_error,
-                  "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
-                  "observation's covariance (default 0,0,0)");
   cmd->add_option("--scene", o->scene,
                   "a simulated log's scene (floor, ...): the map's errors against its landmarks");
-  cmd->add_option("--use", o->use, "the landmark types that SLAM observes")->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {
-    const int rc = runSlam(*o);
+    const int rc = runSlam(*o, std::cout);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -52,6 +52,19 @@ check "report: a per-source table with a row per source" \
 check "report: a chart per source, not blank" "[ -f '$work/report/charts/source-14.png' ] && '$png' '$work/report/charts/source-14.png' 0 0 0.005 > /dev/null"
 "$bin" report "$src/data/carmen/intel-corrected-excerpt.log" -o "$work/one" --images 0 2> /dev/null
 check "report of one source: no per-source section" "! grep -q 'Per source' '$work/one/index.html'"
+# report --slam: the SLAM section of scanfeat slam's run, its outputs beside the page.
+"$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --images 0 --slam \
+  --odometry-noise 0.01,0.001,0.01,0.001 --seed 3 -o "$work/slam" 2> /dev/null; rc=$?
+check "report --slam: exit 0, a SLAM section with odometry, ICP and ekf rows" \
+  "[ $rc -eq 0 ] && grep -q '<h2>SLAM</h2>' '$work/slam/index.html' && grep -q '<td class=l>odometry</td>' '$work/slam/index.html' && grep -q '<td class=l>ekf (jcbb)</td>' '$work/slam/index.html'"
+check "report --slam: trajectory, map and errors beside it, the map picture not blank" \
+  "[ \$(wc -l < '$work/slam/slam/trajectory.jsonl') -eq 30 ] && grep -q '\"landmarks\"' '$work/slam/slam/map.json' && grep -q ate_position '$work/slam/slam/errors.json' && '$png' '$work/slam/slam/map.png' 0 0 0.003 > /dev/null"
+"$bin" report "$src/data/carmen/intel-corrected-excerpt.log" --slam --odometry-noise 1,2 -o "$work/slambad" 2> "$work/slambad.err"; rc=$?
+check "report --slam with a bad --odometry-noise: usage error before any work" \
+  "[ $rc -eq 2 ] && grep -q 'A1,A2,A3,A4' '$work/slambad.err' && [ ! -e '$work/slambad/index.html' ]"
+"$bin" report "$src/data/laboratory" --images 0 --slam -o "$work/slampcd" 2> "$work/slampcd.err"; rc=$?
+check "report --slam on clouds without odometry: the report, the problem named, exit 2" \
+  "[ $rc -eq 2 ] && grep -q 'no odometry and no poses' '$work/slampcd.err' && grep -q 'SLAM reported problems' '$work/slampcd/index.html'"
 browser=$(command -v chromium || command -v chromium-browser || true)
 check "chromium is installed" "[ -n '$browser' ]"
 if [ -n "$browser" ]; then
