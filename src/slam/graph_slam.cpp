@@ -257,6 +257,8 @@ void GraphBackend::update(const std::vector<Observation>& obs, const std::vector
   im.pose_cov = IKH * im.pose_cov * IKH.transpose() + K * N * K.transpose();
 }
 
+bool GraphBackend::revisesObservations() const { return impl_->p.loss != "none"; }
+
 int GraphBackend::add(const Observation& o) {
   Impl& im = *impl_;
   const int dim = o.dim();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "scanfeat/slam/ekf_slam.h"
+#include "scanfeat/slam/map_quality.h"
 
 namespace scanfeat {
 namespace slam {
@@ -200,8 +201,18 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     }
   }
   // Confirmed tentatives enter the map, initialised from their latest sighting (this scan).
+  // For an estimator that cannot revise its updates (the EKF), not when the map already holds
+  // the landmark: a duplicate splits the landmark's later sightings and grows the state. (A
+  // graph with a robust loss keeps its tentatives: measured on the shared logs, neither leaving
+  // them out nor adding them as observations of the held landmark lowered its errors.)
   for (std::size_t t : confirmed) {
     Tentative& tv = tentative_[t];
+    const int dup = scan_ > 0 && !backend_->revisesObservations() ? mapDuplicate(tv, pose) : -1;
+    if (dup >= 0) {
+      ++map_[dup].seen;
+      tv.sightings = -1;
+      continue;
+    }
     const int id = backend_->add(tv.obs);
     MapLandmark m = tv.shape;
     m.mean = backend_->landmark(id);
@@ -220,6 +231,27 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
   for (auto& tv : fresh) keep.push_back(std::move(tv));
   tentative_.swap(keep);
   out.tentative = static_cast<int>(tentative_.size());
+}
+
+// A map landmark that tentative tv duplicates (map_quality.h, the rule the map is scored by),
+// or -1. Its sightings failed the association gates, whose covariance is the joint one; the sum
+// here (tv's covariance holds the pose's) is wider, so a landmark the map holds is not entered
+// twice while one that differs by more than both uncertainties still is.
+int LandmarkSlam::mapDuplicate(const Tentative& tv, const Pose& pose) const {
+  const AssociationParams& p = params_.association;
+  observationSearchPoints(tv.obs, pose, p.line_sample_spacing, search_points_);
+  index_.query(search_points_, p.search_radius, candidates_);
+  MapLandmark candidate = tv.shape;
+  candidate.mean = tv.mean;
+  int best = -1;
+  double best_d2 = gateThreshold(dimension(candidate.cls), p.gate_probability);
+  for (int id : candidates_) {
+    if (id >= static_cast<int>(map_.size())) continue;
+    const double d2 =
+        duplicateDistance(map_[id], backend_->landmarkCovariance(id), candidate, tv.cov, p);
+    if (d2 < best_d2) best = id, best_d2 = d2;
+  }
+  return best;
 }
 
 std::vector<MapEntry> LandmarkSlam::map() const {

@@ -10,30 +10,33 @@
 namespace scanfeat {
 namespace slam {
 
+double duplicateDistance(const MapLandmark& a, const Eigen::MatrixXd& ca, const MapLandmark& b,
+                         const Eigen::MatrixXd& cb, const AssociationParams& p) {
+  constexpr double kFar = std::numeric_limits<double>::infinity();
+  if (a.cls != b.cls) return kFar;
+  if (a.cls == LandmarkClass::line) {
+    if (segmentGap(a.mean.x(), a.e0, a.e1, b.e0, b.e1) > 0.0) return kFar;
+  } else if ((a.mean.head<2>() - b.mean.head<2>()).norm() > p.search_radius) {
+    return kFar;
+  }
+  const int dim = dimension(a.cls);
+  Eigen::VectorXd v = (b.mean - a.mean).head(dim);
+  if (a.cls == LandmarkClass::line) v(0) = wrapAngle(v(0));
+  const Eigen::MatrixXd S = ca.topLeftCorner(dim, dim) + cb.topLeftCorner(dim, dim);
+  Eigen::LLT<Eigen::MatrixXd> llt(S);
+  return llt.info() == Eigen::Success ? v.dot(llt.solve(v)) : kFar;
+}
+
 int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p) {
   int dups = 0;
   for (std::size_t j = 1; j < map.size(); ++j) {
     const MapLandmark& b = map[j].landmark;
-    const int dim = dimension(b.cls);
-    const double gate = gateThreshold(dim, p.gate_probability);
-    for (std::size_t i = 0; i < j; ++i) {
-      const MapLandmark& a = map[i].landmark;
-      if (a.cls != b.cls) continue;
-      if (a.cls == LandmarkClass::line) {
-        if (segmentGap(a.mean.x(), a.e0, a.e1, b.e0, b.e1) > 0.0) continue;
-      } else if ((a.mean.head<2>() - b.mean.head<2>()).norm() > p.search_radius) {
-        continue;
-      }
-      Eigen::VectorXd v = (b.mean - a.mean).head(dim);
-      if (a.cls == LandmarkClass::line) v(0) = wrapAngle(v(0));
-      const Eigen::MatrixXd S =
-          map[i].cov.topLeftCorner(dim, dim) + map[j].cov.topLeftCorner(dim, dim);
-      Eigen::LLT<Eigen::MatrixXd> llt(S);
-      if (llt.info() == Eigen::Success && v.dot(llt.solve(v)) < gate) {
+    const double gate = gateThreshold(dimension(b.cls), p.gate_probability);
+    for (std::size_t i = 0; i < j; ++i)
+      if (duplicateDistance(map[i].landmark, map[i].cov, b, map[j].cov, p) < gate) {
         ++dups;
         break;
       }
-    }
   }
   return dups;
 }

@@ -500,3 +500,30 @@ TEST(MapQuality, MatchesMapLandmarksToTheTruthAndCountsDuplicates) {
   EXPECT_NEAR(circles.mean_abs_error(0), 0.02, 1e-12);
   EXPECT_EQ(countDuplicates(map, AssociationParams()), 1);  // the second wall
 }
+
+TEST(MapQuality, ADuplicateOverlapsAndAgreesWithinBothCovariances) {
+  // The rule by which the map is scored and by which the EKF keeps a landmark it holds out of
+  // the map: a wall and pieces of it or of a neighbour, each known to 1 cm and 0.6 deg.
+  MapLandmark wall;
+  wall.cls = LandmarkClass::line;
+  wall.mean = Eigen::Vector3d(kPi / 2, 2.0, 0.0);
+  wall.e0 = {0, 2}, wall.e1 = {4, 2};
+  const Eigen::MatrixXd C = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  auto piece = [&](double d, double x0, double x1) {
+    MapLandmark l = wall;
+    l.mean.y() = d;
+    l.e0 = {x0, d}, l.e1 = {x1, d};
+    return l;
+  };
+  const AssociationParams p;
+  const double gate = gateThreshold(2, p.gate_probability);
+  // 1 cm off over the same stretch: Mahalanobis 0.01^2 / 2e-4 = 0.5.
+  EXPECT_NEAR(duplicateDistance(wall, C, piece(2.01, 1, 3), C, p), 0.5, 1e-9);
+  EXPECT_GT(duplicateDistance(wall, C, piece(2.10, 1, 3), C, p), gate);         // a wall 10 cm away
+  EXPECT_TRUE(std::isinf(duplicateDistance(wall, C, piece(2.0, 5, 7), C, p)));  // further along
+  MapLandmark post;
+  post.cls = LandmarkClass::circle;
+  post.mean = Eigen::Vector3d(1, 2, 0.2);
+  post.e0 = post.e1 = {1, 2};
+  EXPECT_TRUE(std::isinf(duplicateDistance(wall, C, post, 1e-4 * Eigen::Matrix3d::Identity(), p)));
+}

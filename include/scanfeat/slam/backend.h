@@ -41,6 +41,9 @@ class Backend {
   virtual void update(const std::vector<Observation>& obs, const std::vector<int>& ids) = 0;
   /// A new landmark from an observation of the current pose; returns its id (0, 1, ...).
   virtual int add(const Observation& obs) = 0;
+  /// Whether the estimator re-solves from every observation with a robust loss (a graph), so
+  /// that what it was given can still be outweighed; an EKF's update is final.
+  virtual bool revisesObservations() const { return false; }
   /// The scan is done. Returns true when the estimates moved by more than an update does (a
   /// graph optimised), so that the map's search index is rebuilt.
   virtual bool endScan() { return false; }

@@ -40,6 +40,7 @@ class GraphBackend : public Backend {
   int landmarks() const override;
   void update(const std::vector<Observation>& obs, const std::vector<int>& ids) override;
   int add(const Observation& obs) override;
+  bool revisesObservations() const override;
   bool endScan() override;
   void finish() override;
   std::vector<Pose> trajectory() const override;

@@ -79,12 +79,15 @@ class LandmarkSlam {
   void extend(MapLandmark& m, const Observation& o, const Pose& pose) const;
   void handleUnmatched(const std::vector<Observation>& obs, const std::vector<int>& match,
                        ScanUpdate& out);
+  int mapDuplicate(const Tentative& tv, const Pose& pose) const;
   SlamParams params_;
   std::unique_ptr<Backend> backend_;
   std::vector<MapLandmark> map_;
   LandmarkIndex index_;
   std::vector<Tentative> tentative_;
   std::vector<Observation> obs_;
+  mutable std::vector<Eigen::Vector2d> search_points_;  ///< mapDuplicate's buffers
+  mutable std::vector<int> candidates_;
   bool started_ = false;
   int scan_ = 0;
 };

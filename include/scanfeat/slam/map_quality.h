@@ -10,10 +10,15 @@
 namespace scanfeat {
 namespace slam {
 
-/// Landmarks of `map` that duplicate an earlier one: the same class, parameters compatible by
-/// the chi-square gate of `params` on their difference (with the sum of their covariances),
-/// and, for lines, extents that overlap (collinear pieces apart are separate segments of one
-/// line, not duplicates); points within search_radius.
+/// Squared Mahalanobis distance between landmarks a and b (covariances ca and cb summed) when
+/// they could be one landmark: the same class and, for lines, extents that overlap (collinear
+/// pieces apart are separate segments of one line, not duplicates), points within
+/// search_radius; infinity otherwise. Below gateThreshold(dim, params.gate_probability), b
+/// duplicates a.
+double duplicateDistance(const MapLandmark& a, const Eigen::MatrixXd& ca, const MapLandmark& b,
+                         const Eigen::MatrixXd& cb, const AssociationParams& params);
+
+/// Landmarks of `map` that duplicate an earlier one (duplicateDistance within the gate).
 int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& params);
 
 /// The map against true landmarks (world frame; lines with their segment as e0, e1): each map
