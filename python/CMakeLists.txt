@@ -2,7 +2,7 @@
 # The package `scanfeat` in build/python (importable with PYTHONPATH=build/python) and its
 # installation into the interpreter's site-packages.
 pybind11_add_module(_scanfeat NO_EXTRAS src/module.cpp)  # no LTO: a faster link
-target_link_libraries(_scanfeat PRIVATE scanfeat_core scanfeat_io yaml-cpp)
+target_link_libraries(_scanfeat PRIVATE scanfeat_core scanfeat_io scanfeat_slam yaml-cpp)
 if(SCANFEAT_HAVE_VISUALIZATION)
   target_link_libraries(_scanfeat PRIVATE scanfeat_visualization ${VTK_LIBRARIES})
   target_compile_definitions(_scanfeat PRIVATE SCANFEAT_PYTHON_RENDER)

@@ -19,7 +19,8 @@ from . import _scanfeat
 from ._scanfeat import InputError
 
 __all__ = ["Params", "Extractor", "Landmarks", "Record", "InputError", "read", "segment",
-           "fit_line", "fit_circle", "render", "can_render", "kinds"]
+           "fit_line", "fit_circle", "render", "can_render", "kinds", "Slam",
+           "synthesise_odometry"]
 
 can_render = bool(_scanfeat._can_render)
 
@@ -198,3 +199,52 @@ def render(record, landmarks, path, params=None, title=None):
 def kinds():
     """The names of the segmenters and fitters."""
     return {k: v.split(", ") for k, v in _scanfeat._kinds().items()}
+
+
+class Slam:
+    """Landmark SLAM over a sequence of scans, as `scanfeat slam` runs it (docs/slam.md): per
+    scan the odometry pose the robot reports and the scan's Landmarks; the estimate is the pose
+    with its covariance and a map of lines, corners and circles with theirs.
+
+    backend 'ekf' or 'graph'; association 'jcbb' or 'nn'; odometry_model the (a1, a2, a3, a4) of
+    the odometry motion model the estimator assumes; model_error (theta [deg], d [m], point [m])
+    standard deviations added to every observation (real walls are not straight: the shared logs
+    want (0.5, 0.01, 0.02)); use the landmark types observed."""
+
+    def __init__(self, backend="ekf", association="jcbb", odometry_model=(0.01, 0.001, 0.01, 0.001),
+                 model_error=(0.0, 0.0, 0.0), use=("lines", "corners", "virtual-corners", "circles")):
+        self._s = _scanfeat._Slam(backend, association, tuple(odometry_model), tuple(model_error),
+                                  list(use))
+
+    def add(self, landmarks, odometry, start=None):
+        """The next scan: its Landmarks and the odometry pose (x, y, theta) at it. The first scan
+        starts the map at `start` (default: its odometry pose). Returns a dict: pose, cov (3, 3),
+        matched (observations associated with the map), new (landmarks that entered it),
+        tentative (held until seen again)."""
+        return self._s.add(landmarks._r, tuple(odometry), None if start is None else tuple(start))
+
+    def finish(self):
+        """After the last scan (the graph's final solve)."""
+        self._s.finish()
+
+    def trajectory(self):
+        """The estimated pose of every scan so far, an (N, 3) array of x, y, theta."""
+        return self._s.trajectory()
+
+    def map(self):
+        """The map's landmarks: dicts of type ('line', 'corner', 'virtual_corner', 'circle',
+        'edge'), params (lines theta, d; points x, y; circles x, y, rho), cov, seen (scans that
+        saw it) and, for lines, extent (two end points)."""
+        return self._s.map()
+
+    def duplicates(self):
+        """Map landmarks that duplicate an earlier one (the map-quality rule of docs/slam.md)."""
+        return self._s.duplicates()
+
+
+def synthesise_odometry(poses, noise=(0.01, 0.001, 0.01, 0.001), seed=1):
+    """Noisy odometry for an (N, 3) array of true poses, by the rotation-translation-rotation
+    motion model with noise (a1, a2, a3, a4): the same poses `scanfeat slam --odometry-noise
+    ... --seed` uses. Returns an (N, 3) array; the first pose is the first true one."""
+    import numpy as _np
+    return _scanfeat._synthesise_odometry(_np.asarray(poses, dtype=float), tuple(noise), seed)

@@ -27,6 +27,8 @@
 #include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/preprocessing/motion.h"
 #include "scanfeat/segmentation/segmenters.h"
+#include "scanfeat/slam/landmark_slam.h"
+#include "scanfeat/slam/map_quality.h"
 #ifdef SCANFEAT_PYTHON_RENDER
 #include "scanfeat/visualization/landmark_renderer.h"
 #include "scanfeat/visualization/scan_view.h"
@@ -441,6 +443,106 @@ class ScanIterator {
   std::string where_, why_;
 };
 
+// Landmark SLAM over a sequence of scans (docs/slam.md): odometry poses as the robot reports
+// them, and each scan's landmarks; the first scan fixes the map frame.
+class Slam {
+ public:
+  Slam(const std::string& backend, const std::string& association,
+       const std::array<double, 4>& odometry_model, const std::array<double, 3>& model_error,
+       const std::vector<std::string>& use) {
+    slam::SlamParams p;
+    if (!slam::backendFromName(backend, p.backend))
+      throw py::value_error("backend must be 'ekf' or 'graph', not '" + backend + "'");
+    if (!slam::strategyFromName(association, p.association.strategy))
+      throw py::value_error("association must be 'nn' or 'jcbb', not '" + association + "'");
+    p.odometry.a1 = odometry_model[0], p.odometry.a2 = odometry_model[1];
+    p.odometry.a3 = odometry_model[2], p.odometry.a4 = odometry_model[3];
+    for (double e : model_error)
+      if (!(e >= 0 && e <= 10)) throw py::value_error("model_error values must lie in [0, 10]");
+    p.observations.model_sigma_theta = deg2rad(model_error[0]);
+    p.observations.model_sigma_d = model_error[1];
+    p.observations.model_sigma_point = model_error[2];
+    auto& ob = p.observations;
+    ob.lines = ob.corners = ob.virtual_corners = ob.edges = ob.circles = false;
+    for (const auto& u : use) {
+      if (u == "lines")
+        ob.lines = true;
+      else if (u == "corners")
+        ob.corners = true;
+      else if (u == "virtual-corners")
+        ob.virtual_corners = true;
+      else if (u == "edges")
+        ob.edges = true;
+      else if (u == "circles")
+        ob.circles = true;
+      else
+        throw py::value_error("use: unknown landmark type '" + u +
+                              "' (lines, corners, virtual-corners, edges, circles)");
+    }
+    const Status st = p.validate();
+    if (!st.ok()) throw py::value_error(st.message);
+    slam_ = std::make_unique<slam::LandmarkSlam>(p);
+  }
+  py::dict add(const Result& r, const std::array<double, 3>& odometry,
+               std::optional<std::array<double, 3>> start) {
+    const slam::Pose odo(odometry[0], odometry[1], odometry[2]);
+    if (!odo.allFinite()) throw py::value_error("odometry must be finite");
+    slam::ScanUpdate up;
+    {
+      py::gil_scoped_release unlocked;
+      if (!slam_->started()) {
+        slam_->start(start ? slam::Pose((*start)[0], (*start)[1], (*start)[2]) : odo);
+        slam_->addScan(slam::OdometryStep(), r.landmarks, up);
+      } else {
+        slam_->addScan(slam::odometryStep(last_, odo), r.landmarks, up);
+      }
+    }
+    last_ = odo;
+    py::array_t<double> cov({3, 3});
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) cov.mutable_at(i, j) = up.cov(i, j);
+    return py::dict("pose"_a = std::array<double, 3>{up.pose.x(), up.pose.y(), up.pose.z()},
+                    "cov"_a = cov, "matched"_a = up.matched, "new"_a = up.added,
+                    "tentative"_a = up.tentative);
+  }
+  void finish() {
+    py::gil_scoped_release unlocked;
+    slam_->finish();
+  }
+  py::array_t<double> trajectory() const {
+    const std::vector<slam::Pose> t = slam_->trajectory();
+    py::array_t<double> a({t.size(), std::size_t{3}});
+    for (std::size_t k = 0; k < t.size(); ++k)
+      for (int j = 0; j < 3; ++j) a.mutable_at(k, j) = t[k](j);
+    return a;
+  }
+  py::list map() const {
+    py::list out;
+    for (const auto& e : slam_->map()) {
+      const int dim = slam::dimension(e.landmark.cls);
+      py::array_t<double> mean(dim), cov({dim, dim});
+      for (int i = 0; i < dim; ++i) {
+        mean.mutable_at(i) = e.landmark.mean(i);
+        for (int j = 0; j < dim; ++j) cov.mutable_at(i, j) = e.cov(i, j);
+      }
+      py::dict d("type"_a = slam::toString(e.landmark.cls), "params"_a = mean, "cov"_a = cov,
+                 "seen"_a = e.landmark.seen);
+      if (e.landmark.cls == slam::LandmarkClass::line)
+        d["extent"] = std::array<std::array<double, 2>, 2>{
+            {{e.landmark.e0.x(), e.landmark.e0.y()}, {e.landmark.e1.x(), e.landmark.e1.y()}}};
+      out.append(d);
+    }
+    return out;
+  }
+  int duplicates() const {
+    return slam::countDuplicates(slam_->map(), slam_->params().association);
+  }
+
+ private:
+  std::unique_ptr<slam::LandmarkSlam> slam_;
+  slam::Pose last_ = slam::Pose::Zero();
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_scanfeat, m) {
@@ -515,6 +617,35 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def("extract_points", &Extractor::extractPoints, "xy"_a)
       .def("extract_record", &Extractor::extractRecord, "record"_a);
 
+  py::class_<Slam>(m, "_Slam")
+      .def(py::init<const std::string&, const std::string&, const std::array<double, 4>&,
+                    const std::array<double, 3>&, const std::vector<std::string>&>(),
+           "backend"_a, "association"_a, "odometry_model"_a, "model_error"_a, "use"_a)
+      .def("add", &Slam::add, "landmarks"_a, "odometry"_a, "start"_a = py::none())
+      .def("finish", &Slam::finish)
+      .def("trajectory", &Slam::trajectory)
+      .def("map", &Slam::map)
+      .def("duplicates", &Slam::duplicates);
+  m.def(
+      "_synthesise_odometry",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& poses,
+         const std::array<double, 4>& a, unsigned seed) {
+        if (poses.ndim() != 2 || poses.shape(1) != 3)
+          throw py::value_error("poses must be an (N, 3) array of x, y, theta");
+        slam::OdometryNoise noise;
+        noise.a1 = a[0], noise.a2 = a[1], noise.a3 = a[2], noise.a4 = a[3];
+        const Status st = noise.validate();
+        if (!st.ok()) throw py::value_error(st.message);
+        slam::OdometrySynthesizer synth(noise, seed);
+        py::array_t<double> out({poses.shape(0), py::ssize_t{3}});
+        for (py::ssize_t k = 0; k < poses.shape(0); ++k) {
+          const slam::Pose o =
+              synth.next(slam::Pose(poses.at(k, 0), poses.at(k, 1), poses.at(k, 2)));
+          for (int j = 0; j < 3; ++j) out.mutable_at(k, j) = o(j);
+        }
+        return out;
+      },
+      "poses"_a, "noise"_a, "seed"_a);
   // Where the extractor reads an array's data: the array's own buffer for C-contiguous
   // float64 input (no copy), a converted copy otherwise.
   m.def("_buffer_address",

@@ -7,19 +7,12 @@
 
 #include "scanfeat/evaluation/evaluator.h"
 #include "scanfeat/math.h"
+#include "test_helpers.h"
 
 namespace scanfeat {
 namespace {
 
-LineSegment segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  LineSegment l;
-  l.p0 = a, l.p1 = b;
-  const Eigen::Vector2d t = (b - a).normalized(), n(-t.y(), t.x());
-  l.theta = std::atan2(n.y(), n.x());
-  l.d = n.dot(a);
-  if (l.d < 0) l.theta = wrapAngle(l.theta + kPi), l.d = -l.d;
-  return l;
-}
+using testing::segment;
 
 // The same segment turned by `deg` about its midpoint and moved `shift` along its normal.
 LineSegment moved(const LineSegment& g, double deg, double shift) {

@@ -82,15 +82,7 @@ TEST(Repeatability, ConsecutiveSimulatedScansFindTheirLandmarksAgain) {
 // The rule that counts every line: within 3 deg, and within 10 cm of the moved segment's
 // midpoint, however far the line's normal foot point is (a short wall seen far off its normal).
 TEST(Repeatability, EveryLineRuleMeasuresAtTheSegmentsMidpoint) {
-  auto segment = [](Eigen::Vector2d a, Eigen::Vector2d b) {
-    LineSegment l;
-    l.p0 = a, l.p1 = b;
-    const Eigen::Vector2d t = (b - a).normalized(), n(-t.y(), t.x());
-    l.theta = std::atan2(n.y(), n.x());
-    l.d = n.dot(a);
-    if (l.d < 0) l.theta = wrapAngle(l.theta + kPi), l.d = -l.d;
-    return l;
-  };
+  using testing::segment;
   // A 1 m wall from (8, 2) to (9, 2.2): its normal foot point is far from it.
   const LineSegment prev = segment({8, 2}, {9, 2.2});
   const Eigen::Vector2d mid(8.5, 2.1),

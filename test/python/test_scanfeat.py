@@ -333,3 +333,73 @@ def test_extract_many_equals_one_call_per_scan():
     assert len(ex.extract_many(rows, recs[0].angle_min, recs[0].angle_increment)) == len(recs)
     with pytest.raises(ValueError, match="scan 1"):
         ex.extract_many([recs[0].ranges, np.full(5, np.nan)], 0.0, 0.01)
+
+
+def _slam_run(records, odometry, **kw):
+    ex = scanfeat.Extractor()
+    slam = scanfeat.Slam(**kw)
+    steps = [slam.add(ex.extract_record(r), o, start=records[0].pose) for r, o in zip(records, odometry)]
+    slam.finish()
+    return slam, steps
+
+
+def test_slam_is_the_commands_run(tmp_path):
+    """The same synthesised odometry, extraction and estimator as `scanfeat slam`: the same
+    trajectory to the last digit the JSON keeps."""
+    records = list(scanfeat.read(LOG))
+    poses = np.array([r.pose for r in records])
+    odometry = scanfeat.synthesise_odometry(poses, (0.01, 0.001, 0.01, 0.001), seed=3)
+    assert np.allclose(odometry[0], poses[0])
+    assert np.abs(odometry - poses).max() > 0.01  # noisy after the first pose
+    slam, steps = _slam_run(records, odometry)
+    out = tmp_path / "traj.jsonl"
+    subprocess.run([BIN, "slam", LOG, "--odometry-noise", "0.01,0.001,0.01,0.001", "--seed", "3",
+                    "--no-icp", "-o", str(out)], check=True, capture_output=True)
+    command = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(command) == len(steps) == len(records)
+    traj = slam.trajectory()
+    for c, s, t in zip(command, steps, traj):
+        assert np.allclose(c["pose"], s["pose"], rtol=0, atol=1e-12)
+        assert np.allclose(c["pose"], t, rtol=0, atol=1e-12)
+        assert np.allclose(c["cov"], s["cov"], rtol=0, atol=1e-15)
+        assert (c["matched"], c["new"]) == (s["matched"], s["new"])
+
+
+def test_slam_beats_its_odometry_and_maps_with_covariances():
+    """30 scans of the Intel excerpt (0.7 m and 22 deg apart) with synthesised odometry: the
+    estimate is several times closer to the corrected poses than the odometry, every seed."""
+    records = list(scanfeat.read(LOG))
+    poses = np.array([r.pose for r in records])
+    rmse = lambda t: np.sqrt(((t - poses)[:, :2] ** 2).sum(axis=1).mean())
+    for seed in (1, 2, 3, 4):
+        odometry = scanfeat.synthesise_odometry(poses, seed=seed)
+        slam, steps = _slam_run(records, odometry)
+        assert rmse(slam.trajectory()) < 0.6
+        assert rmse(slam.trajectory()) < 0.5 * rmse(odometry)
+        assert sum(s["matched"] for s in steps) > len(steps)  # about 2 per scan
+        m = slam.map()
+        assert len(m) > 10 and slam.duplicates() <= 0.05 * len(m)
+        for lm in m:
+            assert lm["type"] in ("line", "corner", "virtual_corner", "circle")
+            assert lm["cov"].shape == (len(lm["params"]),) * 2
+            assert np.all(np.linalg.eigvalsh(lm["cov"]) > 0)
+            assert lm["seen"] >= 1
+        assert all(len(lm["extent"]) == 2 for lm in m if lm["type"] == "line")
+
+
+def test_slam_bad_options_raise_value_error():
+    with pytest.raises(ValueError, match="backend"):
+        scanfeat.Slam(backend="kalman")
+    with pytest.raises(ValueError, match="association"):
+        scanfeat.Slam(association="greedy")
+    with pytest.raises(ValueError, match="unknown landmark type 'walls'"):
+        scanfeat.Slam(use=["walls"])
+    with pytest.raises(ValueError, match="model_error"):
+        scanfeat.Slam(model_error=(-1.0, 0.0, 0.0))
+    with pytest.raises(ValueError):
+        scanfeat.synthesise_odometry(np.zeros((3, 2)))
+    slam = scanfeat.Slam()
+    ex = scanfeat.Extractor()
+    rec = next(iter(scanfeat.read(LOG)))
+    with pytest.raises(ValueError, match="finite"):
+        slam.add(ex.extract_record(rec), (float("nan"), 0.0, 0.0))

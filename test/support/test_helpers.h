@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Helpers shared by the tests: simulated scans with known geometry.
+#include <cmath>
 #include <random>
 
+#include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/math.h"
 #include "scanfeat/scan.h"
 #include "scanfeat/simulation/scenes.h"
 #include "scanfeat/simulation/simulator.h"
@@ -37,6 +40,17 @@ inline std::vector<double> wallRanges(double theta, double d, int n, double phi0
     r[i] = d / std::cos(ph - theta) + sigma * g(rng);
   }
   return r;
+}
+
+/// The line segment from a to b, its (theta, d) with d >= 0.
+inline LineSegment segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  LineSegment l;
+  l.p0 = a, l.p1 = b;
+  const Eigen::Vector2d t = (b - a).normalized(), n(-t.y(), t.x());
+  l.theta = std::atan2(n.y(), n.x());
+  l.d = n.dot(a);
+  if (l.d < 0) l.theta = wrapAngle(l.theta + kPi), l.d = -l.d;
+  return l;
 }
 
 }  // namespace testing
