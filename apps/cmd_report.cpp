@@ -423,6 +423,8 @@ int slamSection(const ReportOptions& o, std::string& out) {
   so.map = (dir / "map.json").string();
   so.errors = (dir / "errors.json").string();
   so.render = (dir / "map.png").string();
+  // A previous report's outputs must not stand in for this run's.
+  for (const auto& f : {so.trajectory, so.map, so.errors, so.render}) fs::remove(f, ec);
   std::ostringstream tables;  // the same figures go into the page
   const int rc = runSlam(so, tables);
   std::ostringstream f;

@@ -132,7 +132,8 @@ void LandmarkIndex::rebuild(const std::vector<MapLandmark>& map) {
   const double spacing = impl_->spacing;
   impl_.reset(new Impl);
   impl_->spacing = spacing;
-  for (std::size_t k = 0; k < map.size(); ++k) update(static_cast<int>(k), map[k]);
+  for (std::size_t k = 0; k < map.size(); ++k)
+    if (!map[k].merged) update(static_cast<int>(k), map[k]);
 }
 
 void LandmarkIndex::query(const std::vector<Eigen::Vector2d>& points, double radius,
@@ -333,7 +334,8 @@ void associate(const std::vector<Observation>& obs, const Pose& pose,
     std::vector<int> ids;
     index.query(pts, obs[i].cls == LandmarkClass::line ? line_radius : radius, ids);
     for (int id : ids)
-      if (id < static_cast<int>(map.size()) && shapeCompatible(obs[i], pose, map[id], p))
+      if (id < static_cast<int>(map.size()) && !map[id].merged &&
+          shapeCompatible(obs[i], pose, map[id], p))
         found[i].push_back(id);
     order.insert(order.end(), found[i].begin(), found[i].end());
   }

@@ -2,6 +2,7 @@
 #include "scanfeat/slam/ekf_slam.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
@@ -175,6 +176,59 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
   for (std::size_t id = 0; id < cls_.size(); ++id)
     if (cls_[id] == LandmarkClass::line) x_(offset_[id]) = wrapAngle(x_(offset_[id]));
   trajectory_.back() = x_.head<3>();
+}
+
+// The constraint h = world(drop) - world(keep) = 0: its innovation 0 - h, its Jacobians on the
+// two landmarks' states (the rest of H is zero), and H P H^T from the four blocks of P.
+void EkfBackend::differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::MatrixXd& jk,
+                                 Eigen::MatrixXd& jd, Eigen::MatrixXd& S) const {
+  const int dim = dimension(cls_[keep]), ok = offset_[keep], od = offset_[drop];
+  Eigen::Matrix2d jk2, jd2;
+  const Eigen::Vector3d wk = worldForm(keep, &jk2), wd = worldForm(drop, &jd2);
+  jk = jk2.topLeftCorner(dim, dim);
+  jd = jd2.topLeftCorner(dim, dim);
+  v = (wk - wd).head(dim);
+  if (cls_[keep] == LandmarkClass::line) v(0) = wrapAngle(v(0));
+  const auto P = this->P();
+  const Eigen::MatrixXd Pkd = P.block(ok, od, dim, dim);
+  S = jd * P.block(od, od, dim, dim) * jd.transpose() +
+      jk * P.block(ok, ok, dim, dim) * jk.transpose() - jd * Pkd.transpose() * jk.transpose() -
+      jk * Pkd * jd.transpose();
+  S = 0.5 * (S + S.transpose()).eval();
+}
+
+double EkfBackend::jointDistance(int a, int b) const {
+  if (cls_[a] != cls_[b]) return std::numeric_limits<double>::infinity();
+  Eigen::VectorXd v;
+  Eigen::MatrixXd ja, jb, S;
+  differenceModel(a, b, v, ja, jb, S);
+  Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  return v.dot(llt.solve(v));
+}
+
+bool EkfBackend::merge(int keep, int drop) {
+  if (keep == drop || cls_[keep] != cls_[drop]) return false;
+  Eigen::VectorXd v;
+  Eigen::MatrixXd jk, jd, S;
+  differenceModel(keep, drop, v, jk, jd, S);
+  Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  const int dim = dimension(cls_[keep]);
+  auto P = this->P();
+  const Eigen::MatrixXd PHt = P.middleCols(offset_[drop], dim) * jd.transpose() -
+                              P.middleCols(offset_[keep], dim) * jk.transpose();
+  // An update by the exact constraint (no measurement noise), in the Joseph form of update().
+  const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
+  x_.head(n_).noalias() += K * v;
+  const Eigen::MatrixXd A = 0.5 * K * S - PHt;
+  P.noalias() += K * A.transpose();
+  P.noalias() += A * K.transpose();
+  x_(2) = wrapAngle(x_(2));
+  for (std::size_t id = 0; id < cls_.size(); ++id)
+    if (cls_[id] == LandmarkClass::line) x_(offset_[id]) = wrapAngle(x_(offset_[id]));
+  trajectory_.back() = x_.head<3>();
+  return true;
 }
 
 int EkfBackend::add(const Observation& o) {

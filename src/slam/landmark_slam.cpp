@@ -2,6 +2,7 @@
 #include "scanfeat/slam/landmark_slam.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -124,6 +125,7 @@ void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landma
       extend(m, matched[k], updated);
       index_.update(ids[k], m);
     }
+    mergeDuplicates(ids);
   }
   handleUnmatched(obs_, out.association.match, out);
   if (backend_->endScan()) {
@@ -246,7 +248,7 @@ int LandmarkSlam::mapDuplicate(const Tentative& tv, const Pose& pose) const {
   int best = -1;
   double best_d2 = gateThreshold(dimension(candidate.cls), p.gate_probability);
   for (int id : candidates_) {
-    if (id >= static_cast<int>(map_.size())) continue;
+    if (id >= static_cast<int>(map_.size()) || map_[id].merged) continue;
     const double d2 =
         duplicateDistance(map_[id], backend_->landmarkCovariance(id), candidate, tv.cov, p);
     if (d2 < best_d2) best = id, best_d2 = d2;
@@ -254,12 +256,73 @@ int LandmarkSlam::mapDuplicate(const Tentative& tv, const Pose& pose) const {
   return best;
 }
 
+namespace {
+// Merging cannot be undone, so the test is stricter than association's gate (0.999): measured
+// on the floor and the shared logs, 0.999 merged distinct landmarks on one log (orebro, seed 1:
+// ATE 1.5 -> 7.5 m), 0.95 did not and left the floor's maps with 0-1 duplicates.
+constexpr double kMergeGateProbability = 0.95;
+}  // namespace
+
+// Landmarks that two map landmarks turned out to be, once the estimates have moved them
+// together (a loop closed, a pose corrected): a landmark observed in this scan and one that
+// overlaps it and agrees with it by the chi-square gate on their difference with its joint
+// covariance become one, by the estimator's exact constraint that they are equal. The one seen
+// more often is kept.
+void LandmarkSlam::mergeDuplicates(const std::vector<int>& observed) {
+  if (!backend_->mergesLandmarks()) return;
+  const AssociationParams& p = params_.association;
+  bool merged = false;
+  for (int id : observed) {
+    if (map_[id].merged) continue;
+    const MapLandmark& m = map_[id];
+    search_points_.clear();
+    if (m.cls == LandmarkClass::line) {
+      const double len = (m.e1 - m.e0).norm();
+      const int steps = std::max(1, static_cast<int>(std::ceil(len / p.line_sample_spacing)));
+      for (int k = 0; k <= steps; ++k) search_points_.push_back(m.e0 + (m.e1 - m.e0) * k / steps);
+    } else {
+      search_points_.push_back(m.mean.head<2>());
+    }
+    index_.query(search_points_, p.search_radius, candidates_);
+    const double gate = gateThreshold(dimension(m.cls), kMergeGateProbability);
+    for (int other : candidates_) {
+      if (other == id || other >= static_cast<int>(map_.size()) || map_[other].merged) continue;
+      if (!sameShape(map_[id], map_[other], p)) continue;
+      if (!(backend_->jointDistance(id, other) < gate)) continue;
+      const bool keep_id = map_[id].seen >= map_[other].seen;
+      const int keep = keep_id ? id : other, drop = keep_id ? other : id;
+      if (!backend_->merge(keep, drop)) continue;
+      MapLandmark& k = map_[keep];
+      MapLandmark& d = map_[drop];
+      k.seen += d.seen;
+      if (k.cls == LandmarkClass::line) {
+        // The kept extent covers both.
+        refresh(keep);
+        const Eigen::Vector2d n(std::cos(k.mean.x()), std::sin(k.mean.x())), u(-n.y(), n.x());
+        const Eigen::Vector2d f = k.mean.y() * n;
+        double t[4] = {u.dot(k.e0 - f), u.dot(k.e1 - f), u.dot(d.e0 - f), u.dot(d.e1 - f)};
+        k.e0 = f + *std::min_element(t, t + 4) * u;
+        k.e1 = f + *std::max_element(t, t + 4) * u;
+      }
+      d.merged = true;
+      merged = true;
+      if (drop == id) break;
+    }
+  }
+  if (!merged) return;
+  refreshAll();
+  index_.rebuild(map_);  // without the merged ones
+}
+
 std::vector<MapEntry> LandmarkSlam::map() const {
-  std::vector<MapEntry> out(map_.size());
+  std::vector<MapEntry> out;
   for (std::size_t k = 0; k < map_.size(); ++k) {
-    out[k].landmark = map_[k];
-    out[k].landmark.mean = backend_->landmark(static_cast<int>(k));
-    out[k].cov = backend_->landmarkCovariance(static_cast<int>(k));
+    if (map_[k].merged) continue;
+    MapEntry e;
+    e.landmark = map_[k];
+    e.landmark.mean = backend_->landmark(static_cast<int>(k));
+    e.cov = backend_->landmarkCovariance(static_cast<int>(k));
+    out.push_back(std::move(e));
   }
   return out;
 }

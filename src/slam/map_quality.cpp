@@ -10,15 +10,16 @@
 namespace scanfeat {
 namespace slam {
 
+bool sameShape(const MapLandmark& a, const MapLandmark& b, const AssociationParams& p) {
+  if (a.cls != b.cls) return false;
+  if (a.cls == LandmarkClass::line) return segmentGap(a.mean.x(), a.e0, a.e1, b.e0, b.e1) <= 0.0;
+  return (a.mean.head<2>() - b.mean.head<2>()).norm() <= p.search_radius;
+}
+
 double duplicateDistance(const MapLandmark& a, const Eigen::MatrixXd& ca, const MapLandmark& b,
                          const Eigen::MatrixXd& cb, const AssociationParams& p) {
   constexpr double kFar = std::numeric_limits<double>::infinity();
-  if (a.cls != b.cls) return kFar;
-  if (a.cls == LandmarkClass::line) {
-    if (segmentGap(a.mean.x(), a.e0, a.e1, b.e0, b.e1) > 0.0) return kFar;
-  } else if ((a.mean.head<2>() - b.mean.head<2>()).norm() > p.search_radius) {
-    return kFar;
-  }
+  if (!sameShape(a, b, p)) return kFar;
   const int dim = dimension(a.cls);
   Eigen::VectorXd v = (b.mean - a.mean).head(dim);
   if (a.cls == LandmarkClass::line) v(0) = wrapAngle(v(0));
@@ -31,9 +32,11 @@ int countDuplicates(const std::vector<MapEntry>& map, const AssociationParams& p
   int dups = 0;
   for (std::size_t j = 1; j < map.size(); ++j) {
     const MapLandmark& b = map[j].landmark;
+    if (b.merged) continue;
     const double gate = gateThreshold(dimension(b.cls), p.gate_probability);
     for (std::size_t i = 0; i < j; ++i)
-      if (duplicateDistance(map[i].landmark, map[i].cov, b, map[j].cov, p) < gate) {
+      if (!map[i].landmark.merged &&
+          duplicateDistance(map[i].landmark, map[i].cov, b, map[j].cov, p) < gate) {
         ++dups;
         break;
       }

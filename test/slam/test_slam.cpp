@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "scanfeat/landmarks/scan_extractor.h"
@@ -421,7 +422,7 @@ TEST(LandmarkSlam, EkfIsConsistentAndBeatsOdometryOnTheFloorScene) {
   EXPECT_GT(nees, 0.8);
   EXPECT_LT(nees, 1.5);
   AssociationParams ap;
-  EXPECT_LE(countDuplicates(r.map, ap), 0.03 * r.map.size());
+  EXPECT_LE(countDuplicates(r.map, ap), 0.02 * r.map.size());
 }
 
 TEST(LandmarkSlam, GraphBackEndBeatsOdometryOnTheFloorScene) {
@@ -499,6 +500,32 @@ TEST(MapQuality, MatchesMapLandmarksToTheTruthAndCountsDuplicates) {
   EXPECT_EQ(circles.matched, 1);
   EXPECT_NEAR(circles.mean_abs_error(0), 0.02, 1e-12);
   EXPECT_EQ(countDuplicates(map, AssociationParams()), 1);  // the second wall
+}
+
+TEST(LandmarkSlam, TheEkfMergesTwoLandmarksIntoOne) {
+  // A corner entered twice from two sightings 2 cm apart: the joint test sees one landmark,
+  // the merge makes both estimates equal, between the two, and more certain than either.
+  EkfBackend ekf;
+  ekf.start(Pose(0.5, -0.2, 0.3), Eigen::Matrix3d::Zero());
+  Observation o;
+  o.cls = LandmarkClass::real_corner;
+  o.R.topLeftCorner<2, 2>() = 1e-4 * Eigen::Matrix2d::Identity();
+  o.z = Eigen::Vector3d(2.0, 0.5, 0.0);
+  o.p0 = o.p1 = o.z.head<2>();
+  const int a = ekf.add(o);
+  o.z.head<2>() += Eigen::Vector2d(0.02, 0.0);
+  const int b = ekf.add(o);
+  EXPECT_TRUE(ekf.mergesLandmarks());
+  EXPECT_NEAR(ekf.jointDistance(a, b), 0.02 * 0.02 / 2e-4, 1e-9);  // pose known: R + R
+  const Eigen::Vector3d la = ekf.landmark(a), lb = ekf.landmark(b);
+  ASSERT_TRUE(ekf.merge(a, b));
+  EXPECT_NEAR((ekf.landmark(a) - ekf.landmark(b)).head<2>().norm(), 0.0, 1e-12);
+  EXPECT_NEAR((ekf.landmark(a) - 0.5 * (la + lb)).head<2>().norm(), 0.0, 1e-12);
+  EXPECT_NEAR(ekf.landmarkCovariance(a).trace(), 1e-4, 1e-12);  // half of 2e-4
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ekf.landmarkCovariance(a))
+                .eigenvalues()
+                .minCoeff(),
+            0.0);
 }
 
 TEST(MapQuality, ADuplicateOverlapsAndAgreesWithinBothCovariances) {

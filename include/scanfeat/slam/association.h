@@ -27,6 +27,8 @@ struct MapLandmark {
   Eigen::Vector2d e0 = Eigen::Vector2d::Zero(), e1 = Eigen::Vector2d::Zero();
   double direction = 0.0;  ///< corners and edges: as in Observation, in the world frame
   int seen = 0;            ///< scans that observed it
+  /// Folded into another landmark (LandmarkSlam's map merge): no longer searched or reported.
+  bool merged = false;
 };
 
 enum class AssociationStrategy { nearest_neighbour, jcbb };

@@ -4,6 +4,7 @@
 /// What the SLAM front end (LandmarkSlam) asks of an estimator: the pose and landmark
 /// estimates with their covariances, a prediction by odometry, an update by associated
 /// observations and new landmarks. EkfBackend and GraphBackend implement it.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,20 @@ class Backend {
   virtual void update(const std::vector<Observation>& obs, const std::vector<int>& ids) = 0;
   /// A new landmark from an observation of the current pose; returns its id (0, 1, ...).
   virtual int add(const Observation& obs) = 0;
+  /// Whether the estimator can merge two landmarks found to be one (merge, jointDistance).
+  virtual bool mergesLandmarks() const { return false; }
+  /// Make landmark `drop` one with `keep` (the constraint that their world forms agree) and
+  /// use `keep` for it from now on; false when the estimator does not merge landmarks.
+  virtual bool merge(int keep, int drop) {
+    (void)keep, (void)drop;
+    return false;
+  }
+  /// The squared Mahalanobis distance between landmarks a and b of one class by their joint
+  /// covariance (infinite where the estimator has none).
+  virtual double jointDistance(int a, int b) const {
+    (void)a, (void)b;
+    return std::numeric_limits<double>::infinity();
+  }
   /// Whether the estimator re-solves from every observation with a robust loss (a graph), so
   /// that what it was given can still be outweighed; an EKF's update is final.
   virtual bool revisesObservations() const { return false; }

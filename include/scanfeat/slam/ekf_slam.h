@@ -31,6 +31,9 @@ class EkfBackend : public Backend {
   int landmarks() const override { return static_cast<int>(cls_.size()); }
   void update(const std::vector<Observation>& obs, const std::vector<int>& ids) override;
   int add(const Observation& obs) override;
+  bool mergesLandmarks() const override { return true; }
+  bool merge(int keep, int drop) override;
+  double jointDistance(int a, int b) const override;
   std::vector<Pose> trajectory() const override { return trajectory_; }
   /// Size of the state (3 + the landmarks' parameters).
   int stateSize() const { return n_; }
@@ -55,6 +58,10 @@ class EkfBackend : public Backend {
   std::vector<Eigen::Vector2d> anchor_;
   /// The world form (theta, d >= 0) of a landmark and the Jacobian from its state to it.
   Eigen::Vector3d worldForm(int id, Eigen::Matrix2d* jacobian = nullptr) const;
+  /// The constraint world(drop) - world(keep) = 0: its innovation, its Jacobians on the two
+  /// landmarks' states, and H P H^T.
+  void differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::MatrixXd& jk,
+                       Eigen::MatrixXd& jd, Eigen::MatrixXd& S) const;
 };
 
 }  // namespace slam

@@ -80,6 +80,7 @@ class LandmarkSlam {
   void handleUnmatched(const std::vector<Observation>& obs, const std::vector<int>& match,
                        ScanUpdate& out);
   int mapDuplicate(const Tentative& tv, const Pose& pose) const;
+  void mergeDuplicates(const std::vector<int>& observed);
   SlamParams params_;
   std::unique_ptr<Backend> backend_;
   std::vector<MapLandmark> map_;

@@ -10,6 +10,11 @@
 namespace scanfeat {
 namespace slam {
 
+/// Whether landmarks a and b could be one landmark by their shapes: the same class and, for
+/// lines, extents that overlap (collinear pieces apart are separate segments of one line, not
+/// duplicates), points within search_radius.
+bool sameShape(const MapLandmark& a, const MapLandmark& b, const AssociationParams& params);
+
 /// Squared Mahalanobis distance between landmarks a and b (covariances ca and cb summed) when
 /// they could be one landmark: the same class and, for lines, extents that overlap (collinear
 /// pieces apart are separate segments of one line, not duplicates), points within
