@@ -224,27 +224,12 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
   if (s.ok()) sp.odometry = synth_noise;
   if (s.ok() && !o.odometry_model.empty())
     s = slam::parseOdometryNoise(o.odometry_model, sp.odometry);
-  {
-    auto& ob = sp.observations;
-    ob.lines = ob.corners = ob.virtual_corners = ob.edges = ob.circles = false;
+  if (s.ok()) {
+    std::vector<std::string> names;
     std::stringstream list(o.use);
-    std::string item;
-    while (s.ok() && std::getline(list, item, ',')) {
-      if (item == "lines")
-        ob.lines = true;
-      else if (item == "corners")
-        ob.corners = true;
-      else if (item == "virtual-corners")
-        ob.virtual_corners = true;
-      else if (item == "edges")
-        ob.edges = true;
-      else if (item == "circles")
-        ob.circles = true;
-      else
-        s = Status::error(StatusCode::invalid_parameter,
-                          "--use: unknown landmark type '" + item +
-                              "' (lines, corners, virtual-corners, edges, circles)");
-    }
+    for (std::string item; std::getline(list, item, ',');) names.push_back(item);
+    s = slam::setObservedTypes(names, sp.observations);
+    if (!s.ok()) s.message = "--use: " + s.message;
   }
   if (s.ok() && !o.model_error.empty()) {
     double th = 0, d = 0, pt = 0;

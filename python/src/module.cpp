@@ -462,24 +462,9 @@ class Slam {
     p.observations.model_sigma_theta = deg2rad(model_error[0]);
     p.observations.model_sigma_d = model_error[1];
     p.observations.model_sigma_point = model_error[2];
-    auto& ob = p.observations;
-    ob.lines = ob.corners = ob.virtual_corners = ob.edges = ob.circles = false;
-    for (const auto& u : use) {
-      if (u == "lines")
-        ob.lines = true;
-      else if (u == "corners")
-        ob.corners = true;
-      else if (u == "virtual-corners")
-        ob.virtual_corners = true;
-      else if (u == "edges")
-        ob.edges = true;
-      else if (u == "circles")
-        ob.circles = true;
-      else
-        throw py::value_error("use: unknown landmark type '" + u +
-                              "' (lines, corners, virtual-corners, edges, circles)");
-    }
-    const Status st = p.validate();
+    Status st = slam::setObservedTypes(use, p.observations);
+    if (!st.ok()) throw py::value_error("use: " + st.message);
+    st = p.validate();
     if (!st.ok()) throw py::value_error(st.message);
     slam_ = std::make_unique<slam::LandmarkSlam>(p);
   }

@@ -161,13 +161,19 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
     r += dim;
   }
   S = 0.5 * (S + S.transpose()).eval();
+  applyUpdate(v, PHt, S);
+}
+
+bool EkfBackend::applyUpdate(const Eigen::VectorXd& v, const Eigen::MatrixXd& PHt,
+                             const Eigen::MatrixXd& S) {
   Eigen::LLT<Eigen::MatrixXd> llt(S);
-  if (llt.info() != Eigen::Success) return;  // not an update a covariance can take
+  if (llt.info() != Eigen::Success) return false;  // not an update a covariance can take
   const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();  // n x m
   x_.head(n_).noalias() += K * v;
   // Joseph form (I - KH) P (I - KH)^T + K R K^T, expanded with H P = PHt^T and
   // H P H^T + R = S: P + K A^T + A K^T with A = K S / 2 - P H^T. It stays symmetric and
   // positive semi-definite whatever the rounding in K.
+  auto P = this->P();
   const Eigen::MatrixXd A = 0.5 * K * S - PHt;
   P.noalias() += K * A.transpose();
   P.noalias() += A * K.transpose();
@@ -176,6 +182,7 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
   for (std::size_t id = 0; id < cls_.size(); ++id)
     if (cls_[id] == LandmarkClass::line) x_(offset_[id]) = wrapAngle(x_(offset_[id]));
   trajectory_.back() = x_.head<3>();
+  return true;
 }
 
 // The constraint h = world(drop) - world(keep) = 0: its innovation 0 - h, its Jacobians on the
@@ -212,23 +219,12 @@ bool EkfBackend::merge(int keep, int drop) {
   Eigen::VectorXd v;
   Eigen::MatrixXd jk, jd, S;
   differenceModel(keep, drop, v, jk, jd, S);
-  Eigen::LLT<Eigen::MatrixXd> llt(S);
-  if (llt.info() != Eigen::Success) return false;
   const int dim = dimension(cls_[keep]);
-  auto P = this->P();
+  const auto P = this->P();
   const Eigen::MatrixXd PHt = P.middleCols(offset_[drop], dim) * jd.transpose() -
                               P.middleCols(offset_[keep], dim) * jk.transpose();
-  // An update by the exact constraint (no measurement noise), in the Joseph form of update().
-  const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
-  x_.head(n_).noalias() += K * v;
-  const Eigen::MatrixXd A = 0.5 * K * S - PHt;
-  P.noalias() += K * A.transpose();
-  P.noalias() += A * K.transpose();
-  x_(2) = wrapAngle(x_(2));
-  for (std::size_t id = 0; id < cls_.size(); ++id)
-    if (cls_[id] == LandmarkClass::line) x_(offset_[id]) = wrapAngle(x_(offset_[id]));
-  trajectory_.back() = x_.head<3>();
-  return true;
+  // An update by the exact constraint (no measurement noise).
+  return applyUpdate(v, PHt, S);
 }
 
 int EkfBackend::add(const Observation& o) {

@@ -10,6 +10,26 @@
 namespace scanfeat {
 namespace slam {
 
+Status setObservedTypes(const std::vector<std::string>& names, ObservationOptions& options) {
+  ObservationOptions o = options;
+  o.lines = o.corners = o.virtual_corners = o.edges = o.circles = false;
+  for (const auto& n : names) {
+    bool* flag = n == "lines"             ? &o.lines
+                 : n == "corners"         ? &o.corners
+                 : n == "virtual-corners" ? &o.virtual_corners
+                 : n == "edges"           ? &o.edges
+                 : n == "circles"         ? &o.circles
+                                          : nullptr;
+    if (!flag)
+      return Status::error(
+          StatusCode::invalid_parameter,
+          "unknown landmark type '" + n + "' (lines, corners, virtual-corners, edges, circles)");
+    *flag = true;
+  }
+  options = o;
+  return Status();
+}
+
 const char* toString(LandmarkClass c) {
   switch (c) {
     case LandmarkClass::line: return "line";

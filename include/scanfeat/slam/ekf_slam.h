@@ -58,6 +58,9 @@ class EkfBackend : public Backend {
   std::vector<Eigen::Vector2d> anchor_;
   /// The world form (theta, d >= 0) of a landmark and the Jacobian from its state to it.
   Eigen::Vector3d worldForm(int id, Eigen::Matrix2d* jacobian = nullptr) const;
+  /// The Joseph-form update by innovation v with P H^T and S = H P H^T + R; false (nothing
+  /// changed) when S is not positive definite.
+  bool applyUpdate(const Eigen::VectorXd& v, const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S);
   /// The constraint world(drop) - world(keep) = 0: its innovation, its Jacobians on the two
   /// landmarks' states, and H P H^T.
   void differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::MatrixXd& jk,

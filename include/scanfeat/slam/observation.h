@@ -9,12 +9,14 @@
 /// corner, virtual corner, edge) as (x, y); a circle as (x, y, rho).
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "scanfeat/landmarks/landmarks.h"
 #include "scanfeat/slam/pose.h"
+#include "scanfeat/status.h"
 
 namespace scanfeat {
 namespace slam {
@@ -58,6 +60,10 @@ struct ObservationOptions {
   bool merge_collinear = true;
   double merge_gate_probability = 0.999;
 };
+
+/// Observe the landmark types named (lines, corners, virtual-corners, edges, circles) and no
+/// others; an unknown name is an error naming it (the options are then unchanged).
+Status setObservedTypes(const std::vector<std::string>& names, ObservationOptions& options);
 
 /// The observations of a scan's landmarks. Collinear lines are merged (merge_collinear). A corner
 /// one of whose lines is an observation is left out: it is a function of its lines, and beside them
