@@ -99,7 +99,7 @@ Match matchPoint(double gx, double gy, double ga, double dx, double dy, double d
 }  // namespace
 
 double offsetAtMidpoint(const LineSegment& a, const LineSegment& b) {
-  const Eigen::Vector2d p = 0.5 * (a.p0 + a.p1);
+  const Eigen::Vector2d p = midpoint(a);
   return p.x() * std::cos(b.theta) + p.y() * std::sin(b.theta) - b.d;
 }
 

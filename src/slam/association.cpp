@@ -166,10 +166,16 @@ void observationSearchPoints(const Observation& o, const Pose& pose, double spac
     out.push_back(toParent(pose, o.z.head<2>()));
 }
 
+void landmarkSearchPoints(const MapLandmark& l, double spacing, std::vector<Eigen::Vector2d>& out) {
+  out.clear();
+  if (l.cls == LandmarkClass::line)
+    samples(l.e0, l.e1, spacing, out);
+  else
+    out.push_back(l.mean.head<2>());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Compatibility.
-
-namespace {}  // namespace
 
 bool shapeCompatible(const Observation& o, const Pose& pose, const MapLandmark& l,
                      const AssociationParams& p) {

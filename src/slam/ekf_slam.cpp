@@ -204,7 +204,7 @@ void EkfBackend::differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::
   S = 0.5 * (S + S.transpose()).eval();
 }
 
-double EkfBackend::jointDistance(int a, int b) const {
+double EkfBackend::landmarkDistance(int a, int b) const {
   if (cls_[a] != cls_[b]) return std::numeric_limits<double>::infinity();
   Eigen::VectorXd v;
   Eigen::MatrixXd ja, jb, S;

@@ -64,18 +64,26 @@ MapLandmark shapeOf(const Observation& o, const Pose& pose, const Eigen::Vector3
 
 }  // namespace
 
+namespace {
+
+// A line's extent grown to cover the segment a-b as well (both taken onto the line).
+void span(MapLandmark& m, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d n(std::cos(m.mean.x()), std::sin(m.mean.x())), u(-n.y(), n.x());
+  const Eigen::Vector2d f = m.mean.y() * n;
+  double t[4] = {u.dot(m.e0 - f), u.dot(m.e1 - f), u.dot(a - f), u.dot(b - f)};
+  const double lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
+  m.e0 = f + lo * u;
+  m.e1 = f + hi * u;
+}
+
+}  // namespace
+
 void LandmarkSlam::extend(MapLandmark& m, const Observation& o, const Pose& pose) const {
   if (m.cls != LandmarkClass::line) {
     m.e0 = m.e1 = m.mean.head<2>();
     return;
   }
-  const Eigen::Vector2d n(std::cos(m.mean.x()), std::sin(m.mean.x())), u(-n.y(), n.x());
-  const Eigen::Vector2d f = m.mean.y() * n;
-  double t[4] = {u.dot(m.e0 - f), u.dot(m.e1 - f), u.dot(toParent(pose, o.p0) - f),
-                 u.dot(toParent(pose, o.p1) - f)};
-  const double lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
-  m.e0 = f + lo * u;
-  m.e1 = f + hi * u;
+  span(m, toParent(pose, o.p0), toParent(pose, o.p1));
 }
 
 void LandmarkSlam::refresh(int id) {
@@ -275,20 +283,13 @@ void LandmarkSlam::mergeDuplicates(const std::vector<int>& observed) {
   for (int id : observed) {
     if (map_[id].merged) continue;
     const MapLandmark& m = map_[id];
-    search_points_.clear();
-    if (m.cls == LandmarkClass::line) {
-      const double len = (m.e1 - m.e0).norm();
-      const int steps = std::max(1, static_cast<int>(std::ceil(len / p.line_sample_spacing)));
-      for (int k = 0; k <= steps; ++k) search_points_.push_back(m.e0 + (m.e1 - m.e0) * k / steps);
-    } else {
-      search_points_.push_back(m.mean.head<2>());
-    }
+    landmarkSearchPoints(m, p.line_sample_spacing, search_points_);
     index_.query(search_points_, p.search_radius, candidates_);
     const double gate = gateThreshold(dimension(m.cls), kMergeGateProbability);
     for (int other : candidates_) {
       if (other == id || other >= static_cast<int>(map_.size()) || map_[other].merged) continue;
       if (!sameShape(map_[id], map_[other], p)) continue;
-      if (!(backend_->jointDistance(id, other) < gate)) continue;
+      if (!(backend_->landmarkDistance(id, other) < gate)) continue;
       const bool keep_id = map_[id].seen >= map_[other].seen;
       const int keep = keep_id ? id : other, drop = keep_id ? other : id;
       if (!backend_->merge(keep, drop)) continue;
@@ -296,13 +297,8 @@ void LandmarkSlam::mergeDuplicates(const std::vector<int>& observed) {
       MapLandmark& d = map_[drop];
       k.seen += d.seen;
       if (k.cls == LandmarkClass::line) {
-        // The kept extent covers both.
         refresh(keep);
-        const Eigen::Vector2d n(std::cos(k.mean.x()), std::sin(k.mean.x())), u(-n.y(), n.x());
-        const Eigen::Vector2d f = k.mean.y() * n;
-        double t[4] = {u.dot(k.e0 - f), u.dot(k.e1 - f), u.dot(d.e0 - f), u.dot(d.e1 - f)};
-        k.e0 = f + *std::min_element(t, t + 4) * u;
-        k.e1 = f + *std::max_element(t, t + 4) * u;
+        span(k, d.e0, d.e1);  // the kept extent covers both
       }
       d.merged = true;
       merged = true;

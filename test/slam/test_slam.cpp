@@ -516,7 +516,7 @@ TEST(LandmarkSlam, TheEkfMergesTwoLandmarksIntoOne) {
   o.z.head<2>() += Eigen::Vector2d(0.02, 0.0);
   const int b = ekf.add(o);
   EXPECT_TRUE(ekf.mergesLandmarks());
-  EXPECT_NEAR(ekf.jointDistance(a, b), 0.02 * 0.02 / 2e-4, 1e-9);  // pose known: R + R
+  EXPECT_NEAR(ekf.landmarkDistance(a, b), 0.02 * 0.02 / 2e-4, 1e-9);  // pose known: R + R
   const Eigen::Vector3d la = ekf.landmark(a), lb = ekf.landmark(b);
   ASSERT_TRUE(ekf.merge(a, b));
   EXPECT_NEAR((ekf.landmark(a) - ekf.landmark(b)).head<2>().norm(), 0.0, 1e-12);

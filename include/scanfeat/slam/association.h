@@ -78,6 +78,9 @@ class LandmarkIndex {
 /// Points of an observation in the world frame for candidate search.
 void observationSearchPoints(const Observation& obs, const Pose& pose, double line_spacing,
                              std::vector<Eigen::Vector2d>& out);
+/// Points of a map landmark for candidate search (a line's extent every line_spacing).
+void landmarkSearchPoints(const MapLandmark& landmark, double line_spacing,
+                          std::vector<Eigen::Vector2d>& out);
 
 struct AssociationResult {
   std::vector<int> match;  ///< per observation: map id, or -1

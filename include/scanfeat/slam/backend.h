@@ -42,7 +42,7 @@ class Backend {
   virtual void update(const std::vector<Observation>& obs, const std::vector<int>& ids) = 0;
   /// A new landmark from an observation of the current pose; returns its id (0, 1, ...).
   virtual int add(const Observation& obs) = 0;
-  /// Whether the estimator can merge two landmarks found to be one (merge, jointDistance).
+  /// Whether the estimator can merge two landmarks found to be one (merge, landmarkDistance).
   virtual bool mergesLandmarks() const { return false; }
   /// Make landmark `drop` one with `keep` (the constraint that their world forms agree) and
   /// use `keep` for it from now on; false when the estimator does not merge landmarks.
@@ -52,7 +52,7 @@ class Backend {
   }
   /// The squared Mahalanobis distance between landmarks a and b of one class by their joint
   /// covariance (infinite where the estimator has none).
-  virtual double jointDistance(int a, int b) const {
+  virtual double landmarkDistance(int a, int b) const {
     (void)a, (void)b;
     return std::numeric_limits<double>::infinity();
   }

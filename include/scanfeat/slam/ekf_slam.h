@@ -33,7 +33,7 @@ class EkfBackend : public Backend {
   int add(const Observation& obs) override;
   bool mergesLandmarks() const override { return true; }
   bool merge(int keep, int drop) override;
-  double jointDistance(int a, int b) const override;
+  double landmarkDistance(int a, int b) const override;
   std::vector<Pose> trajectory() const override { return trajectory_; }
   /// Size of the state (3 + the landmarks' parameters).
   int stateSize() const { return n_; }

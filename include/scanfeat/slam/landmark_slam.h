@@ -87,7 +87,8 @@ class LandmarkSlam {
   LandmarkIndex index_;
   std::vector<Tentative> tentative_;
   std::vector<Observation> obs_;
-  mutable std::vector<Eigen::Vector2d> search_points_;  ///< mapDuplicate's buffers
+  /// Buffers of the map's duplicate searches (mapDuplicate, mergeDuplicates).
+  mutable std::vector<Eigen::Vector2d> search_points_;
   mutable std::vector<int> candidates_;
   bool started_ = false;
   int scan_ = 0;

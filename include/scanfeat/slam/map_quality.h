@@ -16,10 +16,8 @@ namespace slam {
 bool sameShape(const MapLandmark& a, const MapLandmark& b, const AssociationParams& params);
 
 /// Squared Mahalanobis distance between landmarks a and b (covariances ca and cb summed) when
-/// they could be one landmark: the same class and, for lines, extents that overlap (collinear
-/// pieces apart are separate segments of one line, not duplicates), points within
-/// search_radius; infinity otherwise. Below gateThreshold(dim, params.gate_probability), b
-/// duplicates a.
+/// sameShape says they could be one, infinity otherwise. Below gateThreshold(dim,
+/// params.gate_probability), b duplicates a.
 double duplicateDistance(const MapLandmark& a, const Eigen::MatrixXd& ca, const MapLandmark& b,
                          const Eigen::MatrixXd& cb, const AssociationParams& params);
 
