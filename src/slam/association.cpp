@@ -44,37 +44,41 @@ int AssociationResult::pairings() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The k-d tree. FLANN keeps pointers into the data it indexes: points live in blocks that never
-// move, and each add is one FLANN addPoints (which rebuilds when the tree has doubled).
+// The k-d tree. FLANN's single-tree index rebuilds itself on every addPoints, and a map grows
+// or extends a few landmarks per scan: new points wait in a short list searched one by one, and
+// the tree is rebuilt over all points when that list is full. The search is exact either way
+// (FLANN's test, squared float distance below the radius), so the candidates are the same.
 
 struct LandmarkIndex::Impl {
   using Tree = flann::Index<flann::L2_Simple<float>>;
+  static constexpr std::size_t kPending = 256;  // points outside the tree before a rebuild
   double spacing;
   std::unique_ptr<Tree> tree;
-  std::vector<std::unique_ptr<float[]>> blocks;
-  std::vector<int> owner;  // tree point -> landmark id
+  std::vector<float> xy;         // every point, x and y
+  std::vector<float> tree_data;  // the points the tree was built over (FLANN points into it)
+  std::size_t built = 0;         // points in the tree: the first `built` of xy
+  std::vector<int> owner;        // point -> landmark id
   struct Indexed {
     bool any = false;
-    Eigen::Vector2d a0, a1;  // the part of the landmark already in the tree
+    Eigen::Vector2d a0, a1;  // the part of the landmark already in the index
   };
   std::vector<Indexed> indexed;
 
   void add(int id, const std::vector<Eigen::Vector2d>& pts) {
-    if (pts.empty()) return;
-    std::unique_ptr<float[]> block(new float[2 * pts.size()]);
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      block[2 * k] = static_cast<float>(pts[k].x());
-      block[2 * k + 1] = static_cast<float>(pts[k].y());
+    for (const Eigen::Vector2d& p : pts) {
+      xy.push_back(static_cast<float>(p.x()));
+      xy.push_back(static_cast<float>(p.y()));
     }
-    flann::Matrix<float> m(block.get(), pts.size(), 2);
-    if (!tree) {
-      tree.reset(new Tree(m, flann::KDTreeSingleIndexParams(8)));
-      tree->buildIndex();
-    } else {
-      tree->addPoints(m, 2.0f);
-    }
-    blocks.push_back(std::move(block));
     owner.insert(owner.end(), pts.size(), id);
+    if (owner.size() - built > kPending) build();
+  }
+
+  void build() {
+    tree_data = xy;
+    built = owner.size();
+    flann::Matrix<float> m(tree_data.data(), built, 2);
+    tree.reset(new Tree(m, flann::KDTreeSingleIndexParams(8)));
+    tree->buildIndex();
   }
 };
 
@@ -134,25 +138,37 @@ void LandmarkIndex::rebuild(const std::vector<MapLandmark>& map) {
   impl_->spacing = spacing;
   for (std::size_t k = 0; k < map.size(); ++k)
     if (!map[k].merged) update(static_cast<int>(k), map[k]);
+  if (impl_->owner.size() > impl_->built) impl_->build();
 }
 
 void LandmarkIndex::query(const std::vector<Eigen::Vector2d>& points, double radius,
                           std::vector<int>& ids) const {
   ids.clear();
   const Impl& im = *impl_;
-  if (!im.tree || points.empty()) return;
+  if (im.owner.empty() || points.empty()) return;
   std::vector<float> q(2 * points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
     q[2 * k] = static_cast<float>(points[k].x());
     q[2 * k + 1] = static_cast<float>(points[k].y());
   }
-  flann::Matrix<float> qm(q.data(), points.size(), 2);
-  std::vector<std::vector<std::size_t>> idx;
-  std::vector<std::vector<float>> dist;
-  flann::SearchParams sp(flann::FLANN_CHECKS_UNLIMITED);
-  im.tree->radiusSearch(qm, idx, dist, static_cast<float>(radius * radius), sp);
-  for (const auto& row : idx)
-    for (std::size_t p : row) ids.push_back(im.owner[p]);
+  const float r2 = static_cast<float>(radius * radius);
+  if (im.tree) {
+    flann::Matrix<float> qm(q.data(), points.size(), 2);
+    std::vector<std::vector<std::size_t>> idx;
+    std::vector<std::vector<float>> dist;
+    flann::SearchParams sp(flann::FLANN_CHECKS_UNLIMITED);
+    im.tree->radiusSearch(qm, idx, dist, r2, sp);
+    for (const auto& row : idx)
+      for (std::size_t p : row) ids.push_back(im.owner[p]);
+  }
+  for (std::size_t p = im.built; p < im.owner.size(); ++p)
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const float dx = q[2 * k] - im.xy[2 * p], dy = q[2 * k + 1] - im.xy[2 * p + 1];
+      if (dx * dx + dy * dy < r2) {
+        ids.push_back(im.owner[p]);
+        break;
+      }
+    }
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
 }

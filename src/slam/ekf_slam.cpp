@@ -42,6 +42,21 @@ void EkfBackend::reserve(int n) {
   x_.conservativeResize(cap);
 }
 
+Eigen::MatrixXd EkfBackend::block(int r, int c, int dim) const {
+  if (r == c) return buf_.block(r, r, dim, dim).selfadjointView<Eigen::Lower>();
+  if (r > c) return buf_.block(r, c, dim, dim);
+  return buf_.block(c, r, dim, dim).transpose();
+}
+
+Eigen::MatrixXd EkfBackend::columns(int c, int dim) const {
+  Eigen::MatrixXd out(n_, dim);
+  out.topRows(c) = buf_.block(c, 0, dim, c).transpose();
+  out.middleRows(c, dim) = block(c, c, dim);
+  const int below = n_ - c - dim;
+  out.bottomRows(below) = buf_.block(c + dim, c, below, dim);
+  return out;
+}
+
 void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) {
   Eigen::Matrix3d fx, fu;
   const Pose next = applyStep(x_.head<3>(), step, &fx, &fu);
@@ -55,13 +70,9 @@ void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_c
   x_.head<3>() = next;
   auto P = this->P();
   const int m = n_ - 3;
-  const Eigen::Matrix3d pxx = P.topLeftCorner<3, 3>();
+  const Eigen::Matrix3d pxx = block(0, 0, 3);
   P.topLeftCorner<3, 3>() = fx * pxx * fx.transpose() + fu * step_cov * fu.transpose();
-  if (m > 0) {
-    const Eigen::MatrixXd pxl = fx * P.topRightCorner(3, m);
-    P.topRightCorner(3, m) = pxl;
-    P.bottomLeftCorner(m, 3) = pxl.transpose();
-  }
+  if (m > 0) P.bottomLeftCorner(m, 3) = P.bottomLeftCorner(m, 3) * fx.transpose();
   trajectory_.push_back(x_.head<3>());
 }
 
@@ -86,10 +97,10 @@ Eigen::Vector3d EkfBackend::landmark(int id) const { return worldForm(id); }
 
 Eigen::MatrixXd EkfBackend::landmarkCovariance(int id) const {
   const int dim = dimension(cls_[id]), o = offset_[id];
-  if (cls_[id] != LandmarkClass::line) return P().block(o, o, dim, dim);
+  if (cls_[id] != LandmarkClass::line) return block(o, o, dim);
   Eigen::Matrix2d j;
   worldForm(id, &j);
-  return j * P().block<2, 2>(o, o) * j.transpose();
+  return j * block(o, o, 2) * j.transpose();
 }
 
 Eigen::MatrixXd EkfBackend::jointCovariance(const std::vector<int>& ids) const {
@@ -97,10 +108,9 @@ Eigen::MatrixXd EkfBackend::jointCovariance(const std::vector<int>& ids) const {
   for (int id : ids)
     for (int k = 0; k < dimension(cls_[id]); ++k) idx.push_back(offset_[id] + k);
   const int n = static_cast<int>(idx.size());
-  const auto P = this->P();
   Eigen::MatrixXd C(n, n);
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) C(i, j) = P(idx[i], idx[j]);
+    for (int i = 0; i < n; ++i) C(i, j) = cov(idx[i], idx[j]);
   // Lines to their world form: T C T^T with T the identity but for each line's 2 x 2 block.
   int r = 3;
   for (int id : ids) {
@@ -120,7 +130,7 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
   if (obs.empty()) return;
   int m = 0;
   for (const auto& o : obs) m += o.dim();
-  auto P = this->P();
+  const Eigen::MatrixXd pose_cols = columns(0, 3);
   const Pose pose = x_.head<3>();
   // H is zero but for the pose's columns and each landmark's: P H^T and H P H^T from blocks.
   Eigen::MatrixXd PHt = Eigen::MatrixXd::Zero(n_, m);
@@ -147,9 +157,9 @@ void EkfBackend::update(const std::vector<Observation>& obs, const std::vector<i
     }
     v.segment(r, dim) = innovation(o.cls, o.z, h).head(dim);
     R.block(r, r, dim, dim) = o.R.topLeftCorner(dim, dim);
-    PHt.middleCols(r, dim).noalias() = P.leftCols(3) * hxs[k].topRows(dim).transpose();
+    PHt.middleCols(r, dim).noalias() = pose_cols * hxs[k].topRows(dim).transpose();
     PHt.middleCols(r, dim).noalias() +=
-        P.middleCols(off, dim) * hls[k].topLeftCorner(dim, dim).transpose();
+        columns(off, dim) * hls[k].topLeftCorner(dim, dim).transpose();
     r += dim;
   }
   Eigen::MatrixXd S = R;
@@ -175,8 +185,8 @@ bool EkfBackend::applyUpdate(const Eigen::VectorXd& v, const Eigen::MatrixXd& PH
   // positive semi-definite whatever the rounding in K.
   auto P = this->P();
   const Eigen::MatrixXd A = 0.5 * K * S - PHt;
-  P.noalias() += K * A.transpose();
-  P.noalias() += A * K.transpose();
+  P.triangularView<Eigen::Lower>() += K * A.transpose();
+  P.triangularView<Eigen::Lower>() += A * K.transpose();
   x_(2) = wrapAngle(x_(2));
   // A line's angle stays wrapped (its anchored offset may take either sign).
   for (std::size_t id = 0; id < cls_.size(); ++id)
@@ -196,11 +206,9 @@ void EkfBackend::differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::
   jd = jd2.topLeftCorner(dim, dim);
   v = (wk - wd).head(dim);
   if (cls_[keep] == LandmarkClass::line) v(0) = wrapAngle(v(0));
-  const auto P = this->P();
-  const Eigen::MatrixXd Pkd = P.block(ok, od, dim, dim);
-  S = jd * P.block(od, od, dim, dim) * jd.transpose() +
-      jk * P.block(ok, ok, dim, dim) * jk.transpose() - jd * Pkd.transpose() * jk.transpose() -
-      jk * Pkd * jd.transpose();
+  const Eigen::MatrixXd Pkd = block(ok, od, dim);
+  S = jd * block(od, od, dim) * jd.transpose() + jk * block(ok, ok, dim) * jk.transpose() -
+      jd * Pkd.transpose() * jk.transpose() - jk * Pkd * jd.transpose();
   S = 0.5 * (S + S.transpose()).eval();
 }
 
@@ -220,9 +228,8 @@ bool EkfBackend::merge(int keep, int drop) {
   Eigen::MatrixXd jk, jd, S;
   differenceModel(keep, drop, v, jk, jd, S);
   const int dim = dimension(cls_[keep]);
-  const auto P = this->P();
-  const Eigen::MatrixXd PHt = P.middleCols(offset_[drop], dim) * jd.transpose() -
-                              P.middleCols(offset_[keep], dim) * jk.transpose();
+  const Eigen::MatrixXd PHt =
+      columns(offset_[drop], dim) * jd.transpose() - columns(offset_[keep], dim) * jk.transpose();
   // An update by the exact constraint (no measurement noise).
   return applyUpdate(v, PHt, S);
 }
@@ -248,11 +255,9 @@ int EkfBackend::add(const Observation& o) {
   const Eigen::MatrixXd G = gx.topRows(dim);
   const Eigen::MatrixXd Gz = gz.topLeftCorner(dim, dim);
   // Cross-covariance with everything: G times the pose's rows.
-  const Eigen::MatrixXd cross = G * buf_.topLeftCorner(3, n_);
-  buf_.block(off, 0, dim, n_) = cross;
-  buf_.block(0, off, n_, dim) = cross.transpose();
-  buf_.block(off, off, dim, dim) = G * buf_.topLeftCorner(3, 3) * G.transpose() +
-                                   Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
+  buf_.block(off, 0, dim, n_) = G * columns(0, 3).transpose();
+  buf_.block(off, off, dim, dim) =
+      G * block(0, 0, 3) * G.transpose() + Gz * o.R.topLeftCorner(dim, dim) * Gz.transpose();
   x_.segment(off, dim) = l.head(dim);
   first_.push_back(l);
   anchor_.push_back(anchor);

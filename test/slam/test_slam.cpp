@@ -172,10 +172,29 @@ TEST(Observation, CollinearPiecesOfAWallAreOneObservation) {
 }
 
 TEST(Association, KdTreeFindsWhatBruteForceFinds) {
+  // Queried while the map grows, so that points both in the tree and still waiting for its
+  // next rebuild are searched.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0, 100);
   std::vector<MapLandmark> map;
   LandmarkIndex index(0.5);
+  auto check = [&](int queries) {
+    for (int q = 0; q < queries; ++q) {
+      const Eigen::Vector2d p(u(rng), u(rng));
+      std::vector<int> ids;
+      index.query({p}, 1.5, ids);
+      std::vector<int> brute;
+      for (std::size_t k = 0; k < map.size(); ++k) {
+        const auto& m = map[k];
+        const int n = m.cls == LandmarkClass::line ? 4 : 0;  // 2 m at 0.5 m spacing
+        bool near = false;
+        for (int i = 0; i <= n; ++i)
+          near |= ((m.e0 + (m.e1 - m.e0) * (n ? double(i) / n : 0.0)) - p).norm() <= 1.5;
+        if (near) brute.push_back(static_cast<int>(k));
+      }
+      EXPECT_EQ(ids, brute) << map.size() << " landmarks";
+    }
+  };
   for (int k = 0; k < 2000; ++k) {
     MapLandmark m;
     m.cls = k % 3 ? LandmarkClass::real_corner : LandmarkClass::line;
@@ -184,23 +203,9 @@ TEST(Association, KdTreeFindsWhatBruteForceFinds) {
     if (m.cls == LandmarkClass::line) m.e1 += Eigen::Vector2d(2, 0);
     map.push_back(m);
     index.update(k, m);
+    if (k % 97 == 0) check(5);
   }
-  for (int q = 0; q < 200; ++q) {
-    const Eigen::Vector2d p(u(rng), u(rng));
-    std::vector<int> ids;
-    index.query({p}, 1.5, ids);
-    std::vector<int> brute;
-    for (int k = 0; k < 2000; ++k) {
-      std::vector<Eigen::Vector2d> pts;
-      const auto& m = map[k];
-      const int n = m.cls == LandmarkClass::line ? 4 : 0;  // 2 m at 0.5 m spacing
-      bool near = false;
-      for (int i = 0; i <= n; ++i)
-        near |= ((m.e0 + (m.e1 - m.e0) * (n ? double(i) / n : 0.0)) - p).norm() <= 1.5;
-      if (near) brute.push_back(k);
-    }
-    EXPECT_EQ(ids, brute);
-  }
+  check(200);
 }
 
 namespace {
@@ -526,6 +531,77 @@ TEST(LandmarkSlam, TheEkfMergesTwoLandmarksIntoOne) {
                 .eigenvalues()
                 .minCoeff(),
             0.0);
+}
+
+TEST(LandmarkSlam, TheEkfUpdateIsTheDenseJosephForm) {
+  // The filter keeps one triangle of its covariance: after predictions, additions and a joint
+  // update of corners and circles, state and covariance equal the textbook EKF's on the full
+  // matrices.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  EkfBackend ekf(false);
+  ekf.start(Pose(0.3, -0.1, 0.2), 1e-4 * Eigen::Matrix3d::Identity());
+  std::vector<Observation> seen;
+  std::vector<int> ids;
+  for (int k = 0; k < 7; ++k) {
+    Observation o;
+    o.cls = k % 3 == 2 ? LandmarkClass::circle : LandmarkClass::real_corner;
+    const int dim = o.dim();
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Random(dim, dim) * 0.02;
+    o.R.topLeftCorner(dim, dim) = A * A.transpose() + 1e-4 * Eigen::MatrixXd::Identity(dim, dim);
+    o.z = Eigen::Vector3d(1.0 + k, 0.5 * g(rng), 0.3);
+    o.p0 = o.p1 = o.z.head<2>();
+    ids.push_back(ekf.add(o));
+    seen.push_back(o);
+    ekf.predict(OdometryStep{0.05, 0.2, -0.03}, 1e-3 * Eigen::Matrix3d::Identity());
+  }
+  const Eigen::MatrixXd P = ekf.jointCovariance(ids);
+  const Pose pose = ekf.pose();
+  const int n = static_cast<int>(P.rows());
+  Eigen::VectorXd x(n);
+  x.head<3>() = pose;
+  int m = 0, r = 3;
+  for (int id : ids) {
+    const int dim = dimension(seen[id].cls);
+    x.segment(r, dim) = ekf.landmark(id).head(dim);
+    r += dim, m += dim;
+  }
+  // Observe every landmark again, a little off its prediction.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, n), R = Eigen::MatrixXd::Zero(m, m);
+  Eigen::VectorXd v(m);
+  std::vector<Observation> again = seen;
+  r = 0;
+  int col = 3;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    Observation& o = again[k];
+    const int dim = o.dim();
+    Eigen::Vector3d h;
+    Eigen::Matrix3d hx, hl;
+    predictObservation(o.cls, pose, ekf.landmark(ids[k]), h, &hx, &hl);
+    o.z = h;
+    o.z.head(dim) += Eigen::Vector3d(0.01 * g(rng), 0.01 * g(rng), 0.01 * g(rng)).head(dim);
+    v.segment(r, dim) = innovation(o.cls, o.z, h).head(dim);
+    H.block(r, 0, dim, 3) = hx.topRows(dim);
+    H.block(r, col, dim, dim) = hl.topLeftCorner(dim, dim);
+    R.block(r, r, dim, dim) = o.R.topLeftCorner(dim, dim);
+    r += dim, col += dim;
+  }
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(n, n) - K * H;
+  const Eigen::MatrixXd P1 = IKH * P * IKH.transpose() + K * R * K.transpose();
+  const Eigen::VectorXd x1 = x + K * v;
+  ekf.update(again, ids);
+  const Eigen::MatrixXd got = ekf.jointCovariance(ids);
+  EXPECT_LT((got - P1).cwiseAbs().maxCoeff(), 1e-12 * P1.cwiseAbs().maxCoeff());
+  EXPECT_EQ((got - got.transpose()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((ekf.pose() - x1.head<3>()).norm(), 1e-12);
+  r = 3;
+  for (int id : ids) {
+    const int dim = dimension(seen[id].cls);
+    EXPECT_LT((ekf.landmark(id).head(dim) - x1.segment(r, dim)).norm(), 1e-12);
+    r += dim;
+  }
 }
 
 TEST(MapQuality, ADuplicateOverlapsAndAgreesWithinBothCovariances) {

@@ -24,7 +24,7 @@ class EkfBackend : public Backend {
   void start(const Pose& pose, const Eigen::Matrix3d& cov) override;
   void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) override;
   Pose pose() const override { return x_.head<3>(); }
-  Eigen::Matrix3d poseCovariance() const override { return P().topLeftCorner<3, 3>(); }
+  Eigen::Matrix3d poseCovariance() const override { return block(0, 0, 3); }
   Eigen::MatrixXd jointCovariance(const std::vector<int>& ids) const override;
   Eigen::Vector3d landmark(int id) const override;
   Eigen::MatrixXd landmarkCovariance(int id) const override;
@@ -39,9 +39,18 @@ class EkfBackend : public Backend {
   int stateSize() const { return n_; }
 
  private:
-  /// The covariance in use: the top-left n x n block of a buffer that grows by doubling.
+  /// The covariance in use: the top-left n x n block of a buffer that grows by doubling. Only
+  /// its lower triangle is kept (the update, which dominates a scan, then costs half); read it
+  /// through cov(), block() and columns().
   Eigen::Block<Eigen::MatrixXd> P() { return buf_.topLeftCorner(n_, n_); }
   Eigen::Block<const Eigen::MatrixXd> P() const { return buf_.topLeftCorner(n_, n_); }
+  double cov(int i, int j) const { return i >= j ? buf_(i, j) : buf_(j, i); }
+  /// The dim x dim block at rows r, columns c of the covariance, for blocks that are diagonal
+  /// or do not overlap the diagonal (the pose's and the landmarks').
+  Eigen::MatrixXd block(int r, int c, int dim) const;
+  /// Columns [c, c + dim) of the covariance, every row; c and dim those of the pose or of a
+  /// landmark.
+  Eigen::MatrixXd columns(int c, int dim) const;
   void reserve(int n);
   Eigen::VectorXd x_;
   Eigen::MatrixXd buf_;
