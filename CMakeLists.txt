@@ -59,6 +59,7 @@ scanfeat_add_layer(scanfeat_core core
   src/landmarks/corners.cpp
   src/landmarks/landmark_params.cpp
   src/landmarks/landmark_pipeline.cpp
+  src/landmarks/line_quality.cpp
   src/landmarks/scan_extractor.cpp
   src/landmarks/instantiations.cpp
 )

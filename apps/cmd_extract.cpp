@@ -24,6 +24,7 @@ struct ExtractOptions {
   std::string output;
   bool print_config = false;
   bool timing = true;
+  bool line_quality = false;
   int threads = 1;
   std::string render_dir;
   int render_every = 1;
@@ -90,6 +91,7 @@ int runExtract(const ExtractOptions& opt) {
     rec.beams = static_cast<int>(e.scan().beams());
     rec.time_us = it.time_us;
     rec.timing = opt.timing;
+    rec.line_quality = opt.line_quality;
     io::appendJsonLine(rec, it.landmarks, it.text);
     it.text += '\n';
     if (render && it.in.index % opt.render_every == 0) {
@@ -141,6 +143,8 @@ void setupExtract(CLI::App& app) {
   cmd->add_option("-o,--output", opt->output, "output file (JSON Lines); stdout if omitted");
   cmd->add_flag("!--no-timing", opt->timing,
                 "leave time_us out of the output (the same input then gives the same bytes)");
+  cmd->add_flag("--line-quality", opt->line_quality,
+                "give each line its quality figure and stability score (\"quality\")");
   cmd->add_flag("--print-config", opt->print_config,
                 "print the effective configuration as YAML and exit");
   cmd->add_option("--threads", opt->threads, "scans processed in parallel (output order is kept)")

@@ -11,7 +11,9 @@
 
 #include "common.h"
 #include "output.h"
+#include <nlohmann/json.hpp>
 #include "scanfeat/evaluation/repeatability.h"
+#include "scanfeat/landmarks/line_quality.h"
 #include "scanfeat/visualization/landmark_renderer.h"
 
 namespace fs = std::filesystem;
@@ -27,6 +29,7 @@ struct RepeatOptions {
   int max_failures = 4;
   std::optional<double> tol_line_distance, tol_point;
   std::string rule = "sampled";
+  std::string per_line;  // JSON Lines: every line's quality figure and whether it was found
   ParamOptions params;
   InputOptions input;
 };
@@ -46,8 +49,9 @@ void printLineRule(const std::vector<std::string>& order,
                 "Lines found again in the next scan, counting every line: a line of scan k+1 "
                 "within %.0f deg of it passes within %.0f cm of its segment's midpoint.\n\n",
                 rad2deg(rule.angle), 100 * rule.distance);
-  std::cout << buf << "| source | scan pairs | share found again | found again per scan | not "
-                      "found again per scan |\n|---|---:|---:|---:|---:|\n";
+  std::cout << buf
+            << "| source | scan pairs | share found again | found again per scan | not "
+               "found again per scan |\n|---|---:|---:|---:|---:|\n";
   eval::LineRuleStats all;
   auto row = [&buf](const std::string& name, const eval::LineRuleStats& st) {
     std::snprintf(buf, sizeof buf, " | %ld | %.3f | %.2f | %.2f |\n", st.pairs, st.share(),
@@ -62,6 +66,51 @@ void printLineRule(const std::vector<std::string>& order,
   }
   if (order.size() > 1) row("all", all);
   std::cout << "\n";
+}
+
+// How well the lines' stability score predicts the rule's outcome (--rule all).
+void printStability(const eval::StabilityStats& st) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "Lines by stability score (line_quality.h), counting every line as above: "
+                "area under the ROC curve %.3f over %ld lines; the top half found again %.3f, "
+                "the top quarter %.3f.\n\n",
+                st.auc(), st.lines(), st.topShare(0.5), st.topShare(0.25));
+  std::cout << buf
+            << "| stability | lines | mean score | share found again |\n"
+               "|---|---:|---:|---:|\n";
+  for (int b = 0; b < eval::StabilityStats::kBands; ++b) {
+    const double lo = static_cast<double>(b) / eval::StabilityStats::kBands;
+    const double hi = static_cast<double>(b + 1) / eval::StabilityStats::kBands;
+    if (st.bandLines(b))
+      std::snprintf(buf, sizeof buf, "| %.1f-%.1f | %ld | %.3f | %.3f |\n", lo, hi, st.bandLines(b),
+                    st.bandMeanScore(b), st.bandShare(b));
+    else
+      std::snprintf(buf, sizeof buf, "| %.1f-%.1f | 0 | - | - |\n", lo, hi);
+    std::cout << buf;
+  }
+  std::cout << "\n";
+}
+
+// One JSON object per line of scan k: its quality figure and the rule's outcome.
+void appendLineRecords(const std::string& source, int scan, const Landmarks& prev,
+                       const Landmarks& moved, const Landmarks& next, std::string* out,
+                       eval::StabilityStats& stats) {
+  char buf[400];
+  for (std::size_t i = 0; i < prev.lines.size(); ++i) {
+    const LineQuality q = lineQuality(prev.lines[i]);
+    const bool found = eval::lineFoundAgain(moved.lines[i], next.lines);
+    stats.add(q.stability, found);
+    if (out) {
+      std::snprintf(buf, sizeof buf,
+                    ",\"scan\":%d,\"line\":%zu,\"readings\":%d,\"extent\":%.6g,"
+                    "\"residual\":%.6g,\"sigma_theta\":%.6g,\"sigma_offset\":%.6g,"
+                    "\"range\":%.6g,\"incidence\":%.6g,\"stability\":%.6g,\"found\":%s}\n",
+                    scan, i, q.readings, q.extent, q.residual, q.sigma_theta, q.sigma_offset,
+                    q.range, q.incidence, q.stability, found ? "true" : "false");
+      *out += "{\"source\":" + nlohmann::json(source).dump() + buf;
+    }
+  }
 }
 
 // The tables: per source (and all), the share found again; the real corners not found again.
@@ -121,6 +170,7 @@ void printTables(const std::vector<std::string>& order,
 }
 
 int runRepeat(const RepeatOptions& o) {
+  const bool every_line = o.rule == "all";
   LandmarkParams params;
   io::ReadOptions read;
   Status s = buildSettings(o.params, o.input, params, read);
@@ -131,6 +181,9 @@ int runRepeat(const RepeatOptions& o) {
     if (s.ok() && v && !(*v > 0 && *v < 1e3))
       s = Status::error(StatusCode::invalid_parameter,
                         std::string(name) + " must be a distance in (0, 1000) m");
+  if (s.ok() && !o.per_line.empty() && !every_line)
+    s = Status::error(StatusCode::invalid_parameter, "--per-line needs --rule all");
+  if (s.ok() && !o.per_line.empty()) s = refuseInput(o.per_line);
   if (!s.ok()) return usageError(s);
   eval::Tolerances tol = eval::repeatabilityTolerances();
   if (o.tol_line_distance) tol.line_distance = *o.tol_line_distance;
@@ -143,11 +196,13 @@ int runRepeat(const RepeatOptions& o) {
   std::vector<std::string> order;
   std::map<std::string, eval::RepeatabilityStats> per_source;
   std::map<std::string, eval::LineRuleStats> by_rule;
-  const bool every_line = o.rule == "all";
+  eval::StabilityStats stability;
+  std::string per_line;
   std::map<std::string, long> without_pose;
   std::string prev_source;
   Landmarks prev;
   eval::Pose prev_pose{};
+  int prev_index = 0;
   bool have_prev = false;
   std::vector<Failure> worst;
   int failures = empty_dirs;
@@ -181,7 +236,11 @@ int runRepeat(const RepeatOptions& o) {
       std::vector<Eigen::Vector2d> pts(sc.readings());
       for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = Eigen::Vector2d(sc.x[k], sc.y[k]);
       eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
-      if (every_line) eval::countLinesByRule(moved, lm, eval::LineRule(), by_rule[in.source]);
+      if (every_line) {
+        eval::countLinesByRule(moved, lm, eval::LineRule(), by_rule[in.source]);
+        appendLineRecords(in.source, prev_index, prev, moved, lm,
+                          o.per_line.empty() ? nullptr : &per_line, stability);
+      }
       std::size_t missed_real = 0;
       for (const auto& c : missed.corners) missed_real += c.type == CornerType::real;
       const double score = static_cast<double>(missed.lines.size() + missed_real);
@@ -204,9 +263,20 @@ int runRepeat(const RepeatOptions& o) {
     }
     prev = lm;
     prev_pose = pose;
+    prev_index = in.index;
     have_prev = true;
   });
-  if (every_line) printLineRule(order, by_rule, without_pose);
+  if (every_line) {
+    printLineRule(order, by_rule, without_pose);
+    printStability(stability);
+  }
+  if (!o.per_line.empty()) {
+    const Status w = replaceFileWith(o.per_line, per_line);
+    if (!w.ok()) {
+      reportError(o.per_line, w.message);
+      ++failures;
+    }
+  }
   printTables(order, per_source, without_pose);
   if (!o.failures_dir.empty()) {
     std::error_code ec;
@@ -251,6 +321,9 @@ void setupRepeatability(CLI::App& app) {
                   "line, found again within 3 deg and 10 cm of its segment's midpoint")
       ->check(CLI::IsMember({"sampled", "all"}))
       ->capture_default_str();
+  cmd->add_option("--per-line", o->per_line,
+                  "with --rule all: write every line's quality figure (line_quality.h) and "
+                  "whether it was found again, as JSON Lines");
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

@@ -31,6 +31,7 @@ scanfeat_add_tests(scanfeat_core_tests
     landmarks/test_corners.cpp
     landmarks/test_landmark_pipeline.cpp
     landmarks/test_scan_extractor.cpp
+    landmarks/test_line_quality.cpp
   LIBS scanfeat_core scanfeat_simulation)
 scanfeat_add_tests(scanfeat_io_tests
   SOURCES io/test_io.cpp io/test_readers.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/evaluation/repeatability.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace scanfeat {
@@ -230,6 +231,43 @@ void countLinesByRule(const Landmarks& prev, const Landmarks& next, const LineRu
   ++s.pairs;
   for (const LineSegment& l : prev.lines)
     (lineFoundAgain(l, next.lines, rule) ? s.found : s.not_found)++;
+}
+
+void StabilityStats::add(double score, bool found) {
+  scored_.emplace_back(score, found);
+  const int b = std::clamp(static_cast<int>(score * kBands), 0, kBands - 1);
+  ++band_lines_[b];
+  band_found_[b] += found;
+  band_score_[b] += score;
+}
+
+double StabilityStats::auc() const {
+  // Mann-Whitney: over the lines in order of score, each found line beats the lost ones below
+  // it; a run of equal scores shares its pairs half and half.
+  std::vector<std::pair<double, bool>> v = scored_;
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  double wins = 0, lost_below = 0;
+  long found = 0, lost = 0;
+  for (std::size_t i = 0; i < v.size();) {
+    std::size_t j = i;
+    long f = 0, l = 0;
+    for (; j < v.size() && v[j].first == v[i].first; ++j) (v[j].second ? f : l)++;
+    wins += f * (lost_below + 0.5 * l);
+    lost_below += l;
+    found += f, lost += l;
+    i = j;
+  }
+  return found && lost ? wins / (static_cast<double>(found) * lost) : 0.5;
+}
+
+double StabilityStats::topShare(double fraction) const {
+  std::vector<std::pair<double, bool>> v = scored_;
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  const std::size_t n =
+      std::min(v.size(), static_cast<std::size_t>(std::ceil(fraction * v.size())));
+  long found = 0;
+  for (std::size_t i = 0; i < n; ++i) found += v[i].second;
+  return n ? static_cast<double>(found) / n : 0.0;
 }
 
 void countRepeated(const Landmarks& prev, const Landmarks& next,

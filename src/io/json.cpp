@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scanfeat/landmarks/line_quality.h"
+
 namespace scanfeat {
 namespace io {
 
@@ -171,7 +173,8 @@ double meanIntensity(const std::vector<float>& v, int first, int last) {
 
 // The five landmark arrays as members of the object being written (keys sorted). With the
 // scan's intensities, lines, circles, ellipses and edges get their readings' mean intensity.
-void putLandmarks(Writer& w, const Landmarks& lm, const std::vector<float>* intensities = nullptr) {
+void putLandmarks(Writer& w, const Landmarks& lm, const std::vector<float>* intensities = nullptr,
+                  bool line_quality = false) {
   auto intensity = [&](int first, int last) {
     if (!intensities || intensities->empty()) return;
     const double v = meanIntensity(*intensities, first, last);
@@ -252,6 +255,19 @@ void putLandmarks(Writer& w, const Landmarks& lm, const std::vector<float>* inte
     w.key("n"), w.integer(l.n);
     w.key("p0"), w.point(l.p0.x(), l.p0.y());
     w.key("p1"), w.point(l.p1.x(), l.p1.y());
+    if (line_quality) {
+      // Readings and residual are the line's own n and rms.
+      const LineQuality q = lineQuality(l);
+      w.key("quality");
+      w.open('{');
+      w.key("extent"), w.number(q.extent);
+      w.key("incidence"), w.number(q.incidence);
+      w.key("range"), w.number(q.range);
+      w.key("sigma_offset"), w.number(q.sigma_offset);
+      w.key("sigma_theta"), w.number(q.sigma_theta);
+      w.key("stability"), w.number(q.stability);
+      w.close('}');
+    }
     w.key("rms"), w.number(l.rms);
     w.key("theta"), w.number(l.theta);
     w.close('}');
@@ -341,7 +357,7 @@ void appendJsonLine(const ScanRecord& rec, const Landmarks& lm, std::string& out
   Writer w(out);
   w.open('{');
   w.key("beams"), w.integer(rec.beams);
-  putLandmarks(w, lm, rec.intensities);
+  putLandmarks(w, lm, rec.intensities, rec.line_quality);
   if (!rec.frame_id.empty()) w.key("frame_id"), w.string(rec.frame_id);
   if (rec.pose) {
     w.key("pose");

@@ -335,6 +335,17 @@ check "SIGINT during segment: exit 130, said so" "stops '$bin' segment --format 
 check "render, repeatability, report accept --segmenter and --ellipses" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && [ $rc3 -eq 0 ]"
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all > "$work/rule.md"; rc=$?
 check "repeatability --rule all: every line, found again per scan and not" "[ $rc -eq 0 ] && grep -q '| intel-corrected-excerpt.log | [0-9]* | 0\.[0-9]* | [0-9.]* | [0-9.]* |' '$work/rule.md'"
+check "repeatability --rule all: lines by stability score, with the ROC area" "grep -q 'area under the ROC curve 0\.[0-9]* over [0-9]* lines' '$work/rule.md' && grep -q '^| 0\.8-1\.0 | [0-9]* |' '$work/rule.md'"
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all --per-line "$work/per-line.jsonl" > /dev/null; rc=$?
+check "repeatability --per-line: one record per line of scan k, with its stability and outcome" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/per-line.jsonl') -gt 10 ] && /usr/bin/python3 -c \"import json,sys; r=[json.loads(l) for l in open('$work/per-line.jsonl')]; sys.exit(not all(0 <= x['stability'] <= 1 and isinstance(x['found'], bool) and x['readings'] > 0 for x in r))\""
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --per-line "$work/no-rule.jsonl" > /dev/null 2> "$work/no-rule.err"; rc=$?
+check "repeatability --per-line without --rule all: usage error" "[ $rc -eq 2 ] && grep -q 'needs --rule all' '$work/no-rule.err' && [ ! -e '$work/no-rule.jsonl' ]"
+cp "$src/data/carmen/intel-corrected-excerpt.log" "$work/in.log"
+"$bin" repeatability "$work/in.log" --rule all --per-line "$work/in.log" > /dev/null 2>&1; rc=$?
+check "repeatability --per-line naming its input: refused, input kept" "[ $rc -eq 2 ] && cmp -s '$work/in.log' '$src/data/carmen/intel-corrected-excerpt.log'"
+"$bin" extract --no-timing --line-quality "$src/data/laboratory/scan_0000.pcd" > "$work/quality.jsonl"; rc1=$?
+"$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" > "$work/plain.jsonl"; rc2=$?
+check "extract --line-quality: every line has its quality figure, the rest unchanged" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && /usr/bin/python3 -c \"import json,sys; a=json.loads(open('$work/quality.jsonl').readline()); q=[l.pop('quality') for l in a['lines']]; b=json.loads(open('$work/plain.jsonl').readline()); sys.exit(not (a == b and q and all(0 < x['stability'] < 1 and x['extent'] > 0 for x in q)))\""
 "$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" --sensor-pose 0,0,0 > "$work/pose0.jsonl"; rc1=$?
 "$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" > "$work/pose-none.jsonl"; rc2=$?
 check "--sensor-pose 0,0,0 changes nothing" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s '$work/pose0.jsonl' '$work/pose-none.jsonl'"

@@ -11,6 +11,7 @@ bag="$src/../shared/data/rosbag"
 "$bin" extract "$src/data/laboratory" "$src/data/real" "$src/data/carmen" -o "$work/extract.jsonl"
 "$bin" extract "$src/data/carmen" --ellipses --segmenter ada --deskew -o "$work/extract-options.jsonl"
 "$bin" extract "$src/data/real" --no-timing -o "$work/extract-no-timing.jsonl"
+"$bin" extract "$src/data/real" "$src/data/carmen" --line-quality -o "$work/extract-line-quality.jsonl"
 [ -d "$bag" ] && "$bin" extract "$bag" -o "$work/extract-bag.jsonl"
 # ROS 1 (bz2, lz4) and ROS 2 (MCAP, .db3) bags: records with frame_id.
 "$bin" extract "$src/test/data/bags" -o "$work/extract-bags.jsonl"

@@ -110,5 +110,30 @@ TEST(Repeatability, EveryLineRuleMeasuresAtTheSegmentsMidpoint) {
   EXPECT_DOUBLE_EQ(st.share(), 0.5);
 }
 
+TEST(Repeatability, StabilityStatsRankAndBandTheScores) {
+  eval::StabilityStats perfect, reversed, tied;
+  for (int k = 0; k < 10; ++k) {
+    perfect.add(0.05 + 0.1 * k, k >= 5);  // every found line above every lost one
+    reversed.add(0.05 + 0.1 * k, k < 5);
+    tied.add(0.5, k % 2 == 0);
+  }
+  EXPECT_DOUBLE_EQ(perfect.auc(), 1.0);
+  EXPECT_DOUBLE_EQ(reversed.auc(), 0.0);
+  EXPECT_DOUBLE_EQ(tied.auc(), 0.5);
+  EXPECT_EQ(perfect.lines(), 10);
+  // Bands of 0.2: two scores each; the top two bands hold the found lines, the middle one half.
+  for (int b = 0; b < eval::StabilityStats::kBands; ++b) EXPECT_EQ(perfect.bandLines(b), 2);
+  EXPECT_DOUBLE_EQ(perfect.bandShare(0), 0.0);
+  EXPECT_DOUBLE_EQ(perfect.bandShare(2), 0.5);
+  EXPECT_DOUBLE_EQ(perfect.bandShare(4), 1.0);
+  EXPECT_NEAR(perfect.bandMeanScore(4), 0.9, 1e-12);
+  EXPECT_DOUBLE_EQ(perfect.topShare(0.5), 1.0);
+  EXPECT_DOUBLE_EQ(reversed.topShare(0.5), 0.0);
+  // One pair out of order among 25: AUC 24/25.
+  eval::StabilityStats swapped;
+  for (int k = 0; k < 10; ++k) swapped.add(0.05 + 0.1 * k, k == 4 || (k >= 6));
+  EXPECT_DOUBLE_EQ(swapped.auc(), 24.0 / 25.0);
+}
+
 }  // namespace
 }  // namespace scanfeat

@@ -5,6 +5,7 @@
 /// again in the next scan after moving it by the two sensor poses.
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scanfeat/evaluation/evaluator.h"
@@ -77,6 +78,32 @@ struct LineRuleStats {
 /// Count every line of `previous` (already in the frame of `next`) by the rule.
 void countLinesByRule(const Landmarks& previous, const Landmarks& next, const LineRule& rule,
                       LineRuleStats& stats);
+
+/// How well a score predicts that a line is found again (LineQuality::stability against the
+/// rule above).
+class StabilityStats {
+ public:
+  static constexpr int kBands = 5;  ///< score bands [0, 0.2), ..., [0.8, 1]
+  void add(double score, bool found);
+  long lines() const { return static_cast<long>(scored_.size()); }
+  long bandLines(int band) const { return band_lines_[band]; }
+  double bandShare(int band) const {
+    return band_lines_[band] ? static_cast<double>(band_found_[band]) / band_lines_[band] : 0.0;
+  }
+  double bandMeanScore(int band) const {
+    return band_lines_[band] ? band_score_[band] / band_lines_[band] : 0.0;
+  }
+  /// The area under the ROC curve: the probability that a line found again scores above one
+  /// that is not (ties count half); 0.5 is no prediction.
+  double auc() const;
+  /// Of the lines, the share found again among the `fraction` with the highest scores.
+  double topShare(double fraction) const;
+
+ private:
+  std::vector<std::pair<double, bool>> scored_;
+  std::array<long, kBands> band_lines_{}, band_found_{};
+  std::array<double, kBands> band_score_{};
+};
 
 /// Count the landmarks of `previous` (already in the frame of `next`) found again in `next`,
 /// whose readings are `next_points`; the ones that are not found again although scan k+1

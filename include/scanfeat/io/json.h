@@ -32,6 +32,9 @@ struct ScanRecord {
   const std::vector<float>* intensities = nullptr;
   double time_us = 0.0;  ///< extraction time of this scan
   bool timing = true;    ///< write time_us (off: the same input gives the same bytes)
+  /// Give each line its quality figure (line_quality.h) as "quality": extent, incidence, range,
+  /// sigma_offset, sigma_theta and stability.
+  bool line_quality = false;
 };
 
 /// `text` as valid UTF-8: valid sequences unchanged, every byte that is not part of one taken as
