@@ -85,7 +85,9 @@ class Landmarks:
     """The landmarks of one scan: numpy arrays per type.
 
     lines: theta, d, cov (n, 2, 2) over (theta, d), p0, p1 (n, 2), first, last (beam indices),
-    n (readings), rms. circles: xc, yc, rho, cov (n, 3, 3), first, last, n, rms. ellipses: xc, yc,
+    n (readings), rms, and the quality figure extent, sigma_theta, sigma_offset, range,
+    incidence and stability (the predicted probability that the next scan finds the line
+    again; docs/real-data.md). circles: xc, yc, rho, cov (n, 3, 3), first, last, n, rms. ellipses: xc, yc,
     a, b, phi, cov (n, 5, 5), first, last, n, rms. corners: x, y, alpha, cov (n, 3, 3), type
     ('real' or 'virtual'), lines (n, 2) into lines. edges: x, y, alpha, cov (n, 3, 3), index
     (beam), line (into lines). beams and time_us of the scan."""
@@ -113,15 +115,17 @@ class Landmarks:
         return sum(len(getattr(self, k).x if k in ("corners", "edges") else getattr(self, k).first)
                    for k in ("lines", "circles", "ellipses", "corners", "edges"))
 
-    def to_json(self, timing=True):
+    def to_json(self, timing=True, line_quality=False):
         """The JSON Lines line `scanfeat extract` writes for this scan (docs/schema.json), byte
-        for byte (with timing=False as `--no-timing` writes it), without the newline."""
+        for byte (with timing=False as `--no-timing` writes it, with line_quality=True as
+        `--line-quality` does), without the newline."""
         source, index, stamp, pose, frame_id, intensities = self._meta
-        return self._r.json(source, index, stamp, pose, frame_id, intensities, timing)
+        return self._r.json(source, index, stamp, pose, frame_id, intensities, timing,
+                            line_quality)
 
-    def to_dict(self, timing=True):
+    def to_dict(self, timing=True, line_quality=False):
         """The JSON Lines object `scanfeat extract` writes for this scan (docs/schema.json)."""
-        return _json.loads(self.to_json(timing))
+        return _json.loads(self.to_json(timing, line_quality))
 
 
 Record = _scanfeat._Record

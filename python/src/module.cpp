@@ -24,6 +24,7 @@
 #include "scanfeat/io/json.h"
 #include "scanfeat/io/scan_reader.h"
 #include "scanfeat/kinds.h"
+#include "scanfeat/landmarks/line_quality.h"
 #include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/preprocessing/motion.h"
 #include "scanfeat/segmentation/segmenters.h"
@@ -159,6 +160,16 @@ py::dict landmarkArrays(const Landmarks& lm) {
   lines["p0"] = pairs<double>(lm.lines, [](const L& x) { return std::pair(x.p0.x(), x.p0.y()); });
   lines["p1"] = pairs<double>(lm.lines, [](const L& x) { return std::pair(x.p1.x(), x.p1.y()); });
   rangeFields(lm.lines, lines);
+  // The quality figure (line_quality.h) beside the line's own n and rms.
+  std::vector<LineQuality> q;
+  for (const auto& l : lm.lines) q.push_back(lineQuality(l));
+  using Q = LineQuality;
+  lines["extent"] = column<double>(q, [](const Q& x) { return x.extent; });
+  lines["sigma_theta"] = column<double>(q, [](const Q& x) { return x.sigma_theta; });
+  lines["sigma_offset"] = column<double>(q, [](const Q& x) { return x.sigma_offset; });
+  lines["range"] = column<double>(q, [](const Q& x) { return x.range; });
+  lines["incidence"] = column<double>(q, [](const Q& x) { return x.incidence; });
+  lines["stability"] = column<double>(q, [](const Q& x) { return x.stability; });
   circles["xc"] = column<double>(lm.circles, [](const C& x) { return x.xc; });
   circles["yc"] = column<double>(lm.circles, [](const C& x) { return x.yc; });
   circles["rho"] = column<double>(lm.circles, [](const C& x) { return x.rho; });
@@ -195,7 +206,7 @@ struct Result {
   double time_us = 0.0;
   std::string json(const std::string& source, int index, std::optional<double> stamp,
                    std::optional<std::array<double, 3>> pose, const std::string& frame_id,
-                   const std::vector<float>& intensities, bool timing) const {
+                   const std::vector<float>& intensities, bool timing, bool line_quality) const {
     io::ScanRecord rec;
     rec.source = source;
     rec.frame_id = frame_id;
@@ -206,6 +217,7 @@ struct Result {
     rec.beams = beams;
     rec.time_us = time_us;
     rec.timing = timing;
+    rec.line_quality = line_quality;
     std::string out;
     io::appendJsonLine(rec, landmarks, out);
     return out;
@@ -556,7 +568,7 @@ PYBIND11_MODULE(_scanfeat, m) {
       .def_readonly("time_us", &Result::time_us)
       .def("arrays", [](const Result& r) { return landmarkArrays(r.landmarks); })
       .def("json", &Result::json, "source"_a, "index"_a, "stamp"_a, "pose"_a, "frame_id"_a,
-           "intensities"_a, "timing"_a);
+           "intensities"_a, "timing"_a, "line_quality"_a);
 
   py::class_<Record>(m, "_Record")
       .def_property_readonly("source", [](const Record& r) { return io::toValidUtf8(r.in.source); })

@@ -117,6 +117,25 @@ def test_to_dict_is_the_commands_json_on_all_data(k):
     assert mine == want
 
 
+def test_line_quality_is_the_commands():
+    # The quality figure as arrays and in to_dict(line_quality=True), against
+    # `scanfeat extract --line-quality` on the same log.
+    mine = []
+    ex = scanfeat.Extractor()
+    for rec in scanfeat.read(LOG):
+        lm = ex.extract_record(rec)
+        d = lm.to_dict(timing=False, line_quality=True)
+        q = [l["quality"] for l in d["lines"]]
+        assert np.array_equal(lm.lines.stability, [x["stability"] for x in q])
+        assert np.array_equal(lm.lines.extent, [x["extent"] for x in q])
+        assert np.all((lm.lines.stability > 0) & (lm.lines.stability < 1))
+        assert np.allclose(lm.lines.extent, np.linalg.norm(lm.lines.p1 - lm.lines.p0, axis=1))
+        assert np.allclose(lm.lines.sigma_theta, np.sqrt(lm.lines.cov[:, 0, 0]))
+        mine.append(d)
+    assert mine == command_json([LOG], ["--line-quality"])
+    assert "quality" not in lm.to_dict(timing=False)["lines"][0]
+
+
 def test_ranges_are_read_in_place():
     r = np.linspace(1.0, 2.0, 361)
     assert scanfeat._scanfeat._buffer_address(r) == r.ctypes.data  # no copy
