@@ -8,6 +8,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -30,8 +33,28 @@ struct EvaluateOptions {
   std::string json_out;
   std::string segmenters;
   bool misses = false;
+  std::string range;  // MIN,MAX [m]: count only the landmarks in this range band
   ParamOptions params;
 };
+
+// Detections and true landmarks near the band's limits are kept within this margin [m] (as
+// detections, and as truth a detection may match without being a false positive), so that a
+// landmark just inside the band is not a miss or a false positive because its estimate or its
+// truth lies just outside.
+constexpr double kRangeMargin = 1.0;
+
+void restrictToBand(double lo, double hi, sim::GroundTruth& truth, Landmarks& det) {
+  Landmarks near = truth.visible, acc = truth.acceptable;
+  eval::keepWithinRange(near, lo - kRangeMargin, hi + kRangeMargin);
+  eval::keepWithinRange(acc, lo - kRangeMargin, hi + kRangeMargin);
+  auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  append(acc.lines, near.lines), append(acc.circles, near.circles);
+  append(acc.ellipses, near.ellipses), append(acc.corners, near.corners);
+  append(acc.edges, near.edges);
+  eval::keepWithinRange(truth, lo, hi);
+  truth.acceptable = acc;
+  eval::keepWithinRange(det, lo - kRangeMargin, hi + kRangeMargin);
+}
 
 // Remembers everything evaluate reads (the simulated scans, the ground truth, the detections)
 // and refuses a JSON output that is one of them.
@@ -139,6 +162,18 @@ int runEvaluate(const EvaluateOptions& o) {
   if (!o.detections.empty() && !readDetections(o.detections, given)) return 2;
   LandmarkParams params;
   Status s = o.params.build(params);
+  std::optional<std::pair<double, double>> band;
+  if (s.ok() && !o.range.empty()) {
+    double lo = 0, hi = 0;
+    char comma = 0;
+    std::istringstream in(o.range);
+    if (!(in >> lo >> comma >> hi) || comma != ',' || !in.eof() || !(lo >= 0 && hi > lo) ||
+        hi > 1e6)
+      s = Status::error(StatusCode::invalid_parameter,
+                        "--range wants MIN,MAX in metres (0 <= MIN < MAX), got '" + o.range + "'");
+    else
+      band = std::pair(lo, hi);
+  }
   if (!s.ok()) return usageError(s);
   ScanExtractor ex;
   ex.setParams(params);
@@ -206,6 +241,7 @@ int runEvaluate(const EvaluateOptions& o) {
           });
       if (!got) continue;
     }
+    if (band) restrictToBand(band->first, band->second, truth, det);
     evaluation.add(truth, det);
   }
   for (const auto& l : evaluation.log()) std::cout << l << "\n";
@@ -235,6 +271,9 @@ void setupEvaluate(CLI::App& app) {
                   "JSON Lines from 'scanfeat extract' (default: extract here)");
   cmd->add_option("--json", o->json_out, "also write the statistics as JSON to this file");
   cmd->add_flag("--misses", o->misses, "list every missed landmark and false positive");
+  cmd->add_option("--range", o->range,
+                  "MIN,MAX [m]: count only landmarks this far from the sensor (a line by its "
+                  "midpoint)");
   cmd->add_option(
       "--segmenters", o->segmenters,
       "compare segmenters instead (comma list of " + kindNames<SegmenterKind>() + ", or all)");

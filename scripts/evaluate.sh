@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Reproduce the figures of docs/evaluation.md: simulated laboratory and corridor at
-# sigma_r = 1 cm and at 2 cm with mixed pixels and dropouts, and 1000-scan Monte Carlo runs of
+# sigma_r = 1 cm and at 2 cm with mixed pixels and dropouts, far posts on the street (10-25 m,
+# 1081 beams over 270 deg) at both noise levels, and 1000-scan Monte Carlo runs of
 # a fixed wall, circle, real corner and virtual corner. Writes out/evaluation/*.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,14 @@ for scene in laboratory corridor; do
   $bin simulate --scene $scene --seed 1 --sigma-range 0.02 --mixed-pixels 0.5 --dropout 0.02 -o "$tmp/$scene-2cm" 2>/dev/null
   $bin evaluate "$tmp/$scene-2cm" --sigma-range 0.02 --json "$out/$scene-2cm-mixed.json" > "$out/$scene-2cm-mixed.md"
 done
+# Posts and trees (0.25-0.3 m) 10-25 m away on the street, as a 270 deg, 1081-beam scanner sees
+# them: at 1 cm, and at 2 cm with mixed pixels at 30 % of the depth jumps and 2 % dropouts.
+$bin simulate --scene street --beams 1081 --fov-deg 270 --seed 1 -o "$tmp/street-1081-1cm" 2>/dev/null
+$bin evaluate "$tmp/street-1081-1cm" --range 10,25 --json "$out/posts-1cm.json" > "$out/posts-1cm.md"
+$bin simulate --scene street --beams 1081 --fov-deg 270 --seed 1 --sigma-range 0.02 --mixed-pixels 0.3 \
+  --dropout 0.02 -o "$tmp/street-1081-2cm" 2>/dev/null
+$bin evaluate "$tmp/street-1081-2cm" --sigma-range 0.02 --range 10,25 --json "$out/posts-2cm-mixed.json" \
+  > "$out/posts-2cm-mixed.md"
 for scene in wall circle corner virtual-corner; do
   $bin simulate --scene $scene --scans 1000 --seed 12345 -o "$tmp/$scene" 2>/dev/null
   $bin evaluate "$tmp/$scene" --json "$out/mc-$scene.json" > "$out/mc-$scene.md"

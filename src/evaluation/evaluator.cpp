@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/evaluation/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -11,6 +12,41 @@
 
 namespace scanfeat {
 namespace eval {
+
+namespace {
+template <typename T, typename F>
+void keepIf(std::vector<T>& v, F inside) {
+  v.erase(std::remove_if(v.begin(), v.end(), [&](const T& x) { return !inside(x); }), v.end());
+}
+}  // namespace
+
+void keepWithinRange(Landmarks& lm, double lo, double hi) {
+  auto in = [lo, hi](double x, double y) {
+    const double r = std::hypot(x, y);
+    return r >= lo && r <= hi;
+  };
+  keepIf(lm.lines, [&](const LineSegment& l) {
+    const Eigen::Vector2d m = 0.5 * (l.p0 + l.p1);
+    return in(m.x(), m.y());
+  });
+  keepIf(lm.circles, [&](const CircleSegment& c) { return in(c.xc, c.yc); });
+  keepIf(lm.ellipses, [&](const EllipseSegment& e) { return in(e.xc, e.yc); });
+  keepIf(lm.corners, [&](const Corner& c) { return in(c.x, c.y); });
+  keepIf(lm.edges, [&](const Edge& e) { return in(e.x, e.y); });
+}
+
+void keepWithinRange(sim::GroundTruth& t, double lo, double hi) {
+  if (t.marginal_edges.size() == t.visible.edges.size()) {
+    std::vector<std::uint8_t> flags;
+    for (std::size_t k = 0; k < t.visible.edges.size(); ++k) {
+      const double r = std::hypot(t.visible.edges[k].x, t.visible.edges[k].y);
+      if (r >= lo && r <= hi) flags.push_back(t.marginal_edges[k]);
+    }
+    t.marginal_edges.swap(flags);
+  }
+  keepWithinRange(t.visible, lo, hi);
+  keepWithinRange(t.acceptable, lo, hi);
+}
 
 const char* typeName(int t) {
   static const char* names[] = {"line segments", "circle segments", "real corners",

@@ -343,6 +343,11 @@ check "repeatability --per-line without --rule all: usage error" "[ $rc -eq 2 ] 
 cp "$src/data/carmen/intel-corrected-excerpt.log" "$work/in.log"
 "$bin" repeatability "$work/in.log" --rule all --per-line "$work/in.log" > /dev/null 2>&1; rc=$?
 check "repeatability --per-line naming its input: refused, input kept" "[ $rc -eq 2 ] && cmp -s '$work/in.log' '$src/data/carmen/intel-corrected-excerpt.log'"
+"$bin" evaluate "$work/sim" --range 0,1000 > "$work/range-all.md"; rc1=$?
+"$bin" evaluate "$work/sim" --range 50,60 > "$work/range-far.md"; rc2=$?
+check "evaluate --range: a band holding everything changes nothing, one beyond the scene holds nothing" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s '$work/range-all.md' '$work/eval.md' && grep -q '^| real corners | 0 | 0 |' '$work/range-far.md'"
+"$bin" evaluate "$work/sim" --range 25,10 > /dev/null 2> "$work/range.err"; rc=$?
+check "evaluate --range with MIN >= MAX: usage error" "[ $rc -eq 2 ] && grep -q 'MIN,MAX in metres' '$work/range.err'"
 "$bin" extract --no-timing --line-quality "$src/data/laboratory/scan_0000.pcd" > "$work/quality.jsonl"; rc1=$?
 "$bin" extract --no-timing "$src/data/laboratory/scan_0000.pcd" > "$work/plain.jsonl"; rc2=$?
 check "extract --line-quality: every line has its quality figure, the rest unchanged" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && /usr/bin/python3 -c \"import json,sys; a=json.loads(open('$work/quality.jsonl').readline()); q=[l.pop('quality') for l in a['lines']]; b=json.loads(open('$work/plain.jsonl').readline()); sys.exit(not (a == b and q and all(0 < x['stability'] < 1 and x['extent'] > 0 for x in q)))\""

@@ -60,5 +60,30 @@ TEST(Evaluator, ALineIsObservableByTheUncertaintyOfItsMidpointOffset) {
   EXPECT_EQ(e.stats(eval::kLine).detected_observable, 1);
 }
 
+TEST(Evaluator, ARangeBandKeepsTheLandmarksWhosePointLiesInIt) {
+  sim::GroundTruth t;
+  for (double r : {5.0, 12.0, 24.0, 26.0}) {
+    CircleSegment c;
+    c.xc = 0.6 * r, c.yc = -0.8 * r, c.rho = 0.25;
+    t.visible.circles.push_back(c);
+    Edge e;
+    e.x = r, e.y = 0.0;
+    t.visible.edges.push_back(e);
+    t.marginal_edges.push_back(r > 20 ? 1 : 0);
+    t.acceptable.corners.push_back(Corner());
+    t.acceptable.corners.back().x = r;
+  }
+  t.visible.lines = {segment({9.0, -3.0}, {9.0, 3.0}), segment({30.0, -3.0}, {30.0, 3.0})};
+  eval::keepWithinRange(t, 10.0, 25.0);
+  ASSERT_EQ(t.visible.circles.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::hypot(t.visible.circles[0].xc, t.visible.circles[0].yc), 12.0);
+  EXPECT_DOUBLE_EQ(std::hypot(t.visible.circles[1].xc, t.visible.circles[1].yc), 24.0);
+  ASSERT_EQ(t.visible.edges.size(), 2u);
+  EXPECT_EQ(t.marginal_edges, (std::vector<std::uint8_t>{0, 1}));  // they follow their edges
+  EXPECT_EQ(t.acceptable.corners.size(), 2u);
+  // A line by its midpoint: (9, 0) is out, though its ends are 9.5 m away.
+  EXPECT_TRUE(t.visible.lines.empty());
+}
+
 }  // namespace
 }  // namespace scanfeat

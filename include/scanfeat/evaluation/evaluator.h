@@ -47,6 +47,13 @@ bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Toler
 bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t);
 bool withinTolerance(const Edge& a, const Edge& b, const Tolerances& t);
 
+/// Keep the landmarks whose point (a circle's or ellipse's centre, a corner, an edge, a line's
+/// midpoint) lies `min_range` to `max_range` from the sensor; a ground truth's marginal-edge
+/// flags follow its visible edges. Cross-references (a corner's lines, an edge's line) are not
+/// kept valid: for evaluating one range band.
+void keepWithinRange(Landmarks& landmarks, double min_range, double max_range);
+void keepWithinRange(sim::GroundTruth& truth, double min_range, double max_range);
+
 enum Type { kLine = 0, kCircle, kRealCorner, kVirtualCorner, kEdge, kTypes };
 const char* typeName(int type);
 
