@@ -82,7 +82,8 @@ int runSimulate(const SimulateOptions& o) {
   if (o.carmen) {
     const Status ns = slam::parseOdometryNoise(o.odometry_noise, noise);
     if (!ns.ok()) return usageError(ns);
-    if (o.fov_deg != 180.0 || (o.beams != 181 && o.beams != 361 && o.beams != 180 && o.beams != 360)) {
+    if (o.fov_deg != 180.0 ||
+        (o.beams != 181 && o.beams != 361 && o.beams != 180 && o.beams != 360)) {
       std::cerr << "scanfeat: --carmen writes FLASER lines: 180, 181, 360 or 361 beams over "
                    "180 deg\n";
       return 2;
@@ -145,7 +146,9 @@ void setupSimulate(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
   cmd->add_option("--scene", o->scene,
-                  "laboratory, corridor, hall, street, wall, circle, corner, virtual-corner or floor")
+                  "laboratory, corridor, hall, street, long-corridor, wall, circle, corner, "
+                  "virtual-corner or "
+                  "floor")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->out_dir,
                   "output directory (scan_NNNN.pcd + ground_truth.jsonl)")

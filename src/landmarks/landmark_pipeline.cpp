@@ -317,6 +317,39 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   pieces_.push_back(p);
 }
 
+// A wall seen at grazing incidence: its readings lie far apart along it, each across a
+// breakpoint from the last (the breakpoint test's incidence limit), in clusters too small for
+// any landmark. A line that reaches its cluster's end grows over the readings beyond that no
+// piece holds, one by one, while each is seen at grazing incidence (its beam within the
+// breakpoint test's lambda plus 5 deg of the line) and lies on the line through the readings so
+// far (within the outlier test's sigmas of its noise along the normal). A reading across a
+// depth jump seen head-on, such as a mixed pixel, is not taken.
+void LandmarkPipeline::extendAlongSparseReadings() {
+  const Scan& s = *scan_;
+  const int m = static_cast<int>(s.readings());
+  used_.assign(m, 0);
+  for (const Piece& p : pieces_)
+    for (int k = p.first; k <= p.last; ++k) used_[k] = 1;
+  const double grazing = std::sin(params_.segmenter.breakpoints.lambda + deg2rad(5.0));
+  auto takes = [&](int k, const Piece& p) {
+    if (k < 0 || k >= m || used_[k]) return false;
+    const LineEstimate e = lineFromScan(s, p.first, p.last);
+    // The sine of the angle between the beam and the line: |n . p| / |p|.
+    if (!e.ok ||
+        std::fabs(s.x[k] * std::cos(e.theta) + s.y[k] * std::sin(e.theta)) > grazing * s.r[k])
+      return false;
+    return endResidual(k, p.first, p.last) <= kOutlierSigmas;
+  };
+  for (Piece& p : pieces_) {
+    if (p.type != Piece::Type::line) continue;
+    const Cluster& c = segmentation_.clusters[p.cluster];
+    if (p.last == c.last)
+      while (takes(p.last + 1, p)) used_[++p.last] = 1;
+    if (p.first == c.first)
+      while (takes(p.first - 1, p)) used_[--p.first] = 1;
+  }
+}
+
 // Join adjacent line pieces whose union is still a line: splitting a piece that held a few
 // readings of its neighbour leaves a sliver that belongs to the neighbour.
 void LandmarkPipeline::mergeAdjacentLines(std::size_t begin) {
@@ -670,6 +703,7 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
     mergeAdjacentLines(begin);
     refineJunctions(begin);
   }
+  if (params_.lines.extend_grazing) extendAlongSparseReadings();
   fitPieces(out);
   findRealCorners(out);
   findVirtualCorners(out);

@@ -156,6 +156,24 @@ Scene streetScene() {
   return s;
 }
 
+Scene longCorridorScene() {
+  Scene s;
+  s.name = "long-corridor";
+  s.max_range = 30.0;
+  // Two straight walls 2.6 m either side of the centre line, 48 m long, closed at both ends:
+  // from the centre line a wall is seen at 31 deg incidence 5 m ahead, 20 deg at 7.6 m and 5 deg
+  // at 30 m, where readings 0.5 deg apart lie 6 m apart along it.
+  s.polylines.push_back(chain({{-3.0, -2.6}, {45.0, -2.6}, {45.0, 2.6}, {-3.0, 2.6}}, true));
+  for (int k = 0; k < 50; ++k) {
+    Pose2 p;
+    p.x = 15.0 * k / 49.0;
+    p.y = 0.6 * std::sin(0.7 * p.x);
+    p.theta = std::atan(0.42 * std::cos(0.7 * p.x));
+    s.trajectory.push_back(p);
+  }
+  return s;
+}
+
 Scene wallScene() {
   Scene s;
   s.name = "wall";
@@ -224,11 +242,11 @@ Scene floorScene() {
   s.name = "floor";
   // A 30 x 20 m floor: a ring corridor 2.5 m wide around two blocks of rooms, and a cross
   // corridor between the blocks; door recesses on every corridor, columns and cabinets.
-  s.polylines.push_back(recessedBox(0, 0, 30, 20, true, {4, 10.5, 18, 24}, {5, 12}, {6, 14, 21},
-                                    {4.5, 13}));
+  s.polylines.push_back(
+      recessedBox(0, 0, 30, 20, true, {4, 10.5, 18, 24}, {5, 12}, {6, 14, 21}, {4.5, 13}));
   s.polylines.push_back(recessedBox(2.5, 2.5, 13.75, 17.5, false, {5}, {3, 10}, {4}, {8}));
   s.polylines.push_back(recessedBox(16.25, 2.5, 27.5, 17.5, false, {3.5}, {6}, {2, 7}, {4.5, 11}));
-  s.addBox(23.0, 19.6, 1.6, 0.6);   // cabinets against the outer walls
+  s.addBox(23.0, 19.6, 1.6, 0.6);  // cabinets against the outer walls
   s.addBox(29.6, 15.0, 0.6, 1.2);
   s.addBox(7.0, 0.35, 1.4, 0.5);
   s.circles.push_back({{0.35, 9.0}, 0.2});  // columns
@@ -239,10 +257,9 @@ Scene floorScene() {
   s.circles.push_back({{29.6, 8.0}, 0.2});
   // Around the ring, through the cross corridor, and back along the east and south corridors:
   // every corridor at least once and half of them twice, 0.3 m between scans.
-  const std::vector<Eigen::Vector2d> way = {{8, 1.25},     {28.75, 1.25}, {28.75, 18.75},
-                                            {1.25, 18.75}, {1.25, 1.25},  {15, 1.25},
-                                            {15, 18.75},   {28.75, 18.75}, {28.75, 1.25},
-                                            {8, 1.25}};
+  const std::vector<Eigen::Vector2d> way = {
+      {8, 1.25},  {28.75, 1.25}, {28.75, 18.75}, {1.25, 18.75}, {1.25, 1.25},
+      {15, 1.25}, {15, 18.75},   {28.75, 18.75}, {28.75, 1.25}, {8, 1.25}};
   std::vector<Eigen::Vector2d> pts;
   for (std::size_t k = 0; k + 1 < way.size(); ++k) {
     const double len = (way[k + 1] - way[k]).norm();
@@ -258,8 +275,8 @@ Scene floorScene() {
 }
 
 std::vector<std::string> sceneNames() {
-  return {"laboratory", "corridor", "hall", "street", "wall", "circle", "corner", "virtual-corner",
-          "floor"};
+  return {"laboratory", "corridor", "hall",   "street",         "long-corridor",
+          "wall",       "circle",   "corner", "virtual-corner", "floor"};
 }
 
 bool sceneByName(const std::string& name, Scene& out) {
@@ -271,6 +288,8 @@ bool sceneByName(const std::string& name, Scene& out) {
     out = hallScene();
   else if (name == "street")
     out = streetScene();
+  else if (name == "long-corridor")
+    out = longCorridorScene();
   else if (name == "wall")
     out = wallScene();
   else if (name == "circle")

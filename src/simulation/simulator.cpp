@@ -198,12 +198,25 @@ struct GroundTruthBuilder {
     }
     return static_cast<int>(px.size());
   }
-  void findRuns() {
+  // Is beam i within the breakpoint test's lambda plus 5 deg of its wall (a line primitive)?
+  // The extractor grows a line over such readings across the breakpoints that incidence makes.
+  bool grazing(int i) const {
+    const int prim = hits[i].primitive;
+    if (prim < 0 || prim >= cbase) return false;
+    const auto [pl, sg] = seg.where[prim];
+    const Polyline& poly = scene.polylines[pl];
+    const Eigen::Vector2d u = (poly.b(sg) - poly.a(sg)).normalized();
+    const double ph = pose.theta + amin + inc * i;
+    return std::fabs(u.x() * std::sin(ph) - u.y() * std::cos(ph)) <=
+           std::sin(rules.lambda + deg2rad(5.0));
+  }
+  void findRuns(bool join_grazing) {
     for (int i = 0; i < n; ++i) {
       if (!on_surface[i]) continue;
       if (!runs.empty()) {
         Run& r = runs.back();
-        if (r.prim == hits[i].primitive && continuous(r.last, i)) {
+        if (r.prim == hits[i].primitive &&
+            (continuous(r.last, i) || (join_grazing && grazing(i)))) {
           r.last = i;
           ++r.count;
           continue;
@@ -373,11 +386,12 @@ struct GroundTruthBuilder {
 void Simulator::groundTruth(const std::vector<RayHit>& hits,
                             const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
                             double amin, double inc, int min_line, double min_len, int min_circle,
-                            Landmarks& out, std::vector<std::uint8_t>* marginal) const {
+                            Landmarks& out, std::vector<std::uint8_t>* marginal,
+                            bool join_grazing) const {
   out.clear();
   if (marginal) marginal->clear();
   GroundTruthBuilder b(scene_, sensor_, rules_, hits, on_surface, pose, amin, inc);
-  b.findRuns();
+  b.findRuns(join_grazing);
   b.linesAndCircles(min_line, min_len, min_circle, out);
   b.realCorners(out);
   b.virtualCorners(out);
@@ -440,7 +454,9 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
   }
   groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
               rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
-  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr);
+  // Acceptable: also lines over readings that only incidence parts (the extractor joins them).
+  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr,
+              true);
   groundTruthSegments(returned, on_surface, pose, amin, inc, out.truth.segments);
   return out;
 }

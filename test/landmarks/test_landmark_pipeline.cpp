@@ -195,6 +195,64 @@ TEST(LandmarkPipeline, SimulatedScenesMeetTheRobustnessTargets) {
   }
 }
 
+TEST(LandmarkPipeline, AWallAtGrazingIncidenceIsOneLineOverAllItsReadings) {
+  // The long corridor's walls, seen from 5 to 30 m ahead at 31 to 5 deg: their far readings lie
+  // metres apart, each across a breakpoint from the last. With lines.extend_grazing each wall
+  // is one line holding at least 90 % of its readings out to the farthest, with a calibrated
+  // covariance.
+  const sim::Scene scene = sim::longCorridorScene();
+  for (double sigma : {0.01, 0.02}) {
+    sim::SensorModel sensor;
+    sensor.sigma_range = sigma;
+    sensor.max_range = scene.max_range;
+    sim::Simulator simulator(scene, sensor, 3);
+    LandmarkParams params;
+    params.noise.sigma_range = sigma;
+    params.lines.extend_grazing = true;
+    LandmarkPipeline p(params);
+    double nees = 0;
+    int walls = 0;
+    for (const auto& pose : scene.trajectory) {
+      const auto sc = simulator.scan(pose);
+      const Scan scan = toScan(sc);
+      const Landmarks lm = extract(sc, p);
+      std::vector<std::pair<double, double>> seen;  // (theta, d) of each wall in view
+      for (const auto& t : sc.truth.visible.lines) {
+        bool known = false;
+        for (const auto& w : seen)
+          known |=
+              std::fabs(wrapAngle(w.first - t.theta)) < 1e-6 && std::fabs(w.second - t.d) < 1e-6;
+        if (!known) seen.emplace_back(t.theta, t.d);
+      }
+      for (const auto& [th, d] : seen) {
+        int on = 0;
+        double far = 0;
+        for (std::size_t k = 0; k < scan.readings(); ++k)
+          if (std::fabs(scan.x[k] * std::cos(th) + scan.y[k] * std::sin(th) - d) < 5 * sigma) {
+            ++on;
+            far = std::max(far, scan.r[k]);
+          }
+        std::vector<const LineSegment*> lines;
+        for (const auto& l : lm.lines)
+          if (std::fabs(wrapAngle(l.theta - th)) < deg2rad(3.0) && std::fabs(l.d - d) < 0.1)
+            lines.push_back(&l);
+        SCOPED_TRACE("sigma " + std::to_string(sigma) + ", wall d " + std::to_string(d));
+        ASSERT_EQ(lines.size(), 1u);
+        const LineSegment& l = *lines[0];
+        EXPECT_GE(l.n, 0.9 * on);
+        EXPECT_GE(std::max(l.p0.norm(), l.p1.norm()), far - 0.5);
+        EXPECT_GT(far, 25.0);
+        const Eigen::Vector2d e(wrapAngle(l.theta - th), l.d - d);
+        nees += e.dot(l.cov.inverse() * e) / 2;
+        ++walls;
+      }
+    }
+    ASSERT_GE(walls, 90);
+    EXPECT_GT(nees / walls, 0.8) << sigma;
+    EXPECT_LT(nees / walls, 1.25) << sigma;
+  }
+}
+
 TEST(LandmarkPipeline, TooFewReadingsIsAnError) {
   Scan s;
   ASSERT_TRUE(scanFromRanges({1.0, 1.0, 1.0, 1.0}, 0.0, 0.01, s).ok());

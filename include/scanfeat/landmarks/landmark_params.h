@@ -29,6 +29,10 @@ struct LineRules {
   int refine_radius = 3;       ///< the split between two lines moves by at most this much
   int max_split_depth = 8;     ///< recursion limit of the end-point-fit fallback
   int max_end_outliers = 2;    ///< stray readings a piece may leave out at each end
+  /// Grow a line at its cluster's end over the sparse readings of a wall seen at grazing
+  /// incidence (docs/method.md). Off by default: on the shared logs it made landmark SLAM worse
+  /// (docs/evaluation.md).
+  bool extend_grazing = false;
 };
 
 struct CircleRules {

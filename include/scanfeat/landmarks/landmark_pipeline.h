@@ -58,6 +58,7 @@ class LandmarkPipeline {
   double endResidual(int k, int a, int b) const;
   void mergeAdjacentLines(std::size_t begin);
   void refineJunctions(std::size_t begin);
+  void extendAlongSparseReadings();
   void fitPieces(Landmarks& out);
   void findRealCorners(Landmarks& out);
   void findVirtualCorners(Landmarks& out);
@@ -70,6 +71,7 @@ class LandmarkPipeline {
   BreakpointSegmentation segmentation_;
   CurvatureProfile profile_;
   std::vector<int> corners_;
+  std::vector<char> used_;  // readings held by a piece (extendAlongSparseReadings)
   std::vector<Piece> raw_, pieces_;
   std::vector<CircleFit> circle_fits_;
   CircleFit circle_fit_;

@@ -20,6 +20,9 @@ Scene hallScene();
 /// Street for the segmentation study (30 m range): building fronts with a gap, parked cars,
 /// trees and pedestrians along a 40 m drive.
 Scene streetScene();
+/// A long straight corridor (30 m range) for walls seen at grazing incidence: two walls 2.6 m
+/// from the centre line, seen from 5 to 30 m ahead at 31 to 5 deg, along a 15 m drive.
+Scene longCorridorScene();
 /// A single wall, circle, real corner or virtual corner seen from a fixed pose (Monte Carlo).
 Scene wallScene();
 Scene circleScene();
@@ -30,8 +33,8 @@ Scene virtualCornerScene();
 /// with door recesses, columns and cabinets; a 550-pose trajectory that drives every corridor
 /// and revisits half of them (loops long enough for odometry to drift).
 Scene floorScene();
-/// Names accepted by sceneByName: laboratory, corridor, hall, street, wall, circle, corner,
-/// virtual-corner, floor.
+/// Names accepted by sceneByName: laboratory, corridor, hall, street, long-corridor, wall,
+/// circle, corner, virtual-corner, floor.
 std::vector<std::string> sceneNames();
 bool sceneByName(const std::string& name, Scene& out);
 
