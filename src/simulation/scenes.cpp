@@ -23,6 +23,18 @@ void ellipseTrajectory(Scene& s, double cx, double cy, double a, double b, int n
                             std::atan2(b * std::cos(t), -a * std::sin(t))});
   }
 }
+// n poses along x from 0 to `length`, swaying sideways as amplitude sin(wavenumber x), heading
+// along the motion.
+void swayTrajectory(Scene& s, double length, double amplitude, double wavenumber, int n) {
+  const double slope = amplitude * wavenumber;
+  for (int k = 0; k < n; ++k) {
+    Pose2 p;
+    p.x = length * k / (n - 1.0);
+    p.y = amplitude * std::sin(wavenumber * p.x);
+    p.theta = std::atan(slope * std::cos(wavenumber * p.x));
+    s.trajectory.push_back(p);
+  }
+}
 }  // namespace
 
 Scene laboratoryScene() {
@@ -146,13 +158,7 @@ Scene streetScene() {
   s.addPerson(25.5, -7.5, 1.5);
   s.addPerson(36.5, 7.8, -1.0);
   s.addPerson(44.0, -7.9, 0.3);
-  for (int k = 0; k < 50; ++k) {
-    Pose2 p;
-    p.x = 40.0 * k / 49.0;
-    p.y = 0.5 * std::sin(0.2 * p.x);
-    p.theta = std::atan(0.1 * std::cos(0.2 * p.x));
-    s.trajectory.push_back(p);
-  }
+  swayTrajectory(s, 40.0, 0.5, 0.2, 50);
   return s;
 }
 
@@ -164,13 +170,7 @@ Scene longCorridorScene() {
   // from the centre line a wall is seen at 31 deg incidence 5 m ahead, 20 deg at 7.6 m and 5 deg
   // at 30 m, where readings 0.5 deg apart lie 6 m apart along it.
   s.polylines.push_back(chain({{-3.0, -2.6}, {45.0, -2.6}, {45.0, 2.6}, {-3.0, 2.6}}, true));
-  for (int k = 0; k < 50; ++k) {
-    Pose2 p;
-    p.x = 15.0 * k / 49.0;
-    p.y = 0.6 * std::sin(0.7 * p.x);
-    p.theta = std::atan(0.42 * std::cos(0.7 * p.x));
-    s.trajectory.push_back(p);
-  }
+  swayTrajectory(s, 15.0, 0.6, 0.7, 50);
   return s;
 }
 
