@@ -202,8 +202,11 @@ void EkfBackend::differenceModel(int keep, int drop, Eigen::VectorXd& v, Eigen::
   const int dim = dimension(cls_[keep]), ok = offset_[keep], od = offset_[drop];
   Eigen::Matrix2d jk2, jd2;
   const Eigen::Vector3d wk = worldForm(keep, &jk2), wd = worldForm(drop, &jd2);
-  jk = jk2.topLeftCorner(dim, dim);
-  jd = jd2.topLeftCorner(dim, dim);
+  // Only a line's world form differs from its state (a circle has three parameters, beyond
+  // the 2 x 2 Jacobian).
+  jk = Eigen::MatrixXd::Identity(dim, dim);
+  jd = Eigen::MatrixXd::Identity(dim, dim);
+  if (cls_[keep] == LandmarkClass::line) jk = jk2, jd = jd2;
   v = (wk - wd).head(dim);
   if (cls_[keep] == LandmarkClass::line) v(0) = wrapAngle(v(0));
   const Eigen::MatrixXd Pkd = block(ok, od, dim);

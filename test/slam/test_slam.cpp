@@ -533,6 +533,28 @@ TEST(LandmarkSlam, TheEkfMergesTwoLandmarksIntoOne) {
             0.0);
 }
 
+TEST(LandmarkSlam, TheEkfMergesTwoCirclesIntoOne) {
+  // As above with all three of a circle's parameters: centre and radius become the mean of
+  // the two, each variance half of one sighting's.
+  EkfBackend ekf;
+  ekf.start(Pose(0.5, -0.2, 0.3), Eigen::Matrix3d::Zero());
+  Observation o;
+  o.cls = LandmarkClass::circle;
+  o.R = 1e-4 * Eigen::Matrix3d::Identity();
+  o.z = Eigen::Vector3d(2.0, 0.5, 0.25);
+  o.p0 = o.p1 = o.z.head<2>();
+  const int a = ekf.add(o);
+  o.z += Eigen::Vector3d(0.02, 0.0, 0.01);
+  const int b = ekf.add(o);
+  EXPECT_NEAR(ekf.landmarkDistance(a, b), (0.02 * 0.02 + 0.01 * 0.01) / 2e-4, 1e-9);
+  const Eigen::Vector3d la = ekf.landmark(a), lb = ekf.landmark(b);
+  ASSERT_TRUE(ekf.merge(a, b));
+  EXPECT_NEAR((ekf.landmark(a) - ekf.landmark(b)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((ekf.landmark(a) - 0.5 * (la + lb)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(ekf.landmarkCovariance(a).trace(), 1.5e-4, 1e-12);  // 3 x half of 1e-4
+  EXPECT_NEAR(ekf.landmarkCovariance(a)(2, 2), 0.5e-4, 1e-12);
+}
+
 TEST(LandmarkSlam, TheEkfUpdateIsTheDenseJosephForm) {
   // The filter keeps one triangle of its covariance: after predictions, additions and a joint
   // update of corners and circles, state and covariance equal the textbook EKF's on the full

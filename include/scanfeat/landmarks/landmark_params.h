@@ -30,8 +30,8 @@ struct LineRules {
   int max_split_depth = 8;     ///< recursion limit of the end-point-fit fallback
   int max_end_outliers = 2;    ///< stray readings a piece may leave out at each end
   /// Grow a line at its cluster's end over the sparse readings of a wall seen at grazing
-  /// incidence (docs/method.md). Off by default: on the shared logs it made landmark SLAM worse
-  /// (docs/evaluation.md).
+  /// incidence (docs/method.md). Off by default: on the shared logs it did not make landmark
+  /// SLAM better, and one EKF run lost its heading with it (docs/evaluation.md).
   bool extend_grazing = false;
 };
 
