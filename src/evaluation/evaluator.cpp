@@ -18,17 +18,15 @@ template <typename T, typename F>
 void keepIf(std::vector<T>& v, F inside) {
   v.erase(std::remove_if(v.begin(), v.end(), [&](const T& x) { return !inside(x); }), v.end());
 }
+bool withinRange(const Eigen::Vector2d& p, double lo, double hi) {
+  const double r = p.norm();
+  return r >= lo && r <= hi;
+}
 }  // namespace
 
 void keepWithinRange(Landmarks& lm, double lo, double hi) {
-  auto in = [lo, hi](double x, double y) {
-    const double r = std::hypot(x, y);
-    return r >= lo && r <= hi;
-  };
-  keepIf(lm.lines, [&](const LineSegment& l) {
-    const Eigen::Vector2d m = 0.5 * (l.p0 + l.p1);
-    return in(m.x(), m.y());
-  });
+  auto in = [lo, hi](double x, double y) { return withinRange(Eigen::Vector2d(x, y), lo, hi); };
+  keepIf(lm.lines, [&](const LineSegment& l) { return withinRange(l.midpoint(), lo, hi); });
   keepIf(lm.circles, [&](const CircleSegment& c) { return in(c.xc, c.yc); });
   keepIf(lm.ellipses, [&](const EllipseSegment& e) { return in(e.xc, e.yc); });
   keepIf(lm.corners, [&](const Corner& c) { return in(c.x, c.y); });
@@ -39,8 +37,8 @@ void keepWithinRange(sim::GroundTruth& t, double lo, double hi) {
   if (t.marginal_edges.size() == t.visible.edges.size()) {
     std::vector<std::uint8_t> flags;
     for (std::size_t k = 0; k < t.visible.edges.size(); ++k) {
-      const double r = std::hypot(t.visible.edges[k].x, t.visible.edges[k].y);
-      if (r >= lo && r <= hi) flags.push_back(t.marginal_edges[k]);
+      const Edge& e = t.visible.edges[k];
+      if (withinRange(Eigen::Vector2d(e.x, e.y), lo, hi)) flags.push_back(t.marginal_edges[k]);
     }
     t.marginal_edges.swap(flags);
   }
@@ -87,11 +85,10 @@ double overlap(const LineSegment& a, const LineSegment& b) {
   return shorter > 0 ? inter / shorter : 0.0;
 }
 
-Eigen::Vector2d midpoint(const LineSegment& g) { return 0.5 * (g.p0 + g.p1); }
 // Standard deviation of that offset for a line with g's covariance: the offset at p is
 // p . n(theta) - d, whose gradient is (t, -1), t the coordinate of p along the line.
 double offsetSigma(const LineSegment& g) {
-  const Eigen::Vector2d p = midpoint(g);
+  const Eigen::Vector2d p = g.midpoint();
   const double t = -p.x() * std::sin(g.theta) + p.y() * std::cos(g.theta);
   const Eigen::Vector2d j(t, -1.0);
   return std::sqrt(std::max(0.0, j.dot(g.cov * j)));
@@ -135,7 +132,7 @@ Match matchPoint(double gx, double gy, double ga, double dx, double dy, double d
 }  // namespace
 
 double offsetAtMidpoint(const LineSegment& a, const LineSegment& b) {
-  const Eigen::Vector2d p = midpoint(a);
+  const Eigen::Vector2d p = a.midpoint();
   return p.x() * std::cos(b.theta) + p.y() * std::sin(b.theta) - b.d;
 }
 

@@ -38,7 +38,7 @@ bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type
   // so d(alpha)/d(theta_k) = 1/2 wherever the bisector is defined.
   auto dir = [&](const LineSegment& l) {
     Eigen::Vector2d t(-std::sin(l.theta), std::cos(l.theta));
-    const Eigen::Vector2d mid = 0.5 * (l.p0 + l.p1);
+    const Eigen::Vector2d mid = l.midpoint();
     return t.dot(mid - p) >= 0 ? t : Eigen::Vector2d(-t);
   };
   const Eigen::Vector2d u = dir(a) + dir(b);

@@ -24,7 +24,7 @@ LineQuality lineQuality(const LineSegment& l) {
   q.sigma_theta = std::sqrt(std::max(l.cov(0, 0), 0.0));
   // Offset at the midpoint m: d - n(theta) . m, whose gradient over (theta, d) is
   // (-n'(theta) . m, 1) with n' = (-sin, cos).
-  const Eigen::Vector2d m = 0.5 * (l.p0 + l.p1);
+  const Eigen::Vector2d m = l.midpoint();
   const Eigen::Vector2d g(std::sin(l.theta) * m.x() - std::cos(l.theta) * m.y(), 1.0);
   q.sigma_offset = std::sqrt(std::max(g.dot(l.cov * g), 0.0));
   q.range = m.norm();

@@ -17,6 +17,7 @@ struct LineSegment {
   int n = 0;                ///< readings used in the fit
   double rms = 0.0;         ///< [m] RMS orthogonal residual
   double length() const { return (p1 - p0).norm(); }
+  Eigen::Vector2d midpoint() const { return 0.5 * (p0 + p1); }
 };
 
 /// Curve segment: circle (xc, yc, rho).
