@@ -246,8 +246,11 @@ bool LandmarkPipeline::trimEnds(int first, int last, int cluster, int depth) {
 // Residual of reading k, in standard deviations, from the line through readings [a, b]
 // (k outside them): sensor noise along the line's normal plus the model variance.
 double LandmarkPipeline::endResidual(int k, int a, int b) const {
+  return endResidual(k, lineFromScan(*scan_, a, b));
+}
+
+double LandmarkPipeline::endResidual(int k, const LineEstimate& e) const {
   const Scan& s = *scan_;
-  const LineEstimate e = lineFromScan(s, a, b);
   if (!e.ok) return 0.0;
   const double c = std::cos(e.theta), sn = std::sin(e.theta);
   const double var =
@@ -330,7 +333,7 @@ void LandmarkPipeline::extendAlongSparseReadings() {
   used_.assign(m, 0);
   for (const Piece& p : pieces_)
     for (int k = p.first; k <= p.last; ++k) used_[k] = 1;
-  const double grazing = std::sin(params_.segmenter.breakpoints.lambda + deg2rad(5.0));
+  const double grazing = std::sin(grazingLimit(params_.segmenter.breakpoints.lambda));
   auto takes = [&](int k, const Piece& p) {
     if (k < 0 || k >= m || used_[k]) return false;
     const LineEstimate e = lineFromScan(s, p.first, p.last);
@@ -338,7 +341,7 @@ void LandmarkPipeline::extendAlongSparseReadings() {
     if (!e.ok ||
         std::fabs(s.x[k] * std::cos(e.theta) + s.y[k] * std::sin(e.theta)) > grazing * s.r[k])
       return false;
-    return endResidual(k, p.first, p.last) <= kOutlierSigmas;
+    return endResidual(k, e) <= kOutlierSigmas;
   };
   for (Piece& p : pieces_) {
     if (p.type != Piece::Type::line) continue;

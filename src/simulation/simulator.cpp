@@ -208,7 +208,7 @@ struct GroundTruthBuilder {
     const Eigen::Vector2d u = (poly.b(sg) - poly.a(sg)).normalized();
     const double ph = pose.theta + amin + inc * i;
     return std::fabs(u.x() * std::sin(ph) - u.y() * std::cos(ph)) <=
-           std::sin(rules.lambda + deg2rad(5.0));
+           std::sin(grazingLimit(rules.lambda));
   }
   void findRuns(bool join_grazing) {
     for (int i = 0; i < n; ++i) {

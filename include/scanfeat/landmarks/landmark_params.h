@@ -35,6 +35,11 @@ struct LineRules {
   bool extend_grazing = false;
 };
 
+/// The angle between a beam and a wall below which extend_grazing takes the reading: the
+/// breakpoint test's lambda (its incidence limit) plus 5 deg. The simulator's ground truth
+/// joins the same readings.
+inline double grazingLimit(double lambda) { return lambda + deg2rad(5.0); }
+
 struct CircleRules {
   /// The circle fitter of reported curve segments: the Levenberg-Marquardt fit (default) or one
   /// of circle_fitters.h (covariance by first-order propagation through that fitter).

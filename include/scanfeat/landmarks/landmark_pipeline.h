@@ -8,6 +8,7 @@
 #include "scanfeat/features/adaptive_curvature.h"
 #include "scanfeat/fitting/circle_fit.h"
 #include "scanfeat/fitting/ellipse_fit.h"
+#include "scanfeat/fitting/line_fit.h"
 #include "scanfeat/landmarks/landmark_params.h"
 #include "scanfeat/landmarks/landmarks.h"
 #include "scanfeat/segmentation/adaptive_breakpoint.h"
@@ -56,6 +57,7 @@ class LandmarkPipeline {
   void classify(int first, int last, int cluster, int depth);
   bool trimEnds(int first, int last, int cluster, int depth);
   double endResidual(int k, int a, int b) const;
+  double endResidual(int k, const LineEstimate& line) const;
   void mergeAdjacentLines(std::size_t begin);
   void refineJunctions(std::size_t begin);
   void extendAlongSparseReadings();
