@@ -145,11 +145,9 @@ void setupSimulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd =
       app.add_subcommand("simulate", "ray-cast scans of a built-in scene, with ground truth");
-  cmd->add_option("--scene", o->scene,
-                  "laboratory, corridor, hall, street, long-corridor, wall, circle, corner, "
-                  "virtual-corner or "
-                  "floor")
-      ->capture_default_str();
+  std::string scenes;
+  for (const auto& n : sim::sceneNames()) scenes += (scenes.empty() ? "" : ", ") + n;
+  cmd->add_option("--scene", o->scene, scenes)->capture_default_str();
   cmd->add_option("-o,--output", o->out_dir,
                   "output directory (scan_NNNN.pcd + ground_truth.jsonl)")
       ->required();
