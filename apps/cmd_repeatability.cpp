@@ -29,7 +29,8 @@ struct RepeatOptions {
   int max_failures = 4;
   std::optional<double> tol_line_distance, tol_point;
   std::string rule = "sampled";
-  std::string per_line;  // JSON Lines: every line's quality figure and whether it was found
+  std::string per_line;        // JSON Lines: every line's quality figure and whether it was found
+  double min_stability = 0.0;  // --rule all: count only the lines that score at least this
   ParamOptions params;
   InputOptions input;
 };
@@ -42,14 +43,21 @@ struct Failure {
 // The table of the rule that counts every line (--rule all): per source and over all of them.
 void printLineRule(const std::vector<std::string>& order,
                    std::map<std::string, eval::LineRuleStats>& per_source,
-                   std::map<std::string, long>& without_pose) {
+                   std::map<std::string, long>& without_pose, double min_stability) {
   const eval::LineRule rule;
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "Lines found again in the next scan, counting every line: a line of scan k+1 "
-                "within %.0f deg of it passes within %.0f cm of its segment's midpoint.\n\n",
+                "within %.0f deg of it passes within %.0f cm of its segment's midpoint.",
                 rad2deg(rule.angle), 100 * rule.distance);
-  std::cout << buf
+  std::cout << buf;
+  if (min_stability > 0) {
+    std::snprintf(buf, sizeof buf,
+                  " Only the lines of both scans with a stability score of at least %.2f.",
+                  min_stability);
+    std::cout << buf;
+  }
+  std::cout << "\n\n"
             << "| source | scan pairs | share found again | found again per scan | not "
                "found again per scan |\n|---|---:|---:|---:|---:|\n";
   eval::LineRuleStats all;
@@ -91,6 +99,22 @@ void printStability(const eval::StabilityStats& st) {
   }
   std::cout << "\n";
 }
+
+// Only the lines of a pair of scans that score at least min_stability (line_quality.h), as a
+// front end that keeps the stable ones would see them: scan k's as found (prev) and moved into
+// scan k+1's frame (moved, filtered by the same lines' scores), and scan k+1's.
+struct StableLines {
+  Landmarks prev, moved, next;
+  StableLines(const Landmarks& p, const Landmarks& m, const Landmarks& n, double min_stability) {
+    for (std::size_t i = 0; i < p.lines.size(); ++i)
+      if (lineStability(p.lines[i]) >= min_stability) {
+        prev.lines.push_back(p.lines[i]);
+        moved.lines.push_back(m.lines[i]);
+      }
+    for (const LineSegment& l : n.lines)
+      if (lineStability(l) >= min_stability) next.lines.push_back(l);
+  }
+};
 
 // One JSON object per line of scan k: its quality figure and the rule's outcome.
 void appendLineRecords(const std::string& source, int scan, const Landmarks& prev,
@@ -184,6 +208,10 @@ int runRepeat(const RepeatOptions& o) {
   if (s.ok() && !o.per_line.empty() && !every_line)
     s = Status::error(StatusCode::invalid_parameter, "--per-line needs --rule all");
   if (s.ok() && !o.per_line.empty()) s = refuseInput(o.per_line);
+  if (s.ok() && !(o.min_stability >= 0 && o.min_stability < 1))
+    s = Status::error(StatusCode::invalid_parameter, "--min-stability must lie in [0, 1)");
+  if (s.ok() && o.min_stability > 0 && !every_line)
+    s = Status::error(StatusCode::invalid_parameter, "--min-stability needs --rule all");
   if (!s.ok()) return usageError(s);
   eval::Tolerances tol = eval::repeatabilityTolerances();
   if (o.tol_line_distance) tol.line_distance = *o.tol_line_distance;
@@ -237,8 +265,9 @@ int runRepeat(const RepeatOptions& o) {
       for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = Eigen::Vector2d(sc.x[k], sc.y[k]);
       eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
       if (every_line) {
-        eval::countLinesByRule(moved, lm, eval::LineRule(), by_rule[in.source]);
-        appendLineRecords(in.source, prev_index, prev, moved, lm,
+        const StableLines kept(prev, moved, lm, o.min_stability);
+        eval::countLinesByRule(kept.moved, kept.next, eval::LineRule(), by_rule[in.source]);
+        appendLineRecords(in.source, prev_index, kept.prev, kept.moved, kept.next,
                           o.per_line.empty() ? nullptr : &per_line, stability);
       }
       std::size_t missed_real = 0;
@@ -267,7 +296,7 @@ int runRepeat(const RepeatOptions& o) {
     have_prev = true;
   });
   if (every_line) {
-    printLineRule(order, by_rule, without_pose);
+    printLineRule(order, by_rule, without_pose, o.min_stability);
     printStability(stability);
   }
   if (!o.per_line.empty()) {
@@ -324,6 +353,10 @@ void setupRepeatability(CLI::App& app) {
   cmd->add_option("--per-line", o->per_line,
                   "with --rule all: write every line's quality figure (line_quality.h) and "
                   "whether it was found again, as JSON Lines");
+  cmd->add_option("--min-stability", o->min_stability,
+                  "with --rule all: count only the lines (of both scans) whose stability score "
+                  "is at least this, as a front end that keeps the stable ones sees them")
+      ->capture_default_str();
   o->params.add(*cmd);
   o->input.add(*cmd);
   cmd->callback([o]() {

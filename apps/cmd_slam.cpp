@@ -244,6 +244,9 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
     sp.observations.model_sigma_d = d;
     sp.observations.model_sigma_point = pt;
   }
+  if (s.ok() && !(o.min_line_stability >= 0 && o.min_line_stability < 1))
+    s = Status::error(StatusCode::invalid_parameter, "--min-line-stability must lie in [0, 1)");
+  sp.observations.line_min_stability = o.min_line_stability;
   sim::Scene scene;
   if (s.ok() && !o.scene.empty() && !sim::sceneByName(o.scene, scene))
     s = Status::error(StatusCode::invalid_parameter, "--scene: unknown scene '" + o.scene + "'");
@@ -526,6 +529,9 @@ void addSlamEstimatorOptions(CLI::App& cmd, SlamOptions& o) {
                  "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
                  "observation's covariance (default 0,0,0)");
   cmd.add_option("--use", o.use, "the landmark types that SLAM observes")->capture_default_str();
+  cmd.add_option("--min-line-stability", o.min_line_stability,
+                 "observe only the lines whose stability score (line_quality.h) is at least this")
+      ->capture_default_str();
 }
 
 void setupSlam(CLI::App& app) {

@@ -23,6 +23,7 @@ struct SlamOptions {
   std::string loss = "huber";
   std::string use = "lines,corners,virtual-corners,circles";
   std::string model_error;
+  double min_line_stability = 0.0;  // observe only lines that score at least this
   std::string scene;
   ParamOptions params;
   InputOptions input;

@@ -213,12 +213,14 @@ class Slam:
     backend 'ekf' or 'graph'; association 'jcbb' or 'nn'; odometry_model the (a1, a2, a3, a4) of
     the odometry motion model the estimator assumes; model_error (theta [deg], d [m], point [m])
     standard deviations added to every observation (real walls are not straight: the shared logs
-    want (0.5, 0.01, 0.02)); use the landmark types observed."""
+    want (0.5, 0.01, 0.02)); use the landmark types observed; min_line_stability leaves out the
+    lines whose stability score (Lines.stability) is below it (0 = every line)."""
 
     def __init__(self, backend="ekf", association="jcbb", odometry_model=(0.01, 0.001, 0.01, 0.001),
-                 model_error=(0.0, 0.0, 0.0), use=("lines", "corners", "virtual-corners", "circles")):
+                 model_error=(0.0, 0.0, 0.0), use=("lines", "corners", "virtual-corners", "circles"),
+                 min_line_stability=0.0):
         self._s = _scanfeat._Slam(backend, association, tuple(odometry_model), tuple(model_error),
-                                  list(use))
+                                  list(use), float(min_line_stability))
 
     def add(self, landmarks, odometry, start=None):
         """The next scan: its Landmarks and the odometry pose (x, y, theta) at it. The first scan

@@ -461,7 +461,7 @@ class Slam {
  public:
   Slam(const std::string& backend, const std::string& association,
        const std::array<double, 4>& odometry_model, const std::array<double, 3>& model_error,
-       const std::vector<std::string>& use) {
+       const std::vector<std::string>& use, double min_line_stability) {
     slam::SlamParams p;
     if (!slam::backendFromName(backend, p.backend))
       throw py::value_error("backend must be 'ekf' or 'graph', not '" + backend + "'");
@@ -474,6 +474,7 @@ class Slam {
     p.observations.model_sigma_theta = deg2rad(model_error[0]);
     p.observations.model_sigma_d = model_error[1];
     p.observations.model_sigma_point = model_error[2];
+    p.observations.line_min_stability = min_line_stability;
     Status st = slam::setObservedTypes(use, p.observations);
     if (!st.ok()) throw py::value_error("use: " + st.message);
     st = p.validate();
@@ -616,8 +617,9 @@ PYBIND11_MODULE(_scanfeat, m) {
 
   py::class_<Slam>(m, "_Slam")
       .def(py::init<const std::string&, const std::string&, const std::array<double, 4>&,
-                    const std::array<double, 3>&, const std::vector<std::string>&>(),
-           "backend"_a, "association"_a, "odometry_model"_a, "model_error"_a, "use"_a)
+                    const std::array<double, 3>&, const std::vector<std::string>&, double>(),
+           "backend"_a, "association"_a, "odometry_model"_a, "model_error"_a, "use"_a,
+           "min_line_stability"_a)
       .def("add", &Slam::add, "landmarks"_a, "odometry"_a, "start"_a = py::none())
       .def("finish", &Slam::finish)
       .def("trajectory", &Slam::trajectory)

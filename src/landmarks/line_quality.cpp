@@ -16,11 +16,27 @@ std::array<double, 3> lineStabilityInputs(const LineQuality& q) {
           std::log(std::max(q.residual, 1e-4))};
 }
 
-LineQuality lineQuality(const LineSegment& l) {
+namespace {
+double stabilityScore(const LineQuality& q) {
+  const std::array<double, 3> x = lineStabilityInputs(q);
+  double z = kLineStabilityWeights[0];
+  for (std::size_t k = 0; k < x.size(); ++k) z += kLineStabilityWeights[k + 1] * x[k];
+  return 1.0 / (1.0 + std::exp(-z));
+}
+// The figures the score reads.
+LineQuality scoredFigures(const LineSegment& l) {
   LineQuality q;
   q.readings = l.n;
   q.extent = l.length();
   q.residual = l.rms;
+  return q;
+}
+}  // namespace
+
+double lineStability(const LineSegment& l) { return stabilityScore(scoredFigures(l)); }
+
+LineQuality lineQuality(const LineSegment& l) {
+  LineQuality q = scoredFigures(l);
   q.sigma_theta = std::sqrt(std::max(l.cov(0, 0), 0.0));
   // Offset at the midpoint m: d - n(theta) . m, whose gradient over (theta, d) is
   // (-n'(theta) . m, 1) with n' = (-sin, cos).
@@ -30,10 +46,7 @@ LineQuality lineQuality(const LineSegment& l) {
   q.range = m.norm();
   const Eigen::Vector2d n(std::cos(l.theta), std::sin(l.theta));
   q.incidence = q.range > 0 ? std::acos(std::min(1.0, std::fabs(n.dot(m)) / q.range)) : 0.0;
-  const std::array<double, 3> x = lineStabilityInputs(q);
-  double z = kLineStabilityWeights[0];
-  for (std::size_t k = 0; k < x.size(); ++k) z += kLineStabilityWeights[k + 1] * x[k];
-  q.stability = 1.0 / (1.0 + std::exp(-z));
+  q.stability = stabilityScore(q);
   return q;
 }
 

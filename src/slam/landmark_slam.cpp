@@ -20,6 +20,8 @@ Status SlamParams::validate() const {
     s = Status::error(StatusCode::invalid_parameter, "confirm sightings must be in [1, 100]");
   if (s.ok() && !(tentative_scans >= 1 && tentative_scans <= 1000))
     s = Status::error(StatusCode::invalid_parameter, "tentative scans must be in [1, 1000]");
+  if (s.ok() && !(observations.line_min_stability >= 0 && observations.line_min_stability < 1))
+    s = Status::error(StatusCode::invalid_parameter, "line minimum stability must lie in [0, 1)");
   return s;
 }
 

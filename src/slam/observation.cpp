@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "scanfeat/landmarks/line_quality.h"
+
 namespace scanfeat {
 namespace slam {
 
@@ -111,6 +113,7 @@ void makeObservations(const Landmarks& lm, const ObservationOptions& o,
     for (std::size_t k = 0; k < lm.lines.size(); ++k) {
       const LineSegment& l = lm.lines[k];
       if (l.n < o.line_min_points || l.length() < o.line_min_length) continue;
+      if (o.line_min_stability > 0 && lineStability(l) < o.line_min_stability) continue;
       if (!std::isfinite(l.theta) || !std::isfinite(l.d) || !usable(l.cov, o.max_variance))
         continue;
       Observation ob;

@@ -338,6 +338,12 @@ check "repeatability --rule all: every line, found again per scan and not" "[ $r
 check "repeatability --rule all: lines by stability score, with the ROC area" "grep -q 'area under the ROC curve 0\.[0-9]* over [0-9]* lines' '$work/rule.md' && grep -q '^| 0\.8-1\.0 | [0-9]* |' '$work/rule.md'"
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all --per-line "$work/per-line.jsonl" > /dev/null; rc=$?
 check "repeatability --per-line: one record per line of scan k, with its stability and outcome" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/per-line.jsonl') -gt 10 ] && /usr/bin/python3 -c \"import json,sys; r=[json.loads(l) for l in open('$work/per-line.jsonl')]; sys.exit(not all(0 <= x['stability'] <= 1 and isinstance(x['found'], bool) and x['readings'] > 0 for x in r))\""
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all --min-stability 0.6 --per-line "$work/stable.jsonl" > "$work/stable.md"; rc=$?
+check "repeatability --min-stability: only the lines that score at least that are counted" "[ $rc -eq 0 ] && grep -q 'stability score of at least 0.60' '$work/stable.md' && [ \$(wc -l < '$work/stable.jsonl') -gt 0 ] && [ \$(wc -l < '$work/stable.jsonl') -lt \$(wc -l < '$work/per-line.jsonl') ] && /usr/bin/python3 -c \"import json,sys; sys.exit(not all(json.loads(l)['stability'] >= 0.6 for l in open('$work/stable.jsonl')))\""
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --min-stability 0.6 > /dev/null 2> "$work/stab-rule.err"; rc=$?
+check "repeatability --min-stability without --rule all: usage error" "[ $rc -eq 2 ] && grep -q 'needs --rule all' '$work/stab-rule.err'"
+"$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --rule all --min-stability 1.5 > /dev/null 2> "$work/stab-range.err"; rc=$?
+check "repeatability --min-stability out of [0, 1): usage error" "[ $rc -eq 2 ] && grep -q 'must lie in \[0, 1)' '$work/stab-range.err'"
 "$bin" repeatability "$src/data/carmen/intel-corrected-excerpt.log" --per-line "$work/no-rule.jsonl" > /dev/null 2> "$work/no-rule.err"; rc=$?
 check "repeatability --per-line without --rule all: usage error" "[ $rc -eq 2 ] && grep -q 'needs --rule all' '$work/no-rule.err' && [ ! -e '$work/no-rule.jsonl' ]"
 cp "$src/data/carmen/intel-corrected-excerpt.log" "$work/in.log"
@@ -387,6 +393,8 @@ check "slam: poses but no odometry and no --odometry-noise: exit 2, says what to
 check "slam: a cloud without poses or odometry: exit 2, named" "[ $rc -eq 2 ] && grep -q 'intel_0100.pcd.*no odometry and no poses' '$work/slam3.err'"
 "$bin" slam "$src/data/real/intel_0100.pcd" --odometry-noise 0.1,0.1 -o "$work/slam4.jsonl" 2> "$work/slam4.err"; rc=$?
 check "slam: --odometry-noise with three numbers missing: usage error" "[ $rc -eq 2 ] && grep -q 'A1,A2,A3,A4' '$work/slam4.err'"
+"$bin" slam "$src/data/carmen/intel-corrected-excerpt.log" --odometry-noise 0.01,0.001,0.01,0.001 --min-line-stability 1 -o "$work/slam5.jsonl" 2> "$work/slam5.err"; rc=$?
+check "slam: --min-line-stability out of [0, 1): usage error" "[ $rc -eq 2 ] && grep -q 'min-line-stability must lie in \[0, 1)' '$work/slam5.err'"
 "$bin" simulate --scene floor --carmen --scans 40 -o "$work/floor" 2> /dev/null
 "$bin" slam "$work/floor/scans.log" --backend graph --association nn -o "$work/floor.jsonl" > "$work/floor.md" 2>&1; rc=$?
 check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor.jsonl') -eq 40 ] && grep -q '^| graph (nn)' '$work/floor.md'"

@@ -59,5 +59,11 @@ TEST(LineQuality, StabilityIsTheLogisticModelOfItsInputs) {
   EXPECT_EQ(e.sigma_offset, 0.0);
 }
 
+TEST(LineQuality, TheScoreAloneIsTheFiguresScore) {
+  for (const LineSegment& l : {wall(2, 4, 2, 40, 0.01), wall(0, 9, 1, 300, 0.004),
+                               wall(1, 1.3, 5, 6, 0.02), wall(2, 4, 2, 40, 0.0)})
+    EXPECT_EQ(lineStability(l), lineQuality(l).stability);
+}
+
 }  // namespace
 }  // namespace scanfeat

@@ -384,6 +384,26 @@ def test_slam_is_the_commands_run(tmp_path):
         assert (c["matched"], c["new"]) == (s["matched"], s["new"])
 
 
+def test_slam_min_line_stability_is_the_commands(tmp_path):
+    """Leaving out the lines that score below 0.6 (Lines.stability): the command's run with
+    --min-line-stability 0.6, and fewer line observations than with every line."""
+    records = list(scanfeat.read(LOG))
+    poses = np.array([r.pose for r in records])
+    odometry = scanfeat.synthesise_odometry(poses, (0.01, 0.001, 0.01, 0.001), seed=3)
+    _, every = _slam_run(records, odometry)
+    slam, steps = _slam_run(records, odometry, min_line_stability=0.6)
+    out = tmp_path / "traj.jsonl"
+    subprocess.run([BIN, "slam", LOG, "--odometry-noise", "0.01,0.001,0.01,0.001", "--seed", "3",
+                    "--min-line-stability", "0.6", "--no-icp", "-o", str(out)], check=True,
+                   capture_output=True)
+    command = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(command) == len(steps)
+    for c, s in zip(command, steps):
+        assert np.allclose(c["pose"], s["pose"], rtol=0, atol=1e-12)
+        assert (c["matched"], c["new"]) == (s["matched"], s["new"])
+    assert sum(s["matched"] + s["new"] for s in steps) < sum(s["matched"] + s["new"] for s in every)
+
+
 def test_slam_beats_its_odometry_and_maps_with_covariances():
     """30 scans of the Intel excerpt (0.7 m and 22 deg apart) with synthesised odometry: the
     estimate is several times closer to the corrected poses than the odometry, every seed."""
@@ -415,6 +435,8 @@ def test_slam_bad_options_raise_value_error():
         scanfeat.Slam(use=["walls"])
     with pytest.raises(ValueError, match="model_error"):
         scanfeat.Slam(model_error=(-1.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="stability"):
+        scanfeat.Slam(min_line_stability=1.0)
     with pytest.raises(ValueError):
         scanfeat.synthesise_odometry(np.zeros((3, 2)))
     slam = scanfeat.Slam()

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "scanfeat/landmarks/line_quality.h"
 #include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/simulation/scenes.h"
 #include "scanfeat/simulation/simulator.h"
@@ -169,6 +170,30 @@ TEST(Observation, CollinearPiecesOfAWallAreOneObservation) {
   EXPECT_NEAR(std::min(obs[0].p0.x(), obs[0].p1.x()), -3, 1e-2);
   EXPECT_NEAR(std::max(obs[0].p0.x(), obs[0].p1.x()), 2, 1e-2);
   EXPECT_NEAR(obs[0].R(1, 1), 0.5e-5, 1e-7);
+}
+
+TEST(Observation, LinesBelowTheMinimumStabilityAreLeftOut) {
+  // A long, well-supported wall and a short, rough one (both pass the length and readings
+  // minimums): the stability score (line_quality.h) sets them apart.
+  Landmarks lm;
+  LineSegment a, b;
+  a.theta = 0.5 * kPi, a.d = 2.0, a.p0 = {-3, 2}, a.p1 = {3, 2}, a.n = 200, a.rms = 0.005;
+  b.theta = 0.0, b.d = 4.0, b.p0 = {4, -0.2}, b.p1 = {4, 0.2}, b.n = 8, b.rms = 0.02;
+  a.cov = b.cov = Eigen::Vector2d(1e-6, 1e-5).asDiagonal();
+  lm.lines = {a, b};
+  const double sa = lineStability(a), sb = lineStability(b);
+  ASSERT_GT(sa, sb);
+  ObservationOptions o;
+  std::vector<Observation> obs;
+  makeObservations(lm, o, obs);
+  EXPECT_EQ(obs.size(), 2u);
+  o.line_min_stability = 0.5 * (sa + sb);
+  makeObservations(lm, o, obs);
+  ASSERT_EQ(obs.size(), 1u);
+  EXPECT_EQ(obs[0].source, 0);
+  o.line_min_stability = sa;  // at the score: kept
+  makeObservations(lm, o, obs);
+  EXPECT_EQ(obs.size(), 1u);
 }
 
 TEST(Association, KdTreeFindsWhatBruteForceFinds) {

@@ -34,5 +34,7 @@ extern const std::array<double, 4> kLineStabilityWeights;
 
 /// The figure of one line (its stability from kLineStabilityWeights).
 LineQuality lineQuality(const LineSegment& line);
+/// Its stability score alone (LineQuality::stability), without the other figures.
+double lineStability(const LineSegment& line);
 
 }  // namespace scanfeat

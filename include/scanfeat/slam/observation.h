@@ -47,6 +47,9 @@ struct ObservationOptions {
   bool edges = false;
   int line_min_points = 6;
   double line_min_length = 0.3;  ///< [m]
+  /// Lines whose stability score (line_quality.h: the predicted chance that the next scan finds
+  /// the wall again) is below this are left out; 0 = every line.
+  double line_min_stability = 0.0;
   /// Landmarks whose covariance is not positive definite (or has a variance above this) are
   /// left out: they cannot be gated.
   double max_variance = 1.0;
