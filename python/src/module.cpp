@@ -469,8 +469,11 @@ class Slam {
       throw py::value_error("association must be 'nn' or 'jcbb', not '" + association + "'");
     p.odometry.a1 = odometry_model[0], p.odometry.a2 = odometry_model[1];
     p.odometry.a3 = odometry_model[2], p.odometry.a4 = odometry_model[3];
-    for (double e : model_error)
-      if (!(e >= 0 && e <= 10)) throw py::value_error("model_error values must lie in [0, 10]");
+    // The command's limits (--model-error): theta up to 90 deg, distances up to 10 m.
+    if (!(model_error[0] >= 0 && model_error[0] <= 90) ||
+        !(model_error[1] >= 0 && model_error[1] <= 10) ||
+        !(model_error[2] >= 0 && model_error[2] <= 10))
+      throw py::value_error("model_error wants theta in [0, 90] deg and d, point in [0, 10] m");
     p.observations.model_sigma_theta = deg2rad(model_error[0]);
     p.observations.model_sigma_d = model_error[1];
     p.observations.model_sigma_point = model_error[2];

@@ -435,6 +435,9 @@ def test_slam_bad_options_raise_value_error():
         scanfeat.Slam(use=["walls"])
     with pytest.raises(ValueError, match="model_error"):
         scanfeat.Slam(model_error=(-1.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="model_error"):
+        scanfeat.Slam(model_error=(0.5, 11.0, 0.0))
+    scanfeat.Slam(model_error=(45.0, 0.01, 0.02))  # theta in degrees, as the command takes it
     with pytest.raises(ValueError, match="stability"):
         scanfeat.Slam(min_line_stability=1.0)
     with pytest.raises(ValueError):
