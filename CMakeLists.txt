@@ -114,6 +114,7 @@ scanfeat_add_layer(scanfeat_slam slam
   src/slam/trajectory_error.cpp
   src/slam/icp_odometry.cpp
   src/slam/map_quality.cpp
+  src/slam/scan_matched_odometry.cpp
 )
 # FLANN is used from its headers only, found through PCL's search component (FLANN::FLANN).
 # PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen (a false positive).

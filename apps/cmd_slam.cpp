@@ -15,6 +15,7 @@
 #include "output.h"
 #include "slam_run.h"
 #include "scanfeat/slam/icp_odometry.h"
+#include "scanfeat/slam/scan_matched_odometry.h"
 #include "scanfeat/slam/landmark_slam.h"
 #include "scanfeat/slam/map_quality.h"
 #include "scanfeat/slam/trajectory_error.h"
@@ -40,6 +41,7 @@ struct Run {
   std::vector<int> scan, matched, added;
   std::vector<double> stamp;
   double time_s = 0.0, icp_s = 0.0;
+  long scan_matched = 0;  // steps the estimator took from ICP (--motion icp)
 };
 
 std::string fmt(const char* f, double a) {
@@ -213,7 +215,8 @@ nlohmann::json errorJson(const Row& r) {
 // The command's settings: landmark parameters, read options, SLAM parameters and the noise of
 // synthesised odometry.
 Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOptions& read,
-                    slam::SlamParams& sp, slam::OdometryNoise& synth_noise) {
+                    slam::SlamParams& sp, slam::OdometryNoise& synth_noise,
+                    slam::ScanMatchParams& match) {
   Status s = buildSettings(o.params, o.input, params, read);
   if (s.ok() && !slam::backendFromName(o.backend, sp.backend))
     s = Status::error(StatusCode::invalid_parameter, "--backend must be ekf or graph");
@@ -253,6 +256,14 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
   sp.graph.optimise_every = o.optimise_every;
   sp.graph.window = o.window;
   sp.graph.loss = o.loss;
+  if (s.ok() && o.motion != "odometry" && o.motion != "icp")
+    s = Status::error(StatusCode::invalid_parameter, "--motion must be odometry or icp");
+  if (s.ok() && !o.scan_match_noise.empty())
+    s = slam::parseScanMatchNoise(o.scan_match_noise, match.noise);
+  match.min_inlier_share = o.scan_match_inliers;
+  if (s.ok() && !(o.scan_match_inliers >= 0 && o.scan_match_inliers <= 1))
+    s = Status::error(StatusCode::invalid_parameter, "--scan-match-inliers must lie in [0, 1]");
+  if (s.ok()) s = match.validate();
   if (s.ok()) s = sp.validate();
   return s;
 }
@@ -318,7 +329,11 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
       rows.push_back(icp);
     }
     Row mine;
-    mine.method = std::string(o.backend) + " (" + o.association + ")";
+    mine.method = std::string(o.backend) + " (" + o.association +
+                  (o.motion == "icp" ? ", ICP steps " + std::to_string(r->scan_matched) + " of " +
+                                           std::to_string(r->scan.size() - 1)
+                                     : std::string()) +
+                  ")";
     mine.err = slam::trajectoryError(est, r->reference);
     mine.nees = o.backend == "ekf" ? slam::poseNees(est, r->cov, r->reference) : -1.0;
     mine.landmarks = static_cast<int>(map.size());
@@ -328,6 +343,7 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
     printTable(r->source, rows, table);
     nlohmann::json ej;
     ej["source"] = r->source;
+    if (o.motion == "icp") ej["scan_matched_steps"] = r->scan_matched;
     for (const auto& row : rows) ej["methods"].push_back(errorJson(row));
     if (!o.scene.empty()) {
       sim::Scene scene;
@@ -375,7 +391,8 @@ Status checkSlamOptions(const SlamOptions& o) {
   io::ReadOptions read;
   slam::SlamParams sp;
   slam::OdometryNoise synth_noise;
-  return slamSettings(o, params, read, sp, synth_noise);
+  slam::ScanMatchParams match;
+  return slamSettings(o, params, read, sp, synth_noise, match);
 }
 
 int runSlam(const SlamOptions& o, std::ostream& table) {
@@ -383,7 +400,9 @@ int runSlam(const SlamOptions& o, std::ostream& table) {
   io::ReadOptions read;
   slam::SlamParams sp;
   slam::OdometryNoise synth_noise;
-  Status s = slamSettings(o, params, read, sp, synth_noise);
+  slam::ScanMatchParams match;
+  Status s = slamSettings(o, params, read, sp, synth_noise, match);
+  const bool scan_matched_motion = o.motion == "icp";
   const bool synthesise = !o.odometry_noise.empty();
   if (!s.ok()) return usageError(s);
   std::vector<std::string> files;
@@ -465,20 +484,15 @@ int runSlam(const SlamOptions& o, std::ostream& table) {
     } else {
       run->have_reference = false;
     }
-    slam::ScanUpdate up;
+    // ICP of this scan against the previous one, seeded by odometry: the baseline, and with
+    // --motion icp the estimator's motion.
     if (!run->started) {
       run->start_pose = has_pose ? run->reference.front() : odo;
       run->first_odometry = odo;
-      run->slam->start(run->start_pose);
-      run->slam->addScan(slam::OdometryStep(), lm, up);
-    } else {
-      run->slam->addScan(slam::odometryStep(run->last_odometry, odo), lm, up);
     }
-    run->time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // Odometry alone, from the same start.
-    run->odometry.push_back(
-        slam::compose(run->start_pose, slam::between(run->first_odometry, odo)));
-    if (o.icp && o.reference) {
+    const slam::Pose odometry_delta = slam::between(run->last_odometry, odo);
+    double icp_s = 0.0;
+    if ((o.icp && o.reference) || scan_matched_motion) {
       const auto t1 = std::chrono::steady_clock::now();
       const Scan& sc = ex.scan();
       points.resize(sc.readings());
@@ -486,9 +500,31 @@ int runSlam(const SlamOptions& o, std::ostream& table) {
       if (!run->started)
         run->icp.start(points, run->start_pose), run->icp_poses.push_back(run->start_pose);
       else
-        run->icp_poses.push_back(run->icp.next(points, slam::between(run->last_odometry, odo)));
-      run->icp_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        run->icp_poses.push_back(run->icp.next(points, odometry_delta));
+      icp_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+      run->icp_s += icp_s;
     }
+    slam::ScanUpdate up;
+    if (!run->started) {
+      run->slam->start(run->start_pose);
+      run->slam->addScan(slam::OdometryStep(), lm, up);
+    } else if (scan_matched_motion) {
+      slam::ScanMatch sm;
+      sm.delta = run->icp.lastStep();
+      sm.converged = run->icp.lastMatched() && st.ok();  // else ICP saw the previous scan
+      sm.inlier_share = run->icp.lastInlierShare();
+      const slam::MotionEstimate m = slam::scanMatchedStep(odometry_delta, sp.odometry, sm, match);
+      run->scan_matched += m.scan_matched;
+      run->slam->addScan(m.delta, m.cov, lm, up);
+    } else {
+      run->slam->addScan(slam::odometryStep(run->last_odometry, odo), lm, up);
+    }
+    // The baseline's time is its own; the estimator's includes ICP when ICP is its motion.
+    run->time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+                   (scan_matched_motion ? 0.0 : icp_s);
+    // Odometry alone, from the same start.
+    run->odometry.push_back(
+        slam::compose(run->start_pose, slam::between(run->first_odometry, odo)));
     run->started = true;
     run->last_odometry = odo;
     run->cov.push_back(up.cov);
@@ -516,6 +552,18 @@ void addSlamEstimatorOptions(CLI::App& cmd, SlamOptions& o) {
                  "A1,A2,A3,A4: the odometry noise the estimator assumes (default: "
                  "--odometry-noise, else 0.01,0.001,0.01,0.001)");
   cmd.add_option("--seed", o.seed, "seed of the synthesised odometry")->capture_default_str();
+  cmd.add_option("--motion", o.motion,
+                 "the estimator's motion: odometry, or icp (each step scan-matched against the "
+                 "previous scan where that agrees with odometry)")
+      ->check(CLI::IsMember({"odometry", "icp"}))
+      ->capture_default_str();
+  cmd.add_option("--scan-match-noise", o.scan_match_noise,
+                 "XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD: standard deviations of a scan-matched "
+                 "step, floor and per metre / radian moved (default 0.04,0.03,0.5,0.03)");
+  cmd.add_option("--scan-match-inliers", o.scan_match_inliers,
+                 "the share of a scan's points within 10 cm of the previous scan's after a match "
+                 "below which the match is not used")
+      ->capture_default_str();
   cmd.add_option("--optimise-every", o.optimise_every, "graph: scans between solves")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));

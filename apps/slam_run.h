@@ -15,6 +15,9 @@ namespace app {
 struct SlamOptions {
   std::vector<std::string> inputs;
   std::string backend = "ekf", association = "jcbb";
+  std::string motion = "odometry";  // or "icp": scan-matched steps (scan_matched_odometry.h)
+  std::string scan_match_noise;
+  double scan_match_inliers = 0.6;
   std::string odometry_noise, odometry_model;
   unsigned seed = 1;
   std::string trajectory, map, render, errors;

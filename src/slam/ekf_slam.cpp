@@ -60,6 +60,16 @@ Eigen::MatrixXd EkfBackend::columns(int c, int dim) const {
 void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) {
   Eigen::Matrix3d fx, fu;
   const Pose next = applyStep(x_.head<3>(), step, &fx, &fu);
+  propagate(next, fx, fu * step_cov * fu.transpose());
+}
+
+void EkfBackend::predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) {
+  Eigen::Matrix3d fx, fd;
+  const Pose next = compose(Pose(x_.head<3>()), delta, &fx, &fd);
+  propagate(next, fx, fd * delta_cov * fd.transpose());
+}
+
+void EkfBackend::propagate(const Pose& next, Eigen::Matrix3d fx, const Eigen::Matrix3d& noise) {
   if (first_estimates_) {
     // First-estimates Jacobian: the heading column from the two predicted positions, not from
     // the updated one, so that the filter gains no heading information it does not have.
@@ -71,7 +81,7 @@ void EkfBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_c
   auto P = this->P();
   const int m = n_ - 3;
   const Eigen::Matrix3d pxx = block(0, 0, 3);
-  P.topLeftCorner<3, 3>() = fx * pxx * fx.transpose() + fu * step_cov * fu.transpose();
+  P.topLeftCorner<3, 3>() = fx * pxx * fx.transpose() + noise;
   if (m > 0) P.bottomLeftCorner(m, 3) = P.bottomLeftCorner(m, 3) * fx.transpose();
   trajectory_.push_back(x_.head<3>());
 }

@@ -190,6 +190,21 @@ void GraphBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step
                                im.poses.back().data());
 }
 
+void GraphBackend::predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) {
+  Impl& im = *impl_;
+  const Pose last = im.pose(im.poses.size() - 1);
+  Eigen::Matrix3d fx, fd;
+  const Pose next = compose(last, delta, &fx, &fd);
+  im.pose_cov = fx * im.pose_cov * fx.transpose() + fd * delta_cov * fd.transpose();
+  im.poses.push_back({next.x(), next.y(), next.z()});
+  im.constant.push_back(0);
+  const Eigen::Matrix3d rel = delta_cov + 1e-9 * Eigen::Matrix3d::Identity();
+  auto* f = new OdometryResidual{delta, sqrtInformation<3>(rel)};
+  im.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3, 3>(f),
+                               nullptr, im.poses[im.poses.size() - 2].data(),
+                               im.poses.back().data());
+}
+
 Pose GraphBackend::pose() const { return impl_->pose(impl_->poses.size() - 1); }
 Eigen::Matrix3d GraphBackend::poseCovariance() const { return impl_->pose_cov; }
 Eigen::Vector3d GraphBackend::landmark(int id) const { return impl_->landmark(id); }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -14,8 +15,23 @@ namespace slam {
 struct IcpOdometry::Impl {
   IcpParams p;
   pcl::PointCloud<pcl::PointXYZ>::Ptr previous{new pcl::PointCloud<pcl::PointXYZ>};
-  Pose pose = Pose::Zero();
+  Pose pose = Pose::Zero(), step = Pose::Zero();
   long failures = 0;
+  bool matched = false;
+  double inliers = 0.0;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+
+  // The share of `aligned` within the inlier distance of the previous scan's points.
+  double inlierShare(const pcl::PointCloud<pcl::PointXYZ>& aligned) {
+    if (aligned.empty()) return 0.0;
+    tree.setInputCloud(previous);
+    pcl::Indices k(1);
+    std::vector<float> d2(1);
+    const float r2 = static_cast<float>(p.inlier_distance * p.inlier_distance);
+    long in = 0;
+    for (const auto& q : aligned.points) in += tree.nearestKSearch(q, 1, k, d2) == 1 && d2[0] <= r2;
+    return static_cast<double>(in) / static_cast<double>(aligned.size());
+  }
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
 
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(const std::vector<Eigen::Vector2d>& pts) const {
@@ -43,17 +59,25 @@ IcpOdometry::IcpOdometry(const IcpParams& params) : impl_(new Impl) {
 IcpOdometry::~IcpOdometry() = default;
 
 long IcpOdometry::failures() const { return impl_->failures; }
+const Pose& IcpOdometry::lastStep() const { return impl_->step; }
+bool IcpOdometry::lastMatched() const { return impl_->matched; }
+double IcpOdometry::lastInlierShare() const { return impl_->inliers; }
 
 void IcpOdometry::start(const std::vector<Eigen::Vector2d>& points, const Pose& pose) {
   impl_->previous = impl_->cloud(points);
   impl_->pose = pose;
   impl_->failures = 0;
+  impl_->step = Pose::Zero();
+  impl_->matched = false;
+  impl_->inliers = 0.0;
 }
 
 Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& delta) {
   Impl& im = *impl_;
   auto current = im.cloud(points);
   Pose step = delta;
+  im.matched = false;
+  im.inliers = 0.0;
   if (current->size() >= 10 && im.previous->size() >= 10) {
     // Source = this scan, target = the previous one: the transform is this scan's pose in the
     // previous sensor frame, which odometry predicts.
@@ -69,12 +93,15 @@ Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& d
     if (im.icp.hasConverged()) {
       const Eigen::Matrix4f t = im.icp.getFinalTransformation();
       step = Pose(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0)));
+      im.matched = true;
+      im.inliers = im.inlierShare(aligned);
     } else {
       ++im.failures;
     }
   } else {
     ++im.failures;
   }
+  im.step = step;
   im.pose = compose(im.pose, step);
   im.previous = current;
   return im.pose;

@@ -107,8 +107,21 @@ void LandmarkSlam::refreshAll() {
 void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landmarks,
                            ScanUpdate& out) {
   if (!started_) start(Pose::Zero());
-  out = ScanUpdate();
   if (scan_ > 0) backend_->predict(odometry, stepCovariance(odometry, params_.odometry));
+  observe(landmarks, out);
+}
+
+void LandmarkSlam::addScan(const Pose& delta, const Eigen::Matrix3d& delta_cov,
+                           const Landmarks& landmarks, ScanUpdate& out) {
+  if (!delta.allFinite() || !delta_cov.allFinite())
+    throw std::invalid_argument("the motion step or its covariance is not finite");
+  if (!started_) start(Pose::Zero());
+  if (scan_ > 0) backend_->predictRelative(delta, delta_cov);
+  observe(landmarks, out);
+}
+
+void LandmarkSlam::observe(const Landmarks& landmarks, ScanUpdate& out) {
+  out = ScanUpdate();
   makeObservations(landmarks, params_.observations, obs_);
   out.observations = static_cast<int>(obs_.size());
   const Pose pose = backend_->pose();

@@ -400,7 +400,11 @@ check "slam: --min-line-stability out of [0, 1): usage error" "[ $rc -eq 2 ] && 
 check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor.jsonl') -eq 40 ] && grep -q '^| graph (nn)' '$work/floor.md'"
 "${render_env[@]}" "$bin" slam "$work/floor/scans.log" --scene floor --no-icp --render "$work/floor_map.png" -o "$work/floor2.jsonl" > "$work/floor2.md" 2>&1; rc=$?
 check "slam --scene --render: the map against the scene, and a picture" "[ $rc -eq 0 ] && grep -q 'Map against the scene' '$work/floor2.md' && [ -s '$work/floor_map.png' ]"
-for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'"; do
+"$bin" slam "$work/floor/scans.log" --motion icp --no-icp --errors "$work/floor3.json" -o "$work/floor3.jsonl" > "$work/floor3.md" 2>&1; rc=$?
+check "slam --motion icp: scan-matched steps counted in the table and the errors" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor3.jsonl') -eq 40 ] && grep -q '^| ekf (jcbb, ICP steps [0-9]* of 39)' '$work/floor3.md' && grep -q '\"scan_matched_steps\"' '$work/floor3.json'"
+for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'" \
+           "--scan-match-noise 0.04,0.03,0.5|XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD" "--scan-match-noise 0,0.03,0.5,0.03|floors must be > 0" \
+           "--scan-match-inliers 1.5|scan-match-inliers must lie in \[0, 1\]" "--motion wheels|motion"; do
   opt=${bad%%|*} msg=${bad#*|}
   "$bin" slam "$work/floor/scans.log" $opt -o "$work/bad.jsonl" 2> "$work/badopt.err"; rc=$?
   check "slam $opt: usage error naming it" "[ $rc -eq 2 ] && grep -q \"$msg\" '$work/badopt.err'"

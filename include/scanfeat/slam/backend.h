@@ -30,6 +30,10 @@ class Backend {
   /// A new pose: the last one moved by `step`, whose (rot1, trans, rot2) covariance is
   /// `step_cov`.
   virtual void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) = 0;
+  /// A new pose: the last one composed with `delta` (the new pose in the last one's frame),
+  /// whose (x, y, theta) covariance is `delta_cov` (a scan-matched step, whose error is not
+  /// that of the odometry model's three motions).
+  virtual void predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) = 0;
   /// The current pose and its covariance.
   virtual Pose pose() const = 0;
   virtual Eigen::Matrix3d poseCovariance() const = 0;

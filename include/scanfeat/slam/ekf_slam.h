@@ -23,6 +23,7 @@ class EkfBackend : public Backend {
   explicit EkfBackend(bool first_estimates = true);
   void start(const Pose& pose, const Eigen::Matrix3d& cov) override;
   void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) override;
+  void predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) override;
   Pose pose() const override { return x_.head<3>(); }
   Eigen::Matrix3d poseCovariance() const override { return block(0, 0, 3); }
   Eigen::MatrixXd jointCovariance(const std::vector<int>& ids) const override;
@@ -39,6 +40,9 @@ class EkfBackend : public Backend {
   int stateSize() const { return n_; }
 
  private:
+  /// The pose moved to `next` with motion Jacobian `fx` and motion noise `noise` (x, y, theta
+  /// in the world frame).
+  void propagate(const Pose& next, Eigen::Matrix3d fx, const Eigen::Matrix3d& noise);
   /// The covariance in use: the top-left n x n block of a buffer that grows by doubling. Only
   /// its lower triangle is kept (the update, which dominates a scan, then costs half); read it
   /// through cov(), block() and columns().

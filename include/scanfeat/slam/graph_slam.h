@@ -32,6 +32,7 @@ class GraphBackend : public Backend {
   ~GraphBackend() override;
   void start(const Pose& pose, const Eigen::Matrix3d& cov) override;
   void predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) override;
+  void predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) override;
   Pose pose() const override;
   Eigen::Matrix3d poseCovariance() const override;
   Eigen::MatrixXd jointCovariance(const std::vector<int>& ids) const override;

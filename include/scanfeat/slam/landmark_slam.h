@@ -58,6 +58,10 @@ class LandmarkSlam {
   /// The next scan: the odometry step since the previous scan and the scan's landmarks. A scan
   /// with no landmarks is a prediction.
   void addScan(const OdometryStep& odometry, const Landmarks& landmarks, ScanUpdate& out);
+  /// The same with the step given as the new pose in the previous one's frame and its (x, y,
+  /// theta) covariance (a scan-matched step, scan_matched_odometry.h).
+  void addScan(const Pose& delta, const Eigen::Matrix3d& delta_cov, const Landmarks& landmarks,
+               ScanUpdate& out);
   /// After the last scan (the graph's final solve).
   void finish();
   std::vector<Pose> trajectory() const { return backend_->trajectory(); }
@@ -73,6 +77,8 @@ class LandmarkSlam {
     MapLandmark shape;
     int sightings = 0, last_scan = 0;
   };
+  /// The scan's landmarks after the prediction: association, update, tentatives.
+  void observe(const Landmarks& landmarks, ScanUpdate& out);
   /// Take a landmark's estimate from the back end (a line's extent onto the moved line).
   void refresh(int id);
   void refreshAll();

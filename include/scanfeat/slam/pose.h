@@ -19,6 +19,14 @@ inline Pose compose(const Pose& a, const Pose& b) {
               wrapAngle(a.z() + b.z()));
 }
 
+/// a (+) b with its Jacobians with respect to a and to b.
+inline Pose compose(const Pose& a, const Pose& b, Eigen::Matrix3d* d_a, Eigen::Matrix3d* d_b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  if (d_a) *d_a << 1, 0, -s * b.x() - c * b.y(), 0, 1, c * b.x() - s * b.y(), 0, 0, 1;
+  if (d_b) *d_b << c, -s, 0, s, c, 0, 0, 0, 1;
+  return compose(a, b);
+}
+
 /// (-) a: the parent frame seen from a.
 inline Pose inverse(const Pose& a) {
   const double c = std::cos(a.z()), s = std::sin(a.z());
