@@ -162,6 +162,11 @@ class Extractor:
         return Landmarks(r, record.source, record.index, record.stamp, record.pose,
                          record.frame_id, record.intensities)
 
+    def scan_points(self):
+        """The last extracted scan's readings in the sensor frame (after pre-processing), an
+        (N, 2) array: what Slam(motion='icp') matches."""
+        return self._ex.scan_points()
+
 
 def read(path, topic=None, format=None):
     """Iterate over the scans of a PCD, CARMEN, ROS 1 bag, ROS 2 bag (MCAP, .db3) or range (CSV)
@@ -214,20 +219,29 @@ class Slam:
     the odometry motion model the estimator assumes; model_error (theta [deg], d [m], point [m])
     standard deviations added to every observation (real walls are not straight: the shared logs
     want (0.5, 0.01, 0.02)); use the landmark types observed; min_line_stability leaves out the
-    lines whose stability score (Lines.stability) is below it (0 = every line)."""
+    lines whose stability score (Lines.stability) is below it (0 = every line). motion 'icp'
+    fuses ICP's step between consecutive scans with odometry's where the two agree (`--motion
+    icp`; add() then needs each scan's points), with scan_match_noise (xy [m], xy per m,
+    theta [deg], theta per rad) and scan_match_inliers as `--scan-match-noise` and
+    `--scan-match-inliers`."""
 
     def __init__(self, backend="ekf", association="jcbb", odometry_model=(0.01, 0.001, 0.01, 0.001),
                  model_error=(0.0, 0.0, 0.0), use=("lines", "corners", "virtual-corners", "circles"),
-                 min_line_stability=0.0):
+                 min_line_stability=0.0, motion="odometry", scan_match_noise=(0.04, 0.03, 0.5, 0.03),
+                 scan_match_inliers=0.6):
         self._s = _scanfeat._Slam(backend, association, tuple(odometry_model), tuple(model_error),
-                                  list(use), float(min_line_stability))
+                                  list(use), float(min_line_stability), str(motion),
+                                  tuple(scan_match_noise), float(scan_match_inliers))
 
-    def add(self, landmarks, odometry, start=None):
+    def add(self, landmarks, odometry, start=None, points=None):
         """The next scan: its Landmarks and the odometry pose (x, y, theta) at it. The first scan
-        starts the map at `start` (default: its odometry pose). Returns a dict: pose, cov (3, 3),
-        matched (observations associated with the map), new (landmarks that entered it),
-        tentative (held until seen again)."""
-        return self._s.add(landmarks._r, tuple(odometry), None if start is None else tuple(start))
+        starts the map at `start` (default: its odometry pose). With motion='icp', `points` are the
+        scan's readings in the sensor frame, an (N, 2) array (Extractor.scan_points() after the
+        extraction). Returns a dict: pose, cov (3, 3), matched (observations associated with the
+        map), new (landmarks that entered it), tentative (held until seen again), scan_matched
+        (ICP's step was fused in)."""
+        return self._s.add(landmarks._r, tuple(odometry), None if start is None else tuple(start),
+                           points)
 
     def finish(self):
         """After the last scan (the graph's final solve)."""

@@ -28,8 +28,10 @@
 #include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/preprocessing/motion.h"
 #include "scanfeat/segmentation/segmenters.h"
+#include "scanfeat/slam/icp_odometry.h"
 #include "scanfeat/slam/landmark_slam.h"
 #include "scanfeat/slam/map_quality.h"
+#include "scanfeat/slam/scan_matched_odometry.h"
 #ifdef SCANFEAT_PYTHON_RENDER
 #include "scanfeat/visualization/landmark_renderer.h"
 #include "scanfeat/visualization/scan_view.h"
@@ -327,6 +329,14 @@ class Extractor {
     r.time_us = ex_.lastTimeUs();
     return r;
   }
+  // The last scan's readings in the sensor frame, (N, 2): what scan-matched SLAM matches.
+  py::array_t<double> scanPoints() const {
+    const Scan& sc = ex_.scan();
+    py::array_t<double> a({sc.readings(), std::size_t{2}});
+    for (std::size_t k = 0; k < sc.readings(); ++k)
+      a.mutable_at(k, 0) = sc.x[k], a.mutable_at(k, 1) = sc.y[k];
+    return a;
+  }
   ScanExtractor& raw() { return ex_; }
 
  private:
@@ -461,8 +471,17 @@ class Slam {
  public:
   Slam(const std::string& backend, const std::string& association,
        const std::array<double, 4>& odometry_model, const std::array<double, 3>& model_error,
-       const std::vector<std::string>& use, double min_line_stability) {
+       const std::vector<std::string>& use, double min_line_stability, const std::string& motion,
+       const std::array<double, 4>& scan_match_noise, double scan_match_inliers) {
     slam::SlamParams p;
+    if (motion != "odometry" && motion != "icp")
+      throw py::value_error("motion must be 'odometry' or 'icp', not '" + motion + "'");
+    icp_motion_ = motion == "icp";
+    match_.noise.xy_floor = scan_match_noise[0], match_.noise.xy_per_m = scan_match_noise[1];
+    match_.noise.theta_floor = deg2rad(scan_match_noise[2]);
+    match_.noise.theta_per_rad = scan_match_noise[3];
+    match_.min_inlier_share = scan_match_inliers;
+    if (const Status ms = match_.validate(); !ms.ok()) throw py::value_error(ms.message);
     if (!slam::backendFromName(backend, p.backend))
       throw py::value_error("backend must be 'ekf' or 'graph', not '" + backend + "'");
     if (!slam::strategyFromName(association, p.association.strategy))
@@ -485,15 +504,40 @@ class Slam {
     slam_ = std::make_unique<slam::LandmarkSlam>(p);
   }
   py::dict add(const Result& r, const std::array<double, 3>& odometry,
-               std::optional<std::array<double, 3>> start) {
+               std::optional<std::array<double, 3>> start, std::optional<Array> points) {
     const slam::Pose odo(odometry[0], odometry[1], odometry[2]);
     if (!odo.allFinite()) throw py::value_error("odometry must be finite");
+    std::vector<Eigen::Vector2d> pts;
+    if (icp_motion_) {
+      if (!points || points->ndim() != 2 || points->shape(1) != 2)
+        throw py::value_error(
+            "motion='icp' needs each scan's points, an (N, 2) array "
+            "(Extractor.scan_points())");
+      auto a = points->unchecked<2>();
+      pts.resize(static_cast<std::size_t>(a.shape(0)));
+      for (std::size_t k = 0; k < pts.size(); ++k) pts[k] = Eigen::Vector2d(a(k, 0), a(k, 1));
+    }
     slam::ScanUpdate up;
+    bool scan_matched = false;
     {
       py::gil_scoped_release unlocked;
       if (!slam_->started()) {
-        slam_->start(start ? slam::Pose((*start)[0], (*start)[1], (*start)[2]) : odo);
+        const slam::Pose s0 = start ? slam::Pose((*start)[0], (*start)[1], (*start)[2]) : odo;
+        slam_->start(s0);
         slam_->addScan(slam::OdometryStep(), r.landmarks, up);
+        if (icp_motion_) icp_.start(pts, s0);
+      } else if (icp_motion_) {
+        // As `scanfeat slam --motion icp`.
+        const slam::Pose delta = slam::between(last_, odo);
+        icp_.next(pts, delta);
+        slam::ScanMatch m;
+        m.delta = icp_.lastStep();
+        m.converged = icp_.lastMatched();
+        m.inlier_share = icp_.lastInlierShare();
+        const slam::MotionEstimate e =
+            slam::scanMatchedStep(delta, slam_->params().odometry, m, match_);
+        scan_matched = e.scan_matched;
+        slam_->addScan(e.delta, e.cov, r.landmarks, up);
       } else {
         slam_->addScan(slam::odometryStep(last_, odo), r.landmarks, up);
       }
@@ -504,7 +548,7 @@ class Slam {
       for (int j = 0; j < 3; ++j) cov.mutable_at(i, j) = up.cov(i, j);
     return py::dict("pose"_a = std::array<double, 3>{up.pose.x(), up.pose.y(), up.pose.z()},
                     "cov"_a = cov, "matched"_a = up.matched, "new"_a = up.added,
-                    "tentative"_a = up.tentative);
+                    "tentative"_a = up.tentative, "scan_matched"_a = scan_matched);
   }
   void finish() {
     py::gil_scoped_release unlocked;
@@ -542,6 +586,9 @@ class Slam {
  private:
   std::unique_ptr<slam::LandmarkSlam> slam_;
   slam::Pose last_ = slam::Pose::Zero();
+  bool icp_motion_ = false;
+  slam::IcpOdometry icp_;
+  slam::ScanMatchParams match_;
 };
 
 }  // namespace
@@ -616,14 +663,17 @@ PYBIND11_MODULE(_scanfeat, m) {
            "times"_a = py::none(), "twist"_a = py::none())
       .def("extract_many", &Extractor::extractMany, "scans"_a, "angle_min"_a, "angle_increment"_a)
       .def("extract_points", &Extractor::extractPoints, "xy"_a)
-      .def("extract_record", &Extractor::extractRecord, "record"_a);
+      .def("extract_record", &Extractor::extractRecord, "record"_a)
+      .def("scan_points", &Extractor::scanPoints);
 
   py::class_<Slam>(m, "_Slam")
       .def(py::init<const std::string&, const std::string&, const std::array<double, 4>&,
-                    const std::array<double, 3>&, const std::vector<std::string>&, double>(),
+                    const std::array<double, 3>&, const std::vector<std::string>&, double,
+                    const std::string&, const std::array<double, 4>&, double>(),
            "backend"_a, "association"_a, "odometry_model"_a, "model_error"_a, "use"_a,
-           "min_line_stability"_a)
-      .def("add", &Slam::add, "landmarks"_a, "odometry"_a, "start"_a = py::none())
+           "min_line_stability"_a, "motion"_a, "scan_match_noise"_a, "scan_match_inliers"_a)
+      .def("add", &Slam::add, "landmarks"_a, "odometry"_a, "start"_a = py::none(),
+           "points"_a = py::none())
       .def("finish", &Slam::finish)
       .def("trajectory", &Slam::trajectory)
       .def("map", &Slam::map)

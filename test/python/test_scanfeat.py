@@ -404,6 +404,36 @@ def test_slam_min_line_stability_is_the_commands(tmp_path):
     assert sum(s["matched"] + s["new"] for s in steps) < sum(s["matched"] + s["new"] for s in every)
 
 
+def test_slam_icp_motion_is_the_commands(tmp_path):
+    """ICP's steps fused with odometry (motion='icp', each scan's points from the extractor):
+    the command's run with --motion icp, and most steps (22 of 29) scan-matched."""
+    records = list(scanfeat.read(LOG))
+    poses = np.array([r.pose for r in records])
+    odometry = scanfeat.synthesise_odometry(poses, (0.01, 0.001, 0.01, 0.001), seed=3)
+    ex = scanfeat.Extractor()
+    slam = scanfeat.Slam(motion="icp")
+    steps = []
+    for r, o in zip(records, odometry):
+        lm = ex.extract_record(r)
+        steps.append(slam.add(lm, o, start=records[0].pose, points=ex.scan_points()))
+    slam.finish()
+    out = tmp_path / "traj.jsonl"
+    subprocess.run([BIN, "slam", LOG, "--odometry-noise", "0.01,0.001,0.01,0.001", "--seed", "3",
+                    "--motion", "icp", "--no-icp", "-o", str(out)], check=True, capture_output=True)
+    command = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(command) == len(steps)
+    for c, s in zip(command, steps):
+        assert np.allclose(c["pose"], s["pose"], rtol=0, atol=1e-12)
+        assert (c["matched"], c["new"]) == (s["matched"], s["new"])
+    assert sum(s["scan_matched"] for s in steps) > 0.6 * (len(steps) - 1)
+    with pytest.raises(ValueError, match="points"):
+        scanfeat.Slam(motion="icp").add(lm, odometry[0])
+    with pytest.raises(ValueError, match="motion"):
+        scanfeat.Slam(motion="wheels")
+    with pytest.raises(ValueError, match="floors"):
+        scanfeat.Slam(motion="icp", scan_match_noise=(0, 0.03, 0.5, 0.03))
+
+
 def test_slam_beats_its_odometry_and_maps_with_covariances():
     """30 scans of the Intel excerpt (0.7 m and 22 deg apart) with synthesised odometry: the
     estimate is several times closer to the corrected poses than the odometry, every seed."""
