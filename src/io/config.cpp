@@ -203,6 +203,7 @@ const Sections& keys() {
          kindChoice<CircleFitter>([](P& p) -> CircleFitter& { return p.circles.method; })},
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
+        {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

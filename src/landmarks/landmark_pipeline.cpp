@@ -104,6 +104,39 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
              .split < 0;
 }
 
+// A small object seen by a few readings far away: its arc is shallow (a 0.25 m post at 17 m,
+// 6 readings: 8 cm deep), so its readings pass the line test, but the circle explains them
+// better than a line by more than its one more parameter can (CircleRules::small_objects). Only
+// a whole cluster in front of what lies beside it, as a post stands before its background, and
+// no wider than the largest circle.
+bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster) {
+  constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
+  if (!params_.circles.small_objects) return false;
+  const Cluster& c = segmentation_.clusters[cluster];
+  if (first != c.first || last != c.last) return false;
+  const int n = last - first + 1;
+  if (n < params_.circles.min_points) return false;
+  const Scan& s = *scan_;
+  // The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
+  // the field of view nothing is known of what lies beside.
+  auto inFront = [&](int k, int step) {
+    const int b = s.beam[k] + step;
+    if (b < 0 || b >= static_cast<int>(s.beams())) return false;
+    if (!s.valid[b]) return true;
+    return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
+  };
+  if (!inFront(first, -1) || !inFront(last, +1)) return false;
+  if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
+    return false;
+  const LineResidual line = lineResidualFromScan(s, first, last);
+  if (!line.ok) return false;
+  CircleFit f;
+  if (!circleConsistent(first, last, &f)) return false;
+  if (!(line.rss - f.rms * f.rms * n > kMargin * rangeVariance())) return false;
+  circle_fit_ = f;
+  return true;
+}
+
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
   const int n = last - first + 1;
   if (n < 3) return false;
@@ -268,7 +301,11 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   p.last = last;
   p.cluster = cluster;
   const int n = last - first + 1;
-  if (lineConsistent(first, last)) {
+  if (smallObjectIsCircle(first, last, cluster)) {
+    p.type = Piece::Type::curve;
+    p.fit = static_cast<int>(circle_fits_.size());
+    circle_fits_.push_back(circle_fit_);
+  } else if (lineConsistent(first, last)) {
     // One stray reading at a cluster end (a mixed pixel) passes the sum-of-squares test of a
     // long line: test the end readings against the line through the others.
     const Cluster& c = segmentation_.clusters[cluster];

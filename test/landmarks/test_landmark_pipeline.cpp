@@ -9,6 +9,7 @@
 #include "scanfeat/evaluation/evaluator.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
+#include "scanfeat/landmarks/scan_extractor.h"
 #include "scanfeat/math.h"
 #include "test_helpers.h"
 
@@ -464,4 +465,74 @@ TEST(LandmarkPipeline, EllipseOnADenseScan) {
   EXPECT_NEAR(e.b, kColB, 0.01);
   EXPECT_NEAR(e.phi, deg2rad(kColPhiDeg), deg2rad(1));
   EXPECT_GT(e.last - e.first + 1, 2048);
+}
+
+namespace {
+
+// A 270-degree, 1081-beam scan (0.25 degree steps) of one object 20 m ahead with nothing behind
+// it (no returns): a post of 0.25 m radius, or a flat panel as wide, facing the sensor.
+std::vector<double> farObjectScan(bool post, double sigma, std::mt19937_64& rng) {
+  const double step = deg2rad(0.25), start = -deg2rad(135.0), dist = 20.0, radius = 0.25;
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> r(1081, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
+    double hit = -1;
+    if (post) {
+      // Ray (c, s) t against the circle centred at (dist, 0).
+      const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+      if (disc >= 0) hit = b - std::sqrt(disc);
+    } else if (c > 0) {
+      const double t = (dist - radius) / c, y = t * s;
+      if (std::fabs(y) <= radius) hit = t;
+    }
+    if (hit > 0) r[i] = hit + noise(rng);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(LandmarkPipeline, AFarPostSeenByAFewReadingsIsACircleAndAFlatPanelIsNot) {
+  // At 20 m a 0.25 m post gives 5-6 readings whose arc is 5-8 cm deep: at 2 cm range noise they
+  // often pass the line test, and circles.small_objects tells the post from a panel. The
+  // circles' covariance is overconfident from so few readings (NEES/dof about 2.6).
+  const double sigma = 0.02;
+  for (bool on : {true, false}) {
+    LandmarkParams params;
+    params.noise.sigma_range = sigma;
+    params.circles.small_objects = on;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(5);
+    int posts = 0, panels = 0;
+    const int n = 300;
+    double nees = 0;
+    for (int k = 0; k < n; ++k) {
+      Landmarks lm;
+      for (bool post : {true, false}) {
+        const std::vector<double> r = farObjectScan(post, sigma, rng);
+        ASSERT_TRUE(
+            ex.extract(r.data(), r.size(), -deg2rad(135.0), deg2rad(0.25), 0.0, std::nullopt, lm)
+                .ok());
+        for (const auto& c : lm.circles) {
+          if (!post) {
+            ++panels;
+            continue;
+          }
+          ++posts;
+          const Eigen::Vector3d e(c.xc - 20.0, c.yc, c.rho - 0.25);
+          nees += e.dot(c.cov.ldlt().solve(e)) / 3.0;
+        }
+      }
+    }
+    SCOPED_TRACE(on ? "small_objects on" : "small_objects off");
+    if (on) {
+      EXPECT_GT(posts, 0.7 * n);
+      EXPECT_LT(nees / posts, 3.0);
+    } else {
+      EXPECT_LT(posts, 0.35 * n);
+    }
+    EXPECT_LT(panels, 0.02 * n);
+  }
 }

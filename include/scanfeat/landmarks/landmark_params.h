@@ -55,6 +55,12 @@ struct CircleRules {
   EllipseMethod ellipse_method = EllipseMethod::halir_flusser;
   double min_radius = 0.05;  ///< [m]
   double max_radius = 1.5;   ///< [m]
+  /// A small object in front of what is beside it (a whole cluster, the readings on either side
+  /// farther or missing) is a circle when the circle fits and explains its readings better than
+  /// a line by more than the 0.99 quantile of chi-square with 1 dof (6.63 variances, the circle's
+  /// one more parameter): a post seen far away by a few readings, whose shallow arc passes the
+  /// line test too.
+  bool small_objects = true;
   CircleFitOptions fit;
 };
 
