@@ -105,7 +105,8 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
 }
 
 // A small object seen by a few readings far away: its arc is shallow (a 0.25 m post at 17 m,
-// 6 readings: 8 cm deep), so its readings pass the line test, but the circle explains them
+// 6 readings: 8 cm deep), so its readings pass the line test (the caller's condition; where
+// they fail it, the circle-or-two-lines test decides), but the circle explains them
 // better than a line by more than its one more parameter can (CircleRules::small_objects). Only
 // a whole cluster in front of what lies beside it, as a post stands before its background, and
 // no wider than the largest circle.
@@ -129,7 +130,13 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster) {
   if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
     return false;
   const LineResidual line = lineResidualFromScan(s, first, last);
-  if (!line.ok) return false;
+  // The circle's residual is not negative: a line this close needs no fit to win.
+  if (!line.ok || line.rss <= kMargin * rangeVariance()) return false;
+  // The algebraic circle (O(1) from the prefix sums) first: on a flat cluster its radius runs
+  // far beyond the largest circle, and the iterative fit is not needed to say no.
+  double xc, yc, rho, rss;
+  if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius)
+    return false;
   CircleFit f;
   if (!circleConsistent(first, last, &f)) return false;
   if (!(line.rss - f.rms * f.rms * n > kMargin * rangeVariance())) return false;
@@ -301,11 +308,12 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   p.last = last;
   p.cluster = cluster;
   const int n = last - first + 1;
-  if (smallObjectIsCircle(first, last, cluster)) {
+  const bool line = lineConsistent(first, last);
+  if (line && smallObjectIsCircle(first, last, cluster)) {
     p.type = Piece::Type::curve;
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);
-  } else if (lineConsistent(first, last)) {
+  } else if (line) {
     // One stray reading at a cluster end (a mixed pixel) passes the sum-of-squares test of a
     // long line: test the end readings against the line through the others.
     const Cluster& c = segmentation_.clusters[cluster];
