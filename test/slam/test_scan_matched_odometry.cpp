@@ -18,6 +18,7 @@
 #include "scanfeat/slam/landmark_slam.h"
 #include "scanfeat/slam/scan_matched_odometry.h"
 #include "scanfeat/slam/trajectory_error.h"
+#include "floor_scans.h"
 
 using namespace scanfeat;
 using namespace scanfeat::slam;
@@ -174,40 +175,8 @@ TEST(ScanMatchedOdometry, NoiseIsParsedAndChecked) {
   EXPECT_FALSE(p.validate().ok());
 }
 
-namespace {
-
-// The floor scene's scans as sensor-frame points, with the true poses.
-struct FloorScans {
-  std::vector<std::vector<Eigen::Vector2d>> points;
-  std::vector<Landmarks> landmarks;
-  std::vector<Pose> truth;
-};
-
-FloorScans floorScans(double sigma, unsigned seed, int scans) {
-  const sim::Scene scene = sim::floorScene();
-  sim::SensorModel sensor;
-  sensor.sigma_range = sigma;
-  sim::Simulator simulator(scene, sensor, seed);
-  ScanExtractor extractor;
-  FloorScans f;
-  const int n = std::min<int>(scans, static_cast<int>(scene.trajectory.size()));
-  for (int k = 0; k < n; ++k) {
-    const sim::Pose2& q = scene.trajectory[k];
-    const sim::SimulatedScan s = simulator.scan(q);
-    Landmarks lm;
-    extractor.extract(s.ranges.data(), s.ranges.size(), s.angle_min, s.angle_increment, 0.0,
-                      std::nullopt, lm);
-    const Scan& sc = extractor.scan();
-    std::vector<Eigen::Vector2d> pts(sc.readings());
-    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = Eigen::Vector2d(sc.x[i], sc.y[i]);
-    f.points.push_back(pts);
-    f.landmarks.push_back(lm);
-    f.truth.emplace_back(q.x, q.y, q.theta);
-  }
-  return f;
-}
-
-}  // namespace
+using scanfeat::testing::FloorScans;
+using scanfeat::testing::floorScans;
 
 TEST(ScanMatchedOdometry, IcpRecoversTheStepsOfNoiseFreeScans) {
   // Noise-free scans of the floor scene, ICP seeded by the true step moved by 5 cm and turned by

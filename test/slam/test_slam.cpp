@@ -19,6 +19,7 @@
 #include "scanfeat/slam/map_quality.h"
 #include "scanfeat/slam/odometry.h"
 #include "scanfeat/slam/trajectory_error.h"
+#include "floor_scans.h"
 
 using namespace scanfeat;
 using namespace scanfeat::slam;
@@ -360,11 +361,7 @@ struct SimRun {
 // true poses with `noise` (all zero: exact), the estimator assuming `model`.
 SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& model, unsigned seed,
                 int scans, BackendKind backend = BackendKind::ekf) {
-  const sim::Scene scene = sim::floorScene();
-  sim::SensorModel sensor;
-  sensor.sigma_range = sigma;
-  sim::Simulator simulator(scene, sensor, seed);
-  ScanExtractor extractor;
+  const scanfeat::testing::FloorScans f = scanfeat::testing::floorScans(sigma, seed, scans);
   SlamParams p;
   p.odometry = model;
   p.backend = backend;
@@ -372,14 +369,9 @@ SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& m
   OdometrySynthesizer synth(noise, seed);
   SimRun r;
   Pose last = Pose::Zero();
-  const int n = std::min<int>(scans, static_cast<int>(scene.trajectory.size()));
-  for (int k = 0; k < n; ++k) {
-    const sim::Pose2& q = scene.trajectory[k];
-    const sim::SimulatedScan s = simulator.scan(q);
-    Landmarks lm;
-    extractor.extract(s.ranges.data(), s.ranges.size(), s.angle_min, s.angle_increment, 0.0,
-                      std::nullopt, lm);
-    const Pose truth(q.x, q.y, q.theta), odo = synth.next(truth);
+  for (std::size_t k = 0; k < f.truth.size(); ++k) {
+    const Landmarks& lm = f.landmarks[k];
+    const Pose truth = f.truth[k], odo = synth.next(truth);
     ScanUpdate up;
     if (k == 0) {
       slam.start(truth);
