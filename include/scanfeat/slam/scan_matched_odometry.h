@@ -7,6 +7,8 @@
 /// is kept. A matched step's error is modelled in (x, y, theta) of the previous pose's frame,
 /// not by the odometry model's three motions: a scan match knows the heading change well and
 /// the direction of travel no better than the position.
+#include <string>
+
 #include <Eigen/Core>
 
 #include "scanfeat/slam/odometry.h"
@@ -18,10 +20,10 @@ namespace slam {
 
 /// Standard deviations of a matched step: sqrt(floor^2 + (per * motion)^2) for the position
 /// (each axis; motion = the step's length) and for the heading (motion = its turn). The
-/// defaults cover the errors of IcpOdometry's steps on the shared SICK logs against their
-/// corrected poses (median 1.5-2.8 cm per axis and 0.3-0.5 degrees, about 0.67 sigma) and keep
-/// the EKF consistent on the simulated floor (docs/slam.md); the tails are heavier, which the
-/// gates are for.
+/// defaults keep the EKF consistent on the simulated floor (pose NEES/dof 1.41 on seed 1, 5.5
+/// with a 1 cm floor; docs/slam.md) and are of the size of IcpOdometry's step errors on the
+/// shared SICK logs (its relative pose error over one scan, 3.5-5.6 cm mean distance); their
+/// tails are heavier, which the gates are for.
 struct ScanMatchNoise {
   double xy_floor = 0.04;                  ///< [m]
   double xy_per_m = 0.03;                  ///< [m per m travelled]
