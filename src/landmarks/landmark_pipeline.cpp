@@ -132,10 +132,12 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster) {
   const LineResidual line = lineResidualFromScan(s, first, last);
   // The circle's residual is not negative: a line this close needs no fit to win.
   if (!line.ok || line.rss <= kMargin * rangeVariance()) return false;
-  // The algebraic circle (O(1) from the prefix sums) first: on a flat cluster its radius runs
-  // far beyond the largest circle, and the iterative fit is not needed to say no.
+  // The algebraic circle (O(1) from the prefix sums) must pass the circle's chi-square test
+  // first, as in the circle-or-two-lines test: on a flat cluster it does not, and the
+  // iterative fit is not needed to say no.
   double xc, yc, rho, rss;
-  if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius)
+  if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius ||
+      rss > rangeVariance() * chi2(n - 3))
     return false;
   CircleFit f;
   if (!circleConsistent(first, last, &f)) return false;
