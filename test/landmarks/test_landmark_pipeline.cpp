@@ -536,3 +536,47 @@ TEST(LandmarkPipeline, AFarPostSeenByAFewReadingsIsACircleAndAFlatPanelIsNot) {
     EXPECT_LT(panels, 0.02 * n);
   }
 }
+
+TEST(LandmarkPipeline, ACirclesCovarianceIsHonestFromEnoughReadings) {
+  // A 0.25 m post from 2 to 20 m (50 down to 5 readings at 0.25 degree steps), 400 scans at
+  // each range: the circles' NEES/dof by their number of readings. At 1 cm it is honest from 5
+  // readings on; at 2 cm from 9 (from 5 to 8 readings, 1.5-1.7: the first-order covariance of so
+  // short a noisy arc is too small).
+  for (double sigma : {0.01, 0.02}) {
+    LandmarkParams params;
+    params.noise.sigma_range = sigma;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(9);
+    const int min_readings = sigma < 0.015 ? 5 : 9;
+    double few = 0, enough = 0;
+    int n_few = 0, n_enough = 0;
+    for (double dist : {2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0, 17.0, 20.0}) {
+      for (int k = 0; k < 400; ++k) {
+        const double step = deg2rad(0.25), start = -deg2rad(135.0), radius = 0.25;
+        std::normal_distribution<double> noise(0.0, sigma);
+        std::vector<double> r(1081, std::numeric_limits<double>::quiet_NaN());
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          const double c = std::cos(start + step * static_cast<double>(i));
+          const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+          if (disc >= 0 && b > 0) r[i] = b - std::sqrt(disc) + noise(rng);
+        }
+        Landmarks lm;
+        ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+        for (const auto& c : lm.circles) {
+          const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
+          const double nees = e.dot(c.cov.ldlt().solve(e)) / 3.0;
+          if (c.n >= min_readings)
+            enough += nees, ++n_enough;
+          else
+            few += nees, ++n_few;
+        }
+      }
+    }
+    SCOPED_TRACE("sigma " + std::to_string(sigma));
+    ASSERT_GT(n_enough, 3000);
+    EXPECT_GT(enough / n_enough, 0.8);
+    EXPECT_LT(enough / n_enough, 1.25);
+    if (n_few > 0) EXPECT_GT(few / n_few, 1.3);  // below the minimum: overconfident
+  }
+}
