@@ -18,13 +18,17 @@ struct IcpOdometry::Impl {
   Pose pose = Pose::Zero(), step = Pose::Zero();
   long failures = 0;
   bool matched = false;
-  double inliers = 0.0;
+  // The last match's aligned points and the scan they were matched to, for the inlier share,
+  // which is computed when asked for (the baseline never asks).
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr target;
+  double inliers = -1.0;  // not computed yet
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
 
-  // The share of `aligned` within the inlier distance of the previous scan's points.
-  double inlierShare(const pcl::PointCloud<pcl::PointXYZ>& aligned) {
-    if (aligned.empty()) return 0.0;
-    tree.setInputCloud(previous);
+  // The share of `aligned` within the inlier distance of the target's points.
+  double inlierShare() {
+    if (!matched || aligned.empty()) return 0.0;
+    tree.setInputCloud(target);
     pcl::Indices k(1);
     std::vector<float> d2(1);
     const float r2 = static_cast<float>(p.inlier_distance * p.inlier_distance);
@@ -61,7 +65,10 @@ IcpOdometry::~IcpOdometry() = default;
 long IcpOdometry::failures() const { return impl_->failures; }
 const Pose& IcpOdometry::lastStep() const { return impl_->step; }
 bool IcpOdometry::lastMatched() const { return impl_->matched; }
-double IcpOdometry::lastInlierShare() const { return impl_->inliers; }
+double IcpOdometry::lastInlierShare() const {
+  if (impl_->inliers < 0.0) impl_->inliers = impl_->inlierShare();
+  return impl_->inliers;
+}
 
 void IcpOdometry::start(const std::vector<Eigen::Vector2d>& points, const Pose& pose) {
   impl_->previous = impl_->cloud(points);
@@ -70,6 +77,8 @@ void IcpOdometry::start(const std::vector<Eigen::Vector2d>& points, const Pose& 
   impl_->step = Pose::Zero();
   impl_->matched = false;
   impl_->inliers = 0.0;
+  impl_->aligned.clear();
+  impl_->target.reset();
 }
 
 Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& delta) {
@@ -78,6 +87,8 @@ Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& d
   Pose step = delta;
   im.matched = false;
   im.inliers = 0.0;
+  im.aligned.clear();
+  im.target.reset();
   if (current->size() >= 10 && im.previous->size() >= 10) {
     // Source = this scan, target = the previous one: the transform is this scan's pose in the
     // previous sensor frame, which odometry predicts.
@@ -88,13 +99,13 @@ Pose IcpOdometry::next(const std::vector<Eigen::Vector2d>& points, const Pose& d
     guess(0, 3) = static_cast<float>(delta.x()), guess(1, 3) = static_cast<float>(delta.y());
     im.icp.setInputSource(current);
     im.icp.setInputTarget(im.previous);
-    pcl::PointCloud<pcl::PointXYZ> aligned;
-    im.icp.align(aligned, guess);
+    im.icp.align(im.aligned, guess);
     if (im.icp.hasConverged()) {
       const Eigen::Matrix4f t = im.icp.getFinalTransformation();
       step = Pose(t(0, 3), t(1, 3), std::atan2(t(1, 0), t(0, 0)));
       im.matched = true;
-      im.inliers = im.inlierShare(aligned);
+      im.target = im.previous;
+      im.inliers = -1.0;
     } else {
       ++im.failures;
     }
