@@ -99,6 +99,20 @@ struct GraphBackend::Impl {
   double last_cost = 0.0;
 
   Pose pose(std::size_t k) const { return Pose(poses[k][0], poses[k][1], poses[k][2]); }
+  // A new pose `next` after the last: its covariance moved by the motion Jacobian `fx` plus the
+  // motion's `noise` (world frame), and the odometry factor of `delta` (the new pose in the last
+  // one's frame) with covariance `rel`.
+  void append(const Pose& next, const Eigen::Matrix3d& fx, const Eigen::Matrix3d& noise,
+              const Pose& delta, const Eigen::Matrix3d& rel) {
+    pose_cov = fx * pose_cov * fx.transpose() + noise;
+    poses.push_back({next.x(), next.y(), next.z()});
+    constant.push_back(0);
+    // A step with no translation leaves its relative covariance singular: a small floor.
+    auto* f =
+        new OdometryResidual{delta, sqrtInformation<3>(rel + 1e-9 * Eigen::Matrix3d::Identity())};
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3, 3>(f),
+                              nullptr, poses[poses.size() - 2].data(), poses.back().data());
+  }
   Eigen::Vector3d landmark(std::size_t k) const {
     Eigen::Vector3d l(lms[k][0], lms[k][1], lms[k][2]);
     return cls[k] == LandmarkClass::line ? normaliseLine(l) : l;
@@ -175,34 +189,17 @@ void GraphBackend::start(const Pose& pose, const Eigen::Matrix3d& cov) {
 void GraphBackend::predict(const OdometryStep& step, const Eigen::Matrix3d& step_cov) {
   Impl& im = *impl_;
   Eigen::Matrix3d fx, fu;
-  const Pose last = im.pose(im.poses.size() - 1);
-  const Pose next = applyStep(last, step, &fx, &fu);
-  im.pose_cov = fx * im.pose_cov * fx.transpose() + fu * step_cov * fu.transpose();
-  im.poses.push_back({next.x(), next.y(), next.z()});
-  im.constant.push_back(0);
+  const Pose next = applyStep(im.pose(im.poses.size() - 1), step, &fx, &fu);
   Eigen::Matrix3d j;
   const Pose delta = applyStep(Pose::Zero(), step, nullptr, &j);
-  // A step with no translation leaves its relative covariance singular: a small floor.
-  const Eigen::Matrix3d rel = j * step_cov * j.transpose() + 1e-9 * Eigen::Matrix3d::Identity();
-  auto* f = new OdometryResidual{delta, sqrtInformation<3>(rel)};
-  im.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3, 3>(f),
-                               nullptr, im.poses[im.poses.size() - 2].data(),
-                               im.poses.back().data());
+  im.append(next, fx, fu * step_cov * fu.transpose(), delta, j * step_cov * j.transpose());
 }
 
 void GraphBackend::predictRelative(const Pose& delta, const Eigen::Matrix3d& delta_cov) {
   Impl& im = *impl_;
-  const Pose last = im.pose(im.poses.size() - 1);
   Eigen::Matrix3d fx, fd;
-  const Pose next = compose(last, delta, &fx, &fd);
-  im.pose_cov = fx * im.pose_cov * fx.transpose() + fd * delta_cov * fd.transpose();
-  im.poses.push_back({next.x(), next.y(), next.z()});
-  im.constant.push_back(0);
-  const Eigen::Matrix3d rel = delta_cov + 1e-9 * Eigen::Matrix3d::Identity();
-  auto* f = new OdometryResidual{delta, sqrtInformation<3>(rel)};
-  im.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3, 3>(f),
-                               nullptr, im.poses[im.poses.size() - 2].data(),
-                               im.poses.back().data());
+  const Pose next = compose(im.pose(im.poses.size() - 1), delta, &fx, &fd);
+  im.append(next, fx, fd * delta_cov * fd.transpose(), delta, delta_cov);
 }
 
 Pose GraphBackend::pose() const { return impl_->pose(impl_->poses.size() - 1); }
