@@ -509,10 +509,8 @@ int runSlam(const SlamOptions& o, std::ostream& table) {
       run->slam->start(run->start_pose);
       run->slam->addScan(slam::OdometryStep(), lm, up);
     } else if (scan_matched_motion) {
-      slam::ScanMatch sm;
-      sm.delta = run->icp.lastStep();
-      sm.converged = run->icp.lastMatched() && st.ok();  // else ICP saw the previous scan
-      sm.inlier_share = run->icp.lastInlierShare();
+      slam::ScanMatch sm = slam::lastMatch(run->icp);
+      sm.converged = sm.converged && st.ok();  // else ICP saw the previous scan
       const slam::MotionEstimate m = slam::scanMatchedStep(odometry_delta, sp.odometry, sm, match);
       run->scan_matched += m.scan_matched;
       run->slam->addScan(m.delta, m.cov, lm, up);

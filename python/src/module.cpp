@@ -530,12 +530,8 @@ class Slam {
         // As `scanfeat slam --motion icp`.
         const slam::Pose delta = slam::between(last_, odo);
         icp_.next(pts, delta);
-        slam::ScanMatch m;
-        m.delta = icp_.lastStep();
-        m.converged = icp_.lastMatched();
-        m.inlier_share = icp_.lastInlierShare();
         const slam::MotionEstimate e =
-            slam::scanMatchedStep(delta, slam_->params().odometry, m, match_);
+            slam::scanMatchedStep(delta, slam_->params().odometry, slam::lastMatch(icp_), match_);
         scan_matched = e.scan_matched;
         slam_->addScan(e.delta, e.cov, r.landmarks, up);
       } else {

@@ -59,6 +59,14 @@ Status ScanMatchParams::validate() const {
   return s;
 }
 
+ScanMatch lastMatch(const IcpOdometry& icp) {
+  ScanMatch m;
+  m.delta = icp.lastStep();
+  m.converged = icp.lastMatched();
+  m.inlier_share = icp.lastInlierShare();
+  return m;
+}
+
 MotionEstimate scanMatchedStep(const Pose& odometry_delta, const OdometryNoise& odometry_noise,
                                const ScanMatch& match, const ScanMatchParams& p) {
   MotionEstimate out;

@@ -236,10 +236,7 @@ TEST(ScanMatchedOdometry, LandmarkSlamOnScanMatchedStepsBeatsOdometryOnTheFloorS
     } else {
       const Pose delta = between(last, odo);
       icp.next(f.points[k], delta);
-      ScanMatch m;
-      m.delta = icp.lastStep(), m.converged = icp.lastMatched();
-      m.inlier_share = icp.lastInlierShare();
-      const MotionEstimate e = scanMatchedStep(delta, noise, m, match);
+      const MotionEstimate e = scanMatchedStep(delta, noise, lastMatch(icp), match);
       fused += e.scan_matched;
       slam.addScan(e.delta, e.cov, f.landmarks[k], up);
     }

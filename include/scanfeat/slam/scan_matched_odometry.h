@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "scanfeat/slam/icp_odometry.h"
 #include "scanfeat/slam/odometry.h"
 #include "scanfeat/slam/pose.h"
 #include "scanfeat/status.h"
@@ -55,6 +56,9 @@ struct ScanMatch {
   bool converged = false;
   double inlier_share = 0.0;
 };
+
+/// The last step `icp` found (IcpOdometry::next), as a match.
+ScanMatch lastMatch(const IcpOdometry& icp);
 
 /// The step the estimator is given: the new pose in the previous one's frame and its (x, y,
 /// theta) covariance.
