@@ -110,7 +110,7 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
 // better than a line by more than its one more parameter can (CircleRules::small_objects). Only
 // a whole cluster in front of what lies beside it, as a post stands before its background, and
 // no wider than the largest circle.
-bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster) {
+bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const {
   constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
   if (!params_.circles.small_objects) return false;
   const Cluster& c = segmentation_.clusters[cluster];
@@ -139,11 +139,8 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster) {
   if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius ||
       rss > rangeVariance() * chi2(n - 3))
     return false;
-  CircleFit f;
-  if (!circleConsistent(first, last, &f)) return false;
-  if (!(line.rss - f.rms * f.rms * n > kMargin * rangeVariance())) return false;
-  circle_fit_ = f;
-  return true;
+  if (!circleConsistent(first, last, fit)) return false;
+  return line.rss - fit->rms * fit->rms * n > kMargin * rangeVariance();
 }
 
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
@@ -311,7 +308,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   p.cluster = cluster;
   const int n = last - first + 1;
   const bool line = lineConsistent(first, last);
-  if (line && smallObjectIsCircle(first, last, cluster)) {
+  if (line && smallObjectIsCircle(first, last, cluster, &circle_fit_)) {
     p.type = Piece::Type::curve;
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);

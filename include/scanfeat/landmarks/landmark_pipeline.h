@@ -48,8 +48,8 @@ class LandmarkPipeline {
   bool lineConsistent(int first, int last) const;
   bool circleConsistent(int first, int last, CircleFit* fit) const;
   bool circleBeatsTwoLines(int first, int last) const;
-  /// CircleRules::small_objects on [first, last] of `cluster`; the fit in circle_fit_.
-  bool smallObjectIsCircle(int first, int last, int cluster);
+  /// CircleRules::small_objects on [first, last] of `cluster`, with the circle's fit.
+  bool smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const;
   bool curveCandidate(int first, int last) const;
   bool ellipseConsistent(int first, int last) const;
   bool ellipseRuledOut(int first, int last) const;
