@@ -270,6 +270,13 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
+  // The small-object circle test is on by default, turned off by its key, and printed.
+  EXPECT_TRUE(c.circles.small_objects);
+  ASSERT_TRUE(io::parseParamsYaml("circles:\n  small_objects: false\n", c).ok());
+  EXPECT_FALSE(c.circles.small_objects);
+  LandmarkParams d;
+  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
+  EXPECT_FALSE(d.circles.small_objects);
 }
 
 // A landmark's "intensity" is the mean of its beams' intensities, round the end of a full-circle
