@@ -37,6 +37,7 @@ endfunction()
 scanfeat_add_layer(scanfeat_core core
   src/core/scan.cpp
   src/core/math.cpp
+  src/core/number_list.cpp
   src/core/kinds.cpp
   src/core/laser_scan.cpp
   src/core/instantiations.cpp

@@ -9,7 +9,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +18,7 @@
 #include "scanfeat/evaluation/evaluator.h"
 #include "scanfeat/evaluation/segmentation_evaluator.h"
 #include "scanfeat/io/json.h"
+#include "scanfeat/number_list.h"
 
 namespace fs = std::filesystem;
 
@@ -164,11 +164,10 @@ int runEvaluate(const EvaluateOptions& o) {
   Status s = o.params.build(params);
   std::optional<std::pair<double, double>> band;
   if (s.ok() && !o.range.empty()) {
-    double lo = 0, hi = 0;
-    char comma = 0;
-    std::istringstream in(o.range);
-    if (!(in >> lo >> comma >> hi) || comma != ',' || !in.eof() || !(lo >= 0 && hi > lo) ||
-        hi > 1e6)
+    double v[2] = {0, 0};
+    const bool parsed = parseNumberList(o.range, 2, v);
+    const double lo = v[0], hi = v[1];
+    if (!parsed || !(lo >= 0 && hi > lo) || hi > 1e6)
       s = Status::error(StatusCode::invalid_parameter,
                         "--range wants MIN,MAX in metres (0 <= MIN < MAX), got '" + o.range + "'");
     else

@@ -14,6 +14,7 @@
 #include "common.h"
 #include "output.h"
 #include "slam_run.h"
+#include "scanfeat/number_list.h"
 #include "scanfeat/slam/icp_odometry.h"
 #include "scanfeat/slam/scan_matched_odometry.h"
 #include "scanfeat/slam/landmark_slam.h"
@@ -235,11 +236,10 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
     if (!s.ok()) s.message = "--use: " + s.message;
   }
   if (s.ok() && !o.model_error.empty()) {
-    double th = 0, d = 0, pt = 0;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(o.model_error);
-    if (!(in >> th >> c1 >> d >> c2 >> pt) || c1 != ',' || c2 != ',' ||
-        !(th >= 0 && d >= 0 && pt >= 0) || th > 90 || d > 10 || pt > 10)
+    double v[3] = {0, 0, 0};
+    const bool parsed = parseNumberList(o.model_error, 3, v);
+    const double th = v[0], d = v[1], pt = v[2];
+    if (!parsed || !(th >= 0 && d >= 0 && pt >= 0) || th > 90 || d > 10 || pt > 10)
       s = Status::error(
           StatusCode::invalid_parameter,
           "--model-error wants THETA_DEG,D_M,POINT_M (each >= 0), got '" + o.model_error + "'");

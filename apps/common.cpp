@@ -16,6 +16,7 @@
 #include "output.h"
 #include "scanfeat/io/config.h"
 #include "scanfeat/math.h"
+#include "scanfeat/number_list.h"
 
 namespace fs = std::filesystem;
 
@@ -104,8 +105,7 @@ Status ParamOptions::build(LandmarkParams& params) const {
   if (!s.ok()) return s;
   if (!sensor_pose.empty()) {
     double v[3];
-    char tail = 0;
-    if (std::sscanf(sensor_pose.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3)
+    if (!parseNumberList(sensor_pose, 3, v))
       return Status::error(StatusCode::invalid_parameter,
                            "--sensor-pose: '" + sensor_pose +
                                "' is not X,Y,THETA_DEG (three numbers, e.g. 0.3,0,180)");

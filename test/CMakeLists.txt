@@ -20,6 +20,7 @@ endfunction()
 scanfeat_add_tests(scanfeat_core_tests
   SOURCES
     core/test_scan.cpp
+    core/test_number_list.cpp
     preprocessing/test_preprocess.cpp
     segmentation/test_adaptive_breakpoint.cpp
     segmentation/test_segmenters.cpp

@@ -2,7 +2,8 @@
 #include "scanfeat/slam/odometry.h"
 
 #include <cmath>
-#include <sstream>
+
+#include "scanfeat/number_list.h"
 
 namespace scanfeat {
 namespace slam {
@@ -16,16 +17,8 @@ Status OdometryNoise::validate() const {
 }
 
 Status parseOdometryNoise(const std::string& text, OdometryNoise& out) {
-  std::istringstream in(text);
   double v[4];
-  char sep;
-  for (int k = 0; k < 4; ++k) {
-    if (!(in >> v[k]) || (k < 3 && !(in >> sep && sep == ',')))
-      return Status::error(StatusCode::invalid_parameter,
-                           "--odometry-noise wants four numbers A1,A2,A3,A4, got '" + text + "'");
-  }
-  std::string rest;
-  if (in >> rest)
+  if (!parseNumberList(text, 4, v))
     return Status::error(StatusCode::invalid_parameter,
                          "--odometry-noise wants four numbers A1,A2,A3,A4, got '" + text + "'");
   OdometryNoise n = out;

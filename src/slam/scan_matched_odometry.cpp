@@ -2,11 +2,11 @@
 #include "scanfeat/slam/scan_matched_odometry.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <Eigen/LU>
 
 #include "scanfeat/slam/observation.h"
+#include "scanfeat/number_list.h"
 
 namespace scanfeat {
 namespace slam {
@@ -30,17 +30,12 @@ Eigen::Matrix3d ScanMatchNoise::covariance(const Pose& delta) const {
 }
 
 Status parseScanMatchNoise(const std::string& text, ScanMatchNoise& out) {
-  std::istringstream in(text);
   double v[4];
-  char sep;
-  const Status bad = Status::error(
-      StatusCode::invalid_parameter,
-      "--scan-match-noise wants four numbers XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD, got '" + text +
-          "'");
-  for (int k = 0; k < 4; ++k)
-    if (!(in >> v[k]) || (k < 3 && !(in >> sep && sep == ','))) return bad;
-  std::string rest;
-  if (in >> rest) return bad;
+  if (!parseNumberList(text, 4, v))
+    return Status::error(
+        StatusCode::invalid_parameter,
+        "--scan-match-noise wants four numbers XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD, got '" +
+            text + "'");
   ScanMatchNoise n;
   n.xy_floor = v[0], n.xy_per_m = v[1], n.theta_floor = deg2rad(v[2]), n.theta_per_rad = v[3];
   const Status s = n.validate();
