@@ -362,6 +362,8 @@ check "extract --line-quality: every line has its quality figure, the rest uncha
 check "--sensor-pose 0,0,0 changes nothing" "[ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && cmp -s '$work/pose0.jsonl' '$work/pose-none.jsonl'"
 "$bin" extract "$src/data/laboratory/scan_0000.pcd" --sensor-pose 1,2 > /dev/null 2> "$work/pose.err"; rc=$?
 check "--sensor-pose not X,Y,THETA_DEG: usage error naming the form" "[ $rc -eq 2 ] && grep -q 'is not X,Y,THETA_DEG' '$work/pose.err'"
+"$bin" extract "$src/data/laboratory/scan_0000.pcd" --sensor-pose 0,nan,0 > /dev/null 2> "$work/pose-nan.err"; rc=$?
+check "--sensor-pose with a number that is not finite: usage error naming the form" "[ $rc -eq 2 ] && grep -q 'is not X,Y,THETA_DEG' '$work/pose-nan.err'"
 "$bin" extract "$src/data/laboratory/scan_0000.pcd" --cloud-step 200 > /dev/null 2> "$work/step.err"; rc=$?
 check "--cloud-step out of range: usage error" "[ $rc -eq 2 ] && grep -q 'cloud.angle_increment_deg' '$work/step.err'"
 "$bin" extract --no-timing --format mcap "$src/test/data/bags/scans-zstd.mcap" > "$work/mcap.jsonl"; rc=$?
@@ -404,7 +406,9 @@ check "slam --scene --render: the map against the scene, and a picture" "[ $rc -
 check "slam --motion icp: scan-matched steps counted in the table and the errors" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor3.jsonl') -eq 40 ] && grep -q '^| ekf (jcbb, ICP steps [0-9]* of 39)' '$work/floor3.md' && grep -q '\"scan_matched_steps\"' '$work/floor3.json'"
 for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'" \
            "--scan-match-noise 0.04,0.03,0.5|XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD" "--scan-match-noise 0,0.03,0.5,0.03|floors must be > 0" \
-           "--scan-match-inliers 1.5|scan-match-inliers must lie in \[0, 1\]" "--motion wheels|motion"; do
+           "--scan-match-inliers 1.5|scan-match-inliers must lie in \[0, 1\]" "--motion wheels|motion" \
+           "--model-error 0.5,nan,0.02|THETA_DEG,D_M,POINT_M" "--odometry-noise 0.01,inf,0.01,0.001|A1,A2,A3,A4" \
+           "--odometry-noise 0.01,0.001,0.01,0.001x|A1,A2,A3,A4"; do
   opt=${bad%%|*} msg=${bad#*|}
   "$bin" slam "$work/floor/scans.log" $opt -o "$work/bad.jsonl" 2> "$work/badopt.err"; rc=$?
   check "slam $opt: usage error naming it" "[ $rc -eq 2 ] && grep -q \"$msg\" '$work/badopt.err'"
