@@ -232,6 +232,8 @@ const Sections& keys() {
         {"virtual_corners", plain<bool>([](P& p) -> bool& { return p.corners.virtual_corners; })},
         {"virtual_max_distance",
          plain<double>([](P& p) -> double& { return p.corners.virtual_max_distance; })},
+        {"virtual_max_sigma",
+         plain<double>([](P& p) -> double& { return p.corners.virtual_max_sigma; })},
         {"dedup_distance",
          plain<double>([](P& p) -> double& { return p.corners.dedup_distance; })}}},
       {"edges",

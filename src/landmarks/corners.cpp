@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scanfeat/landmarks/corners.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "scanfeat/math.h"
@@ -67,6 +68,12 @@ Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseMod
   e.cov.topLeftCorner<2, 2>() = noise.pointCovariance(r, phi);
   e.cov(2, 2) = line.cov(0, 0);
   return e;
+}
+
+double positionSigma(const Corner& c) {
+  const double a = c.cov(0, 0), b = c.cov(0, 1), d = c.cov(1, 1);
+  const double half = 0.5 * (a - d);
+  return std::sqrt(std::max(0.0, 0.5 * (a + d) + std::sqrt(half * half + b * b)));
 }
 
 }  // namespace scanfeat

@@ -50,6 +50,8 @@ Status LandmarkParams::validate() const {
     return bad("corners.real_max_distance must be > 0 (m)");
   if (!finitePos(corners.virtual_max_distance))
     return bad("corners.virtual_max_distance must be > 0 (m)");
+  if (!(corners.virtual_max_sigma >= 0) || !std::isfinite(corners.virtual_max_sigma))
+    return bad("corners.virtual_max_sigma must be >= 0 (m; 0 = no limit)");
   if (!(corners.dedup_distance >= 0) || !std::isfinite(corners.dedup_distance))
     return bad("corners.dedup_distance must be >= 0 (m)");
   if (!(edges.same_line_distance >= 0) || !std::isfinite(edges.same_line_distance))

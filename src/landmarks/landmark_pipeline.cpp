@@ -616,6 +616,7 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
       if (!near_end(a, q) || !near_end(b, q)) continue;
       Corner c;
       if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
+      if (rules.virtual_max_sigma > 0 && positionSigma(c) > rules.virtual_max_sigma) continue;
       bool dup = false;
       for (const Corner& o : out.corners)
         if ((o.x - c.x) * (o.x - c.x) + (o.y - c.y) * (o.y - c.y) < dd2) dup = true;

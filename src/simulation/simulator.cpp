@@ -23,6 +23,7 @@ VisibilityRules VisibilityRules::fromParams(const LandmarkParams& p) {
   r.corner_max_angle = p.corners.max_angle;
   r.virtual_max_distance = p.corners.virtual_max_distance;
   r.dedup_distance = p.corners.dedup_distance;
+  r.virtual_max_sigma = p.corners.virtual_max_sigma;
   r.lambda = p.segmenter.breakpoints.lambda;
   r.max_gap_beams = p.segmenter.breakpoints.max_gap_beams;
   return r;
@@ -315,6 +316,9 @@ struct GroundTruthBuilder {
         if (delta < rules.corner_min_angle || delta > rules.corner_max_angle) continue;
         Corner c;
         if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
+        // As the detector: an intersection the noise fixes poorly is not reported, so not
+        // required (the acceptable set, built with a limit of 0, keeps it).
+        if (rules.virtual_max_sigma > 0 && positionSigma(c) > rules.virtual_max_sigma) continue;
         const Eigen::Vector2d p(c.x, c.y);
         auto near = [&](const LineSegment& l) {
           return std::min((l.p0 - p).norm(), (l.p1 - p).norm()) <= vmax;
@@ -386,11 +390,13 @@ struct GroundTruthBuilder {
 void Simulator::groundTruth(const std::vector<RayHit>& hits,
                             const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
                             double amin, double inc, int min_line, double min_len, int min_circle,
-                            Landmarks& out, std::vector<std::uint8_t>* marginal,
-                            bool join_grazing) const {
+                            Landmarks& out, std::vector<std::uint8_t>* marginal, bool join_grazing,
+                            bool every_virtual_corner) const {
   out.clear();
   if (marginal) marginal->clear();
-  GroundTruthBuilder b(scene_, sensor_, rules_, hits, on_surface, pose, amin, inc);
+  VisibilityRules rules = rules_;
+  if (every_virtual_corner) rules.virtual_max_sigma = 0.0;
+  GroundTruthBuilder b(scene_, sensor_, rules, hits, on_surface, pose, amin, inc);
   b.findRuns(join_grazing);
   b.linesAndCircles(min_line, min_len, min_circle, out);
   b.realCorners(out);
@@ -454,8 +460,9 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
   }
   groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
               rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
-  // Acceptable: also lines over readings that only incidence parts (the extractor joins them).
-  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr,
+  // Acceptable: also lines over readings that only incidence parts (the extractor joins them),
+  // and virtual corners however poorly their lines fix them.
+  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr, true,
               true);
   groundTruthSegments(returned, on_surface, pose, amin, inc, out.truth.segments);
   return out;

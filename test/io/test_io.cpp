@@ -277,6 +277,13 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   LandmarkParams d;
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
   EXPECT_FALSE(d.circles.small_objects);
+  // The virtual corners' uncertainty limit: 0.1 m by default, set and printed.
+  EXPECT_EQ(LandmarkParams().corners.virtual_max_sigma, 0.1);
+  ASSERT_TRUE(io::parseParamsYaml("corners:\n  virtual_max_sigma: 0.25\n", c).ok());
+  EXPECT_EQ(c.corners.virtual_max_sigma, 0.25);
+  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
+  EXPECT_EQ(d.corners.virtual_max_sigma, 0.25);
+  EXPECT_FALSE(io::parseParamsYaml("corners:\n  virtual_max_sigma: -1\n", c).ok());
 }
 
 // A landmark's "intensity" is the mean of its beams' intensities, round the end of a full-circle

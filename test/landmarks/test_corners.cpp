@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "scanfeat/landmarks/corners.h"
@@ -76,4 +77,15 @@ TEST(Corners, EdgeCovarianceIsEquation15) {
   EXPECT_TRUE((e.cov.topLeftCorner<2, 2>().isApprox(n.pointCovariance(2.0, 0.5))));
   EXPECT_EQ(e.cov(0, 2), 0.0);
   EXPECT_EQ(e.cov(2, 2), l.cov(0, 0));
+}
+
+TEST(Corners, PositionSigmaIsTheLargerSemiAxis) {
+  Corner c;
+  c.cov.setZero();
+  c.cov.topLeftCorner<2, 2>() << 4e-4, 1.5e-4, 1.5e-4, 1e-4;
+  const double largest =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(c.cov.topLeftCorner<2, 2>()).eigenvalues()(1);
+  EXPECT_NEAR(positionSigma(c), std::sqrt(largest), 1e-15);
+  c.cov.topLeftCorner<2, 2>() << 9e-4, 0, 0, 1e-4;  // axis-aligned: the larger deviation
+  EXPECT_NEAR(positionSigma(c), 0.03, 1e-15);
 }

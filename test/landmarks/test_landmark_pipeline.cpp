@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -7,6 +8,7 @@
 #include <pcl/point_types.h>
 
 #include "scanfeat/evaluation/evaluator.h"
+#include "scanfeat/landmarks/corners.h"
 #include "scanfeat/landmarks/landmark_extractor.h"
 #include "scanfeat/landmarks/landmark_pipeline.h"
 #include "scanfeat/landmarks/scan_extractor.h"
@@ -251,6 +253,44 @@ TEST(LandmarkPipeline, AWallAtGrazingIncidenceIsOneLineOverAllItsReadings) {
     ASSERT_GE(walls, 90);
     EXPECT_GT(nees / walls, 0.8) << sigma;
     EXPECT_LT(nees / walls, 1.25) << sigma;
+  }
+}
+
+// A virtual corner is reported only where its lines fix it to within corners.virtual_max_sigma
+// (the larger semi-axis of its position's 1-sigma ellipse); 0 reports it however poorly.
+TEST(LandmarkPipeline, AVirtualCornerItsLinesFixPoorlyIsNotReported) {
+  const auto s = simulate(sim::virtualCornerScene(), 0.0, 1);
+  LandmarkParams params;
+  params.noise.sigma_range = 0.02;
+  params.corners.virtual_max_sigma = 0.0;
+  LandmarkPipeline p(params);
+  const Landmarks all = extract(s, p);
+  ASSERT_EQ(all.corners.size(), 1u);
+  ASSERT_EQ(all.corners[0].type, CornerType::virtual_corner);
+  const double sigma = positionSigma(all.corners[0]);
+  EXPECT_GT(sigma, 0.0);
+  for (const double limit : {1.01 * sigma, 0.99 * sigma}) {
+    params.corners.virtual_max_sigma = limit;
+    LandmarkPipeline q(params);
+    const Landmarks lm = extract(s, q);
+    EXPECT_EQ(lm.corners.size(), limit > sigma ? 1u : 0u) << "limit " << limit;
+    EXPECT_EQ(lm.lines.size(), all.lines.size());
+  }
+  // The ground truth applies the same limit to the corners it requires (by their covariance
+  // under the sensor's noise), not to the ones it accepts.
+  sim::SensorModel sensor;
+  sensor.sigma_range = 0.02;
+  for (const double limit : {2.0 * sigma, 0.5 * sigma}) {
+    params.corners.virtual_max_sigma = limit;
+    sim::Simulator simulator(sim::virtualCornerScene(), sensor, 1);
+    simulator.setRules(sim::VisibilityRules::fromParams(params));
+    const auto t = simulator.scan(sim::virtualCornerScene().trajectory.front());
+    auto virtuals = [](const std::vector<Corner>& v) {
+      return std::count_if(v.begin(), v.end(),
+                           [](const Corner& c) { return c.type == CornerType::virtual_corner; });
+    };
+    EXPECT_EQ(virtuals(t.truth.visible.corners), limit > sigma ? 1 : 0) << "limit " << limit;
+    EXPECT_EQ(virtuals(t.truth.acceptable.corners), 1) << "limit " << limit;
   }
 }
 

@@ -18,6 +18,10 @@ bool intersectLines(double theta1, double d1, double theta2, double d2, Eigen::V
 /// spanned by the segments) and the 3x3 covariance from both lines' covariances.
 bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type, Corner& out);
 
+/// Largest standard deviation of a corner's position: the larger semi-axis of its 1-sigma
+/// ellipse, from the (x, y) block of its covariance.
+double positionSigma(const Corner& c);
+
 /// Edge at the reading (r, phi) that ends `line`.
 Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseModel& noise);
 

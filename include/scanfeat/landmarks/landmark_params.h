@@ -72,6 +72,10 @@ struct CornerRules {
   double virtual_max_distance =
       2.0;                      ///< [m] virtual corner: intersection to an end-point of each line
   double dedup_distance = 0.1;  ///< [m] corners closer than this to an earlier one are dropped
+  /// [m] virtual corner: largest standard deviation of its position (the larger axis of its
+  /// ellipse). Two lines that meet at a shallow angle or far beyond their ends fix their
+  /// intersection poorly; 0 = no limit.
+  double virtual_max_sigma = 0.1;
 };
 
 struct EdgeRules {

@@ -58,7 +58,8 @@ struct VisibilityRules {
   double corner_min_angle = deg2rad(30.0), corner_max_angle = deg2rad(150.0);
   double virtual_max_distance = 2.0;
   double dedup_distance = 0.1;
-  double lambda = deg2rad(10.0);  ///< ABD lambda used for the no-breakpoint test
+  double virtual_max_sigma = 0.1;  ///< [m] 0 = no limit
+  double lambda = deg2rad(10.0);   ///< ABD lambda used for the no-breakpoint test
   int max_gap_beams = 1;
   static VisibilityRules fromParams(const LandmarkParams& p);
 };
@@ -78,7 +79,7 @@ class Simulator {
   void groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
                    const Pose2& pose, double angle_min, double inc, int min_line, double min_len,
                    int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal,
-                   bool join_grazing = false) const;
+                   bool join_grazing = false, bool every_virtual_corner = false) const;
   Scene scene_;
   std::vector<std::vector<std::uint8_t>> touching_;    ///< segment primitives that touch
   std::vector<std::vector<Eigen::Vector2d>> contact_;  ///< where they touch (world frame)
