@@ -14,11 +14,10 @@ bool parseNumberList(const std::string& text, int count, double* values) {
   std::vector<double> parsed;
   const char* p = text.c_str();
   for (int k = 0; k < count; ++k) {
-    while (std::isspace(static_cast<unsigned char>(*p))) ++p;
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(p, &end);
-    // strtod skips leading spaces itself; a field that is empty or not a number stops at p.
+    // strtod skips leading spaces itself; a field that is empty or not a number leaves end at p.
     if (end == p || errno == ERANGE || !std::isfinite(v)) return false;
     p = end;
     while (std::isspace(static_cast<unsigned char>(*p))) ++p;

@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "scanfeat/landmarks/corners.h"
+
 namespace scanfeat {
 namespace eval {
 
@@ -196,27 +198,21 @@ std::string describe(const Edge& e) {
   return os.str();
 }
 
-// Largest standard deviation of the position block (or of a parameter pair) of a covariance.
-double maxSigma(const Eigen::Matrix2d& C) {
-  return std::sqrt(
-      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(C).eigenvalues().maxCoeff()));
-}
-
 bool observable(const LineSegment& g, const Tolerances& t) {
   return 3 * std::sqrt(g.cov(0, 0)) <= t.line_angle && 3 * offsetSigma(g) <= t.line_distance;
 }
 bool observable(const CircleSegment& g, const Tolerances& t) {
-  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <=
+  return 3 * largestSigma(g.cov.topLeftCorner<2, 2>()) <=
              std::max(t.circle_centre_min, t.circle_centre_factor * g.rho) &&
          3 * std::sqrt(g.cov(2, 2)) <=
              std::max(t.circle_radius_min, t.circle_radius_factor * g.rho);
 }
 bool observable(const Corner& g, const Tolerances& t) {
-  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <=
+  return 3 * largestSigma(g.cov.topLeftCorner<2, 2>()) <=
          (g.type == CornerType::real ? t.real_corner : t.virtual_corner);
 }
 bool observable(const Edge& g, const Tolerances& t) {
-  return 3 * maxSigma(g.cov.topLeftCorner<2, 2>()) <= t.edge;
+  return 3 * largestSigma(g.cov.topLeftCorner<2, 2>()) <= t.edge;
 }
 
 // Tolerances widened to k predicted standard deviations of the truth g.
@@ -228,18 +224,19 @@ Tolerances widened(const LineSegment& g, Tolerances t) {
 }
 Tolerances widened(const CircleSegment& g, Tolerances t) {
   const double k = t.false_positive_sigmas;
-  t.circle_centre_min = std::max(t.circle_centre_min, k * maxSigma(g.cov.topLeftCorner<2, 2>()));
+  t.circle_centre_min =
+      std::max(t.circle_centre_min, k * largestSigma(g.cov.topLeftCorner<2, 2>()));
   t.circle_radius_min = std::max(t.circle_radius_min, k * std::sqrt(g.cov(2, 2)));
   return t;
 }
 Tolerances widened(const Corner& g, Tolerances t) {
-  const double k = t.false_positive_sigmas, s = k * maxSigma(g.cov.topLeftCorner<2, 2>());
+  const double k = t.false_positive_sigmas, s = k * largestSigma(g.cov.topLeftCorner<2, 2>());
   t.real_corner = std::max(t.real_corner, s);
   t.virtual_corner = std::max(t.virtual_corner, s);
   return t;
 }
 Tolerances widened(const Edge& g, Tolerances t) {
-  t.edge = std::max(t.edge, t.false_positive_sigmas * maxSigma(g.cov.topLeftCorner<2, 2>()));
+  t.edge = std::max(t.edge, t.false_positive_sigmas * largestSigma(g.cov.topLeftCorner<2, 2>()));
   return t;
 }
 

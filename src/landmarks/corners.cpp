@@ -70,8 +70,8 @@ Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseMod
   return e;
 }
 
-double positionSigma(const Corner& c) {
-  const double a = c.cov(0, 0), b = c.cov(0, 1), d = c.cov(1, 1);
+double largestSigma(const Eigen::Matrix2d& cov) {
+  const double a = cov(0, 0), b = cov(0, 1), d = cov(1, 1);
   const double half = 0.5 * (a - d);
   return std::sqrt(std::max(0.0, 0.5 * (a + d) + std::sqrt(half * half + b * b)));
 }

@@ -18,9 +18,12 @@ bool intersectLines(double theta1, double d1, double theta2, double d2, Eigen::V
 /// spanned by the segments) and the 3x3 covariance from both lines' covariances.
 bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type, Corner& out);
 
-/// Largest standard deviation of a corner's position: the larger semi-axis of its 1-sigma
-/// ellipse, from the (x, y) block of its covariance.
-double positionSigma(const Corner& c);
+/// Largest standard deviation of a 2 x 2 covariance: the larger semi-axis of its 1-sigma
+/// ellipse (closed form).
+double largestSigma(const Eigen::Matrix2d& cov);
+
+/// largestSigma of a corner's position, the (x, y) block of its covariance.
+inline double positionSigma(const Corner& c) { return largestSigma(c.cov.topLeftCorner<2, 2>()); }
 
 /// Edge at the reading (r, phi) that ends `line`.
 Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseModel& noise);
