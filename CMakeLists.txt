@@ -116,6 +116,7 @@ scanfeat_add_layer(scanfeat_slam slam
   src/slam/icp_odometry.cpp
   src/slam/map_quality.cpp
   src/slam/scan_matched_odometry.cpp
+  src/slam/trajectory_smoother.cpp
 )
 # FLANN is used from its headers only, found through PCL's search component (FLANN::FLANN).
 # PCL's registration templates trip GCC 12's -Warray-bounds inside Eigen (a false positive).

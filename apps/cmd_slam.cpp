@@ -41,7 +41,8 @@ struct Run {
   std::vector<Eigen::Matrix3d> cov;
   std::vector<int> scan, matched, added;
   std::vector<double> stamp;
-  double time_s = 0.0, icp_s = 0.0;
+  std::vector<slam::Pose> smoothed;
+  double time_s = 0.0, icp_s = 0.0, smooth_s = 0.0;
   long scan_matched = 0;  // steps the estimator took from ICP (--motion icp)
 };
 
@@ -256,6 +257,10 @@ Status slamSettings(const SlamOptions& o, LandmarkParams& params, io::ReadOption
   sp.graph.optimise_every = o.optimise_every;
   sp.graph.window = o.window;
   sp.graph.loss = o.loss;
+  sp.smooth = o.smooth;
+  if (s.ok() && o.smooth && sp.backend != slam::BackendKind::ekf)
+    s = Status::error(StatusCode::invalid_parameter,
+                      "--smooth is for --backend ekf (the graph's trajectory is smoothed already)");
   if (s.ok() && o.motion != "odometry" && o.motion != "icp")
     s = Status::error(StatusCode::invalid_parameter, "--motion must be odometry or icp");
   if (s.ok() && !o.scan_match_noise.empty())
@@ -280,7 +285,12 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
     if (!r->started) continue;
     const auto t0 = std::chrono::steady_clock::now();
     r->slam->finish();
-    r->time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    r->time_s += std::chrono::duration<double>(t1 - t0).count();
+    if (o.smooth) {
+      r->smoothed = r->slam->smooth();
+      r->smooth_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    }
     const std::vector<slam::Pose> est = r->slam->trajectory();
     for (std::size_t k = 0; k < est.size() && k < r->scan.size(); ++k) {
       nlohmann::json j;
@@ -289,6 +299,8 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
       if (std::isfinite(r->stamp[k])) j["stamp"] = r->stamp[k];
       j["pose"] = {est[k].x(), est[k].y(), est[k].z()};
       j["cov"] = matrixJson(r->cov[k]);
+      if (k < r->smoothed.size())
+        j["smoothed_pose"] = {r->smoothed[k].x(), r->smoothed[k].y(), r->smoothed[k].z()};
       j["matched"] = r->matched[k];
       j["new"] = r->added[k];
       traj << j.dump() << "\n";
@@ -340,6 +352,13 @@ int writeOutputs(const SlamOptions& o, const slam::SlamParams& sp,
     mine.duplicates = dups;
     mine.time_s = r->time_s;
     rows.push_back(mine);
+    if (!r->smoothed.empty()) {
+      Row sm;
+      sm.method = mine.method + " smoothed";
+      sm.err = slam::trajectoryError(r->smoothed, r->reference);
+      sm.time_s = r->time_s + r->smooth_s;
+      rows.push_back(sm);
+    }
     printTable(r->source, rows, table);
     nlohmann::json ej;
     ej["source"] = r->source;
@@ -571,6 +590,9 @@ void addSlamEstimatorOptions(CLI::App& cmd, SlamOptions& o) {
   cmd.add_option("--loss", o.loss, "graph: robust loss on observations")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
+  cmd.add_flag("--smooth", o.smooth,
+               "ekf: also re-estimate the trajectory after the run from every step and "
+               "observation (a row of the error table, smoothed_pose in the trajectory)");
   cmd.add_option("--model-error", o.model_error,
                  "THETA_DEG,D_M,POINT_M: model error (standard deviations) added to every "
                  "observation's covariance (default 0,0,0)");

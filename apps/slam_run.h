@@ -24,6 +24,7 @@ struct SlamOptions {
   bool reference = true, icp = true;
   int optimise_every = 10, window = 0;
   std::string loss = "huber";
+  bool smooth = false;  // ekf: also the trajectory re-estimated after the run
   std::string use = "lines,corners,virtual-corners,circles";
   std::string model_error;
   double min_line_stability = 0.0;  // observe only lines that score at least this

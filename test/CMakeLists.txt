@@ -43,7 +43,7 @@ scanfeat_add_tests(scanfeat_simulation_tests
   LIBS scanfeat_simulation)
 
 scanfeat_add_tests(scanfeat_slam_tests
-  SOURCES slam/test_slam.cpp slam/test_scan_matched_odometry.cpp
+  SOURCES slam/test_slam.cpp slam/test_scan_matched_odometry.cpp slam/test_trajectory_smoother.cpp
   LIBS scanfeat_slam scanfeat_simulation)
 
 # Pictures need VTK and an X display (started by the renderer when there is none).

@@ -223,15 +223,16 @@ class Slam:
     fuses ICP's step between consecutive scans with odometry's where the two agree (`--motion
     icp`; add() then needs each scan's points), with scan_match_noise (xy [m], xy per m,
     theta [deg], theta per rad) and scan_match_inliers as `--scan-match-noise` and
-    `--scan-match-inliers`."""
+    `--scan-match-inliers`. smooth (ekf only) keeps every step and observation, so that
+    smoothed_trajectory() can re-estimate the trajectory after the run (`--smooth`)."""
 
     def __init__(self, backend="ekf", association="jcbb", odometry_model=(0.01, 0.001, 0.01, 0.001),
                  model_error=(0.0, 0.0, 0.0), use=("lines", "corners", "virtual-corners", "circles"),
                  min_line_stability=0.0, motion="odometry", scan_match_noise=(0.04, 0.03, 0.5, 0.03),
-                 scan_match_inliers=0.6):
+                 scan_match_inliers=0.6, smooth=False):
         self._s = _scanfeat._Slam(backend, association, tuple(odometry_model), tuple(model_error),
                                   list(use), float(min_line_stability), str(motion),
-                                  tuple(scan_match_noise), float(scan_match_inliers))
+                                  tuple(scan_match_noise), float(scan_match_inliers), bool(smooth))
 
     def add(self, landmarks, odometry, start=None, points=None):
         """The next scan: its Landmarks and the odometry pose (x, y, theta) at it. The first scan
@@ -250,6 +251,12 @@ class Slam:
     def trajectory(self):
         """The estimated pose of every scan so far, an (N, 3) array of x, y, theta."""
         return self._s.trajectory()
+
+    def smoothed_trajectory(self):
+        """After finish(), with smooth=True: the pose of every scan re-estimated from all the
+        steps and observations the filter was given (docs/slam.md, "Smoothing the EKF's
+        trajectory"), an (N, 3) array as trajectory()."""
+        return self._s.smoothed_trajectory()
 
     def map(self):
         """The map's landmarks: dicts of type ('line', 'corner', 'virtual_corner', 'circle',

@@ -472,8 +472,12 @@ class Slam {
   Slam(const std::string& backend, const std::string& association,
        const std::array<double, 4>& odometry_model, const std::array<double, 3>& model_error,
        const std::vector<std::string>& use, double min_line_stability, const std::string& motion,
-       const std::array<double, 4>& scan_match_noise, double scan_match_inliers) {
+       const std::array<double, 4>& scan_match_noise, double scan_match_inliers, bool smooth) {
     slam::SlamParams p;
+    p.smooth = smooth;
+    if (smooth && backend != "ekf")
+      throw py::value_error(
+          "smooth is for backend 'ekf' (the graph's trajectory is smoothed already)");
     if (motion != "odometry" && motion != "icp")
       throw py::value_error("motion must be 'odometry' or 'icp', not '" + motion + "'");
     icp_motion_ = motion == "icp";
@@ -550,8 +554,18 @@ class Slam {
     py::gil_scoped_release unlocked;
     slam_->finish();
   }
-  py::array_t<double> trajectory() const {
-    const std::vector<slam::Pose> t = slam_->trajectory();
+  py::array_t<double> trajectory() const { return poseArray(slam_->trajectory()); }
+  py::array_t<double> smoothedTrajectory() {
+    if (!slam_->params().smooth)
+      throw py::value_error("smoothed_trajectory() needs Slam(smooth=True)");
+    std::vector<slam::Pose> t;
+    {
+      py::gil_scoped_release unlocked;
+      t = slam_->smooth();
+    }
+    return poseArray(t);
+  }
+  static py::array_t<double> poseArray(const std::vector<slam::Pose>& t) {
     py::array_t<double> a({t.size(), std::size_t{3}});
     for (std::size_t k = 0; k < t.size(); ++k)
       for (int j = 0; j < 3; ++j) a.mutable_at(k, j) = t[k](j);
@@ -665,13 +679,15 @@ PYBIND11_MODULE(_scanfeat, m) {
   py::class_<Slam>(m, "_Slam")
       .def(py::init<const std::string&, const std::string&, const std::array<double, 4>&,
                     const std::array<double, 3>&, const std::vector<std::string>&, double,
-                    const std::string&, const std::array<double, 4>&, double>(),
+                    const std::string&, const std::array<double, 4>&, double, bool>(),
            "backend"_a, "association"_a, "odometry_model"_a, "model_error"_a, "use"_a,
-           "min_line_stability"_a, "motion"_a, "scan_match_noise"_a, "scan_match_inliers"_a)
+           "min_line_stability"_a, "motion"_a, "scan_match_noise"_a, "scan_match_inliers"_a,
+           "smooth"_a)
       .def("add", &Slam::add, "landmarks"_a, "odometry"_a, "start"_a = py::none(),
            "points"_a = py::none())
       .def("finish", &Slam::finish)
       .def("trajectory", &Slam::trajectory)
+      .def("smoothed_trajectory", &Slam::smoothedTrajectory)
       .def("map", &Slam::map)
       .def("duplicates", &Slam::duplicates);
   m.def(

@@ -8,6 +8,8 @@
 #include <ceres/ceres.h>
 #include <Eigen/Cholesky>
 
+#include "graph_residuals.h"
+
 namespace scanfeat {
 namespace slam {
 
@@ -22,70 +24,7 @@ Status GraphParams::validate() const {
   return Status::success();
 }
 
-namespace {
-
-template <typename T>
-T wrap(const T& a) {
-  using std::atan2, std::cos, std::sin;
-  return atan2(sin(a), cos(a));
-}
-
-// Odometry between consecutive poses: the relative pose in the first one's frame, whitened.
-struct OdometryResidual {
-  Eigen::Vector3d delta;
-  Eigen::Matrix3d sqrt_info;
-  template <typename T>
-  bool operator()(const T* a, const T* b, T* r) const {
-    using std::cos, std::sin;
-    const T c = cos(a[2]), s = sin(a[2]);
-    const T dx = b[0] - a[0], dy = b[1] - a[1];
-    Eigen::Matrix<T, 3, 1> e(c * dx + s * dy - T(delta.x()), -s * dx + c * dy - T(delta.y()),
-                             wrap(b[2] - a[2] - T(delta.z())));
-    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(r);
-    out = sqrt_info.cast<T>() * e;
-    return true;
-  }
-};
-
-// An observation of a landmark from a pose, whitened by the observation's covariance; the same
-// model as predictObservation (observation.h).
-template <int D>
-struct ObservationResidual {
-  LandmarkClass cls;
-  Eigen::Vector3d z;
-  Eigen::Matrix<double, D, D> sqrt_info;
-  template <typename T>
-  bool operator()(const T* x, const T* l, T* r) const {
-    using std::cos, std::sin;
-    Eigen::Matrix<T, D, 1> e = Eigen::Matrix<T, D, 1>::Zero();
-    if (cls == LandmarkClass::line) {
-      T th = l[0] - x[2];
-      T d = l[1] - x[0] * cos(l[0]) - x[1] * sin(l[0]);
-      if (d < T(0)) th += T(kPi), d = -d;
-      e(0) = wrap(T(z.x()) - th);
-      e(1) = T(z.y()) - d;
-    } else {
-      const T c = cos(x[2]), s = sin(x[2]);
-      const T dx = l[0] - x[0], dy = l[1] - x[1];
-      e(0) = T(z.x()) - (c * dx + s * dy);
-      e(1) = T(z.y()) - (-s * dx + c * dy);
-      if constexpr (D == 3) e(2) = T(z.z()) - l[2];
-    }
-    Eigen::Map<Eigen::Matrix<T, D, 1>> out(r);
-    out = sqrt_info.template cast<T>() * e;
-    return true;
-  }
-};
-
-// L^T with L L^T = cov^-1: r = L^T e has |r|^2 = e^T cov^-1 e.
-template <int D>
-Eigen::Matrix<double, D, D> sqrtInformation(const Eigen::Matrix<double, D, D>& cov) {
-  const Eigen::Matrix<double, D, D> info = cov.inverse();
-  Eigen::LLT<Eigen::Matrix<double, D, D>> llt(0.5 * (info + info.transpose()));
-  return llt.matrixL().transpose();
-}
-
-}  // namespace
+using residuals::wrap;
 
 struct GraphBackend::Impl {
   GraphParams p;
@@ -107,36 +46,17 @@ struct GraphBackend::Impl {
     pose_cov = fx * pose_cov * fx.transpose() + noise;
     poses.push_back({next.x(), next.y(), next.z()});
     constant.push_back(0);
-    // A step with no translation leaves its relative covariance singular: a small floor.
-    auto* f =
-        new OdometryResidual{delta, sqrtInformation<3>(rel + 1e-9 * Eigen::Matrix3d::Identity())};
-    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3, 3>(f),
-                              nullptr, poses[poses.size() - 2].data(), poses.back().data());
+    residuals::addOdometry(*problem, poses[poses.size() - 2].data(), poses.back().data(), delta,
+                           rel);
   }
   Eigen::Vector3d landmark(std::size_t k) const {
     Eigen::Vector3d l(lms[k][0], lms[k][1], lms[k][2]);
     return cls[k] == LandmarkClass::line ? normaliseLine(l) : l;
   }
 
-  ceres::LossFunction* loss() const {
-    if (p.loss == "huber") return new ceres::HuberLoss(p.loss_scale);
-    if (p.loss == "cauchy") return new ceres::CauchyLoss(p.loss_scale);
-    return nullptr;
-  }
-
   void observe(const Observation& o, int id) {
-    double* x = poses.back().data();
-    double* l = lms[id].data();
-    if (o.cls == LandmarkClass::circle) {
-      auto* f = new ObservationResidual<3>{o.cls, o.z, sqrtInformation<3>(o.R)};
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ObservationResidual<3>, 3, 3, 3>(f),
-                                loss(), x, l);
-    } else {
-      const Eigen::Matrix2d r = o.R.topLeftCorner<2, 2>();
-      auto* f = new ObservationResidual<2>{o.cls, o.z, sqrtInformation<2>(r)};
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ObservationResidual<2>, 2, 3, 2>(f),
-                                loss(), x, l);
-    }
+    residuals::addObservation(*problem, o, poses.back().data(), lms[id].data(),
+                              residuals::lossByName(p.loss, p.loss_scale));
   }
 
   void solve(int iterations) {

@@ -20,6 +20,7 @@ Status SlamParams::validate() const {
     s = Status::error(StatusCode::invalid_parameter, "confirm sightings must be in [1, 100]");
   if (s.ok() && !(tentative_scans >= 1 && tentative_scans <= 1000))
     s = Status::error(StatusCode::invalid_parameter, "tentative scans must be in [1, 1000]");
+  if (s.ok()) s = smoother.validate();
   if (s.ok() && !(observations.line_min_stability >= 0 && observations.line_min_stability < 1))
     s = Status::error(StatusCode::invalid_parameter, "line minimum stability must lie in [0, 1)");
   return s;
@@ -29,6 +30,7 @@ LandmarkSlam::LandmarkSlam(const SlamParams& params)
     : params_(params), index_(params.association.line_sample_spacing) {
   const Status s = params.validate();
   if (!s.ok()) throw std::invalid_argument(s.message);
+  smoother_ = TrajectorySmoother(params.smoother);
   if (params.backend == BackendKind::graph)
     backend_.reset(new GraphBackend(params.graph));
   else
@@ -41,6 +43,8 @@ void LandmarkSlam::start(const Pose& pose, const Eigen::Matrix3d& cov) {
   backend_->start(pose, cov);
   map_.clear();
   tentative_.clear();
+  smoother_.start();
+  smoothed_.clear();
   index_ = LandmarkIndex(params_.association.line_sample_spacing);
   started_ = true;
   scan_ = 0;
@@ -107,7 +111,15 @@ void LandmarkSlam::refreshAll() {
 void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landmarks,
                            ScanUpdate& out) {
   if (!started_) start(Pose::Zero());
-  if (scan_ > 0) backend_->predict(odometry, stepCovariance(odometry, params_.odometry));
+  if (scan_ > 0) {
+    const Eigen::Matrix3d cov = stepCovariance(odometry, params_.odometry);
+    backend_->predict(odometry, cov);
+    if (params_.smooth) {
+      Eigen::Matrix3d j;
+      const Pose delta = applyStep(Pose::Zero(), odometry, nullptr, &j);
+      smoother_.addMotion(delta, j * cov * j.transpose());
+    }
+  }
   observe(landmarks, out);
 }
 
@@ -116,7 +128,10 @@ void LandmarkSlam::addScan(const Pose& delta, const Eigen::Matrix3d& delta_cov,
   if (!delta.allFinite() || !delta_cov.allFinite())
     throw std::invalid_argument("the motion step or its covariance is not finite");
   if (!started_) start(Pose::Zero());
-  if (scan_ > 0) backend_->predictRelative(delta, delta_cov);
+  if (scan_ > 0) {
+    backend_->predictRelative(delta, delta_cov);
+    if (params_.smooth) smoother_.addMotion(delta, delta_cov);
+  }
   observe(landmarks, out);
 }
 
@@ -139,6 +154,8 @@ void LandmarkSlam::observe(const Landmarks& landmarks, ScanUpdate& out) {
   out.matched = static_cast<int>(matched.size());
   if (!matched.empty()) {
     backend_->update(matched, ids);
+    if (params_.smooth)
+      for (std::size_t k = 0; k < matched.size(); ++k) smoother_.addObservation(matched[k], ids[k]);
     // Every landmark is correlated with the pose: all of them moved.
     refreshAll();
     const Pose updated = backend_->pose();
@@ -239,6 +256,7 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
       continue;
     }
     const int id = backend_->add(tv.obs);
+    if (params_.smooth) smoother_.addObservation(tv.obs, id);
     MapLandmark m = tv.shape;
     m.mean = backend_->landmark(id);
     m.seen = tv.sightings;
@@ -308,6 +326,7 @@ void LandmarkSlam::mergeDuplicates(const std::vector<int>& observed) {
       const bool keep_id = map_[id].seen >= map_[other].seen;
       const int keep = keep_id ? id : other, drop = keep_id ? other : id;
       if (!backend_->merge(keep, drop)) continue;
+      if (params_.smooth) smoother_.mergeLandmarks(keep, drop);
       MapLandmark& k = map_[keep];
       MapLandmark& d = map_[drop];
       k.seen += d.seen;
@@ -341,6 +360,19 @@ std::vector<MapEntry> LandmarkSlam::map() const {
 void LandmarkSlam::finish() {
   backend_->finish();
   refreshAll();
+}
+
+const std::vector<Pose>& LandmarkSlam::smooth() {
+  smoothed_.clear();
+  if (!params_.smooth) return smoothed_;
+  std::vector<Eigen::Vector3d> landmarks;
+  std::vector<LandmarkClass> classes;
+  for (std::size_t k = 0; k < map_.size(); ++k) {
+    landmarks.push_back(backend_->landmark(static_cast<int>(k)));
+    classes.push_back(map_[k].cls);
+  }
+  smoothed_ = smoother_.solve(backend_->trajectory(), landmarks, classes);
+  return smoothed_;
 }
 
 }  // namespace slam

@@ -404,11 +404,13 @@ check "simulate --carmen and slam --backend graph on it" "[ $rc -eq 0 ] && [ \$(
 check "slam --scene --render: the map against the scene, and a picture" "[ $rc -eq 0 ] && grep -q 'Map against the scene' '$work/floor2.md' && [ -s '$work/floor_map.png' ]"
 "$bin" slam "$work/floor/scans.log" --motion icp --no-icp --errors "$work/floor3.json" -o "$work/floor3.jsonl" > "$work/floor3.md" 2>&1; rc=$?
 check "slam --motion icp: scan-matched steps counted in the table and the errors" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/floor3.jsonl') -eq 40 ] && grep -q '^| ekf (jcbb, ICP steps [0-9]* of 39)' '$work/floor3.md' && grep -q '\"scan_matched_steps\"' '$work/floor3.json'"
+"$bin" slam "$work/floor/scans.log" --smooth --no-icp --errors "$work/floor4.json" -o "$work/floor4.jsonl" > "$work/floor4.md" 2>&1; rc=$?
+check "slam --smooth: a smoothed row in the table and the errors, a smoothed pose per scan" "[ $rc -eq 0 ] && grep -q '^| ekf (jcbb) smoothed' '$work/floor4.md' && grep -q 'ekf (jcbb) smoothed' '$work/floor4.json' && [ \$(grep -c '\"smoothed_pose\"' '$work/floor4.jsonl') -eq 40 ]"
 for bad in "--use lines,walls|unknown landmark type 'walls'" "--model-error 1,2|THETA_DEG,D_M,POINT_M" "--scene moon|unknown scene 'moon'" \
            "--scan-match-noise 0.04,0.03,0.5|XY_M,XY_PER_M,THETA_DEG,THETA_PER_RAD" "--scan-match-noise 0,0.03,0.5,0.03|floors must be > 0" \
            "--scan-match-inliers 1.5|scan-match-inliers must lie in \[0, 1\]" "--motion wheels|motion" \
            "--model-error 0.5,nan,0.02|THETA_DEG,D_M,POINT_M" "--odometry-noise 0.01,inf,0.01,0.001|A1,A2,A3,A4" \
-           "--odometry-noise 0.01,0.001,0.01,0.001x|A1,A2,A3,A4"; do
+           "--odometry-noise 0.01,0.001,0.01,0.001x|A1,A2,A3,A4" "--smooth --backend graph|smooth is for --backend ekf"; do
   opt=${bad%%|*} msg=${bad#*|}
   "$bin" slam "$work/floor/scans.log" $opt -o "$work/bad.jsonl" 2> "$work/badopt.err"; rc=$?
   check "slam $opt: usage error naming it" "[ $rc -eq 2 ] && grep -q \"$msg\" '$work/badopt.err'"

@@ -434,6 +434,32 @@ def test_slam_icp_motion_is_the_commands(tmp_path):
         scanfeat.Slam(motion="icp", scan_match_noise=(0, 0.03, 0.5, 0.03))
 
 
+def test_slam_smoothed_trajectory_is_the_commands(tmp_path):
+    """Slam(smooth=True).smoothed_trajectory() after finish(): the command's smoothed_pose with
+    --smooth, and closer to the corrected poses than the filter's trajectory."""
+    records = list(scanfeat.read(LOG))
+    poses = np.array([r.pose for r in records])
+    odometry = scanfeat.synthesise_odometry(poses, (0.01, 0.001, 0.01, 0.001), seed=3)
+    ex, slam = scanfeat.Extractor(), scanfeat.Slam(smooth=True)
+    for r, o in zip(records, odometry):
+        slam.add(ex.extract_record(r), o, start=records[0].pose)
+    slam.finish()
+    smoothed = slam.smoothed_trajectory()
+    out = tmp_path / "traj.jsonl"
+    subprocess.run([BIN, "slam", LOG, "--odometry-noise", "0.01,0.001,0.01,0.001", "--seed", "3",
+                    "--smooth", "--no-icp", "-o", str(out)], check=True, capture_output=True)
+    command = [json.loads(line) for line in out.read_text().splitlines()]
+    assert smoothed.shape == (len(records), 3) and len(command) == len(records)
+    for c, t in zip(command, smoothed):
+        assert np.allclose(c["smoothed_pose"], t, rtol=0, atol=1e-12)
+    rmse = lambda t: np.sqrt(((t - poses)[:, :2] ** 2).sum(axis=1).mean())
+    assert rmse(smoothed) < rmse(slam.trajectory())
+    with pytest.raises(ValueError, match="smooth"):
+        scanfeat.Slam().smoothed_trajectory()
+    with pytest.raises(ValueError, match="smooth"):
+        scanfeat.Slam(backend="graph", smooth=True)
+
+
 def test_slam_beats_its_odometry_and_maps_with_covariances():
     """30 scans of the Intel excerpt (0.7 m and 22 deg apart) with synthesised odometry: the
     estimate is several times closer to the corrected poses than the odometry, every seed."""

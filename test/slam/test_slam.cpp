@@ -351,7 +351,7 @@ TEST(Association, JcbbFindsTheBestJointlyCompatibleHypothesis) {
 namespace {
 
 struct SimRun {
-  std::vector<Pose> truth, odometry, estimate;
+  std::vector<Pose> truth, odometry, estimate, smoothed;
   std::vector<Eigen::Matrix3d> cov;
   std::vector<MapEntry> map;
   int scans_without_landmarks = 0;
@@ -360,11 +360,12 @@ struct SimRun {
 // The floor scene through the extractor and LandmarkSlam: `sigma` range noise, odometry from the
 // true poses with `noise` (all zero: exact), the estimator assuming `model`.
 SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& model, unsigned seed,
-                int scans, BackendKind backend = BackendKind::ekf) {
+                int scans, BackendKind backend = BackendKind::ekf, bool smooth = false) {
   const scanfeat::testing::FloorScans f = scanfeat::testing::floorScans(sigma, seed, scans);
   SlamParams p;
   p.odometry = model;
   p.backend = backend;
+  p.smooth = smooth;
   LandmarkSlam slam(p);
   OdometrySynthesizer synth(noise, seed);
   SimRun r;
@@ -389,6 +390,7 @@ SimRun runFloor(double sigma, const OdometryNoise& noise, const OdometryNoise& m
   }
   slam.finish();
   r.estimate = slam.trajectory();
+  r.smoothed = slam.smooth();
   r.map = slam.map();
   return r;
 }
@@ -445,6 +447,20 @@ TEST(LandmarkSlam, EkfIsConsistentAndBeatsOdometryOnTheFloorScene) {
   EXPECT_LT(nees, 1.5);
   AssociationParams ap;
   EXPECT_LE(countDuplicates(r.map, ap), 0.02 * r.map.size());
+}
+
+TEST(LandmarkSlam, TheSmoothedEkfTrajectoryIsCloserToTheTruth) {
+  // The floor, seed 2: the filter's ATE is 30 mm and its relative error over 10 scans 6.8 mm;
+  // re-estimated from every step and observation, 8.9 and 5.3 mm.
+  const OdometryNoise noise;
+  const SimRun r = runFloor(0.01, noise, noise, 2, 100000, BackendKind::ekf, true);
+  ASSERT_EQ(r.smoothed.size(), r.estimate.size());
+  const TrajectoryError f = trajectoryError(r.estimate, r.truth, {10});
+  const TrajectoryError s = trajectoryError(r.smoothed, r.truth, {10});
+  EXPECT_LT(s.ate_position, 0.015);
+  EXPECT_LT(s.ate_position, 0.5 * f.ate_position);
+  EXPECT_LT(s.relative[0].trans_mean, f.relative[0].trans_mean);
+  EXPECT_LT(s.ate_heading, f.ate_heading);
 }
 
 TEST(LandmarkSlam, GraphBackEndBeatsOdometryOnTheFloorScene) {

@@ -13,6 +13,7 @@
 #include "scanfeat/slam/backend.h"
 #include "scanfeat/slam/graph_slam.h"
 #include "scanfeat/slam/odometry.h"
+#include "scanfeat/slam/trajectory_smoother.h"
 
 namespace scanfeat {
 namespace slam {
@@ -26,6 +27,11 @@ struct SlamParams {
   OdometryNoise odometry;
   int confirm_sightings = 2;  ///< a tentative landmark enters the map on its n-th sighting
   int tentative_scans = 3;    ///< and is forgotten after this many scans without one
+  /// Keep every step and observation given to the estimator, so that smooth() can re-estimate
+  /// the trajectory after the run (trajectory_smoother.h). Meant for the EKF, whose poses are
+  /// filtered; the graph's are smoothed already.
+  bool smooth = false;
+  SmootherParams smoother;
   Status validate() const;
 };
 
@@ -65,6 +71,9 @@ class LandmarkSlam {
   /// After the last scan (the graph's final solve).
   void finish();
   std::vector<Pose> trajectory() const { return backend_->trajectory(); }
+  /// With params().smooth, after finish(): the pose of every scan re-estimated from all the
+  /// steps and observations, started from trajectory() and the final map; empty without it.
+  const std::vector<Pose>& smooth();
   std::vector<MapEntry> map() const;
   const Backend& backend() const { return *backend_; }
   int mapSize() const { return backend_->landmarks(); }
@@ -96,6 +105,8 @@ class LandmarkSlam {
   /// Buffers of the map's duplicate searches (mapDuplicate, mergeDuplicates).
   mutable std::vector<Eigen::Vector2d> search_points_;
   mutable std::vector<int> candidates_;
+  TrajectorySmoother smoother_;
+  std::vector<Pose> smoothed_;
   bool started_ = false;
   int scan_ = 0;
 };
