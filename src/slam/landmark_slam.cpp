@@ -212,6 +212,7 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
       Tentative& tv = tentative_[best];
       taken[best] = 1;
       ++tv.sightings;
+      if (params_.smooth) tv.earlier.emplace_back(tv.last_scan, tv.obs);
       tv.last_scan = scan_;
       tv.obs = o;
       MapLandmark shape = shapeOf(o, pose, l);
@@ -253,10 +254,17 @@ void LandmarkSlam::handleUnmatched(const std::vector<Observation>& obs,
     if (dup >= 0) {
       ++map_[dup].seen;
       tv.sightings = -1;
+      if (params_.smooth) {
+        for (const auto& [at, o] : tv.earlier) smoother_.addObservation(o, dup, at);
+        smoother_.addObservation(tv.obs, dup);
+      }
       continue;
     }
     const int id = backend_->add(tv.obs);
-    if (params_.smooth) smoother_.addObservation(tv.obs, id);
+    if (params_.smooth) {
+      for (const auto& [at, o] : tv.earlier) smoother_.addObservation(o, id, at);
+      smoother_.addObservation(tv.obs, id);
+    }
     MapLandmark m = tv.shape;
     m.mean = backend_->landmark(id);
     m.seen = tv.sightings;

@@ -37,14 +37,14 @@ void TrajectorySmoother::addMotion(const Pose& delta, const Eigen::Matrix3d& del
   motion_.push_back({delta, delta_cov});
 }
 
-void TrajectorySmoother::addObservation(const Observation& obs, int landmark) {
-  if (landmark < 0) return;
+void TrajectorySmoother::addObservation(const Observation& obs, int landmark, int pose) {
+  if (landmark < 0 || pose >= poses()) return;
   if (landmark >= static_cast<int>(alias_.size())) {
     const int old = static_cast<int>(alias_.size());
     alias_.resize(landmark + 1);
     for (int k = old; k <= landmark; ++k) alias_[k] = k;
   }
-  sightings_.push_back({poses() - 1, landmark, obs});
+  sightings_.push_back({pose < 0 ? poses() - 1 : pose, landmark, obs});
 }
 
 void TrajectorySmoother::mergeLandmarks(int keep, int drop) {

@@ -451,7 +451,7 @@ TEST(LandmarkSlam, EkfIsConsistentAndBeatsOdometryOnTheFloorScene) {
 
 TEST(LandmarkSlam, TheSmoothedEkfTrajectoryIsCloserToTheTruth) {
   // The floor, seed 2: the filter's ATE is 30 mm and its relative error over 10 scans 6.8 mm;
-  // re-estimated from every step and observation, 8.9 and 5.3 mm.
+  // re-estimated from every step and observation, 8.3 and 4.9 mm.
   const OdometryNoise noise;
   const SimRun r = runFloor(0.01, noise, noise, 2, 100000, BackendKind::ekf, true);
   ASSERT_EQ(r.smoothed.size(), r.estimate.size());

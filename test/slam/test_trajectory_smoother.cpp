@@ -144,6 +144,28 @@ TEST(TrajectorySmoother, AMergedLandmarksObservationsAreTheKeptOnes) {
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_LT((a[k] - b[k]).norm(), 1e-9) << k;
 }
 
+TEST(TrajectorySmoother, AnObservationGivenLaterCountsAtItsPose) {
+  // A landmark's sightings reach the smoother when the filter confirms it, scans later: the
+  // same problem, and the same solution, as when each came with its pose.
+  const Room r = room();
+  TrajectorySmoother direct;
+  record(r, direct, identity(r.landmarks.size()));
+  TrajectorySmoother late;
+  late.start();
+  for (std::size_t k = 1; k < r.poses.size(); ++k)
+    late.addMotion(between(r.poses[k - 1], r.poses[k]),
+                   Eigen::Vector3d(4e-4, 4e-4, 1e-4).asDiagonal());
+  for (std::size_t k = 0; k < r.poses.size(); ++k)
+    for (std::size_t id = 0; id < r.landmarks.size(); ++id)
+      late.addObservation(observe(r, static_cast<int>(k), static_cast<int>(id)),
+                          static_cast<int>(id), static_cast<int>(k));
+  late.addObservation(observe(r, 0, 0), 0, late.poses());  // a pose not yet there: ignored
+  const std::vector<Pose> a = direct.solve(drifted(r), offLandmarks(r), r.classes);
+  const std::vector<Pose> b = late.solve(drifted(r), offLandmarks(r), r.classes);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_LT((a[k] - b[k]).norm(), 1e-9) << k;
+}
+
 TEST(TrajectorySmoother, TheRobustLossOutweighsAWrongPairing) {
   // From one pose a post is paired with the other post, 1 m away. Without a robust loss that
   // pulls the trajectory off by centimetres; with the default Cauchy loss it stays within 2 mm.

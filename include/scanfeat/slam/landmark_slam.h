@@ -85,6 +85,8 @@ class LandmarkSlam {
     Eigen::Matrix3d cov;
     MapLandmark shape;
     int sightings = 0, last_scan = 0;
+    /// The sightings before the latest, with their scans (kept for the smoother only).
+    std::vector<std::pair<int, Observation>> earlier;
   };
   /// The scan's landmarks after the prediction: association, update, tentatives.
   void observe(const Landmarks& landmarks, ScanUpdate& out);

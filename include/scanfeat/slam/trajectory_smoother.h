@@ -23,14 +23,14 @@ namespace slam {
 /// The filter's associations include some wrong ones, which an EKF cannot undo and a least-squares
 /// problem without a robust loss follows. Measured on the five shared logs (seeds 1-3, docs/
 /// slam.md), a Cauchy loss at 1 sigma meets the relative-error target on more runs than at 2 or
-/// 3 sigma or than a Huber loss at 3, and costs little on the simulated floor (ATE 9-10 mm against
-/// 7-8 at 3 sigma).
+/// 3 sigma or than a Huber loss at 3, and costs little on the simulated floor (ATE 7-9 mm against
+/// 6-8 at 2 or 3 sigma, seeds 1-4).
 struct SmootherParams {
   std::string loss = "cauchy";  ///< "none", "huber" or "cauchy", on whitened observation residuals
   double loss_scale = 1.0;      ///< [sigma] where the robust loss departs from the square
   /// The filter's poses are far from the smoothed ones where a loop closed late: on the shared
-  /// logs and the simulated floor the solve converges in 25-150 iterations.
-  int max_iterations = 200;
+  /// logs and the simulated floor the solve converges in 22-225 iterations.
+  int max_iterations = 500;
   Status validate() const;
 };
 
@@ -43,8 +43,9 @@ class TrajectorySmoother {
   /// A new pose: `delta` (the new pose in the last one's frame) with (x, y, theta) covariance
   /// `delta_cov`.
   void addMotion(const Pose& delta, const Eigen::Matrix3d& delta_cov);
-  /// An observation of landmark `landmark` from the latest pose.
-  void addObservation(const Observation& obs, int landmark);
+  /// An observation of landmark `landmark` from pose `pose` (0, 1, ...; -1: the latest). A
+  /// landmark's sightings before it entered the filter's map (as a tentative) count too.
+  void addObservation(const Observation& obs, int landmark, int pose = -1);
   /// Landmark `drop` is `keep` (merged by the filter): its observations are `keep`'s.
   void mergeLandmarks(int keep, int drop);
   int poses() const { return static_cast<int>(motion_.size()) + 1; }
