@@ -254,8 +254,8 @@ class Slam:
 
     def smoothed_trajectory(self):
         """After finish(), with smooth=True: the pose of every scan re-estimated from all the
-        steps and observations the filter was given (docs/slam.md, "Smoothing the EKF's
-        trajectory"), an (N, 3) array as trajectory()."""
+        steps and observations the filter was given (docs/slam.md, "The EKF's trajectory
+        smoothed"), an (N, 3) array as trajectory()."""
         return self._s.smoothed_trajectory()
 
     def map(self):

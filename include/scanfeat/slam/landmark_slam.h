@@ -6,6 +6,7 @@
 /// that matched nothing are held as tentative landmarks until they are seen again, so that
 /// clutter seen once does not enter the map.
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "scanfeat/landmarks/landmarks.h"
