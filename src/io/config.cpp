@@ -204,6 +204,8 @@ const Sections& keys() {
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
         {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
+        {"min_facing_cosine",
+         plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

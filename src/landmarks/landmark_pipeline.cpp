@@ -161,6 +161,16 @@ bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) con
     const double rss = f.rms * f.rms * n;
     ok = rss <= (var / n + ms * ms) * chi2(n - 3);
   }
+  // Readings on a solid object's far half cannot be seen (CircleRules::min_facing_cosine): a
+  // circle through them is clutter that noise bent into an arc (docs/evaluation.md).
+  const double min_cos = params_.circles.min_facing_cosine;
+  if (ok && min_cos > -1.0 && f.xc * f.xc + f.yc * f.yc > f.rho * f.rho) {
+    for (int k = first; k <= last && ok; ++k) {
+      const double dx = s.x[k] - f.xc, dy = s.y[k] - f.yc;
+      // cos of (reading - centre) against (sensor - reading) = -(reading).
+      ok = -(dx * s.x[k] + dy * s.y[k]) >= min_cos * std::sqrt(dx * dx + dy * dy) * s.r[k];
+    }
+  }
   if (out) *out = f;
   return ok;
 }

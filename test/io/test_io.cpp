@@ -277,6 +277,14 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   LandmarkParams d;
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
   EXPECT_FALSE(d.circles.small_objects);
+  // The circles' near-half test: -0.5 by default, set and printed.
+  EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -0.5);
+  ASSERT_TRUE(io::parseParamsYaml("circles:\n  min_facing_cosine: -1\n", c).ok());
+  EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -1.0);
+  LandmarkParams e;
+  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), e).ok());
+  EXPECT_DOUBLE_EQ(e.circles.min_facing_cosine, -1.0);
+  EXPECT_FALSE(io::parseParamsYaml("circles:\n  min_facing_cosine: 2\n", c).ok());
   // The virtual corners' uncertainty limit: 0.1 m by default, set and printed.
   EXPECT_EQ(LandmarkParams().corners.virtual_max_sigma, 0.1);
   ASSERT_TRUE(io::parseParamsYaml("corners:\n  virtual_max_sigma: 0.25\n", c).ok());

@@ -577,6 +577,51 @@ TEST(LandmarkPipeline, AFarPostSeenByAFewReadingsIsACircleAndAFlatPanelIsNot) {
   }
 }
 
+TEST(LandmarkPipeline, ACircleIsSeenOnItsNearHalfOnly) {
+  // A 0.4 m post and a niche as round (the far half of the same circle, open towards the
+  // sensor), centred 3 m ahead, 1 cm noise. The post's readings face the sensor from the centre
+  // and it is a circle; the niche's face away (cosine -1 at its middle), and it is one only
+  // when circles.min_facing_cosine is -1 (no test).
+  const double step = deg2rad(0.5), start = -deg2rad(90.0), dist = 3.0, radius = 0.4;
+  auto scan = [&](bool post, std::mt19937_64& rng) {
+    std::normal_distribution<double> noise(0.0, 0.01);
+    std::vector<double> r(361, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = start + step * static_cast<double>(i), c = std::cos(a);
+      const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+      if (disc >= 0) r[i] = (post ? b - std::sqrt(disc) : b + std::sqrt(disc)) + noise(rng);
+    }
+    return r;
+  };
+  for (double min_cos : {-0.5, -1.0}) {
+    LandmarkParams params;
+    params.circles.min_facing_cosine = min_cos;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(3);
+    int posts = 0, niches = 0;
+    for (int k = 0; k < 50; ++k)
+      for (bool post : {true, false}) {
+        const std::vector<double> r = scan(post, rng);
+        Landmarks lm;
+        ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+        for (const auto& c : lm.circles) {
+          if (std::hypot(c.xc - dist, c.yc) > 0.05 || std::fabs(c.rho - radius) > 0.05) continue;
+          (post ? posts : niches) += 1;
+        }
+      }
+    SCOPED_TRACE(min_cos);
+    EXPECT_EQ(posts, 50);
+    if (min_cos > -1.0)
+      EXPECT_EQ(niches, 0);
+    else
+      EXPECT_GT(niches, 40);
+  }
+  LandmarkParams bad;
+  bad.circles.min_facing_cosine = 1.5;
+  EXPECT_FALSE(bad.validate().ok());
+}
+
 TEST(LandmarkPipeline, ACirclesCovarianceIsHonestFromEnoughReadings) {
   // A 0.25 m post from 2 to 20 m (50 down to 5 readings at 0.25 degree steps), 400 scans at
   // each range: the circles' NEES/dof by their number of readings. At 1 cm it is honest from 5

@@ -61,6 +61,12 @@ struct CircleRules {
   /// one more parameter): a post seen far away by a few readings, whose shallow arc passes the
   /// line test too.
   bool small_objects = true;
+  /// A solid round object is seen on its near half only: from each reading, the direction away
+  /// from the centre points towards the sensor (a positive cosine with the direction to the
+  /// sensor; 0 at the silhouette). A circle with the sensor outside it is kept only when this
+  /// cosine is at least min_facing_cosine at every reading; below 0, the slack for a noisy short
+  /// arc's centre. -1 = no test.
+  double min_facing_cosine = -0.5;
   CircleFitOptions fit;
 };
 
