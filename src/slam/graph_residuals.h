@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "scanfeat/slam/observation.h"
+#include "scanfeat/status.h"
 
 namespace scanfeat {
 namespace slam {
@@ -74,6 +75,16 @@ Eigen::Matrix<double, D, D> sqrtInformation(const Eigen::Matrix<double, D, D>& c
   const Eigen::Matrix<double, D, D> info = cov.inverse();
   Eigen::LLT<Eigen::Matrix<double, D, D>> llt(0.5 * (info + info.transpose()));
   return llt.matrixL().transpose();
+}
+
+// Whether lossByName knows `name` and `scale` is usable; the messages begin with `who`.
+inline Status checkLoss(const std::string& name, double scale, const std::string& who) {
+  if (name != "none" && name != "huber" && name != "cauchy")
+    return Status::error(StatusCode::invalid_parameter,
+                         who + ": loss must be none, huber or cauchy");
+  if (!(scale > 0.0 && scale < 1e3))
+    return Status::error(StatusCode::invalid_parameter, who + ": loss scale must be in (0, 1000)");
+  return Status::success();
 }
 
 // The robust loss by name ("none", "huber", "cauchy") at `scale` whitened units; nullptr for

@@ -17,9 +17,7 @@ Status GraphParams::validate() const {
   auto bad = [](const char* what) { return Status::error(StatusCode::invalid_parameter, what); };
   if (optimise_every < 1) return bad("graph: optimise_every must be >= 1");
   if (window < 0) return bad("graph: window must be >= 0 (0 = all poses)");
-  if (loss != "none" && loss != "huber" && loss != "cauchy")
-    return bad("graph: loss must be none, huber or cauchy");
-  if (!(loss_scale > 0.0 && loss_scale < 1e3)) return bad("graph: loss scale must be in (0, 1000)");
+  if (const Status l = residuals::checkLoss(loss, loss_scale, "graph"); !l.ok()) return l;
   if (max_iterations < 1) return bad("graph: max_iterations must be >= 1");
   return Status::success();
 }

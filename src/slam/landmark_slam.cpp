@@ -112,13 +112,10 @@ void LandmarkSlam::addScan(const OdometryStep& odometry, const Landmarks& landma
                            ScanUpdate& out) {
   if (!started_) start(Pose::Zero());
   if (scan_ > 0) {
-    const Eigen::Matrix3d cov = stepCovariance(odometry, params_.odometry);
-    backend_->predict(odometry, cov);
-    if (params_.smooth) {
-      Eigen::Matrix3d j;
-      const Pose delta = applyStep(Pose::Zero(), odometry, nullptr, &j);
-      smoother_.addMotion(delta, j * cov * j.transpose());
-    }
+    backend_->predict(odometry, stepCovariance(odometry, params_.odometry));
+    if (params_.smooth)
+      smoother_.addMotion(applyStep(Pose::Zero(), odometry),
+                          relativePoseCovariance(odometry, params_.odometry));
   }
   observe(landmarks, out);
 }

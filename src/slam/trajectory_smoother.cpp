@@ -14,10 +14,7 @@ namespace slam {
 
 Status SmootherParams::validate() const {
   auto bad = [](const char* what) { return Status::error(StatusCode::invalid_parameter, what); };
-  if (loss != "none" && loss != "huber" && loss != "cauchy")
-    return bad("smoother: loss must be none, huber or cauchy");
-  if (!(loss_scale > 0.0 && loss_scale < 1e3))
-    return bad("smoother: loss scale must be in (0, 1000)");
+  if (const Status l = residuals::checkLoss(loss, loss_scale, "smoother"); !l.ok()) return l;
   if (max_iterations < 1) return bad("smoother: max_iterations must be >= 1");
   return Status::success();
 }

@@ -29,7 +29,7 @@ struct SmootherParams {
   std::string loss = "cauchy";  ///< "none", "huber" or "cauchy", on whitened observation residuals
   double loss_scale = 1.0;      ///< [sigma] where the robust loss departs from the square
   /// The filter's poses are far from the smoothed ones where a loop closed late: on the shared
-  /// logs and the simulated floor the solve converges in 22-225 iterations.
+  /// logs and the simulated floor the solve converges in 22-130 iterations.
   int max_iterations = 500;
   Status validate() const;
 };
