@@ -53,9 +53,9 @@ bool circleFromScan(const Scan& s, int first, int last, double& xc, double& yc, 
                     double& rss_geometric) {
   const int a = first, b = last + 1;
   return circleFromMoments(b - a, s.sx[b] - s.sx[a], s.sy[b] - s.sy[a], s.sxx[b] - s.sxx[a],
-                           s.sxy[b] - s.sxy[a], s.syy[b] - s.syy[a], (s.sxx[b] - s.sxx[a]) + (s.syy[b] - s.syy[a]),
-                           s.szx[b] - s.szx[a], s.szy[b] - s.szy[a], s.szz[b] - s.szz[a], xc, yc,
-                           rho, rss_geometric);
+                           s.sxy[b] - s.sxy[a], s.syy[b] - s.syy[a],
+                           (s.sxx[b] - s.sxx[a]) + (s.syy[b] - s.syy[a]), s.szx[b] - s.szx[a],
+                           s.szy[b] - s.szy[a], s.szz[b] - s.szz[a], xc, yc, rho, rss_geometric);
 }
 
 namespace {
@@ -332,8 +332,22 @@ void sandwichTerms(CircleFitOptions::Residual kind, const double* x, const doubl
 
 }  // namespace
 
+double circleRangeResidual(double x, double y, double r, const Eigen::Vector3d& circle,
+                           Eigen::Vector3d& gradient) {
+  const double k = circle[0] * circle[0] + circle[1] * circle[1] - circle[2] * circle[2];
+  const RangeResidual q(x, y, r, x / r, y / r, circle, k);
+  gradient = Eigen::Vector3d(q.jx, q.jy, q.jr);
+  return q.e;
+}
+
 CircleFit fitCircleLM(const double* x, const double* y, const double* r, const double* phi, int n,
                       const NoiseModel& noise, const CircleFitOptions& options) {
+  return fitCircleLMFrom(x, y, r, phi, n, noise, options, nullptr);
+}
+
+CircleFit fitCircleLMFrom(const double* x, const double* y, const double* r, const double* phi,
+                          int n, const NoiseModel& noise, const CircleFitOptions& options,
+                          const Eigen::Vector3d* start) {
   CircleFit f;
   f.n = n;
   if (n < 3) {
@@ -343,7 +357,9 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
   const int mid = n / 2;
   const Eigen::Vector2d p3[3] = {{x[0], y[0]}, {x[mid], y[mid]}, {x[n - 1], y[n - 1]}};
   Eigen::Vector3d u;
-  if (!initialCircle(x, y, n, p3, options, u)) {
+  if (start) {
+    u = *start;
+  } else if (!initialCircle(x, y, n, p3, options, u)) {
     f.status = Status::error(StatusCode::degenerate, "the points are collinear");
     return f;
   }
@@ -384,6 +400,7 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
     const Eigen::Matrix3d Ai = A.inverse();
     f.cov = Ai * B * Ai;
   }
+  f.jtj = A;
   if (!converged) f.status = Status::error(StatusCode::not_converged, "iteration limit reached");
   return f;
 }

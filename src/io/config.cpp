@@ -206,6 +206,8 @@ const Sections& keys() {
         {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
         {"min_facing_cosine",
          plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
+        {"mixed_pixel_probability",
+         plain<double>([](P& p) -> double& { return p.circles.mixed_pixel_probability; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

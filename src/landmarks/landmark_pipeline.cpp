@@ -25,6 +25,13 @@ namespace {
 // An end reading this many standard deviations off the line through the rest is an outlier
 // (a Gaussian reading falls there with probability 6e-5).
 constexpr double kOutlierSigmas = 4.0;
+// A circle's rim reading of lower leverage is left out to first order; one of higher, by
+// fitting the circle again. Above 0.8 the first-order residual of a short arc's rim reading
+// can have the wrong sign (a 0.25 m post at 6 m, 9 readings: -4 cm against +10 cm refitted);
+// 0.7 gives the refitted figures of docs/evaluation.md to within 0.05 in NEES.
+constexpr double kLinearLeverage = 0.7;
+// Standard normal distribution function.
+double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 }  // namespace
 
 LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) {
@@ -104,6 +111,98 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
              .split < 0;
 }
 
+// The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
+// the field of view nothing is known of what lies beside.
+bool LandmarkPipeline::inFrontOfNeighbour(int k, int step) const {
+  const Scan& s = *scan_;
+  const int b = s.beam[k] + step;
+  if (b < 0 || b >= static_cast<int>(s.beams())) return false;
+  if (!s.valid[b]) return true;
+  return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
+}
+
+// Range of reading k's beam to the circle: where it first meets it, or its closest approach.
+double LandmarkPipeline::rangeToCircle(int k, const CircleFit& f) const {
+  const Scan& s = *scan_;
+  const double ux = s.x[k] / s.r[k], uy = s.y[k] / s.r[k];
+  const double t0 = ux * f.xc + uy * f.yc;
+  const double perp2 = f.xc * f.xc + f.yc * f.yc - t0 * t0;
+  return perp2 < f.rho * f.rho ? t0 - std::sqrt(f.rho * f.rho - perp2) : t0;
+}
+
+// A circle's rim reading beside a depth jump may be a mixed pixel: a range between the object
+// and what lies behind it. It is the reading that fixes a short arc's circle most (the rim is
+// where the range changes fastest with the centre), and the data cannot tell it from a true rim
+// reading there. The circle stays the fit through every reading; its covariance is that of
+// this fit about the mixture of the two hypotheses, the reading true (the fit's own) or mixed
+// (the circle through the others, theta_0 and P_0), at the posterior probability w of the
+// latter (prior CircleRules::mixed_pixel_probability; the reading's residual against theta_0
+// is normal for a true reading, and uniform over the depth jump, blurred by the noise, for a
+// mixed one):
+//   P = (1 - w) P + w (P_0 + d d^T),  d = theta - theta_0.
+// Moving the estimate to the mixture's mean instead raised the circles' RMSE on every scene
+// (docs/evaluation.md).
+void LandmarkPipeline::weighMixedRims(const Piece& p) {
+  const double prior = params_.circles.mixed_pixel_probability;
+  // The leave-one-out below is that of the range residual's normal equations.
+  if (!(prior > 0) || params_.circles.fit.residual != CircleFitOptions::Residual::range) return;
+  const Cluster& c = segmentation_.clusters[p.cluster];
+  const Scan& s = *scan_;
+  CircleFit& f = circle_fit_;
+  for (int side : {-1, +1}) {
+    const int k = side < 0 ? p.first : p.last, nb = k + side;
+    if (k != (side < 0 ? c.first : c.last) || p.last - p.first < params_.circles.min_points)
+      continue;
+    // A mixed pixel lies between two returns: the next reading on that side (beyond any beams
+    // that gave none) must be farther.
+    if (nb < 0 || nb >= static_cast<int>(s.readings()) || !(s.r[nb] > s.r[k])) continue;
+    // The circle through the others (theta_0, P_0) and the reading's residual e against it,
+    // with its standard deviation. To first order from this circle's normal equations: leaving
+    // out reading k (residual e1, gradient J, leverage h = J^T A^-1 J) moves the circle by
+    // A^-1 J e1 / (1 - h), and its residual there is e1 / (1 - h). A reading of high leverage
+    // (a short arc's rim) moves it too far for that: there the circle is fitted again.
+    const Eigen::Vector3d u(f.xc, f.yc, f.rho);
+    Eigen::Vector3d J;
+    const double e1 = circleRangeResidual(s.x[k], s.y[k], s.r[k], u, J);
+    const Eigen::Matrix3d Ai = f.jtj.inverse();
+    const double h = J.dot(Ai * J);
+    const double cos_k = s.x[k] / s.r[k], sin_k = s.y[k] / s.r[k];
+    Eigen::Vector3d d;  // theta_with - theta_without
+    Eigen::Matrix3d cov0;
+    double e, var_e;
+    if (h < kLinearLeverage && Ai.allFinite()) {
+      const double var_k = params_.noise.varianceAlongCS(s.r[k], cos_k, sin_k, J[0], J[1]);
+      const Eigen::Matrix3d A0i = Ai + (Ai * J) * (Ai * J).transpose() / (1 - h);
+      cov0 = A0i * (f.jtj * f.cov * f.jtj - var_k * J * J.transpose()) * A0i;
+      d = -(Ai * J) * (e1 / (1 - h));
+      e = e1 / (1 - h);
+      var_e = var_k + J.dot(cov0 * J);
+    } else {
+      const int a = side < 0 ? p.first + 1 : p.first, n = p.last - p.first;
+      const CircleFit g =
+          fitCircleLMFrom(s.x.data() + a, s.y.data() + a, s.r.data() + a, s.phi.data() + a, n,
+                          params_.noise, params_.circles.fit, &u);
+      if (!g.status.ok() || !(g.rho >= params_.circles.min_radius) ||
+          !(g.rho <= params_.circles.max_radius))
+        continue;
+      Eigen::Vector3d Jg;
+      e = circleRangeResidual(s.x[k], s.y[k], s.r[k], {g.xc, g.yc, g.rho}, Jg);
+      cov0 = g.cov;
+      d = u - Eigen::Vector3d(g.xc, g.yc, g.rho);
+      var_e =
+          params_.noise.varianceAlongCS(s.r[k], cos_k, sin_k, Jg[0], Jg[1]) + Jg.dot(g.cov * Jg);
+    }
+    const double sd = std::sqrt(var_e), jump = s.r[nb] - (s.r[k] - e);
+    if (!(jump > 0) || !(sd > 0)) continue;
+    const double true_like = std::exp(-0.5 * e * e / (sd * sd)) / (sd * std::sqrt(2.0 * kPi));
+    const double mixed_like = normalCdf(e / sd) - normalCdf((e - jump) / sd);
+    const double wm = prior * mixed_like / jump, wt = (1 - prior) * true_like;
+    if (!(wm + wt > 0)) continue;
+    const double w = wm / (wm + wt);
+    f.cov = (1 - w) * f.cov + w * (cov0 + d * d.transpose());
+  }
+}
+
 // A small object seen by a few readings far away: its arc is shallow (a 0.25 m post at 17 m,
 // 6 readings: 8 cm deep), so its readings pass the line test (the caller's condition; where
 // they fail it, the circle-or-two-lines test decides), but the circle explains them
@@ -118,15 +217,7 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster, Cir
   const int n = last - first + 1;
   if (n < params_.circles.min_points) return false;
   const Scan& s = *scan_;
-  // The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
-  // the field of view nothing is known of what lies beside.
-  auto inFront = [&](int k, int step) {
-    const int b = s.beam[k] + step;
-    if (b < 0 || b >= static_cast<int>(s.beams())) return false;
-    if (!s.valid[b]) return true;
-    return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
-  };
-  if (!inFront(first, -1) || !inFront(last, +1)) return false;
+  if (!inFrontOfNeighbour(first, -1) || !inFrontOfNeighbour(last, +1)) return false;
   if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
     return false;
   const LineResidual line = lineResidualFromScan(s, first, last);
@@ -320,6 +411,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   const bool line = lineConsistent(first, last);
   if (line && smallObjectIsCircle(first, last, cluster, &circle_fit_)) {
     p.type = Piece::Type::curve;
+    weighMixedRims(p);
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);
   } else if (line) {
@@ -341,6 +433,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     p.type = Piece::Type::line;
   } else if (curveCandidate(first, last) && circleConsistent(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
+    weighMixedRims(p);
     p.fit = static_cast<int>(circle_fits_.size());
     circle_fits_.push_back(circle_fit_);
   } else if (params_.circles.ellipses && ellipseConsistent(first, last)) {

@@ -219,3 +219,40 @@ TEST(CircleFit, ThreePointCovarianceOption) {
   const CircleFit fa = fit(a, NoiseModel(), o);
   EXPECT_NEAR(fa.rho, 0.3, 1e-9);  // exact data: both residuals have the same minimum
 }
+
+TEST(CircleFit, ItsResidualGradientAndNormalMatrixDescribeTheFit) {
+  // The range residual of each reading against the fitted circle, with its gradient (checked by
+  // central differences), sums to the fit's normal matrix jtj, whose inverse sandwiches the
+  // covariance; started from its own result the fit stays there.
+  std::mt19937 rng(3);
+  const Readings o = arc(3.0, 0.5, 0.3, deg2rad(0.5), 0.02, rng);
+  const int n = static_cast<int>(o.x.size());
+  NoiseModel noise;
+  noise.sigma_range = 0.02;
+  const CircleFit f = fitCircleLM(o.x.data(), o.y.data(), o.r.data(), o.phi.data(), n, noise);
+  ASSERT_TRUE(f.status.ok());
+  const Eigen::Vector3d u(f.xc, f.yc, f.rho);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d J, Jp, Jm;
+    circleRangeResidual(o.x[i], o.y[i], o.r[i], u, J);
+    for (int q = 0; q < 3; ++q) {
+      Eigen::Vector3d up = u, dn = u;
+      up[q] += 1e-7;
+      dn[q] -= 1e-7;
+      const double d = (circleRangeResidual(o.x[i], o.y[i], o.r[i], up, Jp) -
+                        circleRangeResidual(o.x[i], o.y[i], o.r[i], dn, Jm)) /
+                       2e-7;
+      EXPECT_NEAR(J[q], d, 1e-5 * (1 + std::fabs(d)));
+    }
+    A += J * J.transpose();
+  }
+  EXPECT_LT((A - f.jtj).norm(), 1e-6 * A.norm());
+  const CircleFit g =
+      fitCircleLMFrom(o.x.data(), o.y.data(), o.r.data(), o.phi.data(), n, noise, {}, &u);
+  ASSERT_TRUE(g.status.ok());
+  EXPECT_NEAR(g.xc, f.xc, 1e-7);
+  EXPECT_NEAR(g.yc, f.yc, 1e-7);
+  EXPECT_NEAR(g.rho, f.rho, 1e-7);
+  EXPECT_LE(g.iterations, 2);
+}

@@ -665,3 +665,67 @@ TEST(LandmarkPipeline, ACirclesCovarianceIsHonestFromEnoughReadings) {
     if (n_few > 0) EXPECT_GT(few / n_few, 1.3);  // below the minimum: overconfident
   }
 }
+
+TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
+  // A 0.25 m post 3 to 6 m away (19 down to 10 readings), a wall 1.5 m behind it, 0.5 degree
+  // steps at 2 cm, 300 scans at each range. Each rim reading (the post's outermost on either
+  // side) is a mixed pixel with probability 0.3: a range uniformly between the post and the wall.
+  // Weighing the rim readings by that prior (CircleRules::mixed_pixel_probability) keeps the
+  // circles' NEES/dof where it is without mixed pixels; taking every reading as true leaves it
+  // overconfident. Circles of 9 readings or more: the minimum for an honest covariance at 2 cm
+  // (ACirclesCovarianceIsHonestFromEnoughReadings).
+  auto meanNees = [](double prior, double mixed) {
+    LandmarkParams params;
+    params.noise.sigma_range = 0.02;
+    params.circles.mixed_pixel_probability = prior;
+    ScanExtractor ex;
+    EXPECT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    double sum = 0;
+    int count = 0;
+    const double step = deg2rad(0.5), start = -deg2rad(90.0), radius = 0.25;
+    for (double dist : {3.0, 4.0, 5.0, 6.0}) {
+      const double wall = dist + 1.5;
+      for (int k = 0; k < 300; ++k) {
+        std::vector<double> r(361), bg(361);
+        std::vector<bool> post(361, false);
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          const double c = std::cos(start + step * static_cast<double>(i));
+          const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+          post[i] = disc >= 0 && b > 0;
+          bg[i] = wall / c;
+          r[i] = post[i] ? b - std::sqrt(disc) : bg[i];
+        }
+        for (std::size_t i = 1; i + 1 < r.size(); ++i) {
+          const bool rim = post[i] && (!post[i - 1] || !post[i + 1]);
+          if (rim && uni(rng) < mixed) r[i] += uni(rng) * (bg[i] - r[i]);
+        }
+        for (std::size_t i = 0; i < r.size(); ++i) {
+          r[i] += noise(rng);
+          if (!(std::fabs(start + step * static_cast<double>(i)) < deg2rad(80.0)))
+            r[i] = std::numeric_limits<double>::quiet_NaN();
+        }
+        Landmarks lm;
+        EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+        for (const auto& c : lm.circles) {
+          const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
+          if (e.head<2>().norm() > 0.5 || c.n < 9) continue;
+          sum += e.dot(c.cov.ldlt().solve(e)) / 3.0;
+          ++count;
+        }
+      }
+    }
+    EXPECT_GT(count, 1000);
+    return sum / count;
+  };
+  const double clean = meanNees(0.3, 0.0), weighed = meanNees(0.3, 0.3), taken = meanNees(0.0, 0.3);
+  SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
+               std::to_string(weighed) + ", taken as true " + std::to_string(taken));
+  EXPECT_GT(clean, 0.8);
+  EXPECT_LT(clean, 1.25);
+  EXPECT_GT(weighed, 0.8);
+  EXPECT_LT(weighed, 1.25);
+  EXPECT_GT(taken, 1.4);
+}

@@ -15,7 +15,10 @@ struct CircleFit {
   double xc = 0.0, yc = 0.0;                      ///< [m] centre
   double rho = 0.0;                               ///< [m] radius
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  ///< over (xc, yc, rho)
-  double rms = 0.0;                               ///< [m] RMS geometric residual | |p - c| - rho |
+  /// J^T J of the residuals at the fit (fitCircleLM's propagated covariance is
+  /// jtj^-1 B jtj^-1): what leaving one reading out changes follows from it.
+  Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+  double rms = 0.0;  ///< [m] RMS geometric residual | |p - c| - rho |
   int n = 0;
   int iterations = 0;
 };
@@ -75,5 +78,15 @@ CircleFit fitCircleLM(const double* x, const double* y, const double* r, const d
                       const NoiseModel& noise, const CircleFitOptions& options = {});
 CircleFit fitCircleLM(const Scan& scan, int first, int last, const NoiseModel& noise,
                       const CircleFitOptions& options = {});
+/// Same from the given circle (xc, yc, rho) instead of options.initial, when one close to the
+/// fit is known: the fit of nearly the same points converges in fewer iterations.
+CircleFit fitCircleLMFrom(const double* x, const double* y, const double* r, const double* phi,
+                          int n, const NoiseModel& noise, const CircleFitOptions& options,
+                          const Eigen::Vector3d* start);
+/// The range residual that fitCircleLM minimises (CircleFitOptions::Residual::range) for one
+/// reading at (x, y), range r, against the circle (xc, yc, rho), with its gradient with respect
+/// to (xc, yc, rho).
+double circleRangeResidual(double x, double y, double r, const Eigen::Vector3d& circle,
+                           Eigen::Vector3d& gradient);
 
 }  // namespace scanfeat
