@@ -759,9 +759,15 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
       } else {
         const bool gap = std::abs(s.beam[other] - beam) > 1;
         edge = gap || s.r[k] < s.r[other];
-        const double off = std::fabs(s.x[other] * std::cos(line.theta) +
-                                     s.y[other] * std::sin(line.theta) - line.d);
-        if (off <= params_.edges.same_line_distance) edge = false;
+        const double c = std::cos(line.theta), sn = std::sin(line.theta);
+        const double off = std::fabs(s.x[other] * c + s.y[other] * sn - line.d);
+        // Within the distance, or within 3 sigma of where the line predicts the reading (the
+        // line's uncertainty there and the reading's noise along its normal).
+        const Eigen::Vector2d J(-s.x[other] * sn + s.y[other] * c, -1.0);
+        const double var =
+            J.dot(line.cov * J) + params_.noise.varianceAlongCS(s.r[other], s.x[other] / s.r[other],
+                                                                s.y[other] / s.r[other], c, sn);
+        if (off <= params_.edges.same_line_distance || off * off <= 9.0 * var) edge = false;
       }
       if (!edge) continue;
       Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);

@@ -729,3 +729,33 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
   EXPECT_LT(weighed, 1.25);
   EXPECT_GT(taken, 1.4);
 }
+
+TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
+  // A straight wall 4 m ahead, 0.5 degree steps at 2 cm, with 12 beams in its middle that return
+  // nothing (a window, or a surface too dark for the sensor): the wall goes on across them, so
+  // neither end of the gap is an edge (as the simulator's ground truth has it). With the other
+  // side's distance to the line tested against 5 cm alone, 6 of the 400 ends were edges (the
+  // line's own uncertainty 12 beams on); within 3 sigma of the line's prediction, 1.
+  LandmarkParams params;
+  params.noise.sigma_range = 0.02;
+  ScanExtractor ex;
+  ASSERT_TRUE(ex.setParams(params).ok());
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const double step = deg2rad(0.5), start = deg2rad(60.0);
+  int edges = 0, scans = 0;
+  for (int k = 0; k < 200; ++k) {
+    std::vector<double> r(121);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = start + step * static_cast<double>(i);
+      r[i] = (i >= 54 && i < 66) ? std::numeric_limits<double>::quiet_NaN()
+                                 : 4.0 / std::sin(a) + noise(rng);
+    }
+    Landmarks lm;
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+    for (const Edge& e : lm.edges) edges += e.index >= 50 && e.index <= 70;
+    ++scans;
+  }
+  EXPECT_EQ(scans, 200);
+  EXPECT_LE(edges, 2);
+}
