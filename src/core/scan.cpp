@@ -41,6 +41,9 @@ Status NoiseModel::validate() const {
   if (!(sigma_bearing >= 0.0 && sigma_bearing <= kMaxSigmaBearing))
     return Status::error(StatusCode::invalid_parameter,
                          "noise.sigma_bearing must lie in [0, 0.5] (rad)");
+  if (!(mixed_pixel_probability >= 0.0 && mixed_pixel_probability < 1.0))
+    return Status::error(StatusCode::invalid_parameter,
+                         "noise.mixed_pixel_probability must lie in [0, 1)");
   return Status::success();
 }
 

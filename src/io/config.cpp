@@ -138,7 +138,9 @@ const Sections& keys() {
   static const Sections k = segmenterSections({
       {"noise",
        {{"sigma_range", plain<double>([](P& p) -> double& { return p.noise.sigma_range; })},
-        {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })}}},
+        {"sigma_bearing", plain<double>([](P& p) -> double& { return p.noise.sigma_bearing; })},
+        {"mixed_pixel_probability",
+         plain<double>([](P& p) -> double& { return p.noise.mixed_pixel_probability; })}}},
       {"cloud",
        {{"sensor_pose",
          pose([](P& p) -> std::optional<std::array<double, 3>>& { return p.cloud.sensor_pose; })},
@@ -206,8 +208,6 @@ const Sections& keys() {
         {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
         {"min_facing_cosine",
          plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
-        {"mixed_pixel_probability",
-         plain<double>([](P& p) -> double& { return p.circles.mixed_pixel_probability; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

@@ -46,8 +46,6 @@ Status LandmarkParams::validate() const {
   if (circles.fit.max_iterations < 1) return bad("circles.max_iterations must be >= 1");
   if (!(circles.min_facing_cosine >= -1.0 && circles.min_facing_cosine <= 1.0))
     return bad("circles.min_facing_cosine must lie in [-1, 1]");
-  if (!(circles.mixed_pixel_probability >= 0.0 && circles.mixed_pixel_probability < 1.0))
-    return bad("circles.mixed_pixel_probability must lie in [0, 1)");
   if (!(corners.min_angle > 0 && corners.min_angle < corners.max_angle && corners.max_angle < kPi))
     return bad("corners.min_angle and corners.max_angle must satisfy 0 < min < max < 180 deg");
   if (!finitePos(corners.real_max_distance))

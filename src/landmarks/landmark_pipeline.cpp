@@ -136,14 +136,14 @@ double LandmarkPipeline::rangeToCircle(int k, const CircleFit& f) const {
 // reading there. The circle stays the fit through every reading; its covariance is that of
 // this fit about the mixture of the two hypotheses, the reading true (the fit's own) or mixed
 // (the circle through the others, theta_0 and P_0), at the posterior probability w of the
-// latter (prior CircleRules::mixed_pixel_probability; the reading's residual against theta_0
+// latter (prior NoiseModel::mixed_pixel_probability; the reading's residual against theta_0
 // is normal for a true reading, and uniform over the depth jump, blurred by the noise, for a
 // mixed one):
 //   P = (1 - w) P + w (P_0 + d d^T),  d = theta - theta_0.
 // Moving the estimate to the mixture's mean instead raised the circles' RMSE on every scene
 // (docs/evaluation.md).
 void LandmarkPipeline::weighMixedRims(const Piece& p) {
-  const double prior = params_.circles.mixed_pixel_probability;
+  const double prior = params_.noise.mixed_pixel_probability;
   // The leave-one-out below is that of the range residual's normal equations.
   if (!(prior > 0) || params_.circles.fit.residual != CircleFitOptions::Residual::range) return;
   const Cluster& c = segmentation_.clusters[p.cluster];

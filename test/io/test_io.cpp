@@ -285,14 +285,13 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), e).ok());
   EXPECT_DOUBLE_EQ(e.circles.min_facing_cosine, -1.0);
   EXPECT_FALSE(io::parseParamsYaml("circles:\n  min_facing_cosine: 2\n", c).ok());
-  // The rim readings' mixed-pixel prior: 0.3 by default, set and printed; a certainty is no
-  // prior.
-  EXPECT_DOUBLE_EQ(LandmarkParams().circles.mixed_pixel_probability, 0.3);
-  ASSERT_TRUE(io::parseParamsYaml("circles:\n  mixed_pixel_probability: 0\n", c).ok());
+  // The mixed-pixel prior: 0.3 by default, set and printed; a certainty is no prior.
+  EXPECT_DOUBLE_EQ(LandmarkParams().noise.mixed_pixel_probability, 0.3);
+  ASSERT_TRUE(io::parseParamsYaml("noise:\n  mixed_pixel_probability: 0\n", c).ok());
   LandmarkParams f;
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), f).ok());
-  EXPECT_DOUBLE_EQ(f.circles.mixed_pixel_probability, 0.0);
-  EXPECT_FALSE(io::parseParamsYaml("circles:\n  mixed_pixel_probability: 1\n", c).ok());
+  EXPECT_DOUBLE_EQ(f.noise.mixed_pixel_probability, 0.0);
+  EXPECT_FALSE(io::parseParamsYaml("noise:\n  mixed_pixel_probability: 1\n", c).ok());
   // The virtual corners' uncertainty limit: 0.1 m by default, set and printed.
   EXPECT_EQ(LandmarkParams().corners.virtual_max_sigma, 0.1);
   ASSERT_TRUE(io::parseParamsYaml("corners:\n  virtual_max_sigma: 0.25\n", c).ok());

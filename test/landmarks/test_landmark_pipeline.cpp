@@ -670,14 +670,14 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
   // A 0.25 m post 3 to 6 m away (19 down to 10 readings), a wall 1.5 m behind it, 0.5 degree
   // steps at 2 cm, 300 scans at each range. Each rim reading (the post's outermost on either
   // side) is a mixed pixel with probability 0.3: a range uniformly between the post and the wall.
-  // Weighing the rim readings by that prior (CircleRules::mixed_pixel_probability) keeps the
+  // Weighing the rim readings by that prior (NoiseModel::mixed_pixel_probability) keeps the
   // circles' NEES/dof where it is without mixed pixels; taking every reading as true leaves it
   // overconfident. Circles of 9 readings or more: the minimum for an honest covariance at 2 cm
   // (ACirclesCovarianceIsHonestFromEnoughReadings).
   auto meanNees = [](double prior, double mixed) {
     LandmarkParams params;
     params.noise.sigma_range = 0.02;
-    params.circles.mixed_pixel_probability = prior;
+    params.noise.mixed_pixel_probability = prior;
     ScanExtractor ex;
     EXPECT_TRUE(ex.setParams(params).ok());
     std::mt19937_64 rng(5);

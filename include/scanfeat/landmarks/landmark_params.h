@@ -67,11 +67,6 @@ struct CircleRules {
   /// cosine is at least min_facing_cosine at every reading; below 0, the slack for a noisy short
   /// arc's centre. -1 = no test.
   double min_facing_cosine = -0.5;
-  /// Prior probability that a circle's rim reading beside a farther one is a mixed pixel (a
-  /// range between the object and its background). The circle is then the mixture of the fits
-  /// with and without that reading, weighed by how the reading lies against the circle through
-  /// the others (docs/method.md). 0 = every reading is taken as true.
-  double mixed_pixel_probability = 0.3;
   CircleFitOptions fit;
 };
 
