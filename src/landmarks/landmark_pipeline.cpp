@@ -30,6 +30,9 @@ constexpr double kOutlierSigmas = 4.0;
 // can have the wrong sign (a 0.25 m post at 6 m, 9 readings: -4 cm against +10 cm refitted);
 // 0.7 gives the refitted figures of docs/evaluation.md to within 0.05 in NEES.
 constexpr double kLinearLeverage = 0.7;
+// Beams between two lines' ends across which they may still meet at a real corner: the corner
+// reading and one beside it lost to a dropout or a mixed pixel.
+constexpr int kCornerGapBeams = 2;
 // Standard normal distribution function.
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 }  // namespace
@@ -119,15 +122,6 @@ bool LandmarkPipeline::inFrontOfNeighbour(int k, int step) const {
   if (b < 0 || b >= static_cast<int>(s.beams())) return false;
   if (!s.valid[b]) return true;
   return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
-}
-
-// Range of reading k's beam to the circle: where it first meets it, or its closest approach.
-double LandmarkPipeline::rangeToCircle(int k, const CircleFit& f) const {
-  const Scan& s = *scan_;
-  const double ux = s.x[k] / s.r[k], uy = s.y[k] / s.r[k];
-  const double t0 = ux * f.xc + uy * f.yc;
-  const double perp2 = f.xc * f.xc + f.yc * f.yc - t0 * t0;
-  return perp2 < f.rho * f.rho ? t0 - std::sqrt(f.rho * f.rho - perp2) : t0;
 }
 
 // A circle's rim reading beside a depth jump may be a mixed pixel: a range between the object
@@ -668,10 +662,17 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
   const auto& rules = params_.corners;
   for (std::size_t j = 0; j + 1 < pieces_.size(); ++j) {
     const Piece& a = pieces_[j];
-    const Piece& b = pieces_[j + 1];
-    if (a.type != Piece::Type::line || b.type != Piece::Type::line) continue;
-    if (a.landmark < 0 || b.landmark < 0 || a.cluster != b.cluster || b.first != a.last + 1)
-      continue;
+    if (a.type != Piece::Type::line || a.landmark < 0) continue;
+    // The next piece in the same cluster; or the next reported one, past at most
+    // kCornerGapBeams beams that gave no reading or readings of no landmark (a dropout or a
+    // mixed pixel at the corner), each line's end then near the corner.
+    std::size_t nj = j + 1;
+    while (nj + 1 < pieces_.size() && pieces_[nj].landmark < 0) ++nj;
+    const Piece& b = pieces_[nj];
+    if (b.type != Piece::Type::line || b.landmark < 0) continue;
+    const bool adjacent = nj == j + 1 && a.cluster == b.cluster && b.first == a.last + 1;
+    const bool across = !adjacent && s.beam[b.first] - s.beam[a.last] <= kCornerGapBeams + 1;
+    if (!adjacent && !across) continue;
     const LineSegment& la = out.lines[a.landmark];
     const LineSegment& lb = out.lines[b.landmark];
     const double delta = lineDirectionDifference(la.theta, lb.theta);
@@ -680,6 +681,9 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     if (!cornerFromLines(la, lb, CornerType::real, c)) continue;
     const double jx = 0.5 * (s.x[a.last] + s.x[b.first]), jy = 0.5 * (s.y[a.last] + s.y[b.first]);
     if (std::hypot(c.x - jx, c.y - jy) > rules.real_max_distance) continue;
+    if (across && (std::hypot(c.x - s.x[a.last], c.y - s.y[a.last]) > rules.real_max_distance ||
+                   std::hypot(c.x - s.x[b.first], c.y - s.y[b.first]) > rules.real_max_distance))
+      continue;
     c.line_a = a.landmark;
     c.line_b = b.landmark;
     out.corners.push_back(c);

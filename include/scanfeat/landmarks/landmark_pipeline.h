@@ -52,7 +52,6 @@ class LandmarkPipeline {
   bool smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const;
   bool curveCandidate(int first, int last) const;
   bool inFrontOfNeighbour(int k, int step) const;
-  double rangeToCircle(int k, const CircleFit& fit) const;
   void weighMixedRims(const Piece& p);
   bool ellipseConsistent(int first, int last) const;
   bool ellipseRuledOut(int first, int last) const;
