@@ -114,16 +114,6 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
              .split < 0;
 }
 
-// The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
-// the field of view nothing is known of what lies beside.
-bool LandmarkPipeline::inFrontOfNeighbour(int k, int step) const {
-  const Scan& s = *scan_;
-  const int b = s.beam[k] + step;
-  if (b < 0 || b >= static_cast<int>(s.beams())) return false;
-  if (!s.valid[b]) return true;
-  return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
-}
-
 // A circle's rim reading beside a depth jump may be a mixed pixel: a range between the object
 // and what lies behind it. It is the reading that fixes a short arc's circle most (the rim is
 // where the range changes fastest with the centre), and the data cannot tell it from a true rim
@@ -143,6 +133,7 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
   const Cluster& c = segmentation_.clusters[p.cluster];
   const Scan& s = *scan_;
   CircleFit& f = circle_fit_;
+  const Eigen::Matrix3d Ai = f.jtj.inverse();  // the rims change the covariance, not jtj
   for (int side : {-1, +1}) {
     const int k = side < 0 ? p.first : p.last, nb = k + side;
     if (k != (side < 0 ? c.first : c.last) || p.last - p.first < params_.circles.min_points)
@@ -158,7 +149,6 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
     const Eigen::Vector3d u(f.xc, f.yc, f.rho);
     Eigen::Vector3d J;
     const double e1 = circleRangeResidual(s.x[k], s.y[k], s.r[k], u, J);
-    const Eigen::Matrix3d Ai = f.jtj.inverse();
     const double h = J.dot(Ai * J);
     const double cos_k = s.x[k] / s.r[k], sin_k = s.y[k] / s.r[k];
     Eigen::Vector3d d;  // theta_with - theta_without
@@ -211,7 +201,15 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster, Cir
   const int n = last - first + 1;
   if (n < params_.circles.min_points) return false;
   const Scan& s = *scan_;
-  if (!inFrontOfNeighbour(first, -1) || !inFrontOfNeighbour(last, +1)) return false;
+  // The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
+  // the field of view nothing is known of what lies beside.
+  auto inFront = [&](int k, int step) {
+    const int b = s.beam[k] + step;
+    if (b < 0 || b >= static_cast<int>(s.beams())) return false;
+    if (!s.valid[b]) return true;
+    return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
+  };
+  if (!inFront(first, -1) || !inFront(last, +1)) return false;
   if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
     return false;
   const LineResidual line = lineResidualFromScan(s, first, last);
@@ -667,7 +665,9 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     // kCornerGapBeams beams that gave no reading or readings of no landmark (a dropout or a
     // mixed pixel at the corner), each line's end then near the corner.
     std::size_t nj = j + 1;
-    while (nj + 1 < pieces_.size() && pieces_[nj].landmark < 0) ++nj;
+    while (nj + 1 < pieces_.size() && pieces_[nj].landmark < 0 &&
+           s.beam[pieces_[nj].last] - s.beam[a.last] <= kCornerGapBeams)
+      ++nj;
     const Piece& b = pieces_[nj];
     if (b.type != Piece::Type::line || b.landmark < 0) continue;
     const bool adjacent = nj == j + 1 && a.cluster == b.cluster && b.first == a.last + 1;

@@ -51,7 +51,6 @@ class LandmarkPipeline {
   /// CircleRules::small_objects on [first, last] of `cluster`, with the circle's fit.
   bool smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const;
   bool curveCandidate(int first, int last) const;
-  bool inFrontOfNeighbour(int k, int step) const;
   void weighMixedRims(const Piece& p);
   bool ellipseConsistent(int first, int last) const;
   bool ellipseRuledOut(int first, int last) const;
