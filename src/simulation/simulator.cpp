@@ -433,10 +433,15 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
         const double far = hits[nb].hit ? hits[nb].range : sensor_.max_range;
         if (far - hits[i].range > sensor_.mixed_pixel_jump &&
             uni(rng_) < sensor_.mixed_pixel_probability) {
-          // The footprint straddles the jump: a range between the two surfaces.
-          returned[i].range = hits[i].range + uni(rng_) * (far - hits[i].range);
-          returned[i].primitive = -1;
-          on_surface[i] = 0;
+          // The footprint straddles the jump: a range between the two surfaces. One within
+          // three standard deviations of its own surface is a reading of it, as far as any
+          // detector (or the truth it is scored against) can tell.
+          const double bias = uni(rng_) * (far - hits[i].range);
+          returned[i].range = hits[i].range + bias;
+          if (bias > 3.0 * sensor_.sigma_range) {
+            returned[i].primitive = -1;
+            on_surface[i] = 0;
+          }
           break;
         }
       }

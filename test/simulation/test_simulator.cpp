@@ -88,6 +88,47 @@ TEST(Simulator, DropoutsAndMixedPixels) {
   EXPECT_GE(changed, 2);
 }
 
+TEST(Simulator, AMixedPixelWithinTheNoiseOfItsSurfaceStaysOnIt) {
+  // Every beam beside a depth jump mixed (probability 1), a range uniformly between its surface
+  // and what lies behind: one within 3 sigma of its own surface is a reading of it in the
+  // ground truth (its line keeps it), one beyond is on no surface (its line ends before it).
+  SensorModel sensor;
+  sensor.sigma_range = 0.02;
+  sensor.mixed_pixel_probability = 1.0;
+  SensorModel clean = sensor;
+  clean.mixed_pixel_probability = 0;
+  const Scene scene = corridorScene();
+  int ends = 0, kept = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    Simulator mix(scene, sensor, seed), ref(scene, clean, seed);
+    for (const auto& pose : scene.trajectory) {
+      const SimulatedScan m = mix.scan(pose), c = ref.scan(pose);
+      for (const LineSegment& lc : c.truth.visible.lines)
+        for (const LineSegment& lm : m.truth.visible.lines) {
+          if (std::fabs(lm.theta - lc.theta) > 1e-9 || std::fabs(lm.d - lc.d) > 1e-9 ||
+              lm.last < lc.first || lm.first > lc.last)
+            continue;  // not the same run
+          // The clean line's end beside a jump to a farther surface: mixed in this run.
+          for (int e : {lc.first, lc.last}) {
+            const int nb = e == lc.first ? e - 1 : e + 1;
+            if (nb < 0 || nb >= static_cast<int>(c.ranges.size())) continue;
+            if (!(std::isnan(c.ranges[nb]) || c.ranges[nb] > c.ranges[e] + 0.5)) continue;
+            ++ends;
+            const bool stays = e == lc.first ? lm.first == e : lm.last == e;
+            kept += stays;
+            // A kept end's reading is its surface's within the bias and the noise.
+            if (stays) EXPECT_LT(std::fabs(m.ranges[e] - c.ranges[e]), 0.06 + 0.12);
+          }
+        }
+    }
+  }
+  EXPECT_GT(ends, 200);
+  // 320 of 2547 (12.6 %) here; 133 (5.2 %) when every mixed pixel was on no surface, the ends
+  // kept then being those that the mixing passed by (the neighbour's surface the same object).
+  EXPECT_GT(kept, ends / 12);
+  EXPECT_LT(kept, ends / 5);
+}
+
 TEST(Simulator, ScenesHaveFiftyPoseTrajectories) {
   for (const auto& name : sceneNames()) {
     Scene s;
