@@ -129,17 +129,17 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
 void LandmarkPipeline::weighMixedRims(const Piece& p) {
   const double prior = params_.noise.mixed_pixel_probability;
   // The leave-one-out below is that of the range residual's normal equations.
-  if (!(prior > 0) || params_.circles.fit.residual != CircleFitOptions::Residual::range) return;
-  const Cluster& c = segmentation_.clusters[p.cluster];
+  if (!(prior > 0) || params_.circles.fit.residual != CircleFitOptions::Residual::range ||
+      p.last - p.first < params_.circles.min_points)
+    return;
   const Scan& s = *scan_;
   CircleFit& f = circle_fit_;
   const Eigen::Matrix3d Ai = f.jtj.inverse();  // the rims change the covariance, not jtj
   for (int side : {-1, +1}) {
     const int k = side < 0 ? p.first : p.last, nb = k + side;
-    if (k != (side < 0 ? c.first : c.last) || p.last - p.first < params_.circles.min_points)
-      continue;
     // A mixed pixel lies between two returns: the next reading on that side (beyond any beams
-    // that gave none) must be farther.
+    // that gave none) must be farther. That reading may be in the same cluster: at 2 cm a post's
+    // 14 cm step to the wall behind it at 6 m is no breakpoint.
     if (nb < 0 || nb >= static_cast<int>(s.readings()) || !(s.r[nb] > s.r[k])) continue;
     // The circle through the others (theta_0, P_0) and the reading's residual e against it,
     // with its standard deviation. To first order from this circle's normal equations: leaving

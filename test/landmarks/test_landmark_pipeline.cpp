@@ -666,61 +666,69 @@ TEST(LandmarkPipeline, ACirclesCovarianceIsHonestFromEnoughReadings) {
   }
 }
 
-TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
-  // A 0.25 m post 3 to 6 m away (19 down to 10 readings), a wall 1.5 m behind it, 0.5 degree
-  // steps at 2 cm, 300 scans at each range. Each rim reading (the post's outermost on either
-  // side) is a mixed pixel with probability 0.3: a range uniformly between the post and the wall.
-  // Weighing the rim readings by that prior (NoiseModel::mixed_pixel_probability) keeps the
-  // circles' NEES/dof where it is without mixed pixels; taking every reading as true leaves it
-  // overconfident. Circles of 9 readings or more: the minimum for an honest covariance at 2 cm
-  // (ACirclesCovarianceIsHonestFromEnoughReadings).
-  auto meanNees = [](double prior, double mixed) {
-    LandmarkParams params;
-    params.noise.sigma_range = 0.02;
-    params.noise.mixed_pixel_probability = prior;
-    ScanExtractor ex;
-    EXPECT_TRUE(ex.setParams(params).ok());
-    std::mt19937_64 rng(5);
-    std::normal_distribution<double> noise(0.0, 0.02);
-    std::uniform_real_distribution<double> uni(0.0, 1.0);
-    double sum = 0;
-    int count = 0;
-    const double step = deg2rad(0.5), start = -deg2rad(90.0), radius = 0.25;
-    for (double dist : {3.0, 4.0, 5.0, 6.0}) {
-      const double wall = dist + 1.5;
-      for (int k = 0; k < 300; ++k) {
-        std::vector<double> r(361), bg(361);
-        std::vector<bool> post(361, false);
-        for (std::size_t i = 0; i < r.size(); ++i) {
-          const double c = std::cos(start + step * static_cast<double>(i));
-          const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
-          post[i] = disc >= 0 && b > 0;
-          bg[i] = wall / c;
-          r[i] = post[i] ? b - std::sqrt(disc) : bg[i];
-        }
-        for (std::size_t i = 1; i + 1 < r.size(); ++i) {
-          const bool rim = post[i] && (!post[i - 1] || !post[i + 1]);
-          if (rim && uni(rng) < mixed) r[i] += uni(rng) * (bg[i] - r[i]);
-        }
-        for (std::size_t i = 0; i < r.size(); ++i) {
-          r[i] += noise(rng);
-          if (!(std::fabs(start + step * static_cast<double>(i)) < deg2rad(80.0)))
-            r[i] = std::numeric_limits<double>::quiet_NaN();
-        }
-        Landmarks lm;
-        EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
-        for (const auto& c : lm.circles) {
-          const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
-          if (e.head<2>().norm() > 0.5 || c.n < 9) continue;
-          sum += e.dot(c.cov.ldlt().solve(e)) / 3.0;
-          ++count;
-        }
+namespace {
+
+// Mean NEES/dof of the circles of 9 readings or more that a 0.25 m post 3 to 6 m away gives
+// (19 down to 10 readings), with a wall `gap` behind it, 0.5 degree steps at 2 cm, 300 scans at
+// each range; each rim reading (the post's outermost on either side) is a mixed pixel with
+// probability `mixed`, a range uniformly between the post and the wall.
+double postCircleNees(double prior, double mixed, double gap) {
+  LandmarkParams params;
+  params.noise.sigma_range = 0.02;
+  params.noise.mixed_pixel_probability = prior;
+  ScanExtractor ex;
+  EXPECT_TRUE(ex.setParams(params).ok());
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  double sum = 0;
+  int count = 0;
+  const double step = deg2rad(0.5), start = -deg2rad(90.0), radius = 0.25;
+  for (double dist : {3.0, 4.0, 5.0, 6.0}) {
+    const double wall = dist + gap;
+    for (int k = 0; k < 300; ++k) {
+      std::vector<double> r(361), bg(361);
+      std::vector<bool> post(361, false);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double c = std::cos(start + step * static_cast<double>(i));
+        const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+        post[i] = disc >= 0 && b > 0;
+        bg[i] = wall / c;
+        r[i] = post[i] ? b - std::sqrt(disc) : bg[i];
+      }
+      for (std::size_t i = 1; i + 1 < r.size(); ++i) {
+        const bool rim = post[i] && (!post[i - 1] || !post[i + 1]);
+        if (rim && uni(rng) < mixed) r[i] += uni(rng) * (bg[i] - r[i]);
+      }
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        r[i] += noise(rng);
+        if (!(std::fabs(start + step * static_cast<double>(i)) < deg2rad(80.0)))
+          r[i] = std::numeric_limits<double>::quiet_NaN();
+      }
+      Landmarks lm;
+      EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const auto& c : lm.circles) {
+        const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
+        if (e.head<2>().norm() > 0.5 || c.n < 9) continue;
+        sum += e.dot(c.cov.ldlt().solve(e)) / 3.0;
+        ++count;
       }
     }
-    EXPECT_GT(count, 1000);
-    return sum / count;
-  };
-  const double clean = meanNees(0.3, 0.0), weighed = meanNees(0.3, 0.3), taken = meanNees(0.0, 0.3);
+  }
+  EXPECT_GT(count, 1000);
+  return sum / count;
+}
+
+}  // namespace
+
+TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
+  // The post 1.5 m before the wall, each rim reading mixed with probability 0.3. Weighing the rim
+  // readings by that prior (NoiseModel::mixed_pixel_probability) keeps the circles' NEES/dof where
+  // it is without mixed pixels; taking every reading as true leaves it overconfident. Circles of 9
+  // readings or more: the minimum for an honest covariance at 2 cm
+  // (ACirclesCovarianceIsHonestFromEnoughReadings).
+  const double clean = postCircleNees(0.3, 0.0, 1.5), weighed = postCircleNees(0.3, 0.3, 1.5),
+               taken = postCircleNees(0.0, 0.3, 1.5);
   SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
                std::to_string(weighed) + ", taken as true " + std::to_string(taken));
   EXPECT_GT(clean, 0.8);
@@ -728,6 +736,23 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
   EXPECT_GT(weighed, 0.8);
   EXPECT_LT(weighed, 1.25);
   EXPECT_GT(taken, 1.4);
+}
+
+TEST(LandmarkPipeline, ACirclesRimMixedPixelBesideACloseWallWidensItsCovariance) {
+  // The post 0.4 m before the wall: the step from its rim to the wall is not always a
+  // breakpoint at 2 cm, so the rim's farther neighbour may be in the post's cluster; its rim
+  // readings are weighed all the same (weighing only a cluster's ends gave 1.24 here; with the
+  // wall 0.15-0.3 m behind, the post's readings join the wall's and fewer than 1000 circles of
+  // 9 readings are found).
+  const double clean = postCircleNees(0.3, 0.0, 0.4), weighed = postCircleNees(0.3, 0.3, 0.4),
+               taken = postCircleNees(0.0, 0.3, 0.4);
+  SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
+               std::to_string(weighed) + ", taken as true " + std::to_string(taken));
+  EXPECT_GT(clean, 0.8);
+  EXPECT_LT(clean, 1.25);
+  EXPECT_GT(weighed, 0.8);
+  EXPECT_LT(weighed, 1.25);
+  EXPECT_GT(taken, 1.25);
 }
 
 TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
