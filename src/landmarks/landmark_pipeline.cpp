@@ -190,16 +190,21 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
 // A small object seen by a few readings far away: its arc is shallow (a 0.25 m post at 17 m,
 // 6 readings: 8 cm deep), so its readings pass the line test (the caller's condition; where
 // they fail it, the circle-or-two-lines test decides), but the circle explains them
-// better than a line by more than its one more parameter can (CircleRules::small_objects). Only
-// a whole cluster in front of what lies beside it, as a post stands before its background, and
-// no wider than the largest circle.
-bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const {
+// better than a line by more than its one more parameter can by chance (CircleRules::
+// small_objects, 1 %): a circle. Where Akaike's criterion prefers the circle (an improvement of
+// more than 2, the price of one more parameter) and that test does not, the readings lean to a
+// circle without telling it: a line whose ends are not taken for edges (they are most often a
+// post's rims, docs/evaluation.md). Only a whole cluster in front of what lies beside it, as a
+// post stands before its background, and no wider than the largest circle.
+LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last, int cluster,
+                                                            CircleFit* fit) const {
   constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
-  if (!params_.circles.small_objects) return false;
+  constexpr double kAkaike = 2.0;
+  if (!params_.circles.small_objects) return SmallObject::line;
   const Cluster& c = segmentation_.clusters[cluster];
-  if (first != c.first || last != c.last) return false;
+  if (first != c.first || last != c.last) return SmallObject::line;
   const int n = last - first + 1;
-  if (n < params_.circles.min_points) return false;
+  if (n < params_.circles.min_points) return SmallObject::line;
   const Scan& s = *scan_;
   // The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
   // the field of view nothing is known of what lies beside.
@@ -209,21 +214,24 @@ bool LandmarkPipeline::smallObjectIsCircle(int first, int last, int cluster, Cir
     if (!s.valid[b]) return true;
     return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
   };
-  if (!inFront(first, -1) || !inFront(last, +1)) return false;
+  if (!inFront(first, -1) || !inFront(last, +1)) return SmallObject::line;
   if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
-    return false;
+    return SmallObject::line;
   const LineResidual line = lineResidualFromScan(s, first, last);
-  // The circle's residual is not negative: a line this close needs no fit to win.
-  if (!line.ok || line.rss <= kMargin * rangeVariance()) return false;
+  // The circle's residual is not negative: a line this close needs no fit to lean either way.
+  if (!line.ok || line.rss <= kAkaike * rangeVariance()) return SmallObject::line;
   // The algebraic circle (O(1) from the prefix sums) must pass the circle's chi-square test
   // first, as in the circle-or-two-lines test: on a flat cluster it does not, and the
   // iterative fit is not needed to say no.
   double xc, yc, rho, rss;
   if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius ||
       rss > rangeVariance() * chi2(n - 3))
-    return false;
-  if (!circleConsistent(first, last, fit)) return false;
-  return line.rss - fit->rms * fit->rms * n > kMargin * rangeVariance();
+    return SmallObject::line;
+  if (!circleConsistent(first, last, fit)) return SmallObject::line;
+  const double gain = (line.rss - fit->rms * fit->rms * n) / rangeVariance();
+  return gain > kMargin   ? SmallObject::circle
+         : gain > kAkaike ? SmallObject::round_line
+                          : SmallObject::line;
 }
 
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
@@ -401,7 +409,9 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
   p.cluster = cluster;
   const int n = last - first + 1;
   const bool line = lineConsistent(first, last);
-  if (line && smallObjectIsCircle(first, last, cluster, &circle_fit_)) {
+  const SmallObject small =
+      line ? smallObject(first, last, cluster, &circle_fit_) : SmallObject::line;
+  if (small == SmallObject::circle) {
     p.type = Piece::Type::curve;
     weighMixedRims(p);
     p.fit = static_cast<int>(circle_fits_.size());
@@ -423,6 +433,7 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
       return;
     }
     p.type = Piece::Type::line;
+    p.round = small == SmallObject::round_line;
   } else if (curveCandidate(first, last) && circleConsistent(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
     weighMixedRims(p);
@@ -742,7 +753,11 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   const Scan& s = *scan_;
   const int m = static_cast<int>(s.readings());
   const int last_beam = static_cast<int>(s.beams()) - 1;
+  round_lines_.assign(out.lines.size(), 0);
+  for (const Piece& p : pieces_)
+    if (p.type == Piece::Type::line && p.landmark >= 0) round_lines_[p.landmark] = p.round;
   for (std::size_t li = 0; li < out.lines.size(); ++li) {
+    if (round_lines_[li]) continue;
     const LineSegment& line = out.lines[li];
     const auto [first, last] = fit_range_[li];
     for (int side = 0; side < 2; ++side) {

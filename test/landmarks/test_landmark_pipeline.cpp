@@ -785,6 +785,49 @@ TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
   EXPECT_LE(edges, 2);
 }
 
+TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
+  // A 0.2 m post, or a flat board 0.4 m wide facing the sensor, 6 m ahead with a wall 2 m
+  // behind, 0.5 degree steps at 2 cm: 7-8 readings, 400 scans each. The post's shallow arc often
+  // passes the line test; where a circle explains the readings better than a line by more than
+  // Akaike's 2 but not by the 1 % test, the line stays but its ends, most often a round object's
+  // rims, are not edges. Measured: the post gives 328 circles and 55 lines, whose ends gave 106
+  // edges and now 14; the board keeps its 397 lines and 737 of its 793 edges.
+  auto outcomes = [](bool post, int& lines, int& edges, int& circles) {
+    LandmarkParams params;
+    params.noise.sigma_range = 0.02;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(post ? 21 : 22);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double step = deg2rad(0.5), start = -deg2rad(5.0), dist = 6.0, radius = 0.2;
+    lines = edges = circles = 0;
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> r(21);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i);
+        const double c = std::cos(a), b = dist * c, disc = b * b - (dist * dist - radius * radius);
+        double range = (dist + 2.0) / c;  // the wall
+        if (post && disc >= 0) range = b - std::sqrt(disc);
+        if (!post && std::fabs((dist - radius) * std::tan(a)) <= 0.2) range = (dist - radius) / c;
+        r[i] = range + noise(rng);
+      }
+      Landmarks lm;
+      ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const LineSegment& l : lm.lines) lines += std::fabs(l.d - (dist - radius)) < 0.15;
+      for (const Edge& e : lm.edges) edges += std::hypot(e.x - (dist - radius), e.y) < 0.5;
+      circles += static_cast<int>(lm.circles.size());
+    }
+  };
+  int post_lines, post_edges, post_circles, board_lines, board_edges, board_circles;
+  outcomes(true, post_lines, post_edges, post_circles);
+  outcomes(false, board_lines, board_edges, board_circles);
+  EXPECT_GE(post_circles, 300);
+  EXPECT_LE(post_edges, 30);
+  EXPECT_GE(board_lines, 390);
+  EXPECT_GE(board_edges, 700);
+  EXPECT_LE(board_circles, 5);
+}
+
 TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
   // Two walls meet at a right-angled corner 3 m ahead (0.5 degree steps, 1 cm); the beam on the
   // corner and the one after it return nothing. The walls still meet there, so the corner is

@@ -23,6 +23,9 @@ struct Piece {
   Type type = Type::rejected;
   int landmark = -1;  ///< index into Landmarks::lines or Landmarks::circles, or -1
   int fit = -1;  ///< curve pieces: index of the circle fit made when classifying (-1: an ellipse)
+  /// A line piece that is a whole small object leaning to a circle without the circle's test
+  /// passing (LandmarkPipeline::smallObject): its ends may be a round object's rims, no edges.
+  bool round = false;
 };
 
 class LandmarkPipeline {
@@ -49,7 +52,8 @@ class LandmarkPipeline {
   bool circleConsistent(int first, int last, CircleFit* fit) const;
   bool circleBeatsTwoLines(int first, int last) const;
   /// CircleRules::small_objects on [first, last] of `cluster`, with the circle's fit.
-  bool smallObjectIsCircle(int first, int last, int cluster, CircleFit* fit) const;
+  enum class SmallObject { line, circle, round_line };
+  SmallObject smallObject(int first, int last, int cluster, CircleFit* fit) const;
   bool curveCandidate(int first, int last) const;
   void weighMixedRims(const Piece& p);
   bool ellipseConsistent(int first, int last) const;
@@ -76,7 +80,8 @@ class LandmarkPipeline {
   BreakpointSegmentation segmentation_;
   CurvatureProfile profile_;
   std::vector<int> corners_;
-  std::vector<char> used_;  // readings held by a piece (extendAlongSparseReadings)
+  std::vector<char> used_;         // readings held by a piece (extendAlongSparseReadings)
+  std::vector<char> round_lines_;  // per line: from a Piece::round (findEdges)
   std::vector<Piece> raw_, pieces_;
   std::vector<CircleFit> circle_fits_;
   CircleFit circle_fit_;
