@@ -719,6 +719,20 @@ double postCircleNees(double prior, double mixed, double gap) {
   return sum / count;
 }
 
+// With a wall `gap` behind the post: the circles' NEES/dof honest without mixed pixels and with
+// them weighed, and above `taken_min` with every reading taken as true.
+void expectRimWeighingHonest(double gap, double taken_min) {
+  const double clean = postCircleNees(0.3, 0.0, gap), weighed = postCircleNees(0.3, 0.3, gap),
+               taken = postCircleNees(0.0, 0.3, gap);
+  SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
+               std::to_string(weighed) + ", taken as true " + std::to_string(taken));
+  EXPECT_GT(clean, 0.8);
+  EXPECT_LT(clean, 1.25);
+  EXPECT_GT(weighed, 0.8);
+  EXPECT_LT(weighed, 1.25);
+  EXPECT_GT(taken, taken_min);
+}
+
 }  // namespace
 
 TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
@@ -727,15 +741,7 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
   // it is without mixed pixels; taking every reading as true leaves it overconfident. Circles of 9
   // readings or more: the minimum for an honest covariance at 2 cm
   // (ACirclesCovarianceIsHonestFromEnoughReadings).
-  const double clean = postCircleNees(0.3, 0.0, 1.5), weighed = postCircleNees(0.3, 0.3, 1.5),
-               taken = postCircleNees(0.0, 0.3, 1.5);
-  SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
-               std::to_string(weighed) + ", taken as true " + std::to_string(taken));
-  EXPECT_GT(clean, 0.8);
-  EXPECT_LT(clean, 1.25);
-  EXPECT_GT(weighed, 0.8);
-  EXPECT_LT(weighed, 1.25);
-  EXPECT_GT(taken, 1.4);
+  expectRimWeighingHonest(1.5, 1.4);
 }
 
 TEST(LandmarkPipeline, ACirclesRimMixedPixelBesideACloseWallWidensItsCovariance) {
@@ -744,15 +750,7 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelBesideACloseWallWidensItsCovariance)
   // readings are weighed all the same (weighing only a cluster's ends gave 1.24 here; with the
   // wall 0.15-0.3 m behind, the post's readings join the wall's and fewer than 1000 circles of
   // 9 readings are found).
-  const double clean = postCircleNees(0.3, 0.0, 0.4), weighed = postCircleNees(0.3, 0.3, 0.4),
-               taken = postCircleNees(0.0, 0.3, 0.4);
-  SCOPED_TRACE("NEES/dof: no mixed pixels " + std::to_string(clean) + ", weighed " +
-               std::to_string(weighed) + ", taken as true " + std::to_string(taken));
-  EXPECT_GT(clean, 0.8);
-  EXPECT_LT(clean, 1.25);
-  EXPECT_GT(weighed, 0.8);
-  EXPECT_LT(weighed, 1.25);
-  EXPECT_GT(taken, 1.25);
+  expectRimWeighingHonest(0.4, 1.25);
 }
 
 TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
