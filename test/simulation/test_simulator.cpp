@@ -116,15 +116,15 @@ TEST(Simulator, AMixedPixelWithinTheNoiseOfItsSurfaceStaysOnIt) {
             ++ends;
             const bool stays = e == lc.first ? lm.first == e : lm.last == e;
             kept += stays;
-            // A kept end's reading is its surface's within the bias and the noise.
-            if (stays) EXPECT_LT(std::fabs(m.ranges[e] - c.ranges[e]), 0.06 + 0.12);
+            // A kept end's reading is its surface's within the bias (3 sigma) and the noise of
+            // the two runs' readings (3 sigma each).
+            if (stays) EXPECT_LT(std::fabs(m.ranges[e] - c.ranges[e]), 9.0 * sensor.sigma_range);
           }
         }
     }
   }
   EXPECT_GT(ends, 200);
-  // 320 of 2547 (12.6 %) here; 133 (5.2 %) when every mixed pixel was on no surface, the ends
-  // kept then being those that the mixing passed by (the neighbour's surface the same object).
+  // 320 of 2547 (12.6 %) here; 133 (5.2 %) when every mixed pixel was on no surface.
   EXPECT_GT(kept, ends / 12);
   EXPECT_LT(kept, ends / 5);
 }
