@@ -73,6 +73,26 @@ void printLineRule(const std::vector<std::string>& order,
     all.pairs += st.pairs, all.found += st.found, all.not_found += st.not_found;
   }
   if (order.size() > 1) row("all", all);
+  std::cout << "\nLines not found again, by reason, per scan pair (lineLoss in repeatability.h: at "
+               "the moved midpoint and the next scan's beam nearest to it):\n\n"
+               "| source | out of view | no return | occluded | gone | a line at another angle "
+               "| no line |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  auto reasons = [&buf](const std::string& name, const eval::LineRuleStats& st) {
+    std::cout << "| " << name;
+    for (int k = 1; k < eval::kLineLosses; ++k) {
+      std::snprintf(buf, sizeof buf, " | %.2f",
+                    st.pairs ? static_cast<double>(st.by_loss[k]) / st.pairs : 0.0);
+      std::cout << buf;
+    }
+    std::cout << " |\n";
+  };
+  for (const auto& src : order)
+    if (!without_pose.count(src)) {
+      const auto& st = per_source[src];
+      reasons(src, st);
+      for (int k = 0; k < eval::kLineLosses; ++k) all.by_loss[k] += st.by_loss[k];
+    }
+  if (order.size() > 1) reasons("all", all);
   std::cout << "\n";
 }
 
@@ -118,20 +138,23 @@ struct StableLines {
 
 // One JSON object per line of scan k: its quality figure and the rule's outcome.
 void appendLineRecords(const std::string& source, int scan, const Landmarks& prev,
-                       const Landmarks& moved, const Landmarks& next, std::string* out,
-                       eval::StabilityStats& stats) {
-  char buf[400];
+                       const Landmarks& moved, const Landmarks& next, const Scan& next_scan,
+                       std::string* out, eval::StabilityStats& stats) {
+  char buf[440];
   for (std::size_t i = 0; i < prev.lines.size(); ++i) {
     const LineQuality q = lineQuality(prev.lines[i]);
-    const bool found = eval::lineFoundAgain(moved.lines[i], next.lines);
+    const eval::LineLoss loss = eval::lineLoss(moved.lines[i], next.lines, next_scan);
+    const bool found = loss == eval::LineLoss::found;
     stats.add(q.stability, found);
     if (out) {
       std::snprintf(buf, sizeof buf,
                     ",\"scan\":%d,\"line\":%zu,\"readings\":%d,\"extent\":%.6g,"
                     "\"residual\":%.6g,\"sigma_theta\":%.6g,\"sigma_offset\":%.6g,"
-                    "\"range\":%.6g,\"incidence\":%.6g,\"stability\":%.6g,\"found\":%s}\n",
+                    "\"range\":%.6g,\"incidence\":%.6g,\"stability\":%.6g,\"found\":%s,"
+                    "\"loss\":\"%s\"}\n",
                     scan, i, q.readings, q.extent, q.residual, q.sigma_theta, q.sigma_offset,
-                    q.range, q.incidence, q.stability, found ? "true" : "false");
+                    q.range, q.incidence, q.stability, found ? "true" : "false",
+                    eval::toString(loss));
       *out += "{\"source\":" + nlohmann::json(source).dump() + buf;
     }
   }
@@ -266,8 +289,8 @@ int runRepeat(const RepeatOptions& o) {
       eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
       if (every_line) {
         const StableLines kept(prev, moved, lm, o.min_stability);
-        eval::countLinesByRule(kept.moved, kept.next, eval::LineRule(), by_rule[in.source]);
-        appendLineRecords(in.source, prev_index, kept.prev, kept.moved, kept.next,
+        eval::countLinesByRule(kept.moved, kept.next, sc, eval::LineRule(), by_rule[in.source]);
+        appendLineRecords(in.source, prev_index, kept.prev, kept.moved, kept.next, sc,
                           o.per_line.empty() ? nullptr : &per_line, stability);
       }
       std::size_t missed_real = 0;

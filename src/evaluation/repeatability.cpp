@@ -226,11 +226,54 @@ bool lineFoundAgain(const LineSegment& prev, const std::vector<LineSegment>& nex
   return false;
 }
 
-void countLinesByRule(const Landmarks& prev, const Landmarks& next, const LineRule& rule,
-                      LineRuleStats& s) {
+const char* toString(LineLoss loss) {
+  switch (loss) {
+    case LineLoss::found: return "found";
+    case LineLoss::out_of_view: return "out_of_view";
+    case LineLoss::no_return: return "no_return";
+    case LineLoss::occluded: return "occluded";
+    case LineLoss::gone: return "gone";
+    case LineLoss::other_angle: return "other_angle";
+    case LineLoss::no_line: return "no_line";
+  }
+  return "unknown";
+}
+
+LineLoss lineLoss(const LineSegment& prev, const std::vector<LineSegment>& next, const Scan& scan,
+                  const LineRule& rule) {
+  if (lineFoundAgain(prev, next, rule)) return LineLoss::found;
+  const Eigen::Vector2d mid = 0.5 * (prev.p0 + prev.p1);
+  const long n = static_cast<long>(scan.beams());
+  // The bearing from the first beam's, in [0, 2 pi) but for half a step before it.
+  const double two_pi = 2 * kPi;
+  double rel = std::fmod(std::atan2(mid.y(), mid.x()) - scan.angle_min, two_pi);
+  if (rel < 0) rel += two_pi;
+  if (!std::isfinite(rel)) return LineLoss::out_of_view;
+  if (rel > two_pi - 0.5 * scan.angle_increment) rel -= two_pi;
+  const long b = std::lround(rel / scan.angle_increment);
+  if (b < 0 || b >= n) return LineLoss::out_of_view;
+  if (!scan.valid[b]) return LineLoss::no_return;
+  const auto it = std::lower_bound(scan.beam.begin(), scan.beam.end(), static_cast<int>(b));
+  const double r = scan.r[it - scan.beam.begin()], rm = mid.norm();
+  if (r < rm - rule.distance) return LineLoss::occluded;
+  if (r > rm + rule.distance) return LineLoss::gone;
+  for (const LineSegment& l : next) {
+    const Eigen::Vector2d v = l.p1 - l.p0;
+    const double len2 = v.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((mid - l.p0).dot(v) / len2, 0.0, 1.0) : 0.0;
+    if ((mid - l.p0 - t * v).norm() <= rule.distance) return LineLoss::other_angle;
+  }
+  return LineLoss::no_line;
+}
+
+void countLinesByRule(const Landmarks& prev, const Landmarks& next, const Scan& next_scan,
+                      const LineRule& rule, LineRuleStats& s) {
   ++s.pairs;
-  for (const LineSegment& l : prev.lines)
-    (lineFoundAgain(l, next.lines, rule) ? s.found : s.not_found)++;
+  for (const LineSegment& l : prev.lines) {
+    const LineLoss loss = lineLoss(l, next.lines, next_scan, rule);
+    (loss == LineLoss::found ? s.found : s.not_found)++;
+    ++s.by_loss[static_cast<int>(loss)];
+  }
 }
 
 void StabilityStats::add(double score, bool found) {

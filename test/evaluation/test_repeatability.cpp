@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Repeatability: frame changes of landmarks and re-detection across consecutive scans.
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -102,12 +104,51 @@ TEST(Repeatability, EveryLineRuleMeasuresAtTheSegmentsMidpoint) {
   Landmarks a, b;
   a.lines = {prev, segment({0, 3}, {2, 3})};
   b.lines = {turned(2.5, 0.0)};
+  Scan next;  // wall at 3 m ahead over 180 deg: the other line's midpoint (1, 3) is seen there
+  std::vector<double> ranges(181);
+  for (int i = 0; i <= 180; ++i) ranges[i] = 3.0 / std::max(0.05, std::sin(deg2rad(i)));
+  ASSERT_TRUE(scanFromRanges(ranges, -kPi / 2, deg2rad(1.0), next).ok());
   eval::LineRuleStats st;
-  eval::countLinesByRule(a, b, eval::LineRule(), st);
+  eval::countLinesByRule(a, b, next, eval::LineRule(), st);
   EXPECT_EQ(st.found, 1);
   EXPECT_EQ(st.not_found, 1);
   EXPECT_DOUBLE_EQ(st.foundPerScan(), 1.0);
   EXPECT_DOUBLE_EQ(st.share(), 0.5);
+}
+
+// Why a line is not found again, at its midpoint and the next scan's beam through it.
+TEST(Repeatability, ALineNotFoundAgainIsLostForTheFirstReasonThatApplies) {
+  using testing::segment;
+  // The next scan: 91 beams over -45..45 deg; a wall x = 4 m, a box in front at x = 2 m over
+  // beams 60-70 (bearings 15-25 deg), no return at beam 80 (35 deg).
+  std::vector<double> ranges(91);
+  for (int i = 0; i <= 90; ++i) {
+    const double a = deg2rad(i - 45.0);
+    ranges[i] = (i >= 60 && i <= 70 ? 2.0 : 4.0) / std::cos(a);
+  }
+  ranges[80] = std::numeric_limits<double>::quiet_NaN();
+  Scan scan;
+  ASSERT_TRUE(scanFromRanges(ranges, deg2rad(-45.0), deg2rad(1.0), scan).ok());
+  const std::vector<LineSegment> next = {segment({4, -1}, {4, 1})};  // the wall, near the axis
+  auto at = [](double bearing_deg, double range) {
+    const double a = deg2rad(bearing_deg);
+    const Eigen::Vector2d m(range * std::cos(a), range * std::sin(a)), u(-std::sin(a), std::cos(a));
+    return segment(m - 0.2 * u, m + 0.2 * u);
+  };
+  EXPECT_EQ(eval::lineLoss(segment({4, -0.5}, {4, 0.5}), next, scan), eval::LineLoss::found);
+  EXPECT_EQ(eval::lineLoss(at(60, 3), next, scan), eval::LineLoss::out_of_view);
+  EXPECT_EQ(eval::lineLoss(at(-60, 3), next, scan), eval::LineLoss::out_of_view);
+  EXPECT_EQ(eval::lineLoss(at(35, 4 / std::cos(deg2rad(35))), next, scan),
+            eval::LineLoss::no_return);
+  EXPECT_EQ(eval::lineLoss(at(20, 4 / std::cos(deg2rad(20))), next, scan),
+            eval::LineLoss::occluded);
+  EXPECT_EQ(eval::lineLoss(at(-30, 3), next, scan), eval::LineLoss::gone);  // the wall is at 4.6 m
+  // On the wall at 30 deg, where the next scan has no line; near the axis, across the wall.
+  EXPECT_EQ(eval::lineLoss(at(-30, 4 / std::cos(deg2rad(30))), next, scan),
+            eval::LineLoss::no_line);
+  EXPECT_EQ(eval::lineLoss(segment({3.8, 0.2}, {4.2, 0.2}), next, scan),
+            eval::LineLoss::other_angle);
+  EXPECT_STREQ(eval::toString(eval::LineLoss::other_angle), "other_angle");
 }
 
 TEST(Repeatability, StabilityStatsRankAndBandTheScores) {

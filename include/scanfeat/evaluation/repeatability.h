@@ -10,6 +10,7 @@
 
 #include "scanfeat/evaluation/evaluator.h"
 #include "scanfeat/landmarks/landmarks.h"
+#include "scanfeat/scan.h"
 
 namespace scanfeat {
 namespace eval {
@@ -66,18 +67,36 @@ struct LineRule {
 bool lineFoundAgain(const LineSegment& previous_moved, const std::vector<LineSegment>& next,
                     const LineRule& rule = {});
 
+/// Why a line of scan k is not found again by LineRule, judged at its segment's midpoint moved
+/// into scan k+1's frame and the beam of scan k+1 nearest to it; the first that applies.
+enum class LineLoss {
+  found,        ///< found again
+  out_of_view,  ///< the midpoint lies outside scan k+1's field of view
+  no_return,    ///< that beam returned nothing
+  occluded,     ///< its reading is nearer than the midpoint by more than the rule's distance
+  gone,         ///< ... farther: the surface is not there (it moved, or the line was clutter)
+  other_angle,  ///< a line of scan k+1 passes within the distance of the midpoint, at another angle
+  no_line,      ///< the surface is there, and no line of scan k+1 passes by it
+};
+constexpr int kLineLosses = 7;
+const char* toString(LineLoss loss);
+LineLoss lineLoss(const LineSegment& previous_moved, const std::vector<LineSegment>& next,
+                  const Scan& next_scan, const LineRule& rule = {});
+
 /// Lines of scan k counted by LineRule over a log: found again or not, per scan pair.
 struct LineRuleStats {
   long pairs = 0, found = 0, not_found = 0;
+  std::array<long, kLineLosses> by_loss{};  ///< lines by LineLoss (found ones included)
   double share() const {
     return found + not_found ? static_cast<double>(found) / (found + not_found) : 0.0;
   }
   double foundPerScan() const { return pairs ? static_cast<double>(found) / pairs : 0.0; }
   double notFoundPerScan() const { return pairs ? static_cast<double>(not_found) / pairs : 0.0; }
 };
-/// Count every line of `previous` (already in the frame of `next`) by the rule.
-void countLinesByRule(const Landmarks& previous, const Landmarks& next, const LineRule& rule,
-                      LineRuleStats& stats);
+/// Count every line of `previous` (already in the frame of `next`, whose scan is `next_scan`) by
+/// the rule, with the reason of each loss.
+void countLinesByRule(const Landmarks& previous, const Landmarks& next, const Scan& next_scan,
+                      const LineRule& rule, LineRuleStats& stats);
 
 /// How well a score predicts that a line is found again (LineQuality::stability against the
 /// rule above).
