@@ -33,6 +33,8 @@ constexpr double kLinearLeverage = 0.7;
 // Beams between two lines' ends across which they may still meet at a real corner: the corner
 // reading and one beside it lost to a dropout or a mixed pixel.
 constexpr int kCornerGapBeams = 2;
+// Readings of no piece that the test whether a wall goes on across a breakpoint looks past.
+constexpr int kStrayReadings = 2;
 // Standard normal distribution function.
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 }  // namespace
@@ -756,6 +758,12 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   round_lines_.assign(out.lines.size(), 0);
   for (const Piece& p : pieces_)
     if (p.type == Piece::Type::line && p.landmark >= 0) round_lines_[p.landmark] = p.round;
+  // Whether a piece holds reading o: the pieces are in scan order and do not overlap.
+  auto held = [this](int o) {
+    const auto it = std::lower_bound(pieces_.begin(), pieces_.end(), o,
+                                     [](const Piece& p, int k) { return p.last < k; });
+    return it != pieces_.end() && it->first <= o;
+  };
   for (std::size_t li = 0; li < out.lines.size(); ++li) {
     if (round_lines_[li]) continue;
     const LineSegment& line = out.lines[li];
@@ -779,14 +787,31 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
         const bool gap = std::abs(s.beam[other] - beam) > 1;
         edge = gap || s.r[k] < s.r[other];
         const double c = std::cos(line.theta), sn = std::sin(line.theta);
-        const double off = std::fabs(s.x[other] * c + s.y[other] * sn - line.d);
-        // Within the distance, or within 3 sigma of where the line predicts the reading (the
-        // line's uncertainty there and the reading's noise along its normal).
-        const Eigen::Vector2d J(-s.x[other] * sn + s.y[other] * c, -1.0);
-        const double var =
-            J.dot(line.cov * J) + params_.noise.varianceAlongCS(s.r[other], s.x[other] / s.r[other],
-                                                                s.y[other] / s.r[other], c, sn);
-        if (off <= params_.edges.same_line_distance || off * off <= 9.0 * var) edge = false;
+        // The line goes on at the reading across the breakpoint: within the distance, or within
+        // 3 sigma of where the line predicts it (the line's uncertainty there and the reading's
+        // noise along its normal).
+        auto continues = [&](int o) {
+          const double off = std::fabs(s.x[o] * c + s.y[o] * sn - line.d);
+          const Eigen::Vector2d J(-s.x[o] * sn + s.y[o] * c, -1.0);
+          const double var =
+              J.dot(line.cov * J) +
+              params_.noise.varianceAlongCS(s.r[o], s.x[o] / s.r[o], s.y[o] / s.r[o], c, sn);
+          return off <= params_.edges.same_line_distance || off * off <= 9.0 * var;
+        };
+        // Across a run of no-returns, past readings that no piece holds and that lie farther
+        // than the line's end (a mixed pixel on each side of the run, or a few readings of the
+        // wall too few for a piece), up to the first that a piece holds, each is tested too.
+        const int step = side == 0 ? -1 : 1;
+        bool across_gap = false;
+        for (int o = other, hops = 0; o >= 0 && o < m && hops <= kStrayReadings;
+             o += step, ++hops) {
+          across_gap = across_gap || std::abs(s.beam[o] - s.beam[o - step]) > 1;
+          if ((hops == 0 || across_gap) && continues(o)) {
+            edge = false;
+            break;
+          }
+          if (held(o) || s.r[o] <= s.r[k]) break;
+        }
       }
       if (!edge) continue;
       Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);

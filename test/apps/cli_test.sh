@@ -176,7 +176,9 @@ check "a scan of 10^6 beams is processed" "[ $rc -eq 0 ] && grep -q '\"beams\":1
 
 # Range files, forced formats, other CARMEN messages.
 printf '# angle_min_deg = -90\n# angle_increment_deg = 1\n' > "$work/scan.csv"
-awk '/^FLASER/{n++; if (n<=3) {line=""; for (i=3;i<=182;i++) line=line (i>3?",":"") $i; print line}}' "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/scan.csv"
+# The CARMEN reader takes readings at or beyond 50 m (the log's 81.83) for no-returns; a range
+# file has no maximum range, so they are written as such.
+awk '/^FLASER/{n++; if (n<=3) {line=""; for (i=3;i<=182;i++) line=line (i>3?",":"") ($i+0 >= 50 ? "nan" : $i); print line}}' "$src/data/carmen/intel-corrected-excerpt.log" >> "$work/scan.csv"
 "$bin" extract "$work/scan.csv" -o "$work/csv.jsonl"; rc=$?
 check "extract on a range file (CSV)" "[ $rc -eq 0 ] && [ \$(wc -l < '$work/csv.jsonl') -eq 3 ] && grep -q '\"beams\":180' '$work/csv.jsonl'"
 check "the CSV scans give the log's landmarks" "cmp -s <(grep intel-corrected '$work/t1.jsonl' | head -3 | grep -o '\"lines\":.*' | sed 's/\"pose\".*//') <(grep -o '\"lines\":.*' '$work/csv.jsonl' | sed 's/\"pose\".*//; s/\"scan\".*//')"

@@ -783,6 +783,47 @@ TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
   EXPECT_LE(edges, 2);
 }
 
+TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsBetweenMixedPixelsHasNoEdgeThere) {
+  // The wall above, with the beam on each side of the 12 no-returns a mixed pixel (between the
+  // wall and 0.3-2.5 m behind it): the test whether the wall goes on looks past such readings
+  // that no piece holds. Measured: 1 edge at the gap's 400 ends (400 when only the reading next
+  // to the line was tested). Where the wall does not go on (beyond the gap a parallel wall 1 m
+  // farther), the nearer wall's end is an edge in 198 scans of 200 (198 before) and the farther
+  // wall's first reading in 181 (194 before: a mixed pixel that falls on the farther wall).
+  auto gapEdges = [](bool goes_on, int& near_end, int& far_end) {
+    LandmarkParams params;
+    params.noise.sigma_range = 0.02;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(goes_on ? 12 : 13);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    std::uniform_real_distribution<double> behind(0.3, 2.5);
+    const double step = deg2rad(0.5), start = deg2rad(60.0);
+    near_end = far_end = 0;
+    for (int k = 0; k < 200; ++k) {
+      std::vector<double> r(121);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i);
+        const double wall = (!goes_on && i >= 66 ? 5.0 : 4.0) / std::sin(a);
+        r[i] = (i >= 54 && i < 66) ? std::numeric_limits<double>::quiet_NaN() : wall + noise(rng);
+        if (i == 53 || i == 66) r[i] = wall + behind(rng);
+      }
+      Landmarks lm;
+      ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const Edge& e : lm.edges) {
+        near_end += e.index >= 50 && e.index <= 53;
+        far_end += e.index >= 66 && e.index <= 70;
+      }
+    }
+  };
+  int near_end, far_end;
+  gapEdges(true, near_end, far_end);
+  EXPECT_LE(near_end + far_end, 8);
+  gapEdges(false, near_end, far_end);
+  EXPECT_GE(near_end, 190);
+  EXPECT_GE(far_end, 170);
+}
+
 TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   // A 0.2 m post, or a flat board 0.4 m wide facing the sensor, 6 m ahead with a wall 2 m
   // behind, 0.5 degree steps at 2 cm: 7-8 readings, 400 scans each. The post's shallow arc often
