@@ -26,6 +26,12 @@ Landmarks extract(const sim::SimulatedScan& s, LandmarkPipeline& p) {
   EXPECT_TRUE(p.run(scan, lm).ok());
   return lm;
 }
+// Parameters whose noise model is the 2 cm of range noise that the scans below are made with.
+LandmarkParams twoCentimetres() {
+  LandmarkParams p;
+  p.noise.sigma_range = 0.02;
+  return p;
+}
 // Nearest detection to a reference, by a distance function.
 template <typename T, typename F>
 const T* nearest(const std::vector<T>& v, F dist, double tol) {
@@ -759,10 +765,8 @@ TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsHasNoEdgeThere) {
   // neither end of the gap is an edge (as the simulator's ground truth has it). With the other
   // side's distance to the line tested against 5 cm alone, 6 of the 400 ends were edges (the
   // line's own uncertainty 12 beams on); within 3 sigma of the line's prediction, 1.
-  LandmarkParams params;
-  params.noise.sigma_range = 0.02;
   ScanExtractor ex;
-  ASSERT_TRUE(ex.setParams(params).ok());
+  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
   std::mt19937_64 rng(11);
   std::normal_distribution<double> noise(0.0, 0.02);
   const double step = deg2rad(0.5), start = deg2rad(60.0);
@@ -791,10 +795,8 @@ TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsBetweenMixedPixelsHasNoEdge
   // farther), the nearer wall's end is an edge in 198 scans of 200 (198 before) and the farther
   // wall's first reading in 181 (194 before: a mixed pixel that falls on the farther wall).
   auto gapEdges = [](bool goes_on, int& near_end, int& far_end) {
-    LandmarkParams params;
-    params.noise.sigma_range = 0.02;
     ScanExtractor ex;
-    ASSERT_TRUE(ex.setParams(params).ok());
+    ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
     std::mt19937_64 rng(goes_on ? 12 : 13);
     std::normal_distribution<double> noise(0.0, 0.02);
     std::uniform_real_distribution<double> behind(0.3, 2.5);
@@ -832,10 +834,8 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   // rims, are not edges. Measured: the post gives 328 circles and 55 lines, whose ends gave 106
   // edges and now 14; the board keeps its 397 lines and 737 of its 793 edges.
   auto outcomes = [](bool post, int& lines, int& edges, int& circles) {
-    LandmarkParams params;
-    params.noise.sigma_range = 0.02;
     ScanExtractor ex;
-    ASSERT_TRUE(ex.setParams(params).ok());
+    ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
     std::mt19937_64 rng(post ? 21 : 22);
     std::normal_distribution<double> noise(0.0, 0.02);
     const double step = deg2rad(0.5), start = -deg2rad(5.0), dist = 6.0, radius = 0.2;
