@@ -33,6 +33,9 @@ constexpr double kLinearLeverage = 0.7;
 // Beams between two lines' ends across which they may still meet at a real corner: the corner
 // reading and one beside it lost to a dropout or a mixed pixel.
 constexpr int kCornerGapBeams = 2;
+// Readings of no landmark between two lines' ends, each on one wall or the other, past which
+// they may still meet at a real corner.
+constexpr int kCornerWallReadings = 6;
 // Readings of no piece that the test whether a wall goes on across a breakpoint looks past.
 constexpr int kStrayReadings = 2;
 // Standard normal distribution function.
@@ -667,6 +670,41 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
   }
 }
 
+// The line of piece j and the next reported line, past at most kCornerWallReadings readings of
+// no landmark that each lie on one of the two (their wall's readings near the corner, parted
+// from its line by no-returns or noise and too few for a line of their own): sets that line's
+// piece `nj` and the walls' readings nearest the corner, `ga` and `gb`, at most
+// kCornerGapBeams + 1 beams apart.
+bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj,
+                                            int& ga, int& gb) const {
+  const Scan& s = *scan_;
+  const Piece& a = pieces_[j];
+  nj = j + 1;
+  while (nj + 1 < pieces_.size() && pieces_[nj].landmark < 0 &&
+         pieces_[nj].last - a.last <= kCornerWallReadings)
+    ++nj;
+  const Piece& w = pieces_[nj];
+  if (w.type != Piece::Type::line || w.landmark < 0 || w.first - a.last - 1 > kCornerWallReadings)
+    return false;
+  const LineSegment& la = out.lines[a.landmark];
+  const LineSegment& lw = out.lines[w.landmark];
+  LineEstimate ea, ew;
+  ea.ok = ew.ok = true;
+  ea.theta = la.theta, ea.d = la.d, ew.theta = lw.theta, ew.d = lw.d;
+  // On its wall, and seen at more than the breakpoint test's lambda to it: at grazing
+  // incidence the readings part without noise too, and the truth's corner is virtual.
+  const double sin_lambda = std::sin(params_.segmenter.breakpoints.lambda);
+  auto onWall = [&](int k, const LineEstimate& e) {
+    return endResidual(k, e) <= kOutlierSigmas &&
+           std::fabs(s.x[k] * std::cos(e.theta) + s.y[k] * std::sin(e.theta)) >=
+               sin_lambda * s.r[k];
+  };
+  ga = a.last, gb = w.first;
+  while (ga + 1 < gb && onWall(ga + 1, ea)) ++ga;
+  while (gb - 1 > ga && onWall(gb - 1, ew)) --gb;
+  return gb == ga + 1 && s.beam[gb] - s.beam[ga] <= kCornerGapBeams + 1;
+}
+
 void LandmarkPipeline::findRealCorners(Landmarks& out) {
   real_pairs_.clear();
   const Scan& s = *scan_;
@@ -681,21 +719,28 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     while (nj + 1 < pieces_.size() && pieces_[nj].landmark < 0 &&
            s.beam[pieces_[nj].last] - s.beam[a.last] <= kCornerGapBeams)
       ++nj;
+    int ga = a.last, gb = pieces_[nj].first;  // the walls' readings nearest the corner
+    bool adjacent = false, across = false;
+    if (pieces_[nj].type == Piece::Type::line && pieces_[nj].landmark >= 0) {
+      adjacent = nj == j + 1 && a.cluster == pieces_[nj].cluster && gb == a.last + 1;
+      across = !adjacent && s.beam[gb] - s.beam[a.last] <= kCornerGapBeams + 1;
+    }
+    // Or past readings of no landmark that each lie on one wall or the other.
+    if (!adjacent && !across) {
+      if (!meetPastWallReadings(out, j, nj, ga, gb)) continue;
+      across = true;
+    }
     const Piece& b = pieces_[nj];
-    if (b.type != Piece::Type::line || b.landmark < 0) continue;
-    const bool adjacent = nj == j + 1 && a.cluster == b.cluster && b.first == a.last + 1;
-    const bool across = !adjacent && s.beam[b.first] - s.beam[a.last] <= kCornerGapBeams + 1;
-    if (!adjacent && !across) continue;
     const LineSegment& la = out.lines[a.landmark];
     const LineSegment& lb = out.lines[b.landmark];
     const double delta = lineDirectionDifference(la.theta, lb.theta);
     if (delta < rules.min_angle || delta > rules.max_angle) continue;
     Corner c;
     if (!cornerFromLines(la, lb, CornerType::real, c)) continue;
-    const double jx = 0.5 * (s.x[a.last] + s.x[b.first]), jy = 0.5 * (s.y[a.last] + s.y[b.first]);
+    const double jx = 0.5 * (s.x[ga] + s.x[gb]), jy = 0.5 * (s.y[ga] + s.y[gb]);
     if (std::hypot(c.x - jx, c.y - jy) > rules.real_max_distance) continue;
-    if (across && (std::hypot(c.x - s.x[a.last], c.y - s.y[a.last]) > rules.real_max_distance ||
-                   std::hypot(c.x - s.x[b.first], c.y - s.y[b.first]) > rules.real_max_distance))
+    if (across && (std::hypot(c.x - s.x[ga], c.y - s.y[ga]) > rules.real_max_distance ||
+                   std::hypot(c.x - s.x[gb], c.y - s.y[gb]) > rules.real_max_distance))
       continue;
     c.line_a = a.landmark;
     c.line_b = b.landmark;

@@ -867,25 +867,23 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   EXPECT_LE(board_circles, 5);
 }
 
-TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
-  // Two walls meet at a right-angled corner 3 m ahead (0.5 degree steps, 1 cm); the beam on the
-  // corner and the one after it return nothing. The walls still meet there, so the corner is
-  // real, at the walls' intersection, not a virtual corner of two separate lines.
-  LandmarkParams params;
+namespace {
+// Two walls meet at a right-angled corner 3 m ahead (0.5 degree steps, 1 cm), at (0, 3) in the
+// sensor frame: walls along y = 3 - x (right) and y = 3 + x (left). Beams `lost` and `lost + 1`
+// return nothing. Counts the real and the virtual corners found at it over 100 scans.
+void cornerAtLostBeams(std::size_t lost, std::uint64_t seed, int& real, int& virt) {
   ScanExtractor ex;
-  ASSERT_TRUE(ex.setParams(params).ok());
-  std::mt19937_64 rng(17);
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.01);
   const double step = deg2rad(0.5), start = deg2rad(45.0);
-  // Corner at (0, 3) in the sensor frame; walls along y = 3 - x (right) and y = 3 + x (left).
-  int real = 0, virt = 0;
+  real = virt = 0;
   for (int k = 0; k < 100; ++k) {
     std::vector<double> r(181);
     for (std::size_t i = 0; i < r.size(); ++i) {
       const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
       // Ray (c, s) t meets y = 3 - x at t = 3 / (s + c) for x >= 0, y = 3 + x for x < 0.
       r[i] = (c >= 0 ? 3.0 / (s + c) : 3.0 / (s - c)) + noise(rng);
-      if (i == 90 || i == 91) r[i] = std::numeric_limits<double>::quiet_NaN();
+      if (i == lost || i == lost + 1) r[i] = std::numeric_limits<double>::quiet_NaN();
     }
     Landmarks lm;
     ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
@@ -894,6 +892,26 @@ TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
       (c.type == CornerType::real ? real : virt)++;
     }
   }
+}
+}  // namespace
+
+TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
+  // The beam on the corner (90) and the one after it return nothing. The walls still meet
+  // there, so the corner is real, at the walls' intersection, not a virtual corner of two
+  // separate lines.
+  int real, virt;
+  cornerAtLostBeams(90, 17, real, virt);
+  EXPECT_EQ(real, 100);
+  EXPECT_EQ(virt, 0);
+}
+
+TEST(LandmarkPipeline, ACornerPastAFewReadingsOfItsWallIsStillReal) {
+  // Two no-returns 5 and 6 beams before the corner: the right wall's last 5 readings are parted
+  // from the rest, too few for a line, and lie on it. The walls still meet at the corner, so it
+  // is real (100 scans of 100; virtual in all before the readings between were tested against
+  // the walls).
+  int real, virt;
+  cornerAtLostBeams(84, 18, real, virt);
   EXPECT_EQ(real, 100);
   EXPECT_EQ(virt, 0);
 }

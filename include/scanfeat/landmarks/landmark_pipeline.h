@@ -70,6 +70,8 @@ class LandmarkPipeline {
   void extendAlongSparseReadings();
   void fitPieces(Landmarks& out);
   void findRealCorners(Landmarks& out);
+  bool meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj, int& ga,
+                            int& gb) const;
   void findVirtualCorners(Landmarks& out);
   void findEdges(Landmarks& out);
   double chi2(int dof) const;
