@@ -2,8 +2,11 @@
 #pragma once
 /// \file math.h
 /// Small numeric helpers shared by the algorithms.
+#include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace scanfeat {
 
@@ -22,6 +25,15 @@ inline double wrapAngle(double a) {
 inline double lineDirectionDifference(double a, double b) {
   double d = std::fmod(std::fabs(a - b), kPi);
   return d < 0 ? d + kPi : d;
+}
+
+/// Distance from p to the segment from a to b (to a where the segment has no length).
+inline double distanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                                const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
 }
 
 /// The unit beam directions (c, s) = (x, y) / r of n readings, without trigonometry (zero for a

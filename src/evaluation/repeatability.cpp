@@ -242,7 +242,7 @@ const char* toString(LineLoss loss) {
 LineLoss lineLoss(const LineSegment& prev, const std::vector<LineSegment>& next, const Scan& scan,
                   const LineRule& rule) {
   if (lineFoundAgain(prev, next, rule)) return LineLoss::found;
-  const Eigen::Vector2d mid = 0.5 * (prev.p0 + prev.p1);
+  const Eigen::Vector2d mid = prev.midpoint();
   const long n = static_cast<long>(scan.beams());
   // The bearing from the first beam's, in [0, 2 pi) but for half a step before it.
   const double two_pi = 2 * kPi;
@@ -257,12 +257,8 @@ LineLoss lineLoss(const LineSegment& prev, const std::vector<LineSegment>& next,
   const double r = scan.r[it - scan.beam.begin()], rm = mid.norm();
   if (r < rm - rule.distance) return LineLoss::occluded;
   if (r > rm + rule.distance) return LineLoss::gone;
-  for (const LineSegment& l : next) {
-    const Eigen::Vector2d v = l.p1 - l.p0;
-    const double len2 = v.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((mid - l.p0).dot(v) / len2, 0.0, 1.0) : 0.0;
-    if ((mid - l.p0 - t * v).norm() <= rule.distance) return LineLoss::other_angle;
-  }
+  for (const LineSegment& l : next)
+    if (distanceToSegment(mid, l.p0, l.p1) <= rule.distance) return LineLoss::other_angle;
   return LineLoss::no_line;
 }
 

@@ -36,11 +36,6 @@ Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned see
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segs;
   for (const auto& pl : scene_.polylines)
     for (std::size_t k = 0; k < pl.segments(); ++k) segs.emplace_back(pl.a(k), pl.b(k));
-  auto dist = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2d ab = b - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    return (a + t * ab - p).norm();
-  };
   const std::size_t n = segs.size();
   touching_.assign(n, std::vector<std::uint8_t>(n, 0));
   contact_.assign(n, std::vector<Eigen::Vector2d>(n, Eigen::Vector2d::Zero()));
@@ -55,7 +50,7 @@ Simulator::Simulator(const Scene& scene, const SensorModel& sensor, unsigned see
                                     std::tuple{segs[i].second, segs[j].first, segs[j].second},
                                     std::tuple{segs[j].first, segs[i].first, segs[i].second},
                                     std::tuple{segs[j].second, segs[i].first, segs[i].second}})
-        if (dist(e, a, b) < 1e-9) {
+        if (distanceToSegment(e, a, b) < 1e-9) {
           touching_[i][j] = 1;
           contact_[i][j] = e;
           break;
@@ -276,12 +271,6 @@ struct GroundTruthBuilder {
       const auto [pa, sa] = seg.where[runs[k].prim];
       const auto [pb, sb] = seg.where[runs[k + 1].prim];
       const Polyline &qa = scene.polylines[pa], &qb = scene.polylines[pb];
-      auto distToSegment = [](const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                              const Eigen::Vector2d& b) {
-        const Eigen::Vector2d ab = b - a;
-        const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        return (a + t * ab - p).norm();
-      };
       Eigen::Vector2d vtx;
       const Eigen::Vector2d a0 = qa.a(sa), a1 = qa.b(sa), b0 = qb.a(sb), b1 = qb.b(sb);
       {
@@ -291,7 +280,7 @@ struct GroundTruthBuilder {
         const Eigen::Vector2d w = b0 - a0;
         vtx = a0 + da * ((w.x() * db.y() - w.y() * db.x()) / den);
       }
-      if (distToSegment(vtx, a0, a1) > 1e-6 || distToSegment(vtx, b0, b1) > 1e-6) continue;
+      if (distanceToSegment(vtx, a0, a1) > 1e-6 || distanceToSegment(vtx, b0, b1) > 1e-6) continue;
       if (!continuous(runs[k].last, runs[k + 1].first)) continue;
       const double delta = lineDirectionDifference(out.lines[la].theta, out.lines[lb].theta);
       if (delta < rules.corner_min_angle || delta > rules.corner_max_angle) continue;
