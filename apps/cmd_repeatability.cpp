@@ -136,14 +136,15 @@ struct StableLines {
   }
 };
 
-// One JSON object per line of scan k: its quality figure and the rule's outcome.
+// One JSON object per line of scan k: its quality figure and the rule's outcome (`losses`, one
+// per line, from countLinesByRule).
 void appendLineRecords(const std::string& source, int scan, const Landmarks& prev,
-                       const Landmarks& moved, const Landmarks& next, const Scan& next_scan,
-                       std::string* out, eval::StabilityStats& stats) {
+                       const std::vector<eval::LineLoss>& losses, std::string* out,
+                       eval::StabilityStats& stats) {
   char buf[440];
   for (std::size_t i = 0; i < prev.lines.size(); ++i) {
     const LineQuality q = lineQuality(prev.lines[i]);
-    const eval::LineLoss loss = eval::lineLoss(moved.lines[i], next.lines, next_scan);
+    const eval::LineLoss loss = losses[i];
     const bool found = loss == eval::LineLoss::found;
     stats.add(q.stability, found);
     if (out) {
@@ -248,6 +249,7 @@ int runRepeat(const RepeatOptions& o) {
   std::map<std::string, eval::RepeatabilityStats> per_source;
   std::map<std::string, eval::LineRuleStats> by_rule;
   eval::StabilityStats stability;
+  std::vector<eval::LineLoss> losses;  // per line of the last scan pair
   std::string per_line;
   std::map<std::string, long> without_pose;
   std::string prev_source;
@@ -289,8 +291,9 @@ int runRepeat(const RepeatOptions& o) {
       eval::countRepeated(moved, lm, pts, tol, per_source[in.source], &missed);
       if (every_line) {
         const StableLines kept(prev, moved, lm, o.min_stability);
-        eval::countLinesByRule(kept.moved, kept.next, sc, eval::LineRule(), by_rule[in.source]);
-        appendLineRecords(in.source, prev_index, kept.prev, kept.moved, kept.next, sc,
+        eval::countLinesByRule(kept.moved, kept.next, sc, eval::LineRule(), by_rule[in.source],
+                               &losses);
+        appendLineRecords(in.source, prev_index, kept.prev, losses,
                           o.per_line.empty() ? nullptr : &per_line, stability);
       }
       std::size_t missed_real = 0;

@@ -263,12 +263,14 @@ LineLoss lineLoss(const LineSegment& prev, const std::vector<LineSegment>& next,
 }
 
 void countLinesByRule(const Landmarks& prev, const Landmarks& next, const Scan& next_scan,
-                      const LineRule& rule, LineRuleStats& s) {
+                      const LineRule& rule, LineRuleStats& s, std::vector<LineLoss>* losses) {
   ++s.pairs;
+  if (losses) losses->clear();
   for (const LineSegment& l : prev.lines) {
     const LineLoss loss = lineLoss(l, next.lines, next_scan, rule);
     (loss == LineLoss::found ? s.found : s.not_found)++;
     ++s.by_loss[static_cast<int>(loss)];
+    if (losses) losses->push_back(loss);
   }
 }
 

@@ -94,9 +94,10 @@ struct LineRuleStats {
   double notFoundPerScan() const { return pairs ? static_cast<double>(not_found) / pairs : 0.0; }
 };
 /// Count every line of `previous` (already in the frame of `next`, whose scan is `next_scan`) by
-/// the rule, with the reason of each loss.
+/// the rule, with the reason of each loss; `losses`, if given, receives each line's.
 void countLinesByRule(const Landmarks& previous, const Landmarks& next, const Scan& next_scan,
-                      const LineRule& rule, LineRuleStats& stats);
+                      const LineRule& rule, LineRuleStats& stats,
+                      std::vector<LineLoss>* losses = nullptr);
 
 /// How well a score predicts that a line is found again (LineQuality::stability against the
 /// rule above).
