@@ -38,6 +38,11 @@ constexpr int kCornerGapBeams = 2;
 constexpr int kCornerWallReadings = 6;
 // Readings of no piece that the test whether a wall goes on across a breakpoint looks past.
 constexpr int kStrayReadings = 2;
+// Reading k's |n . p| for a line of normal angle theta: its range times the sine of the angle
+// between its beam and the line (0 along the line, the range when seen head-on).
+double acrossBeam(const Scan& s, int k, double theta) {
+  return std::fabs(s.x[k] * std::cos(theta) + s.y[k] * std::sin(theta));
+}
 // Standard normal distribution function.
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 }  // namespace
@@ -492,10 +497,7 @@ void LandmarkPipeline::extendAlongSparseReadings() {
   auto takes = [&](int k, const Piece& p) {
     if (k < 0 || k >= m || used_[k]) return false;
     const LineEstimate e = lineFromScan(s, p.first, p.last);
-    // The sine of the angle between the beam and the line: |n . p| / |p|.
-    if (!e.ok ||
-        std::fabs(s.x[k] * std::cos(e.theta) + s.y[k] * std::sin(e.theta)) > grazing * s.r[k])
-      return false;
+    if (!e.ok || acrossBeam(s, k, e.theta) > grazing * s.r[k]) return false;
     return endResidual(k, e) <= kOutlierSigmas;
   };
   for (Piece& p : pieces_) {
@@ -695,9 +697,7 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
   // incidence the readings part without noise too, and the truth's corner is virtual.
   const double sin_lambda = std::sin(params_.segmenter.breakpoints.lambda);
   auto onWall = [&](int k, const LineEstimate& e) {
-    return endResidual(k, e) <= kOutlierSigmas &&
-           std::fabs(s.x[k] * std::cos(e.theta) + s.y[k] * std::sin(e.theta)) >=
-               sin_lambda * s.r[k];
+    return endResidual(k, e) <= kOutlierSigmas && acrossBeam(s, k, e.theta) >= sin_lambda * s.r[k];
   };
   ga = a.last, gb = w.first;
   while (ga + 1 < gb && onWall(ga + 1, ea)) ++ga;
