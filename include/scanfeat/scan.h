@@ -22,8 +22,9 @@ struct NoiseModel {
   double sigma_bearing = 0.0;  ///< [rad] bearing standard deviation
   /// Prior probability that a reading at a depth jump (the last before a farther reading) is a
   /// mixed pixel: a range between the two surfaces, of neither. Weighed, at a circle's rim,
-  /// against how the reading lies on the circle (docs/method.md); 0 = every reading is taken as
-  /// true.
+  /// against how the reading lies on the circle (docs/method.md); where a line ends inside its
+  /// cluster before such a reading, its edge is the wall's last reading; 0 = every reading is
+  /// taken as true.
   double mixed_pixel_probability = 0.3;
 
   /// Covariance of the Cartesian point of a reading (r, phi): J diag(sr^2, sp^2) J^T.

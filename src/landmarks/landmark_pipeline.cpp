@@ -38,6 +38,9 @@ constexpr int kCornerGapBeams = 2;
 constexpr int kCornerWallReadings = 6;
 // Readings of no piece that the test whether a wall goes on across a breakpoint looks past.
 constexpr int kStrayReadings = 2;
+// Readings past a line's end, left out of it where a piece boundary fell near a depth jump but
+// still on it, that the edge test before a mixed pixel passes over to the wall's last reading.
+constexpr int kLeftOutWallReadings = 3;
 // Reading k's |n . p| for a line of normal angle theta: its range times the sine of the angle
 // between its beam and the line (0 along the line, the range when seen head-on).
 double acrossBeam(const Scan& s, int k, double theta) {
@@ -792,37 +795,141 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
     }
 }
 
+// Whether a piece holds reading o: the pieces are in scan order and do not overlap.
+bool LandmarkPipeline::heldByPiece(int o) const {
+  const auto it = std::lower_bound(pieces_.begin(), pieces_.end(), o,
+                                   [](const Piece& p, int k) { return p.last < k; });
+  return it != pieces_.end() && it->first <= o;
+}
+
+// The line goes on at reading o: within the distance, or within 3 sigma of where the line
+// predicts it (the line's uncertainty there and the reading's noise along its normal).
+// (c, sn) are the cosine and sine of the line's theta.
+bool LandmarkPipeline::lineGoesOnAt(const LineSegment& line, double c, double sn, int o) const {
+  const Scan& s = *scan_;
+  const double off = std::fabs(s.x[o] * c + s.y[o] * sn - line.d);
+  const Eigen::Vector2d J(-s.x[o] * sn + s.y[o] * c, -1.0);
+  const double var = J.dot(line.cov * J) +
+                     params_.noise.varianceAlongCS(s.r[o], s.x[o] / s.r[o], s.y[o] / s.r[o], c, sn);
+  return off <= params_.edges.same_line_distance || off * off <= 9.0 * var;
+}
+
+// A mixed pixel (a range between a wall's and what lies behind it) past the end k of a line
+// inside its cluster, step -1 or +1 along the scan: the wall's last reading is the edge, though
+// the line does not reach a breakpoint. Either the mixed pixel is the cluster's last reading,
+// before a breakpoint to a farther one, or it splits the depth jump into two steps that are each
+// too small for a breakpoint, and the wall and what lies behind it share a cluster; then the
+// jump over it must exceed what the breakpoint test allows between neighbouring beams. The
+// wall's last reading may have been left out of the line (a piece boundary falls there). The
+// mixed pixel is held by no other landmark and lies off the line, as does the farther reading.
+// Returns the wall's last reading, or -1.
+int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn,
+                                           int k, int step, const Cluster& cl,
+                                           double breakpoint_factor) const {
+  if (!(params_.noise.mixed_pixel_probability > 0)) return -1;  // a sensor without them
+  const Scan& s = *scan_;
+  const int m = static_cast<int>(s.readings());
+  auto next = [&](int o) {  // reading o + step, if it lies on the next beam
+    const int q = o + step;
+    return q >= 0 && q < m && std::abs(s.beam[q] - s.beam[o]) == 1 ? q : -1;
+  };
+  auto inCluster = [&](int o) { return o >= cl.first && o <= cl.last; };
+  // On ranges alone first: the wall's last reading, at most kLeftOutWallReadings past k, is
+  // followed by two rises in a row that together come near the breakpoint test's distance (a
+  // breakpoint after the first rise, or a jump over both beyond it). Most line ends inside a
+  // cluster are corners or walls going on, with none.
+  const double three_sigma = 3.0 * params_.noise.sigma_range;
+  bool rises = false;
+  for (int j = k, hops = 0; hops <= kLeftOutWallReadings && !rises; ++hops) {
+    const int a = next(j), b = a >= 0 ? next(a) : -1;
+    if (!inCluster(a) || b < 0) break;
+    rises = s.r[j] < s.r[a] && s.r[a] < s.r[b] &&
+            s.r[b] - s.r[j] > 0.9 * (s.r[j] * breakpoint_factor + three_sigma);
+    j = a;
+  }
+  if (!rises) return -1;
+  // Whether a landmark's piece other than the line's holds reading q, for q moving away from
+  // the line's piece (the pieces are in scan order and do not overlap).
+  int j = piece;
+  const int np = static_cast<int>(pieces_.size());
+  auto heldByOther = [&](int q) {
+    while (j >= 0 && j < np && (step > 0 ? pieces_[j].last < q : pieces_[j].first > q)) j += step;
+    return j >= 0 && j < np && j != piece && pieces_[j].first <= q && q <= pieces_[j].last &&
+           pieces_[j].landmark >= 0;
+  };
+  int f = k;
+  for (int hops = 0; hops < kLeftOutWallReadings; ++hops) {
+    const int q = next(f);
+    if (!inCluster(q) || !lineGoesOnAt(line, c, sn, q) || heldByOther(q)) break;
+    f = q;
+  }
+  // The ranges first, then the pieces and the line.
+  const int mixed = next(f), back = mixed >= 0 ? next(mixed) : -1;
+  if (!inCluster(mixed) || back < 0 || !(s.r[f] < s.r[mixed] && s.r[mixed] < s.r[back])) return -1;
+  if (heldByOther(mixed) || lineGoesOnAt(line, c, sn, mixed) || lineGoesOnAt(line, c, sn, back))
+    return -1;
+  const double jump = s.r[back] - s.r[f];
+  if (inCluster(back) && !(jump > adaptiveBreakpointThreshold(s.r[f], s.angle_increment,
+                                                              params_.segmenter.breakpoints.lambda,
+                                                              params_.noise.sigma_range)))
+    return -1;
+  // Behind a wall's edge the range levels off; along a wall that turns away from the beams at a
+  // convex corner it goes on growing by steps like the last.
+  const int beyond = next(back);
+  return beyond < 0 || std::fabs(s.r[beyond] - s.r[back]) < 0.5 * jump ? f : -1;
+}
+
 // Edges: the end reading of a line that is a cluster end, nearer than the reading on the
 // other side of the breakpoint or next to a no-return beam, not at the scan's angular
-// limits, and not continued by the other side on the same line.
+// limits, and not continued by the other side on the same line; or, inside its cluster, the
+// wall's last reading before a mixed pixel.
 void LandmarkPipeline::findEdges(Landmarks& out) {
   if (!params_.edges.enabled) return;
   const Scan& s = *scan_;
   const int m = static_cast<int>(s.readings());
   const int last_beam = static_cast<int>(s.beams()) - 1;
+  // sin(dphi) / sin(lambda - dphi) of the breakpoint test between neighbouring beams.
+  const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
+  const double breakpoint_factor = std::sin(inc) / std::sin(lambda - inc);
   round_lines_.assign(out.lines.size(), 0);
-  for (const Piece& p : pieces_)
-    if (p.type == Piece::Type::line && p.landmark >= 0) round_lines_[p.landmark] = p.round;
-  // Whether a piece holds reading o: the pieces are in scan order and do not overlap.
-  auto held = [this](int o) {
-    const auto it = std::lower_bound(pieces_.begin(), pieces_.end(), o,
-                                     [](const Piece& p, int k) { return p.last < k; });
-    return it != pieces_.end() && it->first <= o;
+  line_piece_.assign(out.lines.size(), -1);
+  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const Piece& p = pieces_[i];
+    if (p.type != Piece::Type::line || p.landmark < 0) continue;
+    round_lines_[p.landmark] = p.round;
+    line_piece_[p.landmark] = static_cast<int>(i);
+  }
+  auto emit = [&](int k, const LineSegment& line, std::size_t li) {
+    Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);
+    e.index = s.beam[k];
+    e.line = static_cast<int>(li);
+    out.edges.push_back(e);
   };
   for (std::size_t li = 0; li < out.lines.size(); ++li) {
     if (round_lines_[li]) continue;
     const LineSegment& line = out.lines[li];
+    const double ct = std::cos(line.theta), st = std::sin(line.theta);
     const auto [first, last] = fit_range_[li];
     for (int side = 0; side < 2; ++side) {
       const int k = side == 0 ? first : last;
-      // The line must reach its cluster's end, so that the neighbour reading lies across a
-      // breakpoint. (A line whose end reading was left out as an outlier does not: that
-      // reading may be a glimpse of the next surface, and the breakpoint is not the line's.)
+      const int step = side == 0 ? -1 : 1;
       const Cluster* cl = nullptr;
       for (const Cluster& c : segmentation_.clusters)
         if (k >= c.first && k <= c.last) cl = &c;
-      if (!cl || (side == 0 ? cl->first != k : cl->last != k)) continue;
-      const int other = side == 0 ? k - 1 : k + 1;
+      if (!cl) continue;
+      // Inside its cluster, only before a mixed pixel. Otherwise the line must reach its
+      // cluster's end, so that the neighbour reading lies across a breakpoint. (A line whose end
+      // reading was left out as an outlier does not: that reading may be a glimpse of the next
+      // surface, and the breakpoint is not the line's.)
+      if (side == 0 ? cl->first != k : cl->last != k) {
+        const int f = line_piece_[li] < 0 ? -1
+                                          : edgeBeforeMixedPixel(line_piece_[li], line, ct, st, k,
+                                                                 step, *cl, breakpoint_factor);
+        const int beam = f >= 0 ? s.beam[f] : 0;
+        if (f >= 0 && beam != 0 && beam != last_beam) emit(f, line, li);
+        continue;
+      }
+      const int other = k + step;
       const int beam = s.beam[k];
       if (beam == 0 || beam == last_beam) continue;  // angular limit of the scan
       bool edge;
@@ -831,38 +938,21 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
       } else {
         const bool gap = std::abs(s.beam[other] - beam) > 1;
         edge = gap || s.r[k] < s.r[other];
-        const double c = std::cos(line.theta), sn = std::sin(line.theta);
-        // The line goes on at the reading across the breakpoint: within the distance, or within
-        // 3 sigma of where the line predicts it (the line's uncertainty there and the reading's
-        // noise along its normal).
-        auto continues = [&](int o) {
-          const double off = std::fabs(s.x[o] * c + s.y[o] * sn - line.d);
-          const Eigen::Vector2d J(-s.x[o] * sn + s.y[o] * c, -1.0);
-          const double var =
-              J.dot(line.cov * J) +
-              params_.noise.varianceAlongCS(s.r[o], s.x[o] / s.r[o], s.y[o] / s.r[o], c, sn);
-          return off <= params_.edges.same_line_distance || off * off <= 9.0 * var;
-        };
         // Across a run of no-returns, past readings that no piece holds and that lie farther
         // than the line's end (a mixed pixel on each side of the run, or a few readings of the
         // wall too few for a piece), up to the first that a piece holds, each is tested too.
-        const int step = side == 0 ? -1 : 1;
         bool across_gap = false;
         for (int o = other, hops = 0; o >= 0 && o < m && hops <= kStrayReadings;
              o += step, ++hops) {
           across_gap = across_gap || std::abs(s.beam[o] - s.beam[o - step]) > 1;
-          if ((hops == 0 || across_gap) && continues(o)) {
+          if ((hops == 0 || across_gap) && lineGoesOnAt(line, ct, st, o)) {
             edge = false;
             break;
           }
-          if (held(o) || s.r[o] <= s.r[k]) break;
+          if (heldByPiece(o) || s.r[o] <= s.r[k]) break;
         }
       }
-      if (!edge) continue;
-      Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);
-      e.index = beam;
-      e.line = static_cast<int>(li);
-      out.edges.push_back(e);
+      if (edge) emit(k, line, li);
     }
   }
 }

@@ -826,6 +826,103 @@ TEST(LandmarkPipeline, AWallThatGoesOnAcrossNoReturnsBetweenMixedPixelsHasNoEdge
   EXPECT_GE(far_end, 170);
 }
 
+TEST(LandmarkPipeline, AMixedPixelAtADepthJumpLeavesTheEdgeAtTheWallsLastReading) {
+  // A wall 4 m ahead ends at 2 deg; 0.5 or 1.5 m behind it another; 0.5 deg steps at 2 cm, 300
+  // scans each. The beam past the wall's last reading returns a mixed pixel, uniformly between
+  // the two. Where it lies within the breakpoint test of the wall, it and the wall share a
+  // cluster (a breakpoint follows it, or for the small jump none does when it splits the jump
+  // into two steps each too small), and the wall's line does not reach a breakpoint. The edge
+  // is the wall's last reading all the same. Measured: an edge there in 237 and 274 scans of 300
+  // (126 and 251 with noise.mixed_pixel_probability 0, as before the rule); one at the mixed
+  // pixel, where it lies within the noise of the wall, in 46 and 21 (unchanged). Without the
+  // mixed pixel: 300 and 300.
+  auto wallEnd = [](double behind, bool mixed, double prior, int& at_end, int& at_mixed) {
+    LandmarkParams p = twoCentimetres();
+    p.noise.mixed_pixel_probability = prior;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(p).ok());
+    std::mt19937_64 rng(mixed ? 31 : 32);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    std::uniform_real_distribution<double> fraction(0.0, 1.0);
+    const double step = deg2rad(0.5), start = -deg2rad(10.0);
+    at_end = at_mixed = 0;
+    for (int k = 0; k < 300; ++k) {
+      std::vector<double> r(41);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double c = std::cos(start + step * static_cast<double>(i));
+        const double near = 4.0 / c, far = (4.0 + behind) / c;
+        r[i] = (i <= 24            ? near
+                : i == 25 && mixed ? near + fraction(rng) * (far - near)
+                                   : far) +
+               noise(rng);
+      }
+      Landmarks lm;
+      ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      bool end = false, at = false;
+      for (const Edge& e : lm.edges) {
+        end = end || e.index == 24;
+        at = at || e.index == 25;
+      }
+      at_end += end;
+      at_mixed += at;
+    }
+  };
+  const int want[2] = {225, 265}, without[2] = {140, 260}, mixed_pixel[2] = {55, 30};
+  for (int j = 0; j < 2; ++j) {
+    const double behind = j == 0 ? 0.5 : 1.5;
+    int at_end, at_mixed;
+    wallEnd(behind, true, 0.3, at_end, at_mixed);
+    EXPECT_GE(at_end, want[j]) << behind;
+    EXPECT_LE(at_mixed, mixed_pixel[j]) << behind;
+    wallEnd(behind, true, 0.0, at_end, at_mixed);
+    EXPECT_LE(at_end, without[j]) << behind;
+    wallEnd(behind, false, 0.3, at_end, at_mixed);
+    EXPECT_EQ(at_end, 300) << behind;
+    EXPECT_EQ(at_mixed, 0) << behind;
+  }
+}
+
+TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThere) {
+  // A wall 4 m ahead up to 2 deg, where a second wall turns away from the sensor at 12 deg to
+  // the beams (seen at grazing incidence, its readings too far apart for a line): its ranges go
+  // on growing by like steps, no depth jump that a mixed pixel split. 0.5 deg steps at 2 cm, 300
+  // scans. Measured: an edge at the corner in 3 scans (0 with noise.mixed_pixel_probability 0,
+  // as before the rule that looks past a mixed pixel).
+  auto cornerEdges = [](double prior) {
+    LandmarkParams p = twoCentimetres();
+    p.noise.mixed_pixel_probability = prior;
+    ScanExtractor ex;
+    EXPECT_TRUE(ex.setParams(p).ok());
+    std::mt19937_64 rng(33);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double step = deg2rad(0.5), start = -deg2rad(10.0);
+    const Eigen::Vector2d corner(4.0, 4.0 * std::tan(deg2rad(2.0)));
+    // The second wall leaves the corner in direction u, at 12 deg to the corner's beam.
+    const double away = std::atan2(corner.y(), corner.x()) + deg2rad(12.0);
+    const Eigen::Vector2d u(std::cos(away), std::sin(away));
+    int at_corner = 0;
+    for (int k = 0; k < 300; ++k) {
+      std::vector<double> r(31);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i);
+        const Eigen::Vector2d b(std::cos(a), std::sin(a));
+        // Past the corner, b t = corner + u s, solved by the 2-D cross product.
+        r[i] = (i <= 24
+                    ? 4.0 / b.x()
+                    : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x())) +
+               noise(rng);
+      }
+      Landmarks lm;
+      EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const Edge& e : lm.edges) at_corner += e.index >= 23 && e.index <= 26;
+    }
+    return at_corner;
+  };
+  const int with = cornerEdges(0.3), without = cornerEdges(0.0);
+  EXPECT_LE(with, 6);
+  EXPECT_LE(without, 2);
+}
+
 TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   // A 0.2 m post, or a flat board 0.4 m wide facing the sensor, 6 m ahead with a wall 2 m
   // behind, 0.5 degree steps at 2 cm: 7-8 readings, 400 scans each. The post's shallow arc often

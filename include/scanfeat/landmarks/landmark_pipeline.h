@@ -73,6 +73,10 @@ class LandmarkPipeline {
   bool meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj, int& ga,
                             int& gb) const;
   void findVirtualCorners(Landmarks& out);
+  bool heldByPiece(int o) const;
+  bool lineGoesOnAt(const LineSegment& line, double c, double sn, int o) const;
+  int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
+                           const Cluster& cl, double breakpoint_factor) const;
   void findEdges(Landmarks& out);
   double chi2(int dof) const;
   double rangeVariance() const;
@@ -84,6 +88,7 @@ class LandmarkPipeline {
   std::vector<int> corners_;
   std::vector<char> used_;         // readings held by a piece (extendAlongSparseReadings)
   std::vector<char> round_lines_;  // per line: from a Piece::round (findEdges)
+  std::vector<int> line_piece_;    // per line: its piece's index in pieces_ (findEdges)
   std::vector<Piece> raw_, pieces_;
   std::vector<CircleFit> circle_fits_;
   CircleFit circle_fit_;
