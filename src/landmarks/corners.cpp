@@ -61,11 +61,12 @@ bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type
 
 Edge edgeAtReading(double r, double phi, const LineSegment& line, const NoiseModel& noise) {
   Edge e;
-  e.x = r * std::cos(phi);
-  e.y = r * std::sin(phi);
+  const double c = std::cos(phi), s = std::sin(phi);  // once, for the point and its covariance
+  e.x = r * c;
+  e.y = r * s;
   e.alpha = line.theta;
   e.cov.setZero();
-  e.cov.topLeftCorner<2, 2>() = noise.pointCovariance(r, phi);
+  e.cov.topLeftCorner<2, 2>() = noise.pointCovarianceCS(r, c, s);
   e.cov(2, 2) = line.cov(0, 0);
   return e;
 }

@@ -762,9 +762,6 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
   auto near_end = [&](const LineSegment& l, const Eigen::Vector2d& q) {
     return std::min((l.p0 - q).squaredNorm(), (l.p1 - q).squaredNorm()) <= vmax2;
   };
-  line_cs_.resize(nl);
-  for (int i = 0; i < nl; ++i)
-    line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
   for (int i = 0; i < nl; ++i)
     for (int j = i + 1; j < nl; ++j) {
       bool is_real = false;
@@ -888,9 +885,15 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   const Scan& s = *scan_;
   const int m = static_cast<int>(s.readings());
   const int last_beam = static_cast<int>(s.beams()) - 1;
-  // sin(dphi) / sin(lambda - dphi) of the breakpoint test between neighbouring beams.
+  // sin(dphi) / sin(lambda - dphi) of the breakpoint test between neighbouring beams, kept while
+  // the beams' step stays (a log keeps its geometry).
   const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
-  const double breakpoint_factor = std::sin(inc) / std::sin(lambda - inc);
+  if (!(inc == breakpoint_inc_ && lambda == breakpoint_lambda_)) {
+    breakpoint_inc_ = inc, breakpoint_lambda_ = lambda;
+    breakpoint_factor_ = std::sin(inc) / std::sin(lambda - inc);
+  }
+  const double breakpoint_factor = breakpoint_factor_;
+
   round_lines_.assign(out.lines.size(), 0);
   line_piece_.assign(out.lines.size(), -1);
   for (std::size_t i = 0; i < pieces_.size(); ++i) {
@@ -908,14 +911,21 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   for (std::size_t li = 0; li < out.lines.size(); ++li) {
     if (round_lines_[li]) continue;
     const LineSegment& line = out.lines[li];
-    const double ct = std::cos(line.theta), st = std::sin(line.theta);
+    const auto [ct, st] = line_cs_[li];
     const auto [first, last] = fit_range_[li];
     for (int side = 0; side < 2; ++side) {
       const int k = side == 0 ? first : last;
       const int step = side == 0 ? -1 : 1;
+      // The cluster of reading k: its piece's, unless the piece grew past it along sparse
+      // readings (lines.extend_grazing).
       const Cluster* cl = nullptr;
-      for (const Cluster& c : segmentation_.clusters)
+      if (line_piece_[li] >= 0) {
+        const Cluster& c = segmentation_.clusters[pieces_[line_piece_[li]].cluster];
         if (k >= c.first && k <= c.last) cl = &c;
+      }
+      if (!cl)
+        for (const Cluster& c : segmentation_.clusters)
+          if (k >= c.first && k <= c.last) cl = &c;
       if (!cl) continue;
       // Inside its cluster, only before a mixed pixel. Otherwise the line must reach its
       // cluster's end, so that the neighbour reading lies across a breakpoint. (A line whose end
@@ -1041,6 +1051,9 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
   }
   if (params_.lines.extend_grazing) extendAlongSparseReadings();
   fitPieces(out);
+  line_cs_.resize(out.lines.size());  // for the virtual corners and the edges
+  for (std::size_t i = 0; i < out.lines.size(); ++i)
+    line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
   findRealCorners(out);
   findVirtualCorners(out);
   findEdges(out);
