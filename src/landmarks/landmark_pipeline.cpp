@@ -866,10 +866,7 @@ int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, d
   if (heldByOther(mixed) || lineGoesOnAt(line, c, sn, mixed) || lineGoesOnAt(line, c, sn, back))
     return -1;
   const double jump = s.r[back] - s.r[f];
-  if (inCluster(back) && !(jump > adaptiveBreakpointThreshold(s.r[f], s.angle_increment,
-                                                              params_.segmenter.breakpoints.lambda,
-                                                              params_.noise.sigma_range)))
-    return -1;
+  if (inCluster(back) && !(jump > s.r[f] * breakpoint_factor + three_sigma)) return -1;
   // Behind a wall's edge the range levels off; along a wall that turns away from the beams at a
   // convex corner it goes on growing by steps like the last.
   const int beyond = next(back);
@@ -885,14 +882,9 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   const Scan& s = *scan_;
   const int m = static_cast<int>(s.readings());
   const int last_beam = static_cast<int>(s.beams()) - 1;
-  // sin(dphi) / sin(lambda - dphi) of the breakpoint test between neighbouring beams, kept while
-  // the beams' step stays (a log keeps its geometry).
+  // sin(dphi) / sin(lambda - dphi) of the breakpoint test between neighbouring beams.
   const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
-  if (!(inc == breakpoint_inc_ && lambda == breakpoint_lambda_)) {
-    breakpoint_inc_ = inc, breakpoint_lambda_ = lambda;
-    breakpoint_factor_ = std::sin(inc) / std::sin(lambda - inc);
-  }
-  const double breakpoint_factor = breakpoint_factor_;
+  const double breakpoint_factor = std::sin(inc) / std::sin(lambda - inc);
 
   round_lines_.assign(out.lines.size(), 0);
   line_piece_.assign(out.lines.size(), -1);
@@ -935,8 +927,7 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
         const int f = line_piece_[li] < 0 ? -1
                                           : edgeBeforeMixedPixel(line_piece_[li], line, ct, st, k,
                                                                  step, *cl, breakpoint_factor);
-        const int beam = f >= 0 ? s.beam[f] : 0;
-        if (f >= 0 && beam != 0 && beam != last_beam) emit(f, line, li);
+        if (f >= 0 && s.beam[f] != 0 && s.beam[f] != last_beam) emit(f, line, li);
         continue;
       }
       const int other = k + step;

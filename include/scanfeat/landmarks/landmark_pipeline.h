@@ -95,7 +95,6 @@ class LandmarkPipeline {
   std::vector<std::pair<int, int>> fit_range_;  ///< per line landmark: compact fit range
   std::vector<std::pair<int, int>> real_pairs_;
   std::vector<std::pair<double, double>> line_cs_;  ///< cos, sin of each line's theta
-  double breakpoint_inc_ = -1, breakpoint_lambda_ = -1, breakpoint_factor_ = 0;  ///< findEdges
   mutable std::vector<double> chi2_table_;
   /// With ellipses on: the current cluster's conic moments about its first reading summed up
   /// to each piece boundary of raw_, so that a union's algebraic ellipse costs O(1).
