@@ -867,10 +867,15 @@ int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, d
     return -1;
   const double jump = s.r[back] - s.r[f];
   if (inCluster(back) && !(jump > s.r[f] * breakpoint_factor + three_sigma)) return -1;
-  // Behind a wall's edge the range levels off; along a wall that turns away from the beams at a
-  // convex corner it goes on growing by steps like the last.
-  const int beyond = next(back);
-  return beyond < 0 || std::fabs(s.r[beyond] - s.r[back]) < 0.5 * jump ? f : -1;
+  // Behind a wall's edge the range levels off (the next step within a quarter of the jump, or
+  // the noise of two readings); along a wall that turns away from the beams at a convex corner
+  // it goes on growing by steps like the last. A lone no-return beyond is passed over.
+  int beyond = back + step;
+  if (beyond < 0 || beyond >= m || std::abs(s.beam[beyond] - s.beam[back]) > 2) beyond = -1;
+  return beyond < 0 || std::fabs(s.r[beyond] - s.r[back]) <
+                           std::max(0.25 * jump, 3.0 * std::sqrt(2.0) * params_.noise.sigma_range)
+             ? f
+             : -1;
 }
 
 // Edges: the end reading of a line that is a cluster end, nearer than the reading on the

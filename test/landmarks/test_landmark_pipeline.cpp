@@ -883,12 +883,15 @@ TEST(LandmarkPipeline, AMixedPixelAtADepthJumpLeavesTheEdgeAtTheWallsLastReading
 }
 
 TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThere) {
-  // A wall 4 m ahead up to 2 deg, where a second wall turns away from the sensor at 12 deg to
-  // the beams (seen at grazing incidence, its readings too far apart for a line): its ranges go
-  // on growing by like steps, no depth jump that a mixed pixel split. 0.5 deg steps at 2 cm, 300
-  // scans. Measured: an edge at the corner in 3 scans (0 with noise.mixed_pixel_probability 0,
-  // as before the rule that looks past a mixed pixel).
-  auto cornerEdges = [](double prior) {
+  // A wall 4 m ahead up to 2 deg, where a second wall turns away from the sensor at 12-20 deg
+  // to the beams (seen at grazing incidence, its readings too far apart for a line): its ranges
+  // go on growing by like steps, no depth jump that a mixed pixel split. Also with the third
+  // beam past the corner a no-return. 0.5 deg steps at 2 cm, 300 scans each. Measured: an edge
+  // at the corner at 12, 16 and 20 deg in 0, 0 and 0 scans, and with the no-return in 0, 0 and 0
+  // (3, 0, 1 and 44, 7, 0 when the range past the face's second reading had only to stay within
+  // half the jump, and the no-return ended the test); 0 throughout with
+  // noise.mixed_pixel_probability 0, as before the rule that looks past a mixed pixel.
+  auto cornerEdges = [](double prior, double to_beams_deg, bool no_return) {
     LandmarkParams p = twoCentimetres();
     p.noise.mixed_pixel_probability = prior;
     ScanExtractor ex;
@@ -897,8 +900,8 @@ TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThe
     std::normal_distribution<double> noise(0.0, 0.02);
     const double step = deg2rad(0.5), start = -deg2rad(10.0);
     const Eigen::Vector2d corner(4.0, 4.0 * std::tan(deg2rad(2.0)));
-    // The second wall leaves the corner in direction u, at 12 deg to the corner's beam.
-    const double away = std::atan2(corner.y(), corner.x()) + deg2rad(12.0);
+    // The second wall leaves the corner in direction u, at to_beams_deg to the corner's beam.
+    const double away = std::atan2(corner.y(), corner.x()) + deg2rad(to_beams_deg);
     const Eigen::Vector2d u(std::cos(away), std::sin(away));
     int at_corner = 0;
     for (int k = 0; k < 300; ++k) {
@@ -912,15 +915,18 @@ TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThe
                     : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x())) +
                noise(rng);
       }
+      if (no_return) r[27] = std::numeric_limits<double>::quiet_NaN();
       Landmarks lm;
       EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
       for (const Edge& e : lm.edges) at_corner += e.index >= 23 && e.index <= 26;
     }
     return at_corner;
   };
-  const int with = cornerEdges(0.3), without = cornerEdges(0.0);
-  EXPECT_LE(with, 6);
-  EXPECT_LE(without, 2);
+  for (double deg : {12.0, 16.0, 20.0}) {
+    EXPECT_LE(cornerEdges(0.3, deg, false), 2) << deg;
+    EXPECT_LE(cornerEdges(0.3, deg, true), 2) << deg;
+    EXPECT_LE(cornerEdges(0.0, deg, false) + cornerEdges(0.0, deg, true), 2) << deg;
+  }
 }
 
 TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
