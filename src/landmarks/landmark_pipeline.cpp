@@ -676,10 +676,10 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
 }
 
 // The line of piece j and the next reported line, past at most kCornerWallReadings readings of
-// no landmark that each lie on one of the two (their wall's readings near the corner, parted
-// from its line by no-returns or noise and too few for a line of their own): sets that line's
-// piece `nj` and the walls' readings nearest the corner, `ga` and `gb`, at most
-// kCornerGapBeams + 1 beams apart.
+// no landmark that lie on one of the two (their wall's readings near the corner, parted from
+// its line by no-returns or noise and too few for a line of their own) but for at most
+// kCornerGapBeams beams at the corner: sets that line's piece `nj` and the walls' readings
+// nearest the corner, `ga` and `gb`.
 bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj,
                                             int& ga, int& gb) const {
   const Scan& s = *scan_;
@@ -696,16 +696,25 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
   LineEstimate ea, ew;
   ea.ok = ew.ok = true;
   ea.theta = la.theta, ea.d = la.d, ew.theta = lw.theta, ew.d = lw.d;
-  // On its wall, and seen at more than the breakpoint test's lambda to it: at grazing
-  // incidence the readings part without noise too, and the truth's corner is virtual.
-  const double sin_lambda = std::sin(params_.segmenter.breakpoints.lambda);
+  // On its wall, and seen at an incidence where the wall's readings, without noise, would not
+  // part by the breakpoint test (as the truth's walls are continuous): the spacing of
+  // neighbouring beams' readings on the wall, r sin(dphi) / sin(psi - dphi) at incidence psi,
+  // within the test's distance. At grazing incidence they part without noise too, and the
+  // truth's corner is virtual.
+  const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
   auto onWall = [&](int k, const LineEstimate& e) {
-    return endResidual(k, e) <= kOutlierSigmas && acrossBeam(s, k, e.theta) >= sin_lambda * s.r[k];
+    if (endResidual(k, e) > kOutlierSigmas) return false;
+    const double psi = std::asin(std::min(1.0, acrossBeam(s, k, e.theta) / s.r[k]));
+    return psi > inc &&
+           s.r[k] * std::sin(inc) / std::sin(psi - inc) <=
+               adaptiveBreakpointThreshold(s.r[k], inc, lambda, params_.noise.sigma_range);
   };
   ga = a.last, gb = w.first;
   while (ga + 1 < gb && onWall(ga + 1, ea)) ++ga;
   while (gb - 1 > ga && onWall(gb - 1, ew)) --gb;
-  return gb == ga + 1 && s.beam[gb] - s.beam[ga] <= kCornerGapBeams + 1;
+  // What is left between them (a mixed pixel or a dropout at the corner) spans at most
+  // kCornerGapBeams beams.
+  return s.beam[gb] - s.beam[ga] <= kCornerGapBeams + 1;
 }
 
 void LandmarkPipeline::findRealCorners(Landmarks& out) {
@@ -728,7 +737,7 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
       adjacent = nj == j + 1 && a.cluster == pieces_[nj].cluster && gb == a.last + 1;
       across = !adjacent && s.beam[gb] - s.beam[a.last] <= kCornerGapBeams + 1;
     }
-    // Or past readings of no landmark that each lie on one wall or the other.
+    // Or past readings of no landmark that lie on one wall or the other.
     if (!adjacent && !across) {
       if (!meetPastWallReadings(out, j, nj, ga, gb)) continue;
       across = true;
@@ -742,8 +751,14 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     if (!cornerFromLines(la, lb, CornerType::real, c)) continue;
     const double jx = 0.5 * (s.x[ga] + s.x[gb]), jy = 0.5 * (s.y[ga] + s.y[gb]);
     if (std::hypot(c.x - jx, c.y - jy) > rules.real_max_distance) continue;
-    if (across && (std::hypot(c.x - s.x[ga], c.y - s.y[ga]) > rules.real_max_distance ||
-                   std::hypot(c.x - s.x[gb], c.y - s.y[gb]) > rules.real_max_distance))
+    // Across a gap each wall's nearest reading lies near the corner too: within the distance,
+    // or no farther than the other wall's nearest reading is (plus 3 sigma), so that the corner
+    // lies in the gap; at grazing incidence one beam spans more than the distance.
+    const double reach =
+        std::max(rules.real_max_distance, std::hypot(s.x[gb] - s.x[ga], s.y[gb] - s.y[ga]) +
+                                              3.0 * params_.noise.sigma_range);
+    if (across && (std::hypot(c.x - s.x[ga], c.y - s.y[ga]) > reach ||
+                   std::hypot(c.x - s.x[gb], c.y - s.y[gb]) > reach))
       continue;
     c.line_a = a.landmark;
     c.line_b = b.landmark;

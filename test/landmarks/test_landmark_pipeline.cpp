@@ -1008,6 +1008,43 @@ TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
   EXPECT_EQ(virt, 0);
 }
 
+TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
+  // A corridor's side wall 1 m to the right meets the end wall 6 m ahead; beams 57 and 58 on
+  // the side wall return nothing, so its last three readings (59-61, at 10.5-9.5 deg to it) are
+  // parted from its line, too few for a line of their own. Some are seen at less than the
+  // breakpoint test's 10 deg, but where the noise-free readings do not part (their spacing,
+  // r sin(dphi) / sin(psi - dphi), within the test's distance with its 3 sigma), so the truth
+  // has the corner real. Where the end wall's line takes reading 61 (2 cm from the corner), the
+  // side wall's nearest reading is 0.33 m from it, one beam's spacing there. 0.5 deg steps at
+  // 2 cm, 300 scans. Measured: real in 299, virtual in 1 (0 and 300 when only readings at more
+  // than lambda to their wall were taken and each wall's nearest reading had to lie within
+  // corners.real_max_distance of the corner; 171 and 129 with the first change alone).
+  ScanExtractor ex;
+  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+  std::mt19937_64 rng(35);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const double step = deg2rad(0.5), start = -deg2rad(40.0);
+  int real = 0, virt = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::vector<double> r(141);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
+      // Ray (c, s) t meets y = -1 at t = -1 / s (while x < 6), else x = 6 at t = 6 / c.
+      const double side = s < 0 ? -1.0 / s : std::numeric_limits<double>::infinity();
+      r[i] = std::min(side, 6.0 / c) + noise(rng);
+      if (i == 57 || i == 58) r[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+    Landmarks lm;
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+    for (const Corner& c : lm.corners) {
+      if (std::hypot(c.x - 6.0, c.y + 1.0) > 0.2) continue;
+      (c.type == CornerType::real ? real : virt)++;
+    }
+  }
+  EXPECT_GE(real, 290);
+  EXPECT_LE(virt, 5);
+}
+
 TEST(LandmarkPipeline, ACornerPastAFewReadingsOfItsWallIsStillReal) {
   // Two no-returns 5 and 6 beams before the corner: the right wall's last 5 readings are parted
   // from the rest, too few for a line, and lie on it. The walls still meet at the corner, so it
