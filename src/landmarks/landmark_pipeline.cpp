@@ -675,11 +675,36 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
   }
 }
 
+// Past the ends ga and gb of two lines la and lb that meet across a gap, the readings that lie
+// on their walls (their wall's readings near the corner, parted from its line by no-returns or
+// noise and too few for a line of their own): moves ga and gb to each wall's reading nearest
+// the corner. On its wall means within the outlier test and seen at an incidence where the
+// wall's readings, without noise, would not part by the breakpoint test (as the truth's walls
+// are continuous): the spacing of neighbouring beams' readings on the wall,
+// r sin(dphi) / sin(psi - dphi) at incidence psi, within the test's distance. At grazing
+// incidence they part without noise too, and the truth's corner is virtual.
+void LandmarkPipeline::nearestWallReadings(const LineSegment& la, const LineSegment& lb, int& ga,
+                                           int& gb) const {
+  const Scan& s = *scan_;
+  LineEstimate ea, eb;
+  ea.ok = eb.ok = true;
+  ea.theta = la.theta, ea.d = la.d, eb.theta = lb.theta, eb.d = lb.d;
+  const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
+  auto onWall = [&](int k, const LineEstimate& e) {
+    if (endResidual(k, e) > kOutlierSigmas) return false;
+    const double psi = std::asin(std::min(1.0, acrossBeam(s, k, e.theta) / s.r[k]));
+    return psi > inc &&
+           s.r[k] * std::sin(inc) / std::sin(psi - inc) <=
+               adaptiveBreakpointThreshold(s.r[k], inc, lambda, params_.noise.sigma_range);
+  };
+  while (ga + 1 < gb && onWall(ga + 1, ea)) ++ga;
+  while (gb - 1 > ga && onWall(gb - 1, eb)) --gb;
+}
+
 // The line of piece j and the next reported line, past at most kCornerWallReadings readings of
-// no landmark that lie on one of the two (their wall's readings near the corner, parted from
-// its line by no-returns or noise and too few for a line of their own) but for at most
-// kCornerGapBeams beams at the corner: sets that line's piece `nj` and the walls' readings
-// nearest the corner, `ga` and `gb`.
+// no landmark that lie on one of the two (nearestWallReadings) but for at most kCornerGapBeams
+// beams at the corner: sets that line's piece `nj` and the walls' readings nearest the corner,
+// `ga` and `gb`.
 bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj,
                                             int& ga, int& gb) const {
   const Scan& s = *scan_;
@@ -691,27 +716,8 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
   const Piece& w = pieces_[nj];
   if (w.type != Piece::Type::line || w.landmark < 0 || w.first - a.last - 1 > kCornerWallReadings)
     return false;
-  const LineSegment& la = out.lines[a.landmark];
-  const LineSegment& lw = out.lines[w.landmark];
-  LineEstimate ea, ew;
-  ea.ok = ew.ok = true;
-  ea.theta = la.theta, ea.d = la.d, ew.theta = lw.theta, ew.d = lw.d;
-  // On its wall, and seen at an incidence where the wall's readings, without noise, would not
-  // part by the breakpoint test (as the truth's walls are continuous): the spacing of
-  // neighbouring beams' readings on the wall, r sin(dphi) / sin(psi - dphi) at incidence psi,
-  // within the test's distance. At grazing incidence they part without noise too, and the
-  // truth's corner is virtual.
-  const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
-  auto onWall = [&](int k, const LineEstimate& e) {
-    if (endResidual(k, e) > kOutlierSigmas) return false;
-    const double psi = std::asin(std::min(1.0, acrossBeam(s, k, e.theta) / s.r[k]));
-    return psi > inc &&
-           s.r[k] * std::sin(inc) / std::sin(psi - inc) <=
-               adaptiveBreakpointThreshold(s.r[k], inc, lambda, params_.noise.sigma_range);
-  };
   ga = a.last, gb = w.first;
-  while (ga + 1 < gb && onWall(ga + 1, ea)) ++ga;
-  while (gb - 1 > ga && onWall(gb - 1, ew)) --gb;
+  nearestWallReadings(out.lines[a.landmark], out.lines[w.landmark], ga, gb);
   // What is left between them (a mixed pixel or a dropout at the corner) spans at most
   // kCornerGapBeams beams.
   return s.beam[gb] - s.beam[ga] <= kCornerGapBeams + 1;
@@ -737,10 +743,13 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
       adjacent = nj == j + 1 && a.cluster == pieces_[nj].cluster && gb == a.last + 1;
       across = !adjacent && s.beam[gb] - s.beam[a.last] <= kCornerGapBeams + 1;
     }
-    // Or past readings of no landmark that lie on one wall or the other.
+    // Or past readings of no landmark that lie on one wall or the other. Across a gap, the
+    // walls' nearest readings to the corner are those past the lines' ends that lie on them.
     if (!adjacent && !across) {
       if (!meetPastWallReadings(out, j, nj, ga, gb)) continue;
       across = true;
+    } else if (across) {
+      nearestWallReadings(out.lines[a.landmark], out.lines[pieces_[nj].landmark], ga, gb);
     }
     const Piece& b = pieces_[nj];
     const LineSegment& la = out.lines[a.landmark];

@@ -1045,6 +1045,30 @@ TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
   EXPECT_LE(virt, 5);
 }
 
+TEST(LandmarkPipeline, TheStreetsCornersSeenAtGrazingIncidenceAreReal) {
+  // The street scene as a 1081-beam, 270 deg scanner sees it at 1 cm (scripts/evaluate.sh's far
+  // posts): its buildings' corners are often seen along one wall at grazing incidence, whose
+  // last reading or two before the corner no line holds. Across such a gap the walls' nearest
+  // readings are those past the lines' ends that lie on them; where the lines' ends were taken
+  // instead, the corner came out virtual. Measured over the 50 poses: real corners r 0.996 and
+  // virtual corners' false positives 10.7 % (0.987 and 16.7 % before).
+  const sim::Scene scene = sim::streetScene();
+  sim::SensorModel sensor;
+  sensor.beams = 1081;
+  sensor.fov = deg2rad(270.0);
+  sensor.max_range = scene.max_range;
+  sim::Simulator simulator(scene, sensor, 1);
+  LandmarkPipeline p;
+  eval::Evaluation ev;
+  for (const auto& pose : scene.trajectory) {
+    const auto sc = simulator.scan(pose);
+    ev.add(sc.truth, extract(sc, p));
+  }
+  SCOPED_TRACE(ev.table());
+  EXPECT_GE(ev.robustness(eval::kRealCorner), 0.99);
+  EXPECT_LE(ev.falsePositiveShare(eval::kVirtualCorner), 0.12);
+}
+
 TEST(LandmarkPipeline, ACornerPastAFewReadingsOfItsWallIsStillReal) {
   // Two no-returns 5 and 6 beams before the corner: the right wall's last 5 readings are parted
   // from the rest, too few for a line, and lie on it. The walls still meet at the corner, so it

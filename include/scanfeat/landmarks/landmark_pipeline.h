@@ -70,6 +70,7 @@ class LandmarkPipeline {
   void extendAlongSparseReadings();
   void fitPieces(Landmarks& out);
   void findRealCorners(Landmarks& out);
+  void nearestWallReadings(const LineSegment& la, const LineSegment& lb, int& ga, int& gb) const;
   bool meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj, int& ga,
                             int& gb) const;
   void findVirtualCorners(Landmarks& out);
