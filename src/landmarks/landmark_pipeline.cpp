@@ -33,6 +33,8 @@ constexpr double kLinearLeverage = 0.7;
 // Beams between two lines' ends across which they may still meet at a real corner: the corner
 // reading and one beside it lost to a dropout or a mixed pixel.
 constexpr int kCornerGapBeams = 2;
+// Chi-square, 2 dof, 0.99: two corner estimates of the same point.
+constexpr double kSamePointChi2 = 9.21;
 // Readings of no landmark between two lines' ends, each on one wall or the other, past which
 // they may still meet at a real corner.
 constexpr int kCornerWallReadings = 6;
@@ -806,9 +808,15 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
       Corner c;
       if (!cornerFromLines(a, b, CornerType::virtual_corner, c)) continue;
       if (rules.virtual_max_sigma > 0 && positionSigma(c) > rules.virtual_max_sigma) continue;
+      // A duplicate of an earlier corner: nearer than the distance, or the same point by their
+      // position covariances (a short wall's line, tilted by its noise, meets another a little
+      // beside their real corner).
       bool dup = false;
-      for (const Corner& o : out.corners)
-        if ((o.x - c.x) * (o.x - c.x) + (o.y - c.y) * (o.y - c.y) < dd2) dup = true;
+      for (const Corner& o : out.corners) {
+        const Eigen::Vector2d dv(c.x - o.x, c.y - o.y);
+        const Eigen::Matrix2d S = c.cov.topLeftCorner<2, 2>() + o.cov.topLeftCorner<2, 2>();
+        dup = dup || dv.squaredNorm() < dd2 || dv.dot(S.ldlt().solve(dv)) < kSamePointChi2;
+      }
       if (dup) continue;
       c.line_a = i;
       c.line_b = j;

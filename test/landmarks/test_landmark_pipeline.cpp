@@ -1069,6 +1069,45 @@ TEST(LandmarkPipeline, TheStreetsCornersSeenAtGrazingIncidenceAreReal) {
   EXPECT_LE(ev.falsePositiveShare(eval::kVirtualCorner), 0.12);
 }
 
+TEST(LandmarkPipeline, AWallsTwoPiecesMeetingTheSameCornerGiveOneCorner) {
+  // A wall 6 m ahead, seen from 0.4 m right to 0.1 m left and from 1.0 to 1.5 m left (an
+  // opening between, and nothing beyond), meets a side wall 1.5 m to the left at a real corner;
+  // 0.5 deg steps at 2 cm, 300 scans. The wall's far piece and the side wall make the real
+  // corner; its near piece, 0.5 m long and tilted by the noise, meets the side wall up to a few
+  // tenths beside it. That virtual corner is the same point by the two corners' covariances and
+  // is dropped. Measured: a virtual corner within 0.4 m of the corner in 1 scan of 300 (70 when
+  // only corners nearer than corners.dedup_distance were dropped), the real corner in all.
+  ScanExtractor ex;
+  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+  std::mt19937_64 rng(37);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const double step = deg2rad(0.5), start = -deg2rad(9.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int real = 0, virt = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::vector<double> r(73);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
+      const double y_ahead = 6.0 * s / c;  // where the ray meets x = 6
+      if (y_ahead <= 1.5)
+        r[i] = y_ahead < -0.4 || (y_ahead > 0.1 && y_ahead < 1.0) ? nan : 6.0 / c + noise(rng);
+      else
+        r[i] = 1.5 / s * c >= 3.0 ? 1.5 / s + noise(rng) : nan;  // y = 1.5 from x = 6 to 3
+    }
+    Landmarks lm;
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+    bool has_real = false, has_virtual = false;
+    for (const Corner& c : lm.corners) {
+      if (std::hypot(c.x - 6.0, c.y - 1.5) > 0.4) continue;
+      (c.type == CornerType::real ? has_real : has_virtual) = true;
+    }
+    real += has_real;
+    virt += has_virtual;
+  }
+  EXPECT_EQ(real, 300);
+  EXPECT_LE(virt, 5);
+}
+
 TEST(LandmarkPipeline, ACornerPastAFewReadingsOfItsWallIsStillReal) {
   // Two no-returns 5 and 6 beams before the corner: the right wall's last 5 readings are parted
   // from the rest, too few for a line, and lie on it. The walls still meet at the corner, so it

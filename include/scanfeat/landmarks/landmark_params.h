@@ -76,8 +76,10 @@ struct CornerRules {
   double real_max_distance = 0.2;  ///< [m] real corner: intersection to the junction reading
   bool virtual_corners = true;
   double virtual_max_distance =
-      2.0;                      ///< [m] virtual corner: intersection to an end-point of each line
-  double dedup_distance = 0.1;  ///< [m] corners closer than this to an earlier one are dropped
+      2.0;  ///< [m] virtual corner: intersection to an end-point of each line
+  /// [m] corners closer than this to an earlier one are dropped (as are those the same point as
+  /// it by their position covariances, chi-square 2 dof at 0.99)
+  double dedup_distance = 0.1;
   /// [m] virtual corner: largest standard deviation of its position (the larger axis of its
   /// ellipse). Two lines that meet at a shallow angle or far beyond their ends fix their
   /// intersection poorly; 0 = no limit.
