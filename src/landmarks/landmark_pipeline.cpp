@@ -760,8 +760,17 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     if (delta < rules.min_angle || delta > rules.max_angle) continue;
     Corner c;
     if (!cornerFromLines(la, lb, CornerType::real, c)) continue;
+    // The intersection near the junction: within the distance of the walls' readings' midpoint,
+    // or for adjacent pieces within half their spacing (plus 3 sigma), since they meet between
+    // them; along a wall at grazing incidence, or across a dropout at the corner, those lie
+    // farther apart than twice the distance. (Across a gap the spacing may be a depth jump.)
     const double jx = 0.5 * (s.x[ga] + s.x[gb]), jy = 0.5 * (s.y[ga] + s.y[gb]);
-    if (std::hypot(c.x - jx, c.y - jy) > rules.real_max_distance) continue;
+    const double junction_reach =
+        adjacent ? std::max(rules.real_max_distance,
+                            0.5 * std::hypot(s.x[gb] - s.x[ga], s.y[gb] - s.y[ga]) +
+                                3.0 * params_.noise.sigma_range)
+                 : rules.real_max_distance;
+    if (std::hypot(c.x - jx, c.y - jy) > junction_reach) continue;
     // Across a gap each wall's nearest reading lies near the corner too: within the distance,
     // or no farther than the other wall's nearest reading is (plus 3 sigma), so that the corner
     // lies in the gap; at grazing incidence one beam spans more than the distance.

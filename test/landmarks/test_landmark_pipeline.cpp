@@ -1046,27 +1046,40 @@ TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
 }
 
 TEST(LandmarkPipeline, TheStreetsCornersSeenAtGrazingIncidenceAreReal) {
-  // The street scene as a 1081-beam, 270 deg scanner sees it at 1 cm (scripts/evaluate.sh's far
-  // posts): its buildings' corners are often seen along one wall at grazing incidence, whose
-  // last reading or two before the corner no line holds. Across such a gap the walls' nearest
-  // readings are those past the lines' ends that lie on them; where the lines' ends were taken
-  // instead, the corner came out virtual. Measured over the 50 poses: real corners r 0.996 and
-  // virtual corners' false positives 10.7 % (0.987 and 16.7 % before).
+  // The street scene as a 1081-beam, 270 deg scanner sees it (scripts/evaluate.sh's far posts),
+  // at 1 cm and at 2 cm with mixed pixels at 30 % of the depth jumps and 2 % dropouts: its
+  // buildings' corners are often seen along one wall at grazing incidence. Across a gap the
+  // walls' nearest readings are those past the lines' ends that lie on them; adjacent pieces
+  // meet between their junction readings, which along a grazing wall or across a dropout lie
+  // more than 0.4 m apart. Measured over the 50 poses: real corners r 0.996 and virtual
+  // corners' false positives 10.7 % at 1 cm (0.987 and 16.7 % with the lines' ends taken across
+  // a gap); 0.975 and 23.3 % at 2 cm (0.970 and 25.8 % with 0.2 m from the junction readings'
+  // midpoint for adjacent pieces too).
   const sim::Scene scene = sim::streetScene();
-  sim::SensorModel sensor;
-  sensor.beams = 1081;
-  sensor.fov = deg2rad(270.0);
-  sensor.max_range = scene.max_range;
-  sim::Simulator simulator(scene, sensor, 1);
-  LandmarkPipeline p;
-  eval::Evaluation ev;
-  for (const auto& pose : scene.trajectory) {
-    const auto sc = simulator.scan(pose);
-    ev.add(sc.truth, extract(sc, p));
+  struct Case {
+    double sigma, mixed, dropout, real_r, virtual_fp;
+  };
+  for (const Case& k : {Case{0.01, 0.0, 0.0, 0.99, 0.12}, Case{0.02, 0.3, 0.02, 0.974, 0.24}}) {
+    sim::SensorModel sensor;
+    sensor.beams = 1081;
+    sensor.fov = deg2rad(270.0);
+    sensor.max_range = scene.max_range;
+    sensor.sigma_range = k.sigma;
+    sensor.mixed_pixel_probability = k.mixed;
+    sensor.dropout_probability = k.dropout;
+    sim::Simulator simulator(scene, sensor, 1);
+    LandmarkParams params;
+    params.noise.sigma_range = k.sigma;
+    LandmarkPipeline p(params);
+    eval::Evaluation ev;
+    for (const auto& pose : scene.trajectory) {
+      const auto sc = simulator.scan(pose);
+      ev.add(sc.truth, extract(sc, p));
+    }
+    SCOPED_TRACE(ev.table());
+    EXPECT_GE(ev.robustness(eval::kRealCorner), k.real_r) << k.sigma;
+    EXPECT_LE(ev.falsePositiveShare(eval::kVirtualCorner), k.virtual_fp) << k.sigma;
   }
-  SCOPED_TRACE(ev.table());
-  EXPECT_GE(ev.robustness(eval::kRealCorner), 0.99);
-  EXPECT_LE(ev.falsePositiveShare(eval::kVirtualCorner), 0.12);
 }
 
 TEST(LandmarkPipeline, AWallsTwoPiecesMeetingTheSameCornerGiveOneCorner) {
