@@ -1008,6 +1008,37 @@ TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
   EXPECT_EQ(virt, 0);
 }
 
+namespace {
+// Of 300 scans at 2 cm in 0.5 deg steps from `start`, range(i, cos, sin) of beam i before the
+// noise (NaN for no return): those with a real, and those with a virtual, corner within
+// `radius` of `at`.
+template <typename Range>
+void scansWithCornersNear(Range range, double start, std::size_t beams, std::uint64_t seed,
+                          const Eigen::Vector2d& at, double radius, int& real, int& virt) {
+  ScanExtractor ex;
+  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const double step = deg2rad(0.5);
+  real = virt = 0;
+  for (int k = 0; k < 300; ++k) {
+    std::vector<double> r(beams);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = start + step * static_cast<double>(i);
+      r[i] = range(i, std::cos(a), std::sin(a)) + noise(rng);
+    }
+    Landmarks lm;
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+    bool has_real = false, has_virtual = false;
+    for (const Corner& c : lm.corners)
+      if (std::hypot(c.x - at.x(), c.y - at.y()) <= radius)
+        (c.type == CornerType::real ? has_real : has_virtual) = true;
+    real += has_real;
+    virt += has_virtual;
+  }
+}
+}  // namespace
+
 TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
   // A corridor's side wall 1 m to the right meets the end wall 6 m ahead; beams 57 and 58 on
   // the side wall return nothing, so its last three readings (59-61, at 10.5-9.5 deg to it) are
@@ -1019,28 +1050,13 @@ TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
   // 2 cm, 300 scans. Measured: real in 299, virtual in 1 (0 and 300 when only readings at more
   // than lambda to their wall were taken and each wall's nearest reading had to lie within
   // corners.real_max_distance of the corner; 171 and 129 with the first change alone).
-  ScanExtractor ex;
-  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
-  std::mt19937_64 rng(35);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  const double step = deg2rad(0.5), start = -deg2rad(40.0);
-  int real = 0, virt = 0;
-  for (int k = 0; k < 300; ++k) {
-    std::vector<double> r(141);
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
-      // Ray (c, s) t meets y = -1 at t = -1 / s (while x < 6), else x = 6 at t = 6 / c.
-      const double side = s < 0 ? -1.0 / s : std::numeric_limits<double>::infinity();
-      r[i] = std::min(side, 6.0 / c) + noise(rng);
-      if (i == 57 || i == 58) r[i] = std::numeric_limits<double>::quiet_NaN();
-    }
-    Landmarks lm;
-    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
-    for (const Corner& c : lm.corners) {
-      if (std::hypot(c.x - 6.0, c.y + 1.0) > 0.2) continue;
-      (c.type == CornerType::real ? real : virt)++;
-    }
-  }
+  // Ray (c, s) t meets y = -1 at t = -1 / s (while x < 6), else x = 6 at t = 6 / c.
+  const auto range = [](std::size_t i, double c, double s) {
+    if (i == 57 || i == 58) return std::numeric_limits<double>::quiet_NaN();
+    return std::min(s < 0 ? -1.0 / s : std::numeric_limits<double>::infinity(), 6.0 / c);
+  };
+  int real, virt;
+  scansWithCornersNear(range, -deg2rad(40.0), 141, 35, {6.0, -1.0}, 0.2, real, virt);
   EXPECT_GE(real, 290);
   EXPECT_LE(virt, 5);
 }
@@ -1088,35 +1104,16 @@ TEST(LandmarkPipeline, AWallsTwoPiecesMeetingTheSameCornerGiveOneCorner) {
   // 0.5 deg steps at 2 cm, 300 scans. The wall's far piece and the side wall make the real
   // corner; its near piece, 0.5 m long and tilted by the noise, meets the side wall up to a few
   // tenths beside it. That virtual corner is the same point by the two corners' covariances and
-  // is dropped. Measured: a virtual corner within 0.4 m of the corner in 1 scan of 300 (70 when
+  // is dropped. Measured: a virtual corner within 0.4 m of the corner in 1 scan of 300 (84 when
   // only corners nearer than corners.dedup_distance were dropped), the real corner in all.
-  ScanExtractor ex;
-  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
-  std::mt19937_64 rng(37);
-  std::normal_distribution<double> noise(0.0, 0.02);
-  const double step = deg2rad(0.5), start = -deg2rad(9.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  int real = 0, virt = 0;
-  for (int k = 0; k < 300; ++k) {
-    std::vector<double> r(73);
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
-      const double y_ahead = 6.0 * s / c;  // where the ray meets x = 6
-      if (y_ahead <= 1.5)
-        r[i] = y_ahead < -0.4 || (y_ahead > 0.1 && y_ahead < 1.0) ? nan : 6.0 / c + noise(rng);
-      else
-        r[i] = 1.5 / s * c >= 3.0 ? 1.5 / s + noise(rng) : nan;  // y = 1.5 from x = 6 to 3
-    }
-    Landmarks lm;
-    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
-    bool has_real = false, has_virtual = false;
-    for (const Corner& c : lm.corners) {
-      if (std::hypot(c.x - 6.0, c.y - 1.5) > 0.4) continue;
-      (c.type == CornerType::real ? has_real : has_virtual) = true;
-    }
-    real += has_real;
-    virt += has_virtual;
-  }
+  const auto range = [nan](std::size_t, double c, double s) {
+    const double y_ahead = 6.0 * s / c;  // where the ray meets x = 6
+    if (y_ahead <= 1.5) return y_ahead < -0.4 || (y_ahead > 0.1 && y_ahead < 1.0) ? nan : 6.0 / c;
+    return 1.5 / s * c >= 3.0 ? 1.5 / s : nan;  // y = 1.5 from x = 6 to 3
+  };
+  int real, virt;
+  scansWithCornersNear(range, -deg2rad(9.0), 73, 37, {6.0, 1.5}, 0.4, real, virt);
   EXPECT_EQ(real, 300);
   EXPECT_LE(virt, 5);
 }
