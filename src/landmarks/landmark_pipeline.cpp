@@ -821,10 +821,15 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
       // position covariances (a short wall's line, tilted by its noise, meets another a little
       // beside their real corner).
       bool dup = false;
-      for (const Corner& o : out.corners) {
-        const Eigen::Vector2d dv(c.x - o.x, c.y - o.y);
-        const Eigen::Matrix2d S = c.cov.topLeftCorner<2, 2>() + o.cov.topLeftCorner<2, 2>();
-        dup = dup || dv.squaredNorm() < dd2 || dv.dot(S.ldlt().solve(dv)) < kSamePointChi2;
+      for (std::size_t k = 0; k < out.corners.size() && !dup; ++k) {
+        const Corner& o = out.corners[k];
+        const double dx = c.x - o.x, dy = c.y - o.y, d2 = dx * dx + dy * dy;
+        const double sxx = c.cov(0, 0) + o.cov(0, 0), syy = c.cov(1, 1) + o.cov(1, 1),
+                     sxy = c.cov(0, 1) + o.cov(0, 1);
+        // d^T S^-1 d >= |d|^2 / trace S: most pairs are told apart without the inverse.
+        dup = d2 < dd2 || (d2 < kSamePointChi2 * (sxx + syy) &&
+                           syy * dx * dx - 2 * sxy * dx * dy + sxx * dy * dy <
+                               kSamePointChi2 * (sxx * syy - sxy * sxy));
       }
       if (dup) continue;
       c.line_a = i;
