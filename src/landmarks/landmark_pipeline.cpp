@@ -765,18 +765,16 @@ void LandmarkPipeline::findRealCorners(Landmarks& out) {
     // them; along a wall at grazing incidence, or across a dropout at the corner, those lie
     // farther apart than twice the distance. (Across a gap the spacing may be a depth jump.)
     const double jx = 0.5 * (s.x[ga] + s.x[gb]), jy = 0.5 * (s.y[ga] + s.y[gb]);
+    const double spacing = std::hypot(s.x[gb] - s.x[ga], s.y[gb] - s.y[ga]);
+    const double three_sigma = 3.0 * params_.noise.sigma_range;
     const double junction_reach =
-        adjacent ? std::max(rules.real_max_distance,
-                            0.5 * std::hypot(s.x[gb] - s.x[ga], s.y[gb] - s.y[ga]) +
-                                3.0 * params_.noise.sigma_range)
+        adjacent ? std::max(rules.real_max_distance, 0.5 * spacing + three_sigma)
                  : rules.real_max_distance;
     if (std::hypot(c.x - jx, c.y - jy) > junction_reach) continue;
     // Across a gap each wall's nearest reading lies near the corner too: within the distance,
     // or no farther than the other wall's nearest reading is (plus 3 sigma), so that the corner
     // lies in the gap; at grazing incidence one beam spans more than the distance.
-    const double reach =
-        std::max(rules.real_max_distance, std::hypot(s.x[gb] - s.x[ga], s.y[gb] - s.y[ga]) +
-                                              3.0 * params_.noise.sigma_range);
+    const double reach = std::max(rules.real_max_distance, spacing + three_sigma);
     if (across && (std::hypot(c.x - s.x[ga], c.y - s.y[ga]) > reach ||
                    std::hypot(c.x - s.x[gb], c.y - s.y[gb]) > reach))
       continue;

@@ -971,57 +971,22 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
 }
 
 namespace {
-// Two walls meet at a right-angled corner 3 m ahead (0.5 degree steps, 1 cm), at (0, 3) in the
-// sensor frame: walls along y = 3 - x (right) and y = 3 + x (left). Beams `lost` and `lost + 1`
-// return nothing. Counts the real and the virtual corners found at it over 100 scans.
-void cornerAtLostBeams(std::size_t lost, std::uint64_t seed, int& real, int& virt) {
-  ScanExtractor ex;
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.01);
-  const double step = deg2rad(0.5), start = deg2rad(45.0);
-  real = virt = 0;
-  for (int k = 0; k < 100; ++k) {
-    std::vector<double> r(181);
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
-      // Ray (c, s) t meets y = 3 - x at t = 3 / (s + c) for x >= 0, y = 3 + x for x < 0.
-      r[i] = (c >= 0 ? 3.0 / (s + c) : 3.0 / (s - c)) + noise(rng);
-      if (i == lost || i == lost + 1) r[i] = std::numeric_limits<double>::quiet_NaN();
-    }
-    Landmarks lm;
-    ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
-    for (const Corner& c : lm.corners) {
-      if (std::hypot(c.x, c.y - 3.0) > 0.05) continue;
-      (c.type == CornerType::real ? real : virt)++;
-    }
-  }
-}
-}  // namespace
-
-TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
-  // The beam on the corner (90) and the one after it return nothing. The walls still meet
-  // there, so the corner is real, at the walls' intersection, not a virtual corner of two
-  // separate lines.
-  int real, virt;
-  cornerAtLostBeams(90, 17, real, virt);
-  EXPECT_EQ(real, 100);
-  EXPECT_EQ(virt, 0);
-}
-
-namespace {
-// Of 300 scans at 2 cm in 0.5 deg steps from `start`, range(i, cos, sin) of beam i before the
-// noise (NaN for no return): those with a real, and those with a virtual, corner within
-// `radius` of `at`.
+// Of `scans` scans at noise sigma in 0.5 deg steps from `start`, range(i, cos, sin) of beam i
+// before the noise (NaN for no return): those with a real, and those with a virtual, corner
+// within `radius` of `at`.
 template <typename Range>
 void scansWithCornersNear(Range range, double start, std::size_t beams, std::uint64_t seed,
-                          const Eigen::Vector2d& at, double radius, int& real, int& virt) {
+                          const Eigen::Vector2d& at, double radius, int& real, int& virt,
+                          double sigma = 0.02, int scans = 300) {
+  LandmarkParams params;
+  params.noise.sigma_range = sigma;
   ScanExtractor ex;
-  ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+  ASSERT_TRUE(ex.setParams(params).ok());
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.02);
+  std::normal_distribution<double> noise(0.0, sigma);
   const double step = deg2rad(0.5);
   real = virt = 0;
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < scans; ++k) {
     std::vector<double> r(beams);
     for (std::size_t i = 0; i < r.size(); ++i) {
       const double a = start + step * static_cast<double>(i);
@@ -1037,7 +1002,29 @@ void scansWithCornersNear(Range range, double start, std::size_t beams, std::uin
     virt += has_virtual;
   }
 }
+
+// Two walls meet at a right-angled corner 3 m ahead (0.5 degree steps, 1 cm), at (0, 3) in the
+// sensor frame: walls along y = 3 - x (right) and y = 3 + x (left). Beams `lost` and `lost + 1`
+// return nothing. Counts the scans of 100 with a real and with a virtual corner at it.
+void cornerAtLostBeams(std::size_t lost, std::uint64_t seed, int& real, int& virt) {
+  // Ray (c, s) t meets y = 3 - x at t = 3 / (s + c) for x >= 0, y = 3 + x for x < 0.
+  const auto range = [lost](std::size_t i, double c, double s) {
+    if (i == lost || i == lost + 1) return std::numeric_limits<double>::quiet_NaN();
+    return c >= 0 ? 3.0 / (s + c) : 3.0 / (s - c);
+  };
+  scansWithCornersNear(range, deg2rad(45.0), 181, seed, {0.0, 3.0}, 0.05, real, virt, 0.01, 100);
+}
 }  // namespace
+
+TEST(LandmarkPipeline, ACornerWhoseReadingDroppedOutIsStillReal) {
+  // The beam on the corner (90) and the one after it return nothing. The walls still meet
+  // there, so the corner is real, at the walls' intersection, not a virtual corner of two
+  // separate lines.
+  int real, virt;
+  cornerAtLostBeams(90, 17, real, virt);
+  EXPECT_EQ(real, 100);
+  EXPECT_EQ(virt, 0);
+}
 
 TEST(LandmarkPipeline, ACorridorsEndCornerSeenAlongItsSideWallIsStillReal) {
   // A corridor's side wall 1 m to the right meets the end wall 6 m ahead; beams 57 and 58 on
