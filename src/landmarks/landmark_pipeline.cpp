@@ -210,7 +210,10 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
 // more than 2, the price of one more parameter) and that test does not, the readings lean to a
 // circle without telling it: a line whose ends are not taken for edges (they are most often a
 // post's rims, docs/evaluation.md). Only a whole cluster in front of what lies beside it, as a
-// post stands before its background, and no wider than the largest circle.
+// post stands before its background, and no wider than the largest circle. At the edge of the
+// field of view nothing is known of what lies beyond: there the other side must be in front,
+// the cluster must hold two lines' readings (a glimpse of a few readings there is as often a
+// corner cut by the view), and a circle not told is a plain line.
 LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last, int cluster,
                                                             CircleFit* fit) const {
   constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
@@ -221,15 +224,18 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   const int n = last - first + 1;
   if (n < params_.circles.min_points) return SmallObject::line;
   const Scan& s = *scan_;
-  // The beam beside reading k (step -1 or +1) has no reading or a farther one; at the edge of
-  // the field of view nothing is known of what lies beside.
+  // Is reading k in front of the beam beside it (step -1 or +1), which has no reading or a
+  // farther one: 1; at the edge of the field of view: 0; else -1.
   auto inFront = [&](int k, int step) {
     const int b = s.beam[k] + step;
-    if (b < 0 || b >= static_cast<int>(s.beams())) return false;
-    if (!s.valid[b]) return true;
-    return s.r[k + step] > s.r[k];  // readings are in beam order: beam b is reading k + step
+    if (b < 0 || b >= static_cast<int>(s.beams())) return 0;
+    if (!s.valid[b]) return 1;
+    return s.r[k + step] > s.r[k] ? 1 : -1;  // readings are in beam order: beam b is k + step
   };
-  if (!inFront(first, -1) || !inFront(last, +1)) return SmallObject::line;
+  const int before = inFront(first, -1), after = inFront(last, +1);
+  if (before < 0 || after < 0 || before + after < 1) return SmallObject::line;
+  const bool at_view_edge = before + after == 1;
+  if (at_view_edge && n < 2 * params_.lines.min_points) return SmallObject::line;
   if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
     return SmallObject::line;
   const LineResidual line = lineResidualFromScan(s, first, last);
@@ -244,6 +250,7 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
     return SmallObject::line;
   if (!circleConsistent(first, last, fit)) return SmallObject::line;
   const double gain = (line.rss - fit->rms * fit->rms * n) / rangeVariance();
+  if (at_view_edge) return gain > kMargin ? SmallObject::circle : SmallObject::line;
   return gain > kMargin   ? SmallObject::circle
          : gain > kAkaike ? SmallObject::round_line
                           : SmallObject::line;

@@ -583,6 +583,89 @@ TEST(LandmarkPipeline, AFarPostSeenByAFewReadingsIsACircleAndAFlatPanelIsNot) {
   }
 }
 
+namespace {
+
+// 361 beams over 180 deg from -90 deg, range noise sigma: a bin of radius `rho` centred at
+// (cx, cy), where the scan's first beams see it (cut by the field of view), before a wall along
+// y = -3.5 m; no return elsewhere. Or, with `bin` false, a box's edge there instead: two faces
+// that meet at 160 deg at (0.06, -2.75), the vertex towards the sensor, the box ending 0.1 m
+// past it.
+std::vector<double> viewEdgeScan(bool bin, double cx, double cy, double rho, double sigma,
+                                 std::mt19937_64& rng) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> r(361, std::numeric_limits<double>::quiet_NaN());
+  const double vx = 0.06, vy = -2.75, tilt = deg2rad(10.0);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double a = deg2rad(-90.0 + 0.5 * static_cast<double>(i)), c = std::cos(a),
+                 s = std::sin(a);
+    double hit = s < -0.05 ? -3.5 / s : -1;
+    if (bin) {
+      const double b = cx * c + cy * s, disc = b * b - (cx * cx + cy * cy - rho * rho);
+      if (disc >= 0 && b - std::sqrt(disc) > 0) hit = b - std::sqrt(disc);
+    } else {
+      // The face on the beam's side of the vertex, its normal turned away from the vertex.
+      const double side = c * vy - s * vx > 0 ? 1.0 : -1.0;
+      const double nx = -std::sin(side * tilt), ny = std::cos(side * tilt);
+      const double t = (nx * vx + ny * vy) / (nx * c + ny * s);
+      if (t > 0 && t * c <= vx + 0.1) hit = t;
+    }
+    if (hit > 0 && hit < 8) r[i] = hit + noise(rng);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
+  // The laboratory's bin 0.6 m away at the view's edge (0.2 m radius, some 55 readings at 2 cm):
+  // nothing is known of what lies beyond the first beam, but the readings beside its other
+  // rim are farther and the circle explains them far better than a line, which passes the line
+  // test only by the model-error floor and is too short to report. A shallow corner seen there
+  // by 6 readings at 1 cm, whose readings the circle explains better than a line as well, is
+  // too few readings to tell a corner cut by the view from a round object: no circle.
+  for (bool on : {true, false}) {
+    LandmarkParams params;
+    params.noise.sigma_range = 0.02;
+    params.circles.small_objects = on;
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(11);
+    int bins = 0;
+    const int n = 200;
+    for (int k = 0; k < n; ++k) {
+      const std::vector<double> r = viewEdgeScan(true, 0.1, -0.6, 0.2, 0.02, rng);
+      Landmarks lm;
+      ASSERT_TRUE(
+          ex.extract(r.data(), r.size(), -kPi / 2, deg2rad(0.5), 0.0, std::nullopt, lm).ok());
+      for (const auto& c : lm.circles)
+        bins += std::hypot(c.xc - 0.1, c.yc + 0.6) < 0.1 && std::fabs(c.rho - 0.2) < 0.06;
+    }
+    SCOPED_TRACE(on ? "small_objects on" : "small_objects off");
+    if (on)
+      EXPECT_GT(bins, 0.35 * n);  // 87 of 200; 4 without the test
+    else
+      EXPECT_LT(bins, 0.05 * n);
+  }
+  LandmarkParams params;
+  ScanExtractor ex;
+  ASSERT_TRUE(ex.setParams(params).ok());
+  std::mt19937_64 rng(12);
+  int circles = 0, glimpses = 0;
+  for (int k = 0; k < 400; ++k) {
+    const std::vector<double> r = viewEdgeScan(false, 0, 0, 0, 0.01, rng);
+    int first = 0;
+    while (first < 361 && !(r[first] < 3.2)) ++first;
+    int last = first;
+    while (last + 1 < 361 && r[last + 1] < 3.2) ++last;
+    glimpses += first == 0 && last - first + 1 >= 5 && last - first + 1 <= 8;
+    Landmarks lm;
+    ASSERT_TRUE(ex.extract(r.data(), r.size(), -kPi / 2, deg2rad(0.5), 0.0, std::nullopt, lm).ok());
+    circles += static_cast<int>(lm.circles.size());
+  }
+  EXPECT_EQ(glimpses, 400);  // the corner is seen by 5-8 readings from the first beam
+  EXPECT_LE(circles, 4);      // 0; 18 if any number of readings were enough there
+}
+
 TEST(LandmarkPipeline, ACircleIsSeenOnItsNearHalfOnly) {
   // A 0.4 m post and a niche as round (the far half of the same circle, open towards the
   // sensor), centred 3 m ahead, 1 cm noise. The post's readings face the sensor from the centre
