@@ -620,9 +620,9 @@ TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
   // The laboratory's bin 0.6 m away at the view's edge (0.2 m radius, some 55 readings at 2 cm):
   // nothing is known of what lies beyond the first beam, but the readings beside its other
   // rim are farther and the circle explains them far better than a line, which passes the line
-  // test only by the model-error floor and is too short to report. A shallow corner seen there
-  // by 6 readings at 1 cm, whose readings the circle explains better than a line as well, is
-  // too few readings to tell a corner cut by the view from a round object: no circle.
+  // test only by the model-error floor and is too short to report. A box's edge seen there by
+  // 5-8 readings at 1 cm, which a circle may explain better than a line as well, is too few
+  // readings to tell a corner cut by the view from a round object: no circle.
   for (bool on : {true, false}) {
     LandmarkParams params;
     params.noise.sigma_range = 0.02;
