@@ -663,7 +663,7 @@ TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
     circles += static_cast<int>(lm.circles.size());
   }
   EXPECT_EQ(glimpses, 400);  // the corner is seen by 5-8 readings from the first beam
-  EXPECT_LE(circles, 4);      // 0; 18 if any number of readings were enough there
+  EXPECT_LE(circles, 4);     // 0; 18 if any number of readings were enough there
 }
 
 TEST(LandmarkPipeline, ACircleIsSeenOnItsNearHalfOnly) {
