@@ -43,6 +43,9 @@ constexpr int kStrayReadings = 2;
 // Readings past a line's end, left out of it where a piece boundary fell near a depth jump but
 // still on it, that the edge test before a mixed pixel passes over to the wall's last reading.
 constexpr int kLeftOutWallReadings = 3;
+// Readings of a small object's cluster that no landmark holds, beside its line, from which the
+// line may be a round object's (LandmarkPipeline::markRoundObjectLines).
+constexpr int kRoundObjectRemainder = 3;
 // Reading k's |n . p| for a line of normal angle theta: its range times the sine of the angle
 // between its beam and the line (0 along the line, the range when seen head-on).
 double acrossBeam(const Scan& s, int k, double theta) {
@@ -224,15 +227,7 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   const int n = last - first + 1;
   if (n < params_.circles.min_points) return SmallObject::line;
   const Scan& s = *scan_;
-  // Is reading k in front of the beam beside it (step -1 or +1), which has no reading or a
-  // farther one: 1; at the edge of the field of view: 0; else -1.
-  auto inFront = [&](int k, int step) {
-    const int b = s.beam[k] + step;
-    if (b < 0 || b >= static_cast<int>(s.beams())) return 0;
-    if (!s.valid[b]) return 1;
-    return s.r[k + step] > s.r[k] ? 1 : -1;  // readings are in beam order: beam b is k + step
-  };
-  const int before = inFront(first, -1), after = inFront(last, +1);
+  const int before = inFrontOfBeside(first, -1), after = inFrontOfBeside(last, +1);
   if (before < 0 || after < 0 || before + after < 1) return SmallObject::line;
   const bool at_view_edge = before + after == 1;
   if (at_view_edge && n < 2 * params_.lines.min_points) return SmallObject::line;
@@ -254,6 +249,16 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   return gain > kMargin   ? SmallObject::circle
          : gain > kAkaike ? SmallObject::round_line
                           : SmallObject::line;
+}
+
+// Is reading k in front of the beam beside it (step -1 or +1), which has no reading or a
+// farther one: 1; at the edge of the field of view: 0; else -1.
+int LandmarkPipeline::inFrontOfBeside(int k, int step) const {
+  const Scan& s = *scan_;
+  const int b = s.beam[k] + step;
+  if (b < 0 || b >= static_cast<int>(s.beams())) return 0;
+  if (!s.valid[b]) return 1;
+  return s.r[k + step] > s.r[k] ? 1 : -1;  // readings are in beam order: beam b is k + step
 }
 
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
@@ -732,6 +737,45 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
   return s.beam[gb] - s.beam[ga] <= kCornerGapBeams + 1;
 }
 
+// A small object read as a line and a remainder: its cluster stands in front of what lies
+// beside it, is no wider than the largest circle, holds at least kRoundObjectRemainder readings
+// that no landmark holds, and a circle through all its readings passes the circle's test. Noise
+// made a round object's readings look like a line and a few more (a 0.25 m post at 5.6 m, 10
+// readings at 2 cm: two lines leave 1.1 variances, the circle 7.6; docs/evaluation.md). The
+// line stays, but as a round line (Piece::round): no virtual corner and no edges. Also indexes
+// the lines' pieces and round flags for the corners and edges.
+void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
+  const Scan& s = *scan_;
+  for (std::size_t i = 0; i < pieces_.size();) {
+    // The pieces of one cluster are consecutive.
+    std::size_t e = i;
+    int held = 0;
+    bool has_line = false;
+    for (; e < pieces_.size() && pieces_[e].cluster == pieces_[i].cluster; ++e) {
+      if (pieces_[e].landmark < 0) continue;
+      held += pieces_[e].last - pieces_[e].first + 1;
+      has_line = has_line || pieces_[e].type == Piece::Type::line;
+    }
+    const Cluster& c = segmentation_.clusters[pieces_[i].cluster];
+    if (has_line && c.size() - held >= kRoundObjectRemainder && inFrontOfBeside(c.first, -1) > 0 &&
+        inFrontOfBeside(c.last, +1) > 0 &&
+        std::hypot(s.x[c.last] - s.x[c.first], s.y[c.last] - s.y[c.first]) <=
+            2.0 * params_.circles.max_radius &&
+        circleConsistent(c.first, c.last, nullptr))
+      for (std::size_t j = i; j < e; ++j)
+        if (pieces_[j].type == Piece::Type::line) pieces_[j].round = true;
+    i = e;
+  }
+  round_lines_.assign(out.lines.size(), 0);
+  line_piece_.assign(out.lines.size(), -1);
+  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const Piece& p = pieces_[i];
+    if (p.type != Piece::Type::line || p.landmark < 0) continue;
+    round_lines_[p.landmark] = p.round;
+    line_piece_[p.landmark] = static_cast<int>(i);
+  }
+}
+
 void LandmarkPipeline::findRealCorners(Landmarks& out) {
   real_pairs_.clear();
   const Scan& s = *scan_;
@@ -804,6 +848,8 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
   };
   for (int i = 0; i < nl; ++i)
     for (int j = i + 1; j < nl; ++j) {
+      // A round object's line is not a wall whose extension means anything.
+      if (round_lines_[i] || round_lines_[j]) continue;
       bool is_real = false;
       for (std::size_t k = 0; k < n_real && !is_real; ++k)
         is_real = (real_pairs_[k].first == i && real_pairs_[k].second == j) ||
@@ -942,14 +988,6 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
   const double lambda = params_.segmenter.breakpoints.lambda, inc = s.angle_increment;
   const double breakpoint_factor = std::sin(inc) / std::sin(lambda - inc);
 
-  round_lines_.assign(out.lines.size(), 0);
-  line_piece_.assign(out.lines.size(), -1);
-  for (std::size_t i = 0; i < pieces_.size(); ++i) {
-    const Piece& p = pieces_[i];
-    if (p.type != Piece::Type::line || p.landmark < 0) continue;
-    round_lines_[p.landmark] = p.round;
-    line_piece_[p.landmark] = static_cast<int>(i);
-  }
   auto emit = [&](int k, const LineSegment& line, std::size_t li) {
     Edge e = edgeAtReading(s.r[k], s.phi[k], line, params_.noise);
     e.index = s.beam[k];
@@ -1101,6 +1139,7 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
   line_cs_.resize(out.lines.size());  // for the virtual corners and the edges
   for (std::size_t i = 0; i < out.lines.size(); ++i)
     line_cs_[i] = {std::cos(out.lines[i].theta), std::sin(out.lines[i].theta)};
+  markRoundObjectLines(out);
   findRealCorners(out);
   findVirtualCorners(out);
   findEdges(out);

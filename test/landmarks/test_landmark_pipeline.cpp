@@ -1053,6 +1053,62 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   EXPECT_LE(board_circles, 5);
 }
 
+TEST(LandmarkPipeline, APostReadAsALineAndARemainderMakesNoVirtualCornerNorEdges) {
+  // A 0.3 m post 5 m ahead (14 readings at 0.5 degree steps and 2 cm), a wall 2 m behind it and
+  // a side wall's piece 1.2 m to the left, 400 scans; or a flat board as wide instead of the
+  // post. Noise now and then makes the post's readings a line and a few readings that no
+  // landmark holds, though a circle explains all of them: that line is a round object's, and it
+  // makes no virtual corner with the side wall and has no edges. The board's line keeps both.
+  auto outcomes = [](bool post, int& lines, int& corners, int& edges) {
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+    std::mt19937_64 rng(post ? 31 : 32);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double step = deg2rad(0.5), start = -deg2rad(5.0), dist = 5.0, radius = 0.3;
+    lines = corners = edges = 0;
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> r(51);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
+        double range = (dist + 2.0) / c;           // the wall behind
+        const double side = s > 0 ? 1.2 / s : -1;  // the side wall's piece, x in [4.5, 6.5]
+        if (side > 0 && side * c >= 4.5 && side * c <= 6.5) range = std::min(range, side);
+        const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+        if (post && disc >= 0) range = std::min(range, b - std::sqrt(disc));
+        if (!post && std::fabs((dist - radius) * std::tan(a)) <= radius)
+          range = std::min(range, (dist - radius) / c);
+        r[i] = range + noise(rng);
+      }
+      Landmarks lm;
+      ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      std::vector<int> object_lines;
+      for (std::size_t i = 0; i < lm.lines.size(); ++i) {
+        const LineSegment& l = lm.lines[i];
+        const Eigen::Vector2d mid = 0.5 * (l.p0 + l.p1);
+        if (std::hypot(mid.x() - (dist - radius), mid.y()) < 0.3) object_lines.push_back(i);
+      }
+      lines += static_cast<int>(object_lines.size());
+      for (const Corner& c : lm.corners)
+        for (int i : object_lines)
+          corners += c.type == CornerType::virtual_corner && (c.line_a == i || c.line_b == i);
+      for (const Edge& e : lm.edges)
+        for (int i : object_lines) edges += e.line == i;
+    }
+  };
+  int post_lines, post_corners, post_edges, board_lines, board_corners, board_edges;
+  outcomes(true, post_lines, post_corners, post_edges);
+  outcomes(false, board_lines, board_corners, board_edges);
+  // Measured: the post gives 21 such lines, with 10 virtual corners and 21 edges before the rule
+  // (LandmarkPipeline::markRoundObjectLines) and 0 and 6 with it; the board 400 lines, 395
+  // virtual corners and 789 edges either way.
+  EXPECT_GE(post_lines, 10);
+  EXPECT_EQ(post_corners, 0);
+  EXPECT_LE(post_edges, 10);
+  EXPECT_GE(board_lines, 390);
+  EXPECT_GE(board_corners, 380);
+  EXPECT_GE(board_edges, 760);
+}
+
 namespace {
 // Of `scans` scans at noise sigma in 0.5 deg steps from `start`, range(i, cos, sin) of beam i
 // before the noise (NaN for no return): those with a real, and those with a virtual, corner

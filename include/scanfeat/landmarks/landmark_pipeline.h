@@ -23,8 +23,10 @@ struct Piece {
   Type type = Type::rejected;
   int landmark = -1;  ///< index into Landmarks::lines or Landmarks::circles, or -1
   int fit = -1;  ///< curve pieces: index of the circle fit made when classifying (-1: an ellipse)
-  /// A line piece that is a whole small object leaning to a circle without the circle's test
-  /// passing (LandmarkPipeline::smallObject): its ends may be a round object's rims, no edges.
+  /// A line piece that is likely a round object's: a whole small object leaning to a circle
+  /// without the circle's test passing (LandmarkPipeline::smallObject), or a small object read
+  /// as a line and a remainder that a circle explains (LandmarkPipeline::markRoundObjectLines).
+  /// Its ends may be the object's rims: no edges there, and it makes no virtual corner.
   bool round = false;
 };
 
@@ -69,6 +71,8 @@ class LandmarkPipeline {
   void refineJunctions(std::size_t begin);
   void extendAlongSparseReadings();
   void fitPieces(Landmarks& out);
+  int inFrontOfBeside(int k, int step) const;
+  void markRoundObjectLines(const Landmarks& out);
   void findRealCorners(Landmarks& out);
   void nearestWallReadings(const LineSegment& la, const LineSegment& lb, int& ga, int& gb) const;
   bool meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj, int& ga,
@@ -88,8 +92,8 @@ class LandmarkPipeline {
   CurvatureProfile profile_;
   std::vector<int> corners_;
   std::vector<char> used_;         // readings held by a piece (extendAlongSparseReadings)
-  std::vector<char> round_lines_;  // per line: from a Piece::round (findEdges)
-  std::vector<int> line_piece_;    // per line: its piece's index in pieces_ (findEdges)
+  std::vector<char> round_lines_;  // per line: from a Piece::round (markRoundObjectLines)
+  std::vector<int> line_piece_;    // per line: its piece's index in pieces_ (the same)
   std::vector<Piece> raw_, pieces_;
   std::vector<CircleFit> circle_fits_;
   CircleFit circle_fit_;
