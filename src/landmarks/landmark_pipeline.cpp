@@ -261,6 +261,16 @@ int LandmarkPipeline::inFrontOfBeside(int k, int step) const {
   return s.r[k + step] > s.r[k] ? 1 : -1;  // readings are in beam order: beam b is k + step
 }
 
+// Could the fitted circle on [first, last] pass its test? The algebraic circle, O(1) from the
+// prefix sums, is biased small on a short noisy arc, which its residual overstates: it is only
+// asked for a radius within twice the largest and a residual within four times the test's.
+bool LandmarkPipeline::algebraicCircleNear(int first, int last) const {
+  double xc, yc, rho, rss;
+  return circleFromScan(*scan_, first, last, xc, yc, rho, rss) &&
+         rho <= 2.0 * params_.circles.max_radius &&
+         rss <= 4.0 * rangeVariance() * chi2(last - first + 1 - 3);
+}
+
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
   const int n = last - first + 1;
   if (n < 3) return false;
@@ -761,7 +771,7 @@ void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
         inFrontOfBeside(c.last, +1) > 0 &&
         std::hypot(s.x[c.last] - s.x[c.first], s.y[c.last] - s.y[c.first]) <=
             2.0 * params_.circles.max_radius &&
-        circleConsistent(c.first, c.last, nullptr))
+        algebraicCircleNear(c.first, c.last) && circleConsistent(c.first, c.last, nullptr))
       for (std::size_t j = i; j < e; ++j)
         if (pieces_[j].type == Piece::Type::line) pieces_[j].round = true;
     i = e;
