@@ -756,22 +756,34 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
 // the lines' pieces and round flags for the corners and edges.
 void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
   const Scan& s = *scan_;
+  const int m = params_.lines.max_end_outliers;
   for (std::size_t i = 0; i < pieces_.size();) {
-    // The pieces of one cluster are consecutive.
+    // The pieces of one cluster are consecutive; lo and hi bound the readings landmarks hold.
     std::size_t e = i;
-    int held = 0;
+    int held = 0, lo = -1, hi = -1;
     bool has_line = false;
     for (; e < pieces_.size() && pieces_[e].cluster == pieces_[i].cluster; ++e) {
-      if (pieces_[e].landmark < 0) continue;
-      held += pieces_[e].last - pieces_[e].first + 1;
-      has_line = has_line || pieces_[e].type == Piece::Type::line;
+      const Piece& p = pieces_[e];
+      if (p.landmark < 0) continue;
+      held += p.last - p.first + 1;
+      has_line = has_line || p.type == Piece::Type::line;
+      if (lo < 0) lo = p.first;
+      hi = p.last;
     }
     const Cluster& c = segmentation_.clusters[pieces_[i].cluster];
-    if (has_line && c.size() - held >= kRoundObjectRemainder && inFrontOfBeside(c.first, -1) > 0 &&
-        inFrontOfBeside(c.last, +1) > 0 &&
-        std::hypot(s.x[c.last] - s.x[c.first], s.y[c.last] - s.y[c.first]) <=
-            2.0 * params_.circles.max_radius &&
-        algebraicCircleNear(c.first, c.last) && circleConsistent(c.first, c.last, nullptr))
+    bool round = has_line && inFrontOfBeside(c.first, -1) > 0 && inFrontOfBeside(c.last, +1) > 0 &&
+                 std::hypot(s.x[c.last] - s.x[c.first], s.y[c.last] - s.y[c.first]) <=
+                     2.0 * params_.circles.max_radius;
+    // Up to max_end_outliers readings of no landmark at either end (a mixed pixel) may be left
+    // out of the circle, as the line test leaves them out of a line; fewest first.
+    bool found = false;
+    for (int drop = 0; round && !found && drop <= 2 * m; ++drop)
+      for (int a = std::max(0, drop - m); !found && a <= std::min(drop, m); ++a) {
+        const int f = c.first + a, l = c.last - (drop - a);
+        found = f <= lo && l >= hi && (l - f + 1) - held >= kRoundObjectRemainder &&
+                algebraicCircleNear(f, l) && circleConsistent(f, l, nullptr);
+      }
+    if (found)
       for (std::size_t j = i; j < e; ++j)
         if (pieces_[j].type == Piece::Type::line) pieces_[j].round = true;
     i = e;
