@@ -1059,25 +1059,35 @@ TEST(LandmarkPipeline, APostReadAsALineAndARemainderMakesNoVirtualCornerNorEdges
   // post. Noise now and then makes the post's readings a line and a few readings that no
   // landmark holds, though a circle explains all of them: that line is a round object's, and it
   // makes no virtual corner with the side wall and has no edges. The board's line keeps both.
-  auto outcomes = [](bool post, int& lines, int& corners, int& edges) {
+  auto outcomes = [](bool post, bool mixed, int& lines, int& corners, int& edges) {
     ScanExtractor ex;
     ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
-    std::mt19937_64 rng(post ? 31 : 32);
+    std::mt19937_64 rng(post ? (mixed ? 33 : 31) : 32);
     std::normal_distribution<double> noise(0.0, 0.02);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
     const double step = deg2rad(0.5), start = -deg2rad(5.0), dist = 5.0, radius = 0.3;
     lines = corners = edges = 0;
     for (int k = 0; k < 400; ++k) {
       std::vector<double> r(51);
+      std::vector<char> on_post(r.size(), 0);
       for (std::size_t i = 0; i < r.size(); ++i) {
         const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
         double range = (dist + 2.0) / c;           // the wall behind
         const double side = s > 0 ? 1.2 / s : -1;  // the side wall's piece, x in [4.5, 6.5]
         if (side > 0 && side * c >= 4.5 && side * c <= 6.5) range = std::min(range, side);
         const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
-        if (post && disc >= 0) range = std::min(range, b - std::sqrt(disc));
+        if (post && disc >= 0 && b - std::sqrt(disc) < range) {
+          range = b - std::sqrt(disc);
+          on_post[i] = 1;
+        }
         if (!post && std::fabs((dist - radius) * std::tan(a)) <= radius)
           range = std::min(range, (dist - radius) / c);
         r[i] = range + noise(rng);
+        // Past the post's last beam: a no-return, then a mixed pixel.
+        if (mixed && i >= 2 && on_post[i - 2] && !on_post[i - 1]) {
+          r[i - 1] = std::numeric_limits<double>::quiet_NaN();
+          r[i] = r[i - 2] + uni(rng) * (range - r[i - 2]);
+        }
       }
       Landmarks lm;
       ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
@@ -1096,8 +1106,11 @@ TEST(LandmarkPipeline, APostReadAsALineAndARemainderMakesNoVirtualCornerNorEdges
     }
   };
   int post_lines, post_corners, post_edges, board_lines, board_corners, board_edges;
-  outcomes(true, post_lines, post_corners, post_edges);
-  outcomes(false, board_lines, board_corners, board_edges);
+  outcomes(true, false, post_lines, post_corners, post_edges);
+  outcomes(false, false, board_lines, board_corners, board_edges);
+  int mixed_lines, mixed_corners, mixed_edges;
+  outcomes(true, true, mixed_lines, mixed_corners, mixed_edges);
+
   // Measured: the post gives 21 such lines, with 10 virtual corners and 21 edges before the rule
   // (LandmarkPipeline::markRoundObjectLines) and 0 and 6 with it; the board 400 lines, 395
   // virtual corners and 789 edges either way.
@@ -1107,6 +1120,12 @@ TEST(LandmarkPipeline, APostReadAsALineAndARemainderMakesNoVirtualCornerNorEdges
   EXPECT_GE(board_lines, 390);
   EXPECT_GE(board_corners, 380);
   EXPECT_GE(board_edges, 760);
+  // With a no-return past the post's rim and a mixed pixel beyond, in its cluster: that reading
+  // is left out of the circle. 18 lines, 4 virtual corners and 5 edges (9 and 10 with no reading
+  // left out).
+  EXPECT_GE(mixed_lines, 10);
+  EXPECT_LE(mixed_corners, 6);
+  EXPECT_LE(mixed_edges, 7);
 }
 
 namespace {
