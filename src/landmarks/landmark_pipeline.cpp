@@ -749,11 +749,12 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
 
 // A small object read as a line and a remainder: its cluster stands in front of what lies
 // beside it, is no wider than the largest circle, holds at least kRoundObjectRemainder readings
-// that no landmark holds, and a circle through all its readings passes the circle's test. Noise
-// made a round object's readings look like a line and a few more (a 0.25 m post at 5.6 m, 10
-// readings at 2 cm: two lines leave 1.1 variances, the circle 7.6; docs/evaluation.md). The
-// line stays, but as a round line (Piece::round): no virtual corner and no edges. Also indexes
-// the lines' pieces and round flags for the corners and edges.
+// that no landmark holds, and a circle through its readings (a stray one or two of no landmark
+// at its ends left out) passes the circle's test. Noise made a round object's readings look
+// like a line and a few more (a 0.25 m post at 5.6 m, 10 readings at 2 cm: two lines leave 1.1
+// variances, the circle 7.6; docs/evaluation.md). The line stays, but as a round line
+// (Piece::round): no virtual corner and no edges. Also indexes the lines' pieces and round
+// flags for the corners and edges.
 void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
   const Scan& s = *scan_;
   const int m = params_.lines.max_end_outliers;
