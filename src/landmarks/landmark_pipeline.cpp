@@ -231,18 +231,14 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   if (before < 0 || after < 0 || before + after < 1) return SmallObject::line;
   const bool at_view_edge = before + after == 1;
   if (at_view_edge && n < 2 * params_.lines.min_points) return SmallObject::line;
-  if (std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) > 2.0 * params_.circles.max_radius)
-    return SmallObject::line;
+  if (!noWiderThanACircle(first, last)) return SmallObject::line;
   const LineResidual line = lineResidualFromScan(s, first, last);
   // The circle's residual is not negative: a line this close needs no fit to lean either way.
   if (!line.ok || line.rss <= kAkaike * rangeVariance()) return SmallObject::line;
-  // The algebraic circle (O(1) from the prefix sums) must pass the circle's chi-square test
-  // first, as in the circle-or-two-lines test: on a flat cluster it does not, and the
-  // iterative fit is not needed to say no.
-  double xc, yc, rho, rss;
-  if (!circleFromScan(s, first, last, xc, yc, rho, rss) || rho > 2.0 * params_.circles.max_radius ||
-      rss > rangeVariance() * chi2(n - 3))
-    return SmallObject::line;
+  // The algebraic circle must pass the circle's chi-square test first, as in the
+  // circle-or-two-lines test: on a flat cluster it does not, and the iterative fit is not
+  // needed to say no.
+  if (!algebraicCircleNear(first, last, 1.0)) return SmallObject::line;
   if (!circleConsistent(first, last, fit)) return SmallObject::line;
   const double gain = (line.rss - fit->rms * fit->rms * n) / rangeVariance();
   if (at_view_edge) return gain > kMargin ? SmallObject::circle : SmallObject::line;
@@ -263,12 +259,19 @@ int LandmarkPipeline::inFrontOfBeside(int k, int step) const {
 
 // Could the fitted circle on [first, last] pass its test? The algebraic circle, O(1) from the
 // prefix sums, is biased small on a short noisy arc, which its residual overstates: it is only
-// asked for a radius within twice the largest and a residual within four times the test's.
-bool LandmarkPipeline::algebraicCircleNear(int first, int last) const {
+// asked for a radius within twice the largest and a residual within `margin` times the test's.
+bool LandmarkPipeline::algebraicCircleNear(int first, int last, double margin) const {
   double xc, yc, rho, rss;
   return circleFromScan(*scan_, first, last, xc, yc, rho, rss) &&
          rho <= 2.0 * params_.circles.max_radius &&
-         rss <= 4.0 * rangeVariance() * chi2(last - first + 1 - 3);
+         rss <= margin * rangeVariance() * chi2(last - first + 1 - 3);
+}
+
+// Readings [first, last] span no more than the largest circle's diameter.
+bool LandmarkPipeline::noWiderThanACircle(int first, int last) const {
+  const Scan& s = *scan_;
+  return std::hypot(s.x[last] - s.x[first], s.y[last] - s.y[first]) <=
+         2.0 * params_.circles.max_radius;
 }
 
 bool LandmarkPipeline::circleConsistent(int first, int last, CircleFit* out) const {
@@ -756,7 +759,6 @@ bool LandmarkPipeline::meetPastWallReadings(const Landmarks& out, std::size_t j,
 // (Piece::round): no virtual corner and no edges. Also indexes the lines' pieces and round
 // flags for the corners and edges.
 void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
-  const Scan& s = *scan_;
   const int m = params_.lines.max_end_outliers;
   for (std::size_t i = 0; i < pieces_.size();) {
     // The pieces of one cluster are consecutive; lo and hi bound the readings landmarks hold.
@@ -772,9 +774,8 @@ void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
       hi = p.last;
     }
     const Cluster& c = segmentation_.clusters[pieces_[i].cluster];
-    bool round = has_line && inFrontOfBeside(c.first, -1) > 0 && inFrontOfBeside(c.last, +1) > 0 &&
-                 std::hypot(s.x[c.last] - s.x[c.first], s.y[c.last] - s.y[c.first]) <=
-                     2.0 * params_.circles.max_radius;
+    const bool round = has_line && inFrontOfBeside(c.first, -1) > 0 &&
+                       inFrontOfBeside(c.last, +1) > 0 && noWiderThanACircle(c.first, c.last);
     // Up to max_end_outliers readings of no landmark at either end (a mixed pixel) may be left
     // out of the circle, as the line test leaves them out of a line; fewest first.
     bool found = false;
@@ -782,7 +783,7 @@ void LandmarkPipeline::markRoundObjectLines(const Landmarks& out) {
       for (int a = std::max(0, drop - m); !found && a <= std::min(drop, m); ++a) {
         const int f = c.first + a, l = c.last - (drop - a);
         found = f <= lo && l >= hi && (l - f + 1) - held >= kRoundObjectRemainder &&
-                algebraicCircleNear(f, l) && circleConsistent(f, l, nullptr);
+                algebraicCircleNear(f, l, 4.0) && circleConsistent(f, l, nullptr);
       }
     if (found)
       for (std::size_t j = i; j < e; ++j)

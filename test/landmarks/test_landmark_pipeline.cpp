@@ -624,8 +624,7 @@ TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
   // 5-8 readings at 1 cm, which a circle may explain better than a line as well, is too few
   // readings to tell a corner cut by the view from a round object: no circle.
   for (bool on : {true, false}) {
-    LandmarkParams params;
-    params.noise.sigma_range = 0.02;
+    LandmarkParams params = twoCentimetres();
     params.circles.small_objects = on;
     ScanExtractor ex;
     ASSERT_TRUE(ex.setParams(params).ok());

@@ -52,7 +52,8 @@ class LandmarkPipeline {
  private:
   bool lineConsistent(int first, int last) const;
   bool circleConsistent(int first, int last, CircleFit* fit) const;
-  bool algebraicCircleNear(int first, int last) const;
+  bool algebraicCircleNear(int first, int last, double margin) const;
+  bool noWiderThanACircle(int first, int last) const;
   bool circleBeatsTwoLines(int first, int last) const;
   /// CircleRules::small_objects on [first, last] of `cluster`, with the circle's fit.
   enum class SmallObject { line, circle, round_line };
