@@ -330,6 +330,39 @@ void sandwichTerms(CircleFitOptions::Residual kind, const double* x, const doubl
   }
 }
 
+// The first-order (sandwich) covariance A^-1 B A^-1 of the fit at the circle u; false where
+// the normal matrix A is singular there.
+bool sandwichCovarianceAt(const CircleNormals& normal, const NoiseModel& noise,
+                          const Eigen::Vector3d& u, Eigen::Matrix3d& C) {
+  Eigen::Matrix3d A, B;
+  if (normal.kind == CircleFitOptions::Residual::range) {
+    // The default residual in one pass over the readings.
+    const double k = u[0] * u[0] + u[1] * u[1] - u[2] * u[2];
+    double a[6] = {0, 0, 0, 0, 0, 0}, w[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < normal.n; ++i) {
+      const double c = normal.bc[i], sn = normal.bs[i];
+      const RangeResidual q(normal.x[i], normal.y[i], normal.r[i], c, sn, u, k);
+      const double v = q.variance(noise, normal.r[i], c, sn);
+      const double j[6] = {q.jx * q.jx, q.jx * q.jy, q.jx * q.jr,
+                           q.jy * q.jy, q.jy * q.jr, q.jr * q.jr};
+      for (int m = 0; m < 6; ++m) a[m] += j[m], w[m] += v * j[m];
+    }
+    A << a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5];
+    B << w[0], w[1], w[2], w[1], w[3], w[4], w[2], w[4], w[5];
+  } else {
+    Eigen::Vector3d b;
+    double rss;
+    normal(u, A, b);
+    sandwichTerms(normal.kind, normal.x, normal.y, normal.r, normal.n, noise, normal.bc, normal.bs,
+                  u, A, B, rss);
+  }
+  const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
+  if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) return false;
+  const Eigen::Matrix3d Ai = A.inverse();
+  C = Ai * B * Ai;
+  return C.allFinite();
+}
+
 }  // namespace
 
 double circleRangeResidual(double x, double y, double r, const Eigen::Vector3d& circle,
@@ -403,6 +436,36 @@ CircleFit fitCircleLMFrom(const double* x, const double* y, const double* r, con
   f.jtj = A;
   if (!converged) f.status = Status::error(StatusCode::not_converged, "iteration limit reached");
   return f;
+}
+
+Eigen::Matrix3d circleCovarianceOverItsUncertainty(const double* x, const double* y,
+                                                   const double* r, int n, const NoiseModel& noise,
+                                                   const CircleFitOptions& options,
+                                                   const Eigen::Vector3d& circle,
+                                                   const Eigen::Matrix3d& cov) {
+  if (!(std::sqrt(cov(2, 2)) >= kSecondOrderMinRelativeSigma * circle[2])) return cov;
+  const Eigen::LLT<Eigen::Matrix3d> llt(cov);
+  if (n < 3 || llt.info() != Eigen::Success) return cov;
+  thread_local std::vector<double> bc, bs;
+  if (options.residual == CircleFitOptions::Residual::range) beamDirections(x, y, r, n, bc, bs);
+  const CircleNormals normal{x, y, r, n, options.residual, bc, bs};
+  Eigen::Matrix3d at;
+  if (!sandwichCovarianceAt(normal, noise, circle, at)) return cov;
+  // The unscented transform's sigma points of a 3-vector (kappa = 0): circle +- sqrt(3) L e_j,
+  // equally weighted, with L L^T = cov.
+  const Eigen::Matrix3d L = std::sqrt(3.0) * llt.matrixL().toDenseMatrix();
+  Eigen::Matrix3d mean = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::Vector3d u = circle + (j % 2 ? -1.0 : 1.0) * L.col(j / 2);
+    Eigen::Matrix3d C;
+    // A sigma point past a zero radius (an arc so shallow that its circle is hardly fixed) or
+    // where the readings fix no circle: the covariance is left as it is.
+    if (!(u[2] > 0) || !sandwichCovarianceAt(normal, noise, u, C)) return cov;
+    mean += C / 6.0;
+  }
+  const Eigen::Matrix3d out = cov + (mean - at);
+  if (Eigen::LLT<Eigen::Matrix3d>(out).info() != Eigen::Success) return cov;
+  return out;
 }
 
 CircleFit fitCircleLM(const Scan& scan, int first, int last, const NoiseModel& noise,

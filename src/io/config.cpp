@@ -208,6 +208,8 @@ const Sections& keys() {
         {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
         {"min_facing_cosine",
          plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
+        {"second_order_covariance",
+         plain<bool>([](P& p) -> bool& { return p.circles.second_order_covariance; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

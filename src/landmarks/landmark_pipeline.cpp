@@ -692,6 +692,10 @@ void LandmarkPipeline::fitPieces(Landmarks& out) {
       c.yc = f.yc;
       c.rho = f.rho;
       c.cov = f.cov;
+      if (params_.circles.second_order_covariance && cm == CircleRules::Method::lm)
+        c.cov = circleCovarianceOverItsUncertainty(s.x.data() + p.first, s.y.data() + p.first,
+                                                   s.r.data() + p.first, n, params_.noise,
+                                                   params_.circles.fit, {f.xc, f.yc, f.rho}, f.cov);
       c.first = s.beam[p.first];
       c.last = s.beam[p.last];
       c.n = n;

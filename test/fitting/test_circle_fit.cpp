@@ -13,13 +13,16 @@ namespace {
 struct Readings {
   std::vector<double> x, y, r, phi;
 };
-// Laser readings of the near side of a circle seen from the origin.
-Readings arc(double xc, double yc, double rho, double step, double sr, std::mt19937& rng) {
+// Laser readings of the near side of a circle seen from the origin, over `seen` of the angle
+// it subtends (1: up to the rims, where the beams graze it), the first beam `phase` of a step
+// inside it.
+Readings arc(double xc, double yc, double rho, double step, double sr, std::mt19937& rng,
+             double seen = 0.98, double phase = 0.0) {
   std::normal_distribution<double> g(0.0, 1.0);
   Readings o;
-  const double dist = std::hypot(xc, yc), half = std::asin(rho / dist) * 0.98,
+  const double dist = std::hypot(xc, yc), half = std::asin(rho / dist) * seen,
                mid = std::atan2(yc, xc);
-  for (double ph = mid - half; ph <= mid + half; ph += step) {
+  for (double ph = mid - half + phase * step; ph <= mid + half; ph += step) {
     const Eigen::Vector2d u(std::cos(ph), std::sin(ph)), w(-xc, -yc);
     const double b = u.dot(w), c = w.squaredNorm() - rho * rho;
     const double r = -b - std::sqrt(b * b - c) + sr * g(rng);
@@ -255,4 +258,49 @@ TEST(CircleFit, ItsResidualGradientAndNormalMatrixDescribeTheFit) {
   EXPECT_NEAR(g.yc, f.yc, 1e-7);
   EXPECT_NEAR(g.rho, f.rho, 1e-7);
   EXPECT_LE(g.iterations, 2);
+}
+
+TEST(CircleFit, TheCovarianceOverItsUncertaintyIsHonestForASmallNoisyCircle) {
+  // A 0.15 m bin 1.5 m away at 2 cm (about 22 readings at 0.5 degrees), 1000 fits: the
+  // first-order covariance is optimistic (NEES/dof 1.47; the fits too small meet their rim beams
+  // at more grazing incidence and report the smallest covariances). Averaged over the circle's
+  // uncertainty it is less so (1.32), also where the fit is too small, and not cautious (what
+  // is left is the fit's own second-order error). A 0.5 m pillar at 1 cm keeps its covariance
+  // (radius sigma under 2 %).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);  // where the beams fall on the bin
+  NoiseModel n;
+  n.sigma_range = 0.02;
+  CircleFitOptions o;
+  double first = 0, second = 0, first_small = 0, second_small = 0;
+  int trials = 0, small = 0;
+  for (int t = 0; t < 1000; ++t) {
+    const Readings a = arc(1.5, 0.2, 0.15, deg2rad(0.5), n.sigma_range, rng, 1.0, u(rng));
+    const CircleFit f = fit(a, n, o);
+    ASSERT_TRUE(f.status.ok());
+    const Eigen::Matrix3d c2 = circleCovarianceOverItsUncertainty(
+        a.x.data(), a.y.data(), a.r.data(), static_cast<int>(a.x.size()), n, o, {f.xc, f.yc, f.rho},
+        f.cov);
+    const Eigen::Vector3d e(f.xc - 1.5, f.yc - 0.2, f.rho - 0.15);
+    const double n1 = e.dot(f.cov.ldlt().solve(e)) / 3, n2 = e.dot(c2.ldlt().solve(e)) / 3;
+    first += n1, second += n2, ++trials;
+    if (e[2] < -0.01) first_small += n1, second_small += n2, ++small;
+  }
+  SCOPED_TRACE("NEES/dof first order " + std::to_string(first / trials) + ", second " +
+               std::to_string(second / trials));
+  EXPECT_GT(first / trials, 1.35);
+  EXPECT_GT(second / trials, 0.8);
+  EXPECT_LT(second / trials, 0.92 * first / trials);
+  ASSERT_GT(small, 50);
+  EXPECT_LT(second_small / small, 0.9 * first_small / small);
+
+  n.sigma_range = 0.01;
+  const Readings big = arc(3.0, 0.0, 0.5, deg2rad(0.5), n.sigma_range, rng);
+  const CircleFit g = fit(big, n, o);
+  ASSERT_TRUE(g.status.ok());
+  ASSERT_LT(std::sqrt(g.cov(2, 2)), kSecondOrderMinRelativeSigma * g.rho);
+  const Eigen::Matrix3d same = circleCovarianceOverItsUncertainty(
+      big.x.data(), big.y.data(), big.r.data(), static_cast<int>(big.x.size()), n, o,
+      {g.xc, g.yc, g.rho}, g.cov);
+  EXPECT_TRUE(same.isApprox(g.cov));
 }

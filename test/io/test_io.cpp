@@ -285,6 +285,13 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), e).ok());
   EXPECT_DOUBLE_EQ(e.circles.min_facing_cosine, -1.0);
   EXPECT_FALSE(io::parseParamsYaml("circles:\n  min_facing_cosine: 2\n", c).ok());
+  // The circles' second-order covariance: on by default, turned off by its key, and printed.
+  EXPECT_TRUE(c.circles.second_order_covariance);
+  ASSERT_TRUE(io::parseParamsYaml("circles:\n  second_order_covariance: false\n", c).ok());
+  EXPECT_FALSE(c.circles.second_order_covariance);
+  LandmarkParams g;
+  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), g).ok());
+  EXPECT_FALSE(g.circles.second_order_covariance);
   // The mixed-pixel prior: 0.3 by default, set and printed; a certainty is no prior.
   EXPECT_DOUBLE_EQ(LandmarkParams().noise.mixed_pixel_probability, 0.3);
   ASSERT_TRUE(io::parseParamsYaml("noise:\n  mixed_pixel_probability: 0\n", c).ok());

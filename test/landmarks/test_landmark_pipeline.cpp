@@ -712,45 +712,57 @@ TEST(LandmarkPipeline, ACircleIsSeenOnItsNearHalfOnly) {
 
 TEST(LandmarkPipeline, ACirclesCovarianceIsHonestFromEnoughReadings) {
   // A 0.25 m post from 2 to 20 m (50 down to 5 readings at 0.25 degree steps), 400 scans at
-  // each range: the circles' NEES/dof by their number of readings. At 1 cm it is honest from 5
-  // readings on; at 2 cm from 9 (from 5 to 8 readings, 1.5-1.7: the first-order covariance of so
-  // short a noisy arc is too small).
+  // each range: the circles' NEES/dof, from 7 readings on and below. At 1 cm it is honest from 5
+  // readings on (1.02; 1.04 at first order). At 2 cm: 1.12 from 7 readings on (1.18 at first
+  // order); the 5-reading circles' first-order covariance is too small (1.71) and averaged over
+  // their uncertainty much less so (1.18 in this draw; their mean is carried by a few fits, 1.6
+  // in another).
   for (double sigma : {0.01, 0.02}) {
-    LandmarkParams params;
-    params.noise.sigma_range = sigma;
-    ScanExtractor ex;
-    ASSERT_TRUE(ex.setParams(params).ok());
-    std::mt19937_64 rng(9);
-    const int min_readings = sigma < 0.015 ? 5 : 9;
-    double few = 0, enough = 0;
-    int n_few = 0, n_enough = 0;
-    for (double dist : {2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0, 17.0, 20.0}) {
-      for (int k = 0; k < 400; ++k) {
-        const double step = deg2rad(0.25), start = -deg2rad(135.0), radius = 0.25;
-        std::normal_distribution<double> noise(0.0, sigma);
-        std::vector<double> r(1081, std::numeric_limits<double>::quiet_NaN());
-        for (std::size_t i = 0; i < r.size(); ++i) {
-          const double c = std::cos(start + step * static_cast<double>(i));
-          const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
-          if (disc >= 0 && b > 0) r[i] = b - std::sqrt(disc) + noise(rng);
-        }
-        Landmarks lm;
-        ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
-        for (const auto& c : lm.circles) {
-          const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
-          const double nees = e.dot(c.cov.ldlt().solve(e)) / 3.0;
-          if (c.n >= min_readings)
-            enough += nees, ++n_enough;
-          else
-            few += nees, ++n_few;
+    SCOPED_TRACE("sigma " + std::to_string(sigma));
+    double few[2] = {0, 0}, enough[2] = {0, 0};
+    int n_few[2] = {0, 0}, n_enough[2] = {0, 0};
+    for (int second : {0, 1}) {
+      LandmarkParams params;
+      params.noise.sigma_range = sigma;
+      params.circles.second_order_covariance = second == 1;
+      ScanExtractor ex;
+      ASSERT_TRUE(ex.setParams(params).ok());
+      std::mt19937_64 rng(9);
+      for (double dist : {2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0, 17.0, 20.0}) {
+        for (int k = 0; k < 400; ++k) {
+          const double step = deg2rad(0.25), start = -deg2rad(135.0), radius = 0.25;
+          std::normal_distribution<double> noise(0.0, sigma);
+          std::vector<double> r(1081, std::numeric_limits<double>::quiet_NaN());
+          for (std::size_t i = 0; i < r.size(); ++i) {
+            const double c = std::cos(start + step * static_cast<double>(i));
+            const double b = dist * c, disc = b * b - (dist * dist - radius * radius);
+            if (disc >= 0 && b > 0) r[i] = b - std::sqrt(disc) + noise(rng);
+          }
+          Landmarks lm;
+          ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+          for (const auto& c : lm.circles) {
+            const Eigen::Vector3d e(c.xc - dist, c.yc, c.rho - radius);
+            const double nees = e.dot(c.cov.ldlt().solve(e)) / 3.0;
+            if (c.n >= 7)
+              enough[second] += nees, ++n_enough[second];
+            else
+              few[second] += nees, ++n_few[second];
+          }
         }
       }
+      ASSERT_GT(n_enough[second], 3000);
+      enough[second] /= n_enough[second];
+      if (n_few[second] > 0) few[second] /= n_few[second];
     }
-    SCOPED_TRACE("sigma " + std::to_string(sigma));
-    ASSERT_GT(n_enough, 3000);
-    EXPECT_GT(enough / n_enough, 0.8);
-    EXPECT_LT(enough / n_enough, 1.25);
-    if (n_few > 0) EXPECT_GT(few / n_few, 1.3);  // below the minimum: overconfident
+    EXPECT_GT(enough[1], 0.8);
+    EXPECT_LT(enough[1], 1.25);
+    EXPECT_LE(enough[1], enough[0]);
+    if (sigma > 0.015) {
+      ASSERT_GT(n_few[1], 200);
+      EXPECT_GT(few[0], 1.3);  // first order: overconfident
+      EXPECT_LT(few[1], 0.8 * few[0]);
+      EXPECT_GT(few[1], 0.8);
+    }
   }
 }
 
@@ -827,7 +839,7 @@ TEST(LandmarkPipeline, ACirclesRimMixedPixelWidensItsCovariance) {
   // The post 1.5 m before the wall, each rim reading mixed with probability 0.3. Weighing the rim
   // readings by that prior (NoiseModel::mixed_pixel_probability) keeps the circles' NEES/dof where
   // it is without mixed pixels; taking every reading as true leaves it overconfident. Circles of 9
-  // readings or more: the minimum for an honest covariance at 2 cm
+  // readings or more, clear of the few-reading circles whose covariance is least accurate at 2 cm
   // (ACirclesCovarianceIsHonestFromEnoughReadings).
   expectRimWeighingHonest(1.5, 1.4);
 }

@@ -83,6 +83,26 @@ CircleFit fitCircleLM(const Scan& scan, int first, int last, const NoiseModel& n
 CircleFit fitCircleLMFrom(const double* x, const double* y, const double* r, const double* phi,
                           int n, const NoiseModel& noise, const CircleFitOptions& options,
                           const Eigen::Vector3d* start);
+/// Relative standard deviation of the radius below which circleCovarianceOverItsUncertainty
+/// leaves a covariance as it is: there the correction moves no scene's circle NEES/dof by more
+/// than 0.01 (docs/evaluation.md), and a well-seen circle is spared its seven passes.
+constexpr double kSecondOrderMinRelativeSigma = 0.02;
+
+/// The covariance cov of a fit of the n readings at circle (xc, yc, rho) to second order in the
+/// circle's uncertainty: cov plus how much the first-order covariance grows on average over the
+/// circle's own uncertainty (the mean of its values at the unscented transform's six sigma
+/// points of cov, less its value at the circle). Where the fit's covariance changes fast with the
+/// circle, first order is optimistic exactly when the fit is off: a circle fitted too small
+/// meets its rim beams at more grazing incidence, where the range residual's slope 1 / cos is
+/// largest, and its first-order covariance is the smaller the smaller the fit (docs/evaluation.md).
+/// cov may hold more than the first-order term (the rims' mixed-pixel weighing); it is returned
+/// unchanged where sqrt(cov(2, 2)) < kSecondOrderMinRelativeSigma rho, where a sigma point fixes
+/// no circle, or where the sum is not positive definite.
+Eigen::Matrix3d circleCovarianceOverItsUncertainty(const double* x, const double* y,
+                                                   const double* r, int n, const NoiseModel& noise,
+                                                   const CircleFitOptions& options,
+                                                   const Eigen::Vector3d& circle,
+                                                   const Eigen::Matrix3d& cov);
 /// The range residual that fitCircleLM minimises (CircleFitOptions::Residual::range) for one
 /// reading at (x, y), range r, against the circle (xc, yc, rho), with its gradient with respect
 /// to (xc, yc, rho).

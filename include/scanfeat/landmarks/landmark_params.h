@@ -68,6 +68,11 @@ struct CircleRules {
   /// cosine is at least min_facing_cosine at every reading; below 0, the slack for a noisy short
   /// arc's centre. -1 = no test.
   double min_facing_cosine = -0.5;
+  /// A reported circle's covariance (from the Levenberg-Marquardt fit, method lm) to second
+  /// order in its own uncertainty (circleCovarianceOverItsUncertainty): a small circle seen at
+  /// 2 cm noise has a first-order covariance that is optimistic when its fit is too small.
+  /// Only the covariance changes, not which circles are found.
+  bool second_order_covariance = true;
   CircleFitOptions fit;
 };
 
