@@ -270,13 +270,20 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
-  // The small-object circle test is on by default, turned off by its key, and printed.
-  EXPECT_TRUE(c.circles.small_objects);
-  ASSERT_TRUE(io::parseParamsYaml("circles:\n  small_objects: false\n", c).ok());
-  EXPECT_FALSE(c.circles.small_objects);
-  LandmarkParams d;
-  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
-  EXPECT_FALSE(d.circles.small_objects);
+  // Circle switches that are on by default, turned off by their key, and printed.
+  auto onTurnedOffAndPrinted = [&](const std::string& key, auto get) {
+    SCOPED_TRACE(key);
+    EXPECT_TRUE(get(c));
+    ASSERT_TRUE(io::parseParamsYaml("circles:\n  " + key + ": false\n", c).ok());
+    EXPECT_FALSE(get(c));
+    LandmarkParams printed;
+    ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), printed).ok());
+    EXPECT_FALSE(get(printed));
+  };
+  onTurnedOffAndPrinted("small_objects",
+                        [](const LandmarkParams& p) { return p.circles.small_objects; });
+  onTurnedOffAndPrinted("second_order_covariance",
+                        [](const LandmarkParams& p) { return p.circles.second_order_covariance; });
   // The circles' near-half test: -0.5 by default, set and printed.
   EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -0.5);
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  min_facing_cosine: -1\n", c).ok());
@@ -285,13 +292,6 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), e).ok());
   EXPECT_DOUBLE_EQ(e.circles.min_facing_cosine, -1.0);
   EXPECT_FALSE(io::parseParamsYaml("circles:\n  min_facing_cosine: 2\n", c).ok());
-  // The circles' second-order covariance: on by default, turned off by its key, and printed.
-  EXPECT_TRUE(c.circles.second_order_covariance);
-  ASSERT_TRUE(io::parseParamsYaml("circles:\n  second_order_covariance: false\n", c).ok());
-  EXPECT_FALSE(c.circles.second_order_covariance);
-  LandmarkParams g;
-  ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), g).ok());
-  EXPECT_FALSE(g.circles.second_order_covariance);
   // The mixed-pixel prior: 0.3 by default, set and printed; a certainty is no prior.
   EXPECT_DOUBLE_EQ(LandmarkParams().noise.mixed_pixel_probability, 0.3);
   ASSERT_TRUE(io::parseParamsYaml("noise:\n  mixed_pixel_probability: 0\n", c).ok());
@@ -303,6 +303,7 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_EQ(LandmarkParams().corners.virtual_max_sigma, 0.1);
   ASSERT_TRUE(io::parseParamsYaml("corners:\n  virtual_max_sigma: 0.25\n", c).ok());
   EXPECT_EQ(c.corners.virtual_max_sigma, 0.25);
+  LandmarkParams d;
   ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), d).ok());
   EXPECT_EQ(d.corners.virtual_max_sigma, 0.25);
   EXPECT_FALSE(io::parseParamsYaml("corners:\n  virtual_max_sigma: -1\n", c).ok());
