@@ -330,6 +330,13 @@ void sandwichTerms(CircleFitOptions::Residual kind, const double* x, const doubl
   }
 }
 
+// A 3 x 3 normal matrix is singular when its determinant vanishes against its scale (collinear
+// points, or all points on the centre).
+bool isSingular(const Eigen::Matrix3d& A) {
+  const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
+  return !(std::fabs(det) > 1e-12 * scale * scale * scale);
+}
+
 // The first-order (sandwich) covariance A^-1 B A^-1 of the fit at the circle u; false where
 // the normal matrix A is singular there.
 bool sandwichCovarianceAt(const CircleNormals& normal, const NoiseModel& noise,
@@ -356,8 +363,7 @@ bool sandwichCovarianceAt(const CircleNormals& normal, const NoiseModel& noise,
     sandwichTerms(normal.kind, normal.x, normal.y, normal.r, normal.n, noise, normal.bc, normal.bs,
                   u, A, B, rss);
   }
-  const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
-  if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) return false;
+  if (isSingular(A)) return false;
   const Eigen::Matrix3d Ai = A.inverse();
   C = Ai * B * Ai;
   return C.allFinite();
@@ -418,10 +424,8 @@ CircleFit fitCircleLMFrom(const double* x, const double* y, const double* r, con
   double rss = 0;
   sandwichTerms(kind, x, y, r, n, noise, bc, bs, u, A, B, rss);
   f.rms = std::sqrt(rss / n);
-  // A 3 x 3 inverse in closed form (cofactors); singular when the determinant vanishes
-  // against the matrix's scale (collinear points, or all points on the centre).
-  const double det = A.determinant(), scale = A.cwiseAbs().maxCoeff();
-  if (!(std::fabs(det) > 1e-12 * scale * scale * scale)) {
+  // A 3 x 3 inverse in closed form (cofactors).
+  if (isSingular(A)) {
     f.status =
         Status::error(StatusCode::degenerate, "circle parameters are not determined by the points");
     return f;
