@@ -343,7 +343,8 @@ bool sandwichCovarianceAt(const CircleNormals& normal, const NoiseModel& noise,
                           const Eigen::Vector3d& u, Eigen::Matrix3d& C) {
   Eigen::Matrix3d A, B;
   if (normal.kind == CircleFitOptions::Residual::range) {
-    // The default residual in one pass over the readings.
+    // The default residual in one pass over the readings, where CircleNormals and sandwichTerms
+    // take one each: this runs seven times per reported circle.
     const double k = u[0] * u[0] + u[1] * u[1] - u[2] * u[2];
     double a[6] = {0, 0, 0, 0, 0, 0}, w[6] = {0, 0, 0, 0, 0, 0};
     for (int i = 0; i < normal.n; ++i) {
