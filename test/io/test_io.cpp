@@ -270,7 +270,8 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
-  // Circle switches that are on by default, turned off by their key, and printed.
+  // Circle switches that are on by default, turned off by their key, and printed; a value that
+  // is no bool names the key.
   auto onTurnedOffAndPrinted = [&](const std::string& key, auto get) {
     SCOPED_TRACE(key);
     EXPECT_TRUE(get(c));
@@ -279,6 +280,9 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
     LandmarkParams printed;
     ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), printed).ok());
     EXPECT_FALSE(get(printed));
+    const Status wrong = io::parseParamsYaml("circles:\n  " + key + ": maybe\n", printed);
+    EXPECT_FALSE(wrong.ok());
+    EXPECT_NE(wrong.message.find("circles." + key), std::string::npos) << wrong.message;
   };
   onTurnedOffAndPrinted("small_objects",
                         [](const LandmarkParams& p) { return p.circles.small_objects; });
