@@ -210,6 +210,7 @@ const Sections& keys() {
          plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
         {"second_order_covariance",
          plain<bool>([](P& p) -> bool& { return p.circles.second_order_covariance; })},
+        {"fitted_selection", plain<bool>([](P& p) -> bool& { return p.circles.fitted_selection; })},
         {"ellipse_method", kindChoice<EllipseFitter>(
                                [](P& p) -> EllipseFitter& { return p.circles.ellipse_method; })},
         {"min_radius", plain<double>([](P& p) -> double& { return p.circles.min_radius; })},

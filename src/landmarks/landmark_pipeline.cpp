@@ -132,6 +132,24 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
              .split < 0;
 }
 
+// CircleRules::fitted_selection: the circle-or-two-lines test again, with the fitted circle's
+// residual instead of the algebraic one, where the algebraic circle passes the circle's test.
+// Only readings in front of what lies beside them: a corner of two short faces is explained by
+// a small circle about as well as a post is, but one of its ends lies in front of its
+// neighbour. The iterative fit runs only where the algebraic circle has lost that test.
+bool LandmarkPipeline::fittedCircleBeatsTwoLines(int first, int last, CircleFit* fit) const {
+  using C = CurvatureSegmentationParams::Classifier;
+  if (!params_.circles.fitted_selection || params_.segmentation.classifier != C::fit) return false;
+  const int n = last - first + 1;
+  if (n < params_.circles.min_points || !noWiderThanACircle(first, last)) return false;
+  if (inFrontOfBeside(first, -1) < 0 || inFrontOfBeside(last, +1) < 0) return false;
+  if (!algebraicCircleNear(first, last, 1.0) || !circleConsistent(first, last, fit)) return false;
+  const double var = rangeVariance(), rss = fit->rms * fit->rms * n;
+  return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(static_cast<double>(n)) * var,
+                          true)
+             .split < 0;
+}
+
 // A circle's rim reading beside a depth jump may be a mixed pixel: a range between the object
 // and what lies behind it. It is the reading that fixes a short arc's circle most (the rim is
 // where the range changes fastest with the centre), and the data cannot tell it from a true rim
@@ -474,7 +492,8 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     }
     p.type = Piece::Type::line;
     p.round = small == SmallObject::round_line;
-  } else if (curveCandidate(first, last) && circleConsistent(first, last, &circle_fit_)) {
+  } else if (curveCandidate(first, last) ? circleConsistent(first, last, &circle_fit_)
+                                         : fittedCircleBeatsTwoLines(first, last, &circle_fit_)) {
     p.type = Piece::Type::curve;
     weighMixedRims(p);
     p.fit = static_cast<int>(circle_fits_.size());
@@ -1149,6 +1168,12 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
                (params_.circles.ellipses && ellipseConsistent(cur.first, raw_[end].last));
       };
       while (--e >= j && !curved(e)) {
+      }
+      if (!(e >= j && e < raw_.size()) && params_.circles.fitted_selection) {
+        CircleFit fit;
+        e = curveSearchEnd(j, cur.first);
+        while (--e >= j && !fittedCircleBeatsTwoLines(cur.first, raw_[e].last, &fit)) {
+        }
       }
       if (e >= j && e < raw_.size()) {
         cur.last = raw_[e].last;

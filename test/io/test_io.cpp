@@ -288,6 +288,8 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
                         [](const LandmarkParams& p) { return p.circles.small_objects; });
   onTurnedOffAndPrinted("second_order_covariance",
                         [](const LandmarkParams& p) { return p.circles.second_order_covariance; });
+  onTurnedOffAndPrinted("fitted_selection",
+                        [](const LandmarkParams& p) { return p.circles.fitted_selection; });
   // The circles' near-half test: -0.5 by default, set and printed.
   EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -0.5);
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  min_facing_cosine: -1\n", c).ok());

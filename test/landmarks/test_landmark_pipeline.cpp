@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <pcl/point_types.h>
@@ -622,16 +623,25 @@ TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
   // rim are farther and the circle explains them far better than a line, which passes the line
   // test only by the model-error floor and is too short to report. A box's edge seen there by
   // 5-8 readings at 1 cm, which a circle may explain better than a line as well, is too few
-  // readings to tell a corner cut by the view from a round object: no circle.
-  for (bool on : {true, false}) {
+  // readings to tell a corner cut by the view from a round object: no circle. Where the bin's
+  // readings fail the line test, circles.fitted_selection finds more of them: its algebraic
+  // circle, biased small, often loses to two lines where the fitted one wins.
+  struct Case {
+    bool small, fitted;
+    int min_bins, max_bins;  // of 200
+  };
+  // Measured: 87, 4, 151 and 32 of 200.
+  for (const Case& k : {Case{true, false, 70, 200}, Case{false, false, 0, 9},
+                        Case{true, true, 130, 200}, Case{false, true, 20, 50}}) {
     LandmarkParams params = twoCentimetres();
-    params.circles.small_objects = on;
+    params.circles.small_objects = k.small;
+    params.circles.fitted_selection = k.fitted;
     ScanExtractor ex;
     ASSERT_TRUE(ex.setParams(params).ok());
     std::mt19937_64 rng(11);
     int bins = 0;
     const int n = 200;
-    for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < n; ++i) {
       const std::vector<double> r = viewEdgeScan(true, 0.1, -0.6, 0.2, 0.02, rng);
       Landmarks lm;
       ASSERT_TRUE(
@@ -639,11 +649,10 @@ TEST(LandmarkPipeline, ABinCutByTheFieldOfViewIsACircleAndACornerThereIsNot) {
       for (const auto& c : lm.circles)
         bins += std::hypot(c.xc - 0.1, c.yc + 0.6) < 0.1 && std::fabs(c.rho - 0.2) < 0.06;
     }
-    SCOPED_TRACE(on ? "small_objects on" : "small_objects off");
-    if (on)
-      EXPECT_GT(bins, 0.35 * n);  // 87 of 200; 4 without the test
-    else
-      EXPECT_LT(bins, 0.05 * n);
+    SCOPED_TRACE(std::string("small_objects ") + (k.small ? "on" : "off") + ", fitted_selection " +
+                 (k.fitted ? "on" : "off"));
+    EXPECT_GE(bins, k.min_bins);
+    EXPECT_LE(bins, k.max_bins);
   }
   LandmarkParams params;
   ScanExtractor ex;
@@ -1062,6 +1071,61 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   EXPECT_GE(board_lines, 390);
   EXPECT_GE(board_edges, 700);
   EXPECT_LE(board_circles, 5);
+}
+
+TEST(LandmarkPipeline, AFarPostWhoseAlgebraicCircleLosesToTwoLinesIsStillACircle) {
+  // The street scene's posts at 10-25 m (scripts/evaluate.sh's far posts) at 2 cm with mixed
+  // pixels at 30 % of the depth jumps and 2 % dropouts. A post seen by 9-12 readings whose rim
+  // reading is mixed in by a few centimetres is too curved for the line test, and its
+  // algebraic circle, biased small on so short an arc, loses to two lines by the BIC: the post
+  // gave no landmark. With circles.fitted_selection the fitted circle is compared instead.
+  // Measured: 31 posts observable within tolerance, of which 28 found without it and 30 with;
+  // 46 visible, 34 and 36. Near the sensor, the laboratory at 1 cm: the same circles bar one
+  // more found, and no false positive. A box's corner there, one face head-on and one along
+  // the beams, is explained by a 5 cm circle about as well as a post's arc is; the test's
+  // condition that the readings lie in front of the readings beside them keeps it two faces.
+  struct Result {
+    double observable, visible, fp;
+  };
+  auto run = [](const sim::Scene& scene, double sigma, bool fitted, bool street) {
+    sim::SensorModel sensor;
+    if (street) {
+      sensor.beams = 1081;
+      sensor.fov = deg2rad(270.0);
+      sensor.max_range = scene.max_range;
+      sensor.mixed_pixel_probability = 0.3;
+      sensor.dropout_probability = 0.02;
+    }
+    sensor.sigma_range = sigma;
+    sim::Simulator simulator(scene, sensor, 1);
+    LandmarkParams params;
+    params.noise.sigma_range = sigma;
+    params.circles.fitted_selection = fitted;
+    LandmarkPipeline p(params);
+    eval::Evaluation ev;
+    for (const auto& pose : scene.trajectory) {
+      auto sc = simulator.scan(pose);
+      Landmarks lm = extract(sc, p);
+      if (street) {
+        eval::keepWithinRange(lm, 10.0, 25.0);
+        eval::keepWithinRange(sc.truth, 10.0, 25.0);
+      }
+      ev.add(sc.truth, lm);
+    }
+    SCOPED_TRACE(ev.table());
+    return Result{ev.observableRobustness(eval::kCircle), ev.robustness(eval::kCircle),
+                  ev.falsePositiveShare(eval::kCircle)};
+  };
+  const Result on = run(sim::streetScene(), 0.02, true, true);
+  const Result off = run(sim::streetScene(), 0.02, false, true);
+  EXPECT_GE(on.observable, 0.95);
+  EXPECT_LE(off.observable, 0.92);
+  EXPECT_GE(on.visible, off.visible + 0.04);
+  EXPECT_LE(on.fp, 0.05);
+  const Result lab_on = run(sim::laboratoryScene(), 0.01, true, false);
+  const Result lab_off = run(sim::laboratoryScene(), 0.01, false, false);
+  EXPECT_GE(lab_on.visible, lab_off.visible);
+  EXPECT_EQ(lab_on.fp, 0.0);
 }
 
 TEST(LandmarkPipeline, APostReadAsALineAndARemainderMakesNoVirtualCornerNorEdges) {

@@ -73,6 +73,12 @@ struct CircleRules {
   /// 2 cm noise has a first-order covariance that is optimistic when its fit is too small.
   /// Only the covariance changes, not which circles are found.
   bool second_order_covariance = true;
+  /// The circle-or-two-lines test (classifier fit) compares the algebraic circle, which is
+  /// biased small on a short noisy arc and overstates its residual. Where that circle passes
+  /// the circle's test but loses to two lines, readings in front of the readings beside them
+  /// (or of no return, as a convex object stands before its background) are compared again with
+  /// the fitted circle's residual: a post at 10-20 m seen by 9-12 readings at 2 cm noise.
+  bool fitted_selection = true;
   CircleFitOptions fit;
 };
 
