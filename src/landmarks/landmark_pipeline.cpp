@@ -141,9 +141,10 @@ bool LandmarkPipeline::fittedCircleBeatsTwoLines(int first, int last, CircleFit*
   using C = CurvatureSegmentationParams::Classifier;
   if (!params_.circles.fitted_selection || params_.segmentation.classifier != C::fit) return false;
   const int n = last - first + 1;
-  if (n < params_.circles.min_points || !noWiderThanACircle(first, last)) return false;
+  if (n < params_.circles.min_points) return false;
   if (inFrontOfBeside(first, -1) < 0 || inFrontOfBeside(last, +1) < 0) return false;
-  if (!algebraicCircleNear(first, last, 1.0) || !circleConsistent(first, last, fit)) return false;
+  if (!noWiderThanACircle(first, last) || !algebraicCircleNear(first, last, 1.0)) return false;
+  if (!circleConsistent(first, last, fit)) return false;
   const double var = rangeVariance(), rss = fit->rms * fit->rms * n;
   return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(static_cast<double>(n)) * var,
                           true)
@@ -1169,7 +1170,8 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
       };
       while (--e >= j && !curved(e)) {
       }
-      if (!(e >= j && e < raw_.size()) && params_.circles.fitted_selection) {
+      if (!(e >= j && e < raw_.size()) && params_.circles.fitted_selection &&
+          inFrontOfBeside(cur.first, -1) >= 0) {
         CircleFit fit;
         e = curveSearchEnd(j, cur.first);
         while (--e >= j && !fittedCircleBeatsTwoLines(cur.first, raw_[e].last, &fit)) {
