@@ -137,6 +137,7 @@ struct GroundTruthBuilder {
   const SensorModel& sensor;
   const VisibilityRules& rules;
   const std::vector<RayHit>& hits;
+  const std::vector<RayHit>& unmixed;  // the rays' hits before mixed pixels
   const std::vector<std::uint8_t>& on_surface;
   const Pose2& pose;
   double amin, inc;
@@ -149,12 +150,13 @@ struct GroundTruthBuilder {
   std::vector<double> px, py, pr, pp;
 
   GroundTruthBuilder(const Scene& sc, const SensorModel& se, const VisibilityRules& ru,
-                     const std::vector<RayHit>& h, const std::vector<std::uint8_t>& on,
-                     const Pose2& po, double a, double i)
+                     const std::vector<RayHit>& h, const std::vector<RayHit>& unmixed_hits,
+                     const std::vector<std::uint8_t>& on, const Pose2& po, double a, double i)
       : scene(sc),
         sensor(se),
         rules(ru),
         hits(h),
+        unmixed(unmixed_hits),
         on_surface(on),
         pose(po),
         amin(a),
@@ -181,6 +183,17 @@ struct GroundTruthBuilder {
     return dmax - (point(k) - point(j)).norm();
   }
   bool continuous(int j, int k) const { return margin(j, k) >= 0; }
+  // The breakpoint test between beams j < k on the ranges before mixed pixels.
+  bool continuousUnmixed(int j, int k) const {
+    if (k - j - 1 > rules.max_gap_beams) return false;
+    const double dmax = adaptiveBreakpointThreshold(unmixed[j].range, (k - j) * inc, rules.lambda,
+                                                    sensor.sigma_range);
+    const auto at = [&](int i) {
+      const double ph = amin + inc * i;
+      return Eigen::Vector2d(unmixed[i].range * std::cos(ph), unmixed[i].range * std::sin(ph));
+    };
+    return (at(k) - at(j)).norm() <= dmax;
+  }
   // The noise-free readings of a run, in the fitters' arrays.
   int gather(const Run& r) {
     px.clear(), py.clear(), pr.clear(), pp.clear();
@@ -357,10 +370,30 @@ struct GroundTruthBuilder {
           const int j = std::min(e, o), kk = std::max(e, o);
           int gap = 0, mixed = 0;  // no-return beams and mixed pixels between the two readings
           for (int q = j + 1; q < kk; ++q) (hits[q].hit ? mixed : gap)++;
-          const bool goes_on = mixed == 0 && continuous(j, kk);  // no discontinuity
-          edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
-          const Eigen::Vector2d q = point(o);
-          if (std::fabs(q.x() * std::cos(l.theta) + q.y() * std::sin(l.theta) - l.d) <= 0.05)
+          // The other side's reading, where the wall may go on beyond the line's end.
+          Eigen::Vector2d beyond = point(o);
+          if (mixed == 0) {
+            const bool goes_on = continuous(j, kk);  // no discontinuity
+            edge = !goes_on && (gap >= 1 || hits[e].range < hits[o].range);
+          } else {
+            // A mixed pixel moves an edge onto the last reading left on its surface; it makes
+            // none. Judged as the scan without mixed pixels has it: the run goes on over its
+            // surface's own mixed pixels as far as the breakpoint test lets it, and the other
+            // side is the next beam with a return.
+            int ee = e, q = e + step;
+            for (; q != o && hits[q].hit && hits[q].primitive == hits[e].primitive &&
+                   continuousUnmixed(std::min(ee, q), std::max(ee, q));
+                 q += step)
+              ee = q;
+            int skipped = 0;
+            for (; q != o && !hits[q].hit; q += step) ++skipped;
+            edge = !continuousUnmixed(std::min(ee, q), std::max(ee, q)) &&
+                   (skipped >= 1 || unmixed[ee].range < unmixed[q].range);
+            const double ph = amin + inc * q;
+            beyond = unmixed[q].range * Eigen::Vector2d(std::cos(ph), std::sin(ph));
+          }
+          if (std::fabs(beyond.x() * std::cos(l.theta) + beyond.y() * std::sin(l.theta) - l.d) <=
+              0.05)
             edge = false;
         }
         if (!edge) continue;
@@ -376,7 +409,7 @@ struct GroundTruthBuilder {
 
 }  // namespace
 
-void Simulator::groundTruth(const std::vector<RayHit>& hits,
+void Simulator::groundTruth(const std::vector<RayHit>& hits, const std::vector<RayHit>& unmixed,
                             const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
                             double amin, double inc, int min_line, double min_len, int min_circle,
                             Landmarks& out, std::vector<std::uint8_t>* marginal, bool join_grazing,
@@ -385,7 +418,7 @@ void Simulator::groundTruth(const std::vector<RayHit>& hits,
   if (marginal) marginal->clear();
   VisibilityRules rules = rules_;
   if (every_virtual_corner) rules.virtual_max_sigma = 0.0;
-  GroundTruthBuilder b(scene_, sensor_, rules, hits, on_surface, pose, amin, inc);
+  GroundTruthBuilder b(scene_, sensor_, rules, hits, unmixed, on_surface, pose, amin, inc);
   b.findRuns(join_grazing);
   b.linesAndCircles(min_line, min_len, min_circle, out);
   b.realCorners(out);
@@ -427,10 +460,9 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
           // detector (or the truth it is scored against) can tell.
           const double bias = uni(rng_) * (far - hits[i].range);
           returned[i].range = hits[i].range + bias;
-          if (bias > 3.0 * sensor_.sigma_range) {
-            returned[i].primitive = -1;
-            on_surface[i] = 0;
-          }
+          // Beyond, it is on no surface; it keeps the primitive its beam hit, which the ground
+          // truth's edges need.
+          if (bias > 3.0 * sensor_.sigma_range) on_surface[i] = 0;
           break;
         }
       }
@@ -452,12 +484,13 @@ SimulatedScan Simulator::scan(const Pose2& pose) {
       on_surface[i] = 0;
     }
   }
-  groundTruth(returned, on_surface, pose, amin, inc, rules_.line_min_points, rules_.line_min_length,
-              rules_.circle_min_points, out.truth.visible, &out.truth.marginal_edges);
+  groundTruth(returned, hits, on_surface, pose, amin, inc, rules_.line_min_points,
+              rules_.line_min_length, rules_.circle_min_points, out.truth.visible,
+              &out.truth.marginal_edges);
   // Acceptable: also lines over readings that only incidence parts (the extractor joins them),
   // and virtual corners however poorly their lines fix them.
-  groundTruth(returned, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr, true,
-              true);
+  groundTruth(returned, hits, on_surface, pose, amin, inc, 3, 0.0, 3, out.truth.acceptable, nullptr,
+              true, true);
   groundTruthSegments(returned, on_surface, pose, amin, inc, out.truth.segments);
   return out;
 }

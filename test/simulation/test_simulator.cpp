@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -127,6 +128,42 @@ TEST(Simulator, AMixedPixelWithinTheNoiseOfItsSurfaceStaysOnIt) {
   // 320 of 2547 (12.6 %) here; 133 (5.2 %) when every mixed pixel was on no surface.
   EXPECT_GT(kept, ends / 12);
   EXPECT_LT(kept, ends / 5);
+}
+
+TEST(Simulator, AMixedPixelMovesAnEdgeButMakesNone) {
+  // Every beam beside a depth jump mixed (probability 1) against the same scans without mixed
+  // pixels. A mixed pixel moves an edge onto the last reading left on its surface; whether there
+  // is an edge is judged as the scan without it has it. At a step in a wall whose short face one
+  // beam sees, or a corner seen along one face (the faces' ranges a beam apart by more than the
+  // mixed-pixel jump), the mixed pixel lies between two surfaces that go on into each other:
+  // no edge, as without it. Measured: 406 edges, none that the scans without mixed pixels lack
+  // (421 and 15 when every mixed pixel made a discontinuity); 8 of theirs are not kept, lines
+  // whose end reading became mixed and that fall below the visibility rule.
+  SensorModel sensor;
+  sensor.sigma_range = 0.02;
+  sensor.mixed_pixel_probability = 1.0;
+  SensorModel clean = sensor;
+  clean.mixed_pixel_probability = 0;
+  int edges = 0, new_edges = 0, lost = 0;
+  for (const Scene& scene : {laboratoryScene(), corridorScene()}) {
+    Simulator mix(scene, sensor, 1), ref(scene, clean, 1);
+    for (const auto& pose : scene.trajectory) {
+      const SimulatedScan m = mix.scan(pose), c = ref.scan(pose);
+      auto near = [](const Edge& e, const std::vector<Edge>& in) {
+        for (const Edge& f : in)
+          if (std::abs(e.index - f.index) <= 2) return true;
+        return false;
+      };
+      for (const Edge& e : m.truth.visible.edges) {
+        ++edges;
+        new_edges += !near(e, c.truth.visible.edges);
+      }
+      for (const Edge& f : c.truth.visible.edges) lost += !near(f, m.truth.visible.edges);
+    }
+  }
+  EXPECT_GT(edges, 350);
+  EXPECT_EQ(new_edges, 0);
+  EXPECT_LE(lost, 12);
 }
 
 TEST(Simulator, ScenesHaveFiftyPoseTrajectories) {

@@ -76,10 +76,12 @@ class Simulator {
                            const std::vector<std::uint8_t>& on_surface, const Pose2& pose,
                            double angle_min, double inc,
                            std::vector<std::pair<int, int>>& out) const;
-  void groundTruth(const std::vector<RayHit>& hits, const std::vector<std::uint8_t>& on_surface,
-                   const Pose2& pose, double angle_min, double inc, int min_line, double min_len,
-                   int min_circle, Landmarks& out, std::vector<std::uint8_t>* marginal,
-                   bool join_grazing = false, bool every_virtual_corner = false) const;
+  /// `hits` as returned (mixed pixels, dropouts), `unmixed` the rays' hits before mixed pixels.
+  void groundTruth(const std::vector<RayHit>& hits, const std::vector<RayHit>& unmixed,
+                   const std::vector<std::uint8_t>& on_surface, const Pose2& pose, double angle_min,
+                   double inc, int min_line, double min_len, int min_circle, Landmarks& out,
+                   std::vector<std::uint8_t>* marginal, bool join_grazing = false,
+                   bool every_virtual_corner = false) const;
   Scene scene_;
   std::vector<std::vector<std::uint8_t>> touching_;    ///< segment primitives that touch
   std::vector<std::vector<Eigen::Vector2d>> contact_;  ///< where they touch (world frame)
