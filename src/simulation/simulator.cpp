@@ -380,13 +380,18 @@ struct GroundTruthBuilder {
             // none. Judged as the scan without mixed pixels has it: the run goes on over its
             // surface's own mixed pixels as far as the breakpoint test lets it, and the other
             // side is the next beam with a return.
-            int ee = e, q = e + step;
-            for (; q != o && hits[q].hit && hits[q].primitive == hits[e].primitive &&
-                   continuousUnmixed(std::min(ee, q), std::max(ee, q));
-                 q += step)
-              ee = q;
-            int skipped = 0;
-            for (; q != o && !hits[q].hit; q += step) ++skipped;
+            int ee = e, q = e + step, skipped = 0;  // no-return beams between ee and q
+            for (; q != o; q += step) {
+              if (!hits[q].hit) {
+                ++skipped;
+              } else if (hits[q].primitive == hits[e].primitive &&
+                         continuousUnmixed(std::min(ee, q), std::max(ee, q))) {
+                ee = q;
+                skipped = 0;
+              } else {
+                break;
+              }
+            }
             edge = !continuousUnmixed(std::min(ee, q), std::max(ee, q)) &&
                    (skipped >= 1 || unmixed[ee].range < unmixed[q].range);
             const double ph = amin + inc * q;
