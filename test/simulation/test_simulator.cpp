@@ -89,15 +89,25 @@ TEST(Simulator, DropoutsAndMixedPixels) {
   EXPECT_GE(changed, 2);
 }
 
+namespace {
+// 2 cm of range noise and every beam beside a depth jump mixed; the same without mixed pixels.
+SensorModel everyJumpMixed() {
+  SensorModel sensor;
+  sensor.sigma_range = 0.02;
+  sensor.mixed_pixel_probability = 1.0;
+  return sensor;
+}
+SensorModel withoutMixedPixels(SensorModel sensor) {
+  sensor.mixed_pixel_probability = 0;
+  return sensor;
+}
+}  // namespace
+
 TEST(Simulator, AMixedPixelWithinTheNoiseOfItsSurfaceStaysOnIt) {
   // Every beam beside a depth jump mixed (probability 1), a range uniformly between its surface
   // and what lies behind: one within 3 sigma of its own surface is a reading of it in the
   // ground truth (its line keeps it), one beyond is on no surface (its line ends before it).
-  SensorModel sensor;
-  sensor.sigma_range = 0.02;
-  sensor.mixed_pixel_probability = 1.0;
-  SensorModel clean = sensor;
-  clean.mixed_pixel_probability = 0;
+  const SensorModel sensor = everyJumpMixed(), clean = withoutMixedPixels(sensor);
   const Scene scene = corridorScene();
   int ends = 0, kept = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
@@ -139,11 +149,7 @@ TEST(Simulator, AMixedPixelMovesAnEdgeButMakesNone) {
   // no edge, as without it. Measured: 406 edges, none that the scans without mixed pixels lack
   // (421 and 15 when every mixed pixel made a discontinuity); 8 of theirs are not kept, lines
   // whose end reading became mixed and that fall below the visibility rule.
-  SensorModel sensor;
-  sensor.sigma_range = 0.02;
-  sensor.mixed_pixel_probability = 1.0;
-  SensorModel clean = sensor;
-  clean.mixed_pixel_probability = 0;
+  const SensorModel sensor = everyJumpMixed(), clean = withoutMixedPixels(sensor);
   int edges = 0, new_edges = 0, lost = 0;
   for (const Scene& scene : {laboratoryScene(), corridorScene()}) {
     Simulator mix(scene, sensor, 1), ref(scene, clean, 1);
