@@ -131,6 +131,13 @@ Match matchPoint(double gx, double gy, double ga, double dx, double dy, double d
   return m;
 }
 
+Match matchCorner(const Corner& g, const Corner& d, const Tolerances& t) {
+  const double tol = g.type == CornerType::real ? t.real_corner : t.virtual_corner;
+  const double angle = std::max(t.corner_angle, 3.0 * std::sqrt(std::max(0.0, g.cov(2, 2))));
+  if (std::fabs(wrapAngle(d.alpha - g.alpha)) > angle) return Match{};
+  return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha, tol);
+}
+
 }  // namespace
 
 double offsetAtMidpoint(const LineSegment& a, const LineSegment& b) {
@@ -145,10 +152,7 @@ bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Toler
   return matchCircle(a, b, t).score < kInf;
 }
 bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t) {
-  return a.type == b.type &&
-         matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha,
-                    a.type == CornerType::real ? t.real_corner : t.virtual_corner)
-                 .score < kInf;
+  return a.type == b.type && matchCorner(a, b, t).score < kInf;
 }
 bool withinTolerance(const Edge& a, const Edge& b, const Tolerances& t) {
   return matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, t.edge).score < kInf;
@@ -233,6 +237,7 @@ Tolerances widened(const Corner& g, Tolerances t) {
   const double k = t.false_positive_sigmas, s = k * largestSigma(g.cov.topLeftCorner<2, 2>());
   t.real_corner = std::max(t.real_corner, s);
   t.virtual_corner = std::max(t.virtual_corner, s);
+  t.corner_angle = std::max(t.corner_angle, k * std::sqrt(std::max(0.0, g.cov(2, 2))));
   return t;
 }
 Tolerances widened(const Edge& g, Tolerances t) {
@@ -341,9 +346,8 @@ void Evaluation::add(const sim::GroundTruth& truth, const Landmarks& det) {
     score(
         ofType(truth.visible.corners, ct), ofType(truth.acceptable.corners, ct),
         ofType(det.corners, ct),
-        [type](const Corner& g, const Corner& d, const Tolerances& tt) {
-          return matchPoint(g.x, g.y, g.alpha, d.x, d.y, d.alpha,
-                            type == kRealCorner ? tt.real_corner : tt.virtual_corner);
+        [](const Corner& g, const Corner& d, const Tolerances& tt) {
+          return matchCorner(g, d, tt);
         },
         [](const Corner& d) { return Eigen::MatrixXd(d.cov); }, always<Corner>, stats_[type], lg,
         scans_ - 1, t);

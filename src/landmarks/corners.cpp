@@ -34,16 +34,6 @@ bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type
   Eigen::Vector2d p;
   Eigen::Matrix<double, 2, 4> Jp;
   if (!intersectLines(a.theta, a.d, b.theta, b.d, p, &Jp)) return false;
-  // Direction along each line, pointing from the corner towards the segment's middle; the
-  // bisector of the two is the corner orientation. Each direction angle is theta_k +- pi/2,
-  // so d(alpha)/d(theta_k) = 1/2 wherever the bisector is defined.
-  auto dir = [&](const LineSegment& l) {
-    Eigen::Vector2d t(-std::sin(l.theta), std::cos(l.theta));
-    const Eigen::Vector2d mid = l.midpoint();
-    return t.dot(mid - p) >= 0 ? t : Eigen::Vector2d(-t);
-  };
-  const Eigen::Vector2d u = dir(a) + dir(b);
-  if (!(u.norm() > 1e-9)) return false;
   Eigen::Matrix<double, 3, 4> J = Eigen::Matrix<double, 3, 4>::Zero();
   J.topRows<2>() = Jp;
   J(2, 0) = 0.5;
@@ -51,11 +41,35 @@ bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type
   Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
   C.topLeftCorner<2, 2>() = a.cov;
   C.bottomRightCorner<2, 2>() = b.cov;
+  out.cov = J * C * J.transpose();
+  // Direction along each line, pointing from the corner towards the segment's middle; the
+  // bisector of the two is the corner orientation. Each direction angle is theta_k +- pi/2,
+  // so d(alpha)/d(theta_k) = 1/2 wherever the bisector is defined. Where the corner lies near
+  // a segment's middle (a line's extension meeting the middle of another), noise in the
+  // corner's position along that line may put it on the middle's other side, and the bisector
+  // turns by 90 deg. alpha's variance becomes its mean squared error about the reported
+  // bisector over both cases: the probability w of the flip (from the position's sigma along
+  // the line) times a quarter turn squared, as the circles' mixed rims are weighed.
+  const Eigen::Matrix2d Cp = out.cov.topLeftCorner<2, 2>();
+  auto dir = [&](const LineSegment& l, double& w) {
+    Eigen::Vector2d t(-std::sin(l.theta), std::cos(l.theta));
+    const double along = t.dot(l.midpoint() - p), sd = std::sqrt(t.dot(Cp * t));
+    w = sd > 0 ? 0.5 * std::erfc(std::fabs(along) / (sd * std::sqrt(2.0))) : 0.0;
+    return along >= 0 ? t : Eigen::Vector2d(-t);
+  };
+  double wa, wb;
+  const Eigen::Vector2d u = dir(a, wa) + dir(b, wb);
+  if (!(u.norm() > 1e-9)) return false;
+  // Below this (4.75 sigma) the flip is negligible, and the covariance is left as it is.
+  constexpr double kNegligibleFlip = 1e-6;
+  if (wa > kNegligibleFlip || wb > kNegligibleFlip) {
+    const double q = 0.25 * kPi * kPi;  // a quarter turn, squared
+    out.cov(2, 2) += q * (wa * (1 - wb) + wb * (1 - wa)) + 4.0 * q * wa * wb;
+  }
   out.type = type;
   out.x = p.x();
   out.y = p.y();
   out.alpha = std::atan2(u.y(), u.x());
-  out.cov = J * C * J.transpose();
   return true;
 }
 

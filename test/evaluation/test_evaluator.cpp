@@ -37,6 +37,30 @@ TEST(Evaluator, LinesMatchByTheOffsetAtTheTrueSegmentsMidpoint) {
   EXPECT_FALSE(eval::withinTolerance(truth, moved(truth, 3.5, 0.0), tol));
 }
 
+TEST(Evaluator, CornersMatchByPositionAndOrientation) {
+  // A detection at the true corner's position whose bisector points a quarter turn away is
+  // another corner (of another pair of walls nearby, or the other side of a segment's middle),
+  // unless the true corner's own orientation is that uncertain.
+  Corner truth;
+  truth.type = CornerType::virtual_corner;
+  truth.x = 2.0;
+  truth.y = 1.0;
+  truth.alpha = 0.3;
+  truth.cov = Eigen::Matrix3d::Identity() * 1e-4;
+  const eval::Tolerances tol;
+  Corner near = truth, turned = truth, other_kind = truth;
+  near.x += 0.15;
+  near.alpha += deg2rad(40.0);
+  turned.alpha += kPi / 2;
+  other_kind.type = CornerType::real;
+  EXPECT_TRUE(eval::withinTolerance(truth, near, tol));
+  EXPECT_FALSE(eval::withinTolerance(truth, turned, tol));
+  EXPECT_FALSE(eval::withinTolerance(truth, other_kind, tol));
+  Corner ambiguous = truth;
+  ambiguous.cov(2, 2) = 0.6;  // a quarter turn's spread, as at a segment's middle
+  EXPECT_TRUE(eval::withinTolerance(ambiguous, turned, tol));
+}
+
 TEST(Evaluator, ALineIsObservableByTheUncertaintyOfItsMidpointOffset) {
   // theta known to 0.3 deg, d to 10 cm but correlated with theta as for a segment far from
   // its foot point: the offset at the midpoint is certain to 1 cm, so the line is observable.

@@ -66,6 +66,33 @@ TEST(Corners, RealCornerPositionOrientationAndCovariance) {
   EXPECT_TRUE(c.cov.isApprox(c.cov.transpose(), 1e-15));
 }
 
+TEST(Corners, AVirtualCornerAtASegmentsMiddleHoldsBothOrientations) {
+  // Wall x = 3 (theta 0) from y = -2 to 0.9, and wall y = 1 seen from x = 2.5 to 3.5: the first
+  // line's extension meets the second in the middle of its segment. Noise in the corner's
+  // position along the second line puts it on either side of that middle, and the bisector
+  // then points a quarter turn away: alpha's variance becomes its mean squared error about the
+  // reported bisector, the flip's probability (1/2 here, the corner exactly at the middle)
+  // times a quarter turn squared. The position, and a corner away from any segment's middle,
+  // keep the first-order covariance.
+  const LineSegment a = line(0.0, 3.0, {3, -2}, {3, 0.9});
+  const LineSegment middle = line(kPi / 2, 1.0, {2.5, 1}, {3.5, 1});
+  const LineSegment end = line(kPi / 2, 1.0, {2.9, 1}, {0.5, 1});
+  Corner t, c;
+  ASSERT_TRUE(cornerFromLines(a, middle, CornerType::virtual_corner, t));
+  ASSERT_TRUE(cornerFromLines(a, end, CornerType::virtual_corner, c));
+  const double first_order = (a.cov(0, 0) + middle.cov(0, 0)) / 4, quarter = kPi * kPi / 4;
+  EXPECT_NEAR(c.cov(2, 2), first_order, 1e-15);
+  EXPECT_NEAR(t.cov(2, 2), first_order + 0.5 * quarter, 1e-9);
+  EXPECT_TRUE((t.cov.topLeftCorner<2, 3>().isApprox(c.cov.topLeftCorner<2, 3>(), 1e-12)));
+  // Moved along the second wall until its middle is 5 standard deviations of the corner's
+  // position along it away: nothing is added.
+  const double sd = std::sqrt(t.cov(0, 0));
+  const LineSegment off = line(kPi / 2, 1.0, {2.5 + 5 * sd, 1}, {3.5 + 5 * sd, 1});
+  Corner o;
+  ASSERT_TRUE(cornerFromLines(a, off, CornerType::virtual_corner, o));
+  EXPECT_NEAR(o.cov(2, 2), first_order, 1e-15);
+}
+
 TEST(Corners, EdgeCovarianceIsEquation15) {
   NoiseModel n;
   n.sigma_range = 0.02;

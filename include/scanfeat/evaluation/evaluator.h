@@ -25,6 +25,10 @@ struct Tolerances {
   double circle_radius_factor = 0.3;
   double real_corner = 0.10;
   double virtual_corner = 0.20;
+  /// A corner's orientation within this, or 3 predicted standard deviations of the true one:
+  /// a corner of another pair of walls nearby, or one whose bisector points a quarter turn
+  /// away, is another landmark.
+  double corner_angle = deg2rad(45.0);
   double edge = 0.10;
   /// A detection is a false positive only if it matches no true landmark even with each
   /// tolerance widened to this many predicted standard deviations of that landmark: a true
@@ -40,8 +44,8 @@ double offsetAtMidpoint(const LineSegment& a, const LineSegment& b);
 
 /// The matching rule of the evaluation: do two landmarks of one type agree within the
 /// tolerances (lines: angle, offset at a's midpoint and overlap; circles: centre and radius;
-/// corners and edges: position)? Corners must also be of one kind. `a` is the reference (the
-/// truth).
+/// corners: position and orientation; edges: position)? Corners must also be of one kind. `a`
+/// is the reference (the truth).
 bool withinTolerance(const LineSegment& a, const LineSegment& b, const Tolerances& t);
 bool withinTolerance(const CircleSegment& a, const CircleSegment& b, const Tolerances& t);
 bool withinTolerance(const Corner& a, const Corner& b, const Tolerances& t);

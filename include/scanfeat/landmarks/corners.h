@@ -15,7 +15,9 @@ bool intersectLines(double theta1, double d1, double theta2, double d2, Eigen::V
                     Eigen::Matrix<double, 2, 4>* J = nullptr);
 
 /// Corner of two line segments: intersection, bisector orientation (pointing into the angle
-/// spanned by the segments) and the 3x3 covariance from both lines' covariances.
+/// spanned by the segments) and the 3x3 covariance from both lines' covariances. Where the
+/// intersection lies so near a segment's middle that it may be on either side of it, the
+/// orientation's variance also holds the quarter turn it would make on the other side.
 bool cornerFromLines(const LineSegment& a, const LineSegment& b, CornerType type, Corner& out);
 
 /// Largest standard deviation of a 2 x 2 covariance: the larger semi-axis of its 1-sigma
