@@ -124,11 +124,15 @@ bool LandmarkPipeline::circleBeatsTwoLines(int first, int last) const {
   double xc, yc, rho, rss;
   if (!circleFromScan(*scan_, first, last, xc, yc, rho, rss)) return false;
   if (rho < params_.circles.min_radius || rho > params_.circles.max_radius) return false;
-  const double var = rangeVariance();
-  if (rss > var * chi2(n - 3)) return false;
-  // Two lines have two more parameters (BIC penalty ln(n) each, in units of the variance).
-  return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(static_cast<double>(n)) * var,
-                          true)
+  if (rss > rangeVariance() * chi2(n - 3)) return false;
+  return noTwoLinesExplainBetter(first, last, rss);
+}
+
+// Does no pair of lines explain [first, last] better than a circle of residual sum of squares
+// rss? Two lines have two more parameters (BIC penalty ln(n) each, in units of the variance).
+bool LandmarkPipeline::noTwoLinesExplainBetter(int first, int last, double rss) const {
+  const double n = static_cast<double>(last - first + 1);
+  return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(n) * rangeVariance(), true)
              .split < 0;
 }
 
@@ -144,11 +148,8 @@ bool LandmarkPipeline::fittedCircleBeatsTwoLines(int first, int last, CircleFit*
   if (n < params_.circles.min_points) return false;
   if (inFrontOfBeside(first, -1) < 0 || inFrontOfBeside(last, +1) < 0) return false;
   if (!noWiderThanACircle(first, last) || !algebraicCircleNear(first, last, 1.0)) return false;
-  if (!circleConsistent(first, last, fit)) return false;
-  const double var = rangeVariance(), rss = fit->rms * fit->rms * n;
-  return bestTwoLineSplit(*scan_, first, last, rss - 2.0 * std::log(static_cast<double>(n)) * var,
-                          true)
-             .split < 0;
+  return circleConsistent(first, last, fit) &&
+         noTwoLinesExplainBetter(first, last, fit->rms * fit->rms * n);
 }
 
 // A circle's rim reading beside a depth jump may be a mixed pixel: a range between the object
@@ -1163,17 +1164,20 @@ Status LandmarkPipeline::run(const Scan& scan, Landmarks& out) {
       // A curved surface is split by many candidates, and a short union does not yet tell a
       // circle from two lines: try the longest union first, among those no larger than a
       // circle or an ellipse may be.
-      std::size_t e = curveSearchEnd(j, cur.first);
+      const std::size_t search_end = curveSearchEnd(j, cur.first);
+      std::size_t e = search_end;
       auto curved = [&](std::size_t end) {
         return circleBeatsTwoLines(cur.first, raw_[end].last) ||
                (params_.circles.ellipses && ellipseConsistent(cur.first, raw_[end].last));
       };
       while (--e >= j && !curved(e)) {
       }
+      // Then the fitted circle (CircleRules::fitted_selection); whether the union's first
+      // reading is in front of its neighbour is the same for every union, so it is asked once.
       if (!(e >= j && e < raw_.size()) && params_.circles.fitted_selection &&
           inFrontOfBeside(cur.first, -1) >= 0) {
         CircleFit fit;
-        e = curveSearchEnd(j, cur.first);
+        e = search_end;
         while (--e >= j && !fittedCircleBeatsTwoLines(cur.first, raw_[e].last, &fit)) {
         }
       }

@@ -170,30 +170,24 @@ struct GroundTruthBuilder {
     noise.sigma_range = std::max(sensor.sigma_range, 1e-6);
     noise.sigma_bearing = sensor.sigma_bearing;
   }
-  Eigen::Vector2d point(int i) const {
+  // Reading i of `h` (the returned hits, or those before mixed pixels) in the sensor frame.
+  Eigen::Vector2d point(int i, const std::vector<RayHit>& h) const {
     const double ph = amin + inc * i;
-    return Eigen::Vector2d(hits[i].range * std::cos(ph), hits[i].range * std::sin(ph));
+    return Eigen::Vector2d(h[i].range * std::cos(ph), h[i].range * std::sin(ph));
   }
-  // Signed margin of the breakpoint test between beams j < k (both with returns): positive
-  // when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
-  double margin(int j, int k) const {
+  Eigen::Vector2d point(int i) const { return point(i, hits); }
+  // Signed margin of the breakpoint test between beams j < k (both with returns) of `h`:
+  // positive when they are continuous. A gap of more than max_gap_beams no-returns always breaks.
+  double margin(int j, int k, const std::vector<RayHit>& h) const {
     if (k - j - 1 > rules.max_gap_beams) return -std::numeric_limits<double>::infinity();
     const double dmax =
-        adaptiveBreakpointThreshold(hits[j].range, (k - j) * inc, rules.lambda, sensor.sigma_range);
-    return dmax - (point(k) - point(j)).norm();
+        adaptiveBreakpointThreshold(h[j].range, (k - j) * inc, rules.lambda, sensor.sigma_range);
+    return dmax - (point(k, h) - point(j, h)).norm();
   }
+  double margin(int j, int k) const { return margin(j, k, hits); }
   bool continuous(int j, int k) const { return margin(j, k) >= 0; }
   // The breakpoint test between beams j < k on the ranges before mixed pixels.
-  bool continuousUnmixed(int j, int k) const {
-    if (k - j - 1 > rules.max_gap_beams) return false;
-    const double dmax = adaptiveBreakpointThreshold(unmixed[j].range, (k - j) * inc, rules.lambda,
-                                                    sensor.sigma_range);
-    const auto at = [&](int i) {
-      const double ph = amin + inc * i;
-      return Eigen::Vector2d(unmixed[i].range * std::cos(ph), unmixed[i].range * std::sin(ph));
-    };
-    return (at(k) - at(j)).norm() <= dmax;
-  }
+  bool continuousUnmixed(int j, int k) const { return margin(j, k, unmixed) >= 0; }
   // The noise-free readings of a run, in the fitters' arrays.
   int gather(const Run& r) {
     px.clear(), py.clear(), pr.clear(), pp.clear();
@@ -394,8 +388,7 @@ struct GroundTruthBuilder {
             }
             edge = !continuousUnmixed(std::min(ee, q), std::max(ee, q)) &&
                    (skipped >= 1 || unmixed[ee].range < unmixed[q].range);
-            const double ph = amin + inc * q;
-            beyond = unmixed[q].range * Eigen::Vector2d(std::cos(ph), std::sin(ph));
+            beyond = point(q, unmixed);
           }
           if (std::fabs(beyond.x() * std::cos(l.theta) + beyond.y() * std::sin(l.theta) - l.d) <=
               0.05)

@@ -55,6 +55,7 @@ class LandmarkPipeline {
   bool algebraicCircleNear(int first, int last, double margin) const;
   bool noWiderThanACircle(int first, int last) const;
   bool circleBeatsTwoLines(int first, int last) const;
+  bool noTwoLinesExplainBetter(int first, int last, double rss) const;
   /// CircleRules::fitted_selection on [first, last], with the circle's fit.
   bool fittedCircleBeatsTwoLines(int first, int last, CircleFit* fit) const;
   /// CircleRules::small_objects on [first, last] of `cluster`, with the circle's fit.
