@@ -33,6 +33,36 @@ LandmarkParams twoCentimetres() {
   p.noise.sigma_range = 0.02;
   return p;
 }
+// The street scene as a 1081-beam, 270 deg scanner sees it (scripts/evaluate.sh's far posts).
+sim::SensorModel streetSensor(const sim::Scene& scene, double sigma, double mixed, double dropout) {
+  sim::SensorModel sensor;
+  sensor.beams = 1081;
+  sensor.fov = deg2rad(270.0);
+  sensor.max_range = scene.max_range;
+  sensor.sigma_range = sigma;
+  sensor.mixed_pixel_probability = mixed;
+  sensor.dropout_probability = dropout;
+  return sensor;
+}
+// The scene's trajectory simulated (seed 1) and extracted with the parameters; only landmarks
+// from min_range to max_range from the sensor are scored, if given.
+eval::Evaluation evaluateScene(const sim::Scene& scene, const sim::SensorModel& sensor,
+                               const LandmarkParams& params, double min_range = -1,
+                               double max_range = -1) {
+  sim::Simulator simulator(scene, sensor, 1);
+  LandmarkPipeline p(params);
+  eval::Evaluation ev;
+  for (const auto& pose : scene.trajectory) {
+    auto sc = simulator.scan(pose);
+    Landmarks lm = extract(sc, p);
+    if (max_range > 0) {
+      eval::keepWithinRange(lm, min_range, max_range);
+      eval::keepWithinRange(sc.truth, min_range, max_range);
+    }
+    ev.add(sc.truth, lm);
+  }
+  return ev;
+}
 // Nearest detection to a reference, by a distance function.
 template <typename T, typename F>
 const T* nearest(const std::vector<T>& v, F dist, double tol) {
@@ -1089,29 +1119,13 @@ TEST(LandmarkPipeline, AFarPostWhoseAlgebraicCircleLosesToTwoLinesIsStillACircle
   };
   auto run = [](const sim::Scene& scene, double sigma, bool fitted, bool street) {
     sim::SensorModel sensor;
-    if (street) {
-      sensor.beams = 1081;
-      sensor.fov = deg2rad(270.0);
-      sensor.max_range = scene.max_range;
-      sensor.mixed_pixel_probability = 0.3;
-      sensor.dropout_probability = 0.02;
-    }
     sensor.sigma_range = sigma;
-    sim::Simulator simulator(scene, sensor, 1);
+    if (street) sensor = streetSensor(scene, sigma, 0.3, 0.02);
     LandmarkParams params;
     params.noise.sigma_range = sigma;
     params.circles.fitted_selection = fitted;
-    LandmarkPipeline p(params);
-    eval::Evaluation ev;
-    for (const auto& pose : scene.trajectory) {
-      auto sc = simulator.scan(pose);
-      Landmarks lm = extract(sc, p);
-      if (street) {
-        eval::keepWithinRange(lm, 10.0, 25.0);
-        eval::keepWithinRange(sc.truth, 10.0, 25.0);
-      }
-      ev.add(sc.truth, lm);
-    }
+    const eval::Evaluation ev = street ? evaluateScene(scene, sensor, params, 10.0, 25.0)
+                                       : evaluateScene(scene, sensor, params);
     SCOPED_TRACE(ev.table());
     return Result{ev.observableRobustness(eval::kCircle), ev.robustness(eval::kCircle),
                   ev.falsePositiveShare(eval::kCircle)};
@@ -1296,22 +1310,10 @@ TEST(LandmarkPipeline, TheStreetsCornersSeenAtGrazingIncidenceAreReal) {
     double sigma, mixed, dropout, real_r, virtual_fp;
   };
   for (const Case& k : {Case{0.01, 0.0, 0.0, 0.99, 0.12}, Case{0.02, 0.3, 0.02, 0.974, 0.24}}) {
-    sim::SensorModel sensor;
-    sensor.beams = 1081;
-    sensor.fov = deg2rad(270.0);
-    sensor.max_range = scene.max_range;
-    sensor.sigma_range = k.sigma;
-    sensor.mixed_pixel_probability = k.mixed;
-    sensor.dropout_probability = k.dropout;
-    sim::Simulator simulator(scene, sensor, 1);
     LandmarkParams params;
     params.noise.sigma_range = k.sigma;
-    LandmarkPipeline p(params);
-    eval::Evaluation ev;
-    for (const auto& pose : scene.trajectory) {
-      const auto sc = simulator.scan(pose);
-      ev.add(sc.truth, extract(sc, p));
-    }
+    const eval::Evaluation ev =
+        evaluateScene(scene, streetSensor(scene, k.sigma, k.mixed, k.dropout), params);
     SCOPED_TRACE(ev.table());
     EXPECT_GE(ev.robustness(eval::kRealCorner), k.real_r) << k.sigma;
     EXPECT_LE(ev.falsePositiveShare(eval::kVirtualCorner), k.virtual_fp) << k.sigma;
