@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -245,6 +246,85 @@ Tolerances widened(const Edge& g, Tolerances t) {
   return t;
 }
 
+// Standard normal 3-vectors, the same for every landmark (common random numbers: a fixed
+// seed, so the figure does not move between runs, and one landmark against another differs by
+// its covariance only).
+const std::vector<Eigen::Vector3d>& normalSamples() {
+  static const std::vector<Eigen::Vector3d> samples = [] {
+    constexpr int kSamples = 4096;
+    std::mt19937_64 rng(20261224);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::vector<Eigen::Vector3d> v(kSamples);
+    for (auto& e : v) e = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    return v;
+  }();
+  return samples;
+}
+
+// Probability that an estimate of g with g's predicted covariance and no bias matches g by
+// the matching rule: g's parameters moved by errors drawn from N(0, cov), matched against g.
+// `moved(g, e)` returns g with its parameters moved by e (only cov's dimension of e is used).
+template <typename G, typename Cov, typename Moved, typename F>
+double matchProbability(const G& g, const Cov& cov, Moved moved, F match, const Tolerances& t) {
+  constexpr int n = Cov::RowsAtCompileTime;
+  const Eigen::SelfAdjointEigenSolver<Cov> es(cov);
+  if (es.info() != Eigen::Success || !cov.allFinite()) return 0.0;
+  // A square root of a positive semi-definite covariance (a reading's has rank one without
+  // bearing noise): V sqrt(max(lambda, 0)).
+  const Cov root = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  long inside = 0;
+  for (const Eigen::Vector3d& z : normalSamples()) {
+    const Eigen::Matrix<double, n, 1> e = root * z.head<n>();
+    inside += match(g, moved(g, e), t).score < kInf;
+  }
+  return static_cast<double>(inside) / normalSamples().size();
+}
+
+double attainable(const LineSegment& g, const Tolerances& t) {
+  return matchProbability(
+      g, g.cov,
+      [](LineSegment d, const Eigen::Vector2d& e) {
+        d.theta += e[0];
+        d.d += e[1];
+        return d;
+      },
+      matchLine, t);
+}
+double attainable(const CircleSegment& g, const Tolerances& t) {
+  return matchProbability(
+      g, g.cov,
+      [](CircleSegment d, const Eigen::Vector3d& e) {
+        d.xc += e[0];
+        d.yc += e[1];
+        d.rho += e[2];
+        return d;
+      },
+      matchCircle, t);
+}
+Corner movedBy(Corner d, const Eigen::Vector3d& e) {
+  d.x += e[0];
+  d.y += e[1];
+  d.alpha += e[2];
+  return d;
+}
+double attainable(const Corner& g, const Tolerances& t) {
+  return matchProbability(g, g.cov, movedBy, matchCorner, t);
+}
+double attainable(const Edge& g, const Tolerances& t) {
+  return matchProbability(
+      g, g.cov,
+      [](Edge d, const Eigen::Vector3d& e) {
+        d.x += e[0];
+        d.y += e[1];
+        d.alpha += e[2];
+        return d;
+      },
+      [](const Edge& a, const Edge& b, const Tolerances& tt) {
+        return matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, tt.edge);
+      },
+      t);
+}
+
 template <typename G, typename D, typename F, typename CovOf>
 void score(const std::vector<G>& visible, const std::vector<G>& acceptable,
            const std::vector<D>& det, F match, CovOf cov_of, bool (*nees_ok)(const G&, const D&),
@@ -287,6 +367,7 @@ void score(const std::vector<G>& visible, const std::vector<G>& acceptable,
         observable(visible[i], tol) && !(marginal && i < marginal->size() && (*marginal)[i]);
     st.observable += obs;
     st.detected_observable += obs && count[i] > 0;
+    st.attainable += attainable(visible[i], tol);
     if (count[i] == 0) {
       if (log)
         log->push_back("scan " + std::to_string(scan) + ": missed " + describe(visible[i]) +
@@ -369,6 +450,11 @@ double Evaluation::robustness(int type) const {
                    : std::numeric_limits<double>::quiet_NaN();
 }
 
+double Evaluation::attainableRobustness(int type) const {
+  const auto& s = stats_[type];
+  return s.visible ? s.attainable / s.visible : std::numeric_limits<double>::quiet_NaN();
+}
+
 double Evaluation::observableRobustness(int type) const {
   const auto& s = stats_[type];
   return s.observable ? static_cast<double>(s.detected_observable) / s.observable
@@ -408,6 +494,11 @@ std::string Evaluation::table() const {
        << rmse(t, 0) << ", " << names[1] << " " << rmse(t, 1) << " | " << std::setprecision(2)
        << meanNees(t) << " |\n";
   }
+  os << "\nAttainable r (an unbiased estimator with the predicted covariance that detects every "
+        "visible landmark):";
+  for (int t = 0; t < kTypes; ++t)
+    os << (t ? ", " : " ") << typeName(t) << " " << std::setprecision(3) << attainableRobustness(t);
+  os << "\n";
   os << "\nScans: " << scans_ << "; landmarks per scan k = " << std::setprecision(1)
      << perScan(landmarks_) << "\n";
   return os.str();
@@ -428,6 +519,7 @@ std::string Evaluation::json() const {
                   {"r", nan0(robustness(t))},
                   {"observable", s.observable},
                   {"r_observable", nan0(observableRobustness(t))},
+                  {"r_attainable", nan0(attainableRobustness(t))},
                   {"k", perScan(s.detections)},
                   {"k_m", perScan(s.multiple)},
                   {"false_positive_share", falsePositiveShare(t)},

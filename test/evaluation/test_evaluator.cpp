@@ -84,6 +84,34 @@ TEST(Evaluator, ALineIsObservableByTheUncertaintyOfItsMidpointOffset) {
   EXPECT_EQ(e.stats(eval::kLine).detected_observable, 1);
 }
 
+TEST(Evaluator, TheAttainableRobustnessIsTheChanceThatThePredictedErrorMatches) {
+  // A circle of 0.15 m: centre within 10 cm, radius within 5 cm. Centre errors of 5 cm per
+  // axis and radius errors of 2.5 cm, independent: the centre's distance is Rayleigh, so
+  // P = (1 - exp(-0.1^2 / (2 0.05^2))) erf(0.05 / (0.025 sqrt 2)) = 0.8647 * 0.9545.
+  CircleSegment c;
+  c.xc = 3.0, c.yc = 1.0, c.rho = 0.15;
+  c.cov.diagonal() << 0.05 * 0.05, 0.05 * 0.05, 0.025 * 0.025;
+  // A wall known exactly, and one whose angle error is 3 deg (the tolerance) per sigma.
+  LineSegment sure = segment({2.0, -1.0}, {2.0, 1.0}), vague = segment({4.0, -1.0}, {4.0, 1.0});
+  vague.cov(0, 0) = std::pow(deg2rad(3.0), 2);
+  sim::GroundTruth truth;
+  truth.visible.circles = {c};
+  truth.visible.lines = {sure, vague};
+  eval::Evaluation e;
+  e.add(truth, Landmarks());  // detections do not enter it
+  const double expected = (1.0 - std::exp(-2.0)) * std::erf(2.0 / std::sqrt(2.0));
+  // 4096 draws: a standard error of 0.006.
+  EXPECT_NEAR(e.attainableRobustness(eval::kCircle), expected, 0.02);
+  EXPECT_EQ(e.robustness(eval::kCircle), 0.0);
+  // (1 + P(|z| <= 1)) / 2 = (1 + 0.6827) / 2: the offset at the midpoint (d's foot point is
+  // the midpoint here) has no spread.
+  EXPECT_NEAR(e.attainableRobustness(eval::kLine), 0.5 * (1.0 + 0.6827), 0.02);
+  // Fixed samples: the same figure every time.
+  eval::Evaluation again;
+  again.add(truth, Landmarks());
+  EXPECT_EQ(again.attainableRobustness(eval::kCircle), e.attainableRobustness(eval::kCircle));
+}
+
 TEST(Evaluator, ARangeBandKeepsTheLandmarksWhosePointLiesInIt) {
   sim::GroundTruth t;
   for (double r : {5.0, 12.0, 24.0, 26.0}) {

@@ -68,6 +68,9 @@ struct TypeStats {
   /// lies within the matching tolerance, and how many of those were detected.
   long observable = 0;
   long detected_observable = 0;
+  /// Sum over the visible landmarks of the probability that an unbiased estimate with the
+  /// predicted covariance matches within the tolerances (a Monte Carlo figure, fixed seed).
+  double attainable = 0;
   long detections = 0;                        ///< all detections of the type
   long false_positives = 0;                   ///< detections matching no true landmark
   long multiple = 0;                          ///< extra detections of an already matched landmark
@@ -87,6 +90,9 @@ class Evaluation {
   double robustness(int type) const;
   /// Robustness over the observable landmarks only.
   double observableRobustness(int type) const;
+  /// The robustness an unbiased estimator whose errors follow the predicted covariance would
+  /// reach if it detected every visible landmark: what the noise allows within the tolerances.
+  double attainableRobustness(int type) const;
   double perScan(double count) const { return scans_ ? count / scans_ : 0.0; }
   double falsePositiveShare(int type) const;
   double rmse(int type, int param) const;
