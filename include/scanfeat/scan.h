@@ -23,8 +23,9 @@ struct NoiseModel {
   /// Prior probability that a reading at a depth jump (the last before a farther reading) is a
   /// mixed pixel: a range between the two surfaces, of neither. Weighed, at a circle's rim,
   /// against how the reading lies on the circle (docs/method.md); where a line ends inside its
-  /// cluster before such a reading, its edge is the wall's last reading; 0 = every reading is
-  /// taken as true.
+  /// cluster before such a reading, its edge is the wall's last reading, as where the line's
+  /// own end reading at a breakpoint is the likelier mixed (EdgeRules::skip_mixed_end); 0 =
+  /// every reading is taken as true.
   double mixed_pixel_probability = 0.3;
 
   /// Covariance of the Cartesian point of a reading (r, phi): J diag(sr^2, sp^2) J^T.

@@ -301,24 +301,20 @@ double attainable(const CircleSegment& g, const Tolerances& t) {
       },
       matchCircle, t);
 }
-Corner movedBy(Corner d, const Eigen::Vector3d& e) {
+// A corner or an edge moved by e in (x, y, alpha).
+template <typename P>
+P movedBy(P d, const Eigen::Vector3d& e) {
   d.x += e[0];
   d.y += e[1];
   d.alpha += e[2];
   return d;
 }
 double attainable(const Corner& g, const Tolerances& t) {
-  return matchProbability(g, g.cov, movedBy, matchCorner, t);
+  return matchProbability(g, g.cov, movedBy<Corner>, matchCorner, t);
 }
 double attainable(const Edge& g, const Tolerances& t) {
   return matchProbability(
-      g, g.cov,
-      [](Edge d, const Eigen::Vector3d& e) {
-        d.x += e[0];
-        d.y += e[1];
-        d.alpha += e[2];
-        return d;
-      },
+      g, g.cov, movedBy<Edge>,
       [](const Edge& a, const Edge& b, const Tolerances& tt) {
         return matchPoint(a.x, a.y, a.alpha, b.x, b.y, b.alpha, tt.edge);
       },

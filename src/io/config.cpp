@@ -246,7 +246,8 @@ const Sections& keys() {
       {"edges",
        {{"enabled", plain<bool>([](P& p) -> bool& { return p.edges.enabled; })},
         {"same_line_distance",
-         plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })}}},
+         plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })},
+        {"skip_mixed_end", plain<bool>([](P& p) -> bool& { return p.edges.skip_mixed_end; })}}},
   });
   return k;
 }

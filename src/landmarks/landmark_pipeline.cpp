@@ -43,6 +43,9 @@ constexpr int kStrayReadings = 2;
 // Readings past a line's end, left out of it where a piece boundary fell near a depth jump but
 // still on it, that the edge test before a mixed pixel passes over to the wall's last reading.
 constexpr int kLeftOutWallReadings = 3;
+// Below this cosine of the incidence a beam runs too nearly along a line for the range at which
+// it meets the line to be of use (84 deg).
+constexpr double kMinIncidenceCos = 0.1;
 // Readings of a small object's cluster that no landmark holds, beside its line, from which the
 // line may be a round object's (LandmarkPipeline::markRoundObjectLines).
 constexpr int kRoundObjectRemainder = 3;
@@ -53,6 +56,17 @@ double acrossBeam(const Scan& s, int k, double theta) {
 }
 // Standard normal distribution function.
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+// Posterior probability that a reading beside a depth jump is a mixed pixel, at prior `prior`
+// (NoiseModel::mixed_pixel_probability): its range residual e against the surface it would
+// belong to, of standard deviation sd, is normal for a true reading, and uniform over the jump
+// beyond that surface, blurred by the noise, for a mixed one. Negative where neither explains e.
+double mixedPixelPosterior(double e, double sd, double jump, double prior) {
+  const double true_like = std::exp(-0.5 * e * e / (sd * sd)) / (sd * std::sqrt(2.0 * kPi));
+  const double mixed_like = normalCdf(e / sd) - normalCdf((e - jump) / sd);
+  const double wm = prior * mixed_like / jump, wt = (1 - prior) * true_like;
+  if (!(wm + wt > 0)) return -1.0;
+  return wm / (wm + wt);
+}
 }  // namespace
 
 LandmarkPipeline::LandmarkPipeline(const LandmarkParams& params) {
@@ -216,11 +230,8 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
     }
     const double sd = std::sqrt(var_e), jump = s.r[nb] - (s.r[k] - e);
     if (!(jump > 0) || !(sd > 0)) continue;
-    const double true_like = std::exp(-0.5 * e * e / (sd * sd)) / (sd * std::sqrt(2.0 * kPi));
-    const double mixed_like = normalCdf(e / sd) - normalCdf((e - jump) / sd);
-    const double wm = prior * mixed_like / jump, wt = (1 - prior) * true_like;
-    if (!(wm + wt > 0)) continue;
-    const double w = wm / (wm + wt);
+    const double w = mixedPixelPosterior(e, sd, jump, prior);
+    if (!(w >= 0)) continue;
     f.cov = (1 - w) * f.cov + w * (cov0 + d * d.transpose());
   }
 }
@@ -1024,6 +1035,47 @@ int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, d
              : -1;
 }
 
+// Is the end reading k of a line over readings [first, last], across a breakpoint from a farther
+// reading on the next beam (step -1 or +1 along the scan), more likely a mixed pixel than the
+// wall's (EdgeRules::skip_mixed_end)? Only a reading beyond the line (c, sn: the cosine and sine
+// of its theta) is asked; its range residual is taken against the line through the others. The
+// line's end test leaves out only a reading kOutlierSigmas off; beside a jump of half a metre
+// one 2.6 sigma beyond the wall is already more likely mixed at the default prior. No-returns
+// beyond are no second surface to mix with.
+bool LandmarkPipeline::mixedLineEnd(const LineSegment& line, double c, double sn, int k, int step,
+                                    int first, int last) const {
+  const double prior = params_.noise.mixed_pixel_probability;
+  if (!params_.edges.skip_mixed_end || !(prior > 0)) return false;
+  const Scan& s = *scan_;
+  const int m = static_cast<int>(s.readings()), other = k + step, prev = k - step;
+  if (other < 0 || other >= m || std::abs(s.beam[other] - s.beam[k]) != 1 || !(s.r[other] > s.r[k]))
+    return false;
+  if (prev < first || prev > last || std::abs(s.beam[prev] - s.beam[k]) != 1) return false;
+  if (!(s.x[k] * c + s.y[k] * sn > line.d)) return false;
+  // The line through the others from the prefix sums: its normal from the products of its
+  // components (no trigonometry), turned away from the sensor, through the centroid.
+  const int a = step > 0 ? first : first + 1, b = step > 0 ? last - 1 : last;
+  const LineResidual w = lineResidualFromScan(s, a, b);
+  if (!w.ok) return false;
+  const double n = b - a + 1, mx = (s.sx[b + 1] - s.sx[a]) / n, my = (s.sy[b + 1] - s.sy[a]) / n;
+  double nc = std::sqrt(w.cc), ns = std::copysign(std::sqrt(w.ss), w.cs);
+  if (nc * mx + ns * my < 0) nc = -nc, ns = -ns;
+  const double d = nc * mx + ns * my;
+  const double bc = s.x[k] / s.r[k], bs = s.y[k] / s.r[k];
+  const double cos_in = bc * nc + bs * ns;  // of the incidence: the beam along the normal
+  if (!(cos_in > kMinIncidenceCos)) return false;
+  const double expected = d / cos_in;  // where the beam meets the line
+  // The reading's noise and the line's uncertainty there (the reported line's covariance) along
+  // the normal, in range over the incidence.
+  const Eigen::Vector2d J(-s.x[k] * sn + s.y[k] * c, -1.0);
+  const double ms = params_.lines.model_sigma;
+  const double var =
+      params_.noise.varianceAlongCS(s.r[k], bc, bs, nc, ns) + J.dot(line.cov * J) + ms * ms;
+  const double sd = std::sqrt(var) / cos_in, jump = s.r[other] - expected;
+  if (!(jump > 0) || !(sd > 0)) return false;
+  return mixedPixelPosterior(s.r[k] - expected, sd, jump, prior) > 0.5;
+}
+
 // Edges: the end reading of a line that is a cluster end, nearer than the reading on the
 // other side of the breakpoint or next to a no-return beam, not at the scan's angular
 // limits, and not continued by the other side on the same line; or, inside its cluster, the
@@ -1096,7 +1148,7 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
           if (heldByPiece(o) || s.r[o] <= s.r[k]) break;
         }
       }
-      if (edge) emit(k, line, li);
+      if (edge) emit(mixedLineEnd(line, ct, st, k, step, first, last) ? k - step : k, line, li);
     }
   }
 }

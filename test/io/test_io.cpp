@@ -270,26 +270,29 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   EXPECT_NE(s.message.find("circles.residual"), std::string::npos) << s.message;
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  ellipse_method: range\n", c).ok());
   EXPECT_EQ(c.circles.ellipse_method, EllipseFitter::range);
-  // Circle switches that are on by default, turned off by their key, and printed; a value that
-  // is no bool names the key.
+  // Switches that are on by default, turned off by their key, and printed; a value that is no
+  // bool names the key.
   auto onTurnedOffAndPrinted = [&](const std::string& key, auto get) {
     SCOPED_TRACE(key);
+    const std::string section = key.substr(0, key.find('.')), name = key.substr(key.find('.') + 1);
     EXPECT_TRUE(get(c));
-    ASSERT_TRUE(io::parseParamsYaml("circles:\n  " + key + ": false\n", c).ok());
+    ASSERT_TRUE(io::parseParamsYaml(section + ":\n  " + name + ": false\n", c).ok());
     EXPECT_FALSE(get(c));
     LandmarkParams printed;
     ASSERT_TRUE(io::parseParamsYaml(io::paramsToYaml(c), printed).ok());
     EXPECT_FALSE(get(printed));
-    const Status wrong = io::parseParamsYaml("circles:\n  " + key + ": maybe\n", printed);
+    const Status wrong = io::parseParamsYaml(section + ":\n  " + name + ": maybe\n", printed);
     EXPECT_FALSE(wrong.ok());
-    EXPECT_NE(wrong.message.find("circles." + key), std::string::npos) << wrong.message;
+    EXPECT_NE(wrong.message.find(key), std::string::npos) << wrong.message;
   };
-  onTurnedOffAndPrinted("small_objects",
+  onTurnedOffAndPrinted("circles.small_objects",
                         [](const LandmarkParams& p) { return p.circles.small_objects; });
-  onTurnedOffAndPrinted("second_order_covariance",
+  onTurnedOffAndPrinted("circles.second_order_covariance",
                         [](const LandmarkParams& p) { return p.circles.second_order_covariance; });
-  onTurnedOffAndPrinted("fitted_selection",
+  onTurnedOffAndPrinted("circles.fitted_selection",
                         [](const LandmarkParams& p) { return p.circles.fitted_selection; });
+  onTurnedOffAndPrinted("edges.skip_mixed_end",
+                        [](const LandmarkParams& p) { return p.edges.skip_mixed_end; });
   // The circles' near-half test: -0.5 by default, set and printed.
   EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -0.5);
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  min_facing_cosine: -1\n", c).ok());

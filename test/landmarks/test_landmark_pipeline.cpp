@@ -965,13 +965,16 @@ TEST(LandmarkPipeline, AMixedPixelAtADepthJumpLeavesTheEdgeAtTheWallsLastReading
   // the two. Where it lies within the breakpoint test of the wall, it and the wall share a
   // cluster (a breakpoint follows it, or for the small jump none does when it splits the jump
   // into two steps each too small), and the wall's line does not reach a breakpoint. The edge
-  // is the wall's last reading all the same. Measured: an edge there in 237 and 274 scans of 300
+  // is the wall's last reading all the same. Measured: an edge there in 247 and 278 scans of 300
   // (126 and 251 with noise.mixed_pixel_probability 0, as before the rule); one at the mixed
-  // pixel, where it lies within the noise of the wall, in 46 and 21 (unchanged). Without the
-  // mixed pixel: 300 and 300.
-  auto wallEnd = [](double behind, bool mixed, double prior, int& at_end, int& at_mixed) {
+  // pixel, where it lies within the noise of the wall, in 34 and 17 (46 and 21 with
+  // edges.skip_mixed_end false, where the line holds a mixed pixel 2.6-4 sigma beyond the wall).
+  // Without the mixed pixel: 300 and 300.
+  auto wallEnd = [](double behind, bool mixed, double prior, int& at_end, int& at_mixed,
+                    bool skip = true) {
     LandmarkParams p = twoCentimetres();
     p.noise.mixed_pixel_probability = prior;
+    p.edges.skip_mixed_end = skip;
     ScanExtractor ex;
     ASSERT_TRUE(ex.setParams(p).ok());
     std::mt19937_64 rng(mixed ? 31 : 32);
@@ -1000,19 +1003,56 @@ TEST(LandmarkPipeline, AMixedPixelAtADepthJumpLeavesTheEdgeAtTheWallsLastReading
       at_mixed += at;
     }
   };
-  const int want[2] = {225, 265}, without[2] = {140, 260}, mixed_pixel[2] = {55, 30};
+  const int want[2] = {240, 272}, without[2] = {140, 260}, mixed_pixel[2] = {40, 20};
   for (int j = 0; j < 2; ++j) {
     const double behind = j == 0 ? 0.5 : 1.5;
     int at_end, at_mixed;
     wallEnd(behind, true, 0.3, at_end, at_mixed);
     EXPECT_GE(at_end, want[j]) << behind;
     EXPECT_LE(at_mixed, mixed_pixel[j]) << behind;
+    int at_end_kept, at_mixed_kept;
+    wallEnd(behind, true, 0.3, at_end_kept, at_mixed_kept, false);
+    EXPECT_GE(at_mixed_kept, at_mixed + 4) << behind;
     wallEnd(behind, true, 0.0, at_end, at_mixed);
     EXPECT_LE(at_end, without[j]) << behind;
     wallEnd(behind, false, 0.3, at_end, at_mixed);
     EXPECT_EQ(at_end, 300) << behind;
     EXPECT_EQ(at_mixed, 0) << behind;
   }
+}
+
+TEST(LandmarkPipeline, AWallsEndReadingThatIsLikelierMixedMovesTheEdgeToTheReadingBefore) {
+  // The wall above without noise, its last reading (beam 25) some sigma beyond the wall, then
+  // the far wall 1.5 m behind or no returns. The line's end test keeps a reading under 4 sigma
+  // off; beside the jump, one 3.5 sigma beyond is likelier a mixed pixel (prior 0.3) and the
+  // edge is beam 24; one 1 sigma beyond is the wall's, and so is any reading before no-returns,
+  // where there is no second surface to mix with.
+  auto edgeAt = [](double sigmas, bool far_wall, bool skip) {
+    LandmarkParams p = twoCentimetres();
+    p.edges.skip_mixed_end = skip;
+    ScanExtractor ex;
+    EXPECT_TRUE(ex.setParams(p).ok());
+    const double step = deg2rad(0.5), start = -deg2rad(10.0);
+    std::vector<double> r(41);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double c = std::cos(start + step * static_cast<double>(i));
+      r[i] = i <= 24    ? 4.0 / c
+             : i == 25  ? 4.0 / c + sigmas * 0.02
+             : far_wall ? 5.5 / c
+                        : std::numeric_limits<double>::quiet_NaN();
+    }
+    Landmarks lm;
+    EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+    int at = -1;
+    for (const Edge& e : lm.edges)
+      if (e.index >= 20 && e.index <= 30) at = e.index;
+    EXPECT_EQ(lm.lines.size(), far_wall ? 2u : 1u);
+    return at;
+  };
+  EXPECT_EQ(edgeAt(3.5, true, true), 24);
+  EXPECT_EQ(edgeAt(3.5, true, false), 25);
+  EXPECT_EQ(edgeAt(1.0, true, true), 25);
+  EXPECT_EQ(edgeAt(3.5, false, true), 25);
 }
 
 TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThere) {

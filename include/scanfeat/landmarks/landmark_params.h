@@ -101,6 +101,11 @@ struct CornerRules {
 struct EdgeRules {
   bool enabled = true;
   double same_line_distance = 0.05;  ///< [m] the other side this close to the line: no edge
+  /// At a line's end across a breakpoint from a farther reading, an end reading that is more
+  /// likely a mixed pixel than the wall's (NoiseModel::mixed_pixel_probability, its residual
+  /// against the line through the others) stays in the line, and the edge is the reading before
+  /// it: the wall's last. Without mixed pixels (a prior of 0) nothing changes.
+  bool skip_mixed_end = true;
 };
 
 struct LandmarkParams {

@@ -87,6 +87,8 @@ class LandmarkPipeline {
   bool lineGoesOnAt(const LineSegment& line, double c, double sn, int o) const;
   int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
                            const Cluster& cl, double breakpoint_factor) const;
+  bool mixedLineEnd(const LineSegment& line, double c, double sn, int k, int step, int first,
+                    int last) const;
   void findEdges(Landmarks& out);
   double chi2(int dof) const;
   double rangeVariance() const;
