@@ -965,9 +965,9 @@ TEST(LandmarkPipeline, AMixedPixelAtADepthJumpLeavesTheEdgeAtTheWallsLastReading
   // the two. Where it lies within the breakpoint test of the wall, it and the wall share a
   // cluster (a breakpoint follows it, or for the small jump none does when it splits the jump
   // into two steps each too small), and the wall's line does not reach a breakpoint. The edge
-  // is the wall's last reading all the same. Measured: an edge there in 247 and 278 scans of 300
+  // is the wall's last reading all the same. Measured: an edge there in 248 and 278 scans of 300
   // (126 and 251 with noise.mixed_pixel_probability 0, as before the rule); one at the mixed
-  // pixel, where it lies within the noise of the wall, in 34 and 17 (46 and 21 with
+  // pixel, where it lies within the noise of the wall, in 33 and 17 (46 and 21 with
   // edges.skip_mixed_end false, where the line holds a mixed pixel 2.6-4 sigma beyond the wall).
   // Without the mixed pixel: 300 and 300.
   auto wallEnd = [](double behind, bool mixed, double prior, int& at_end, int& at_mixed,
