@@ -59,8 +59,10 @@ double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 // Posterior probability that a reading beside a depth jump is a mixed pixel, at prior `prior`
 // (NoiseModel::mixed_pixel_probability): its range residual e against the surface it would
 // belong to, of standard deviation sd, is normal for a true reading, and uniform over the jump
-// beyond that surface, blurred by the noise, for a mixed one. Negative where neither explains e.
+// beyond that surface, blurred by the noise, for a mixed one. Negative where there is no jump
+// beyond the surface, no spread, or neither explains e.
 double mixedPixelPosterior(double e, double sd, double jump, double prior) {
+  if (!(jump > 0) || !(sd > 0)) return -1.0;
   const double true_like = std::exp(-0.5 * e * e / (sd * sd)) / (sd * std::sqrt(2.0 * kPi));
   const double mixed_like = normalCdf(e / sd) - normalCdf((e - jump) / sd);
   const double wm = prior * mixed_like / jump, wt = (1 - prior) * true_like;
@@ -229,7 +231,6 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
           params_.noise.varianceAlongCS(s.r[k], cos_k, sin_k, Jg[0], Jg[1]) + Jg.dot(g.cov * Jg);
     }
     const double sd = std::sqrt(var_e), jump = s.r[nb] - (s.r[k] - e);
-    if (!(jump > 0) || !(sd > 0)) continue;
     const double w = mixedPixelPosterior(e, sd, jump, prior);
     if (!(w >= 0)) continue;
     f.cov = (1 - w) * f.cov + w * (cov0 + d * d.transpose());
@@ -1072,7 +1073,6 @@ bool LandmarkPipeline::mixedLineEnd(const LineSegment& line, double c, double sn
   const double var =
       params_.noise.varianceAlongCS(s.r[k], bc, bs, nc, ns) + J.dot(line.cov * J) + ms * ms;
   const double sd = std::sqrt(var) / cos_in, jump = s.r[other] - expected;
-  if (!(jump > 0) || !(sd > 0)) return false;
   return mixedPixelPosterior(s.r[k] - expected, sd, jump, prior) > 0.5;
 }
 
