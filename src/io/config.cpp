@@ -247,7 +247,9 @@ const Sections& keys() {
        {{"enabled", plain<bool>([](P& p) -> bool& { return p.edges.enabled; })},
         {"same_line_distance",
          plain<double>([](P& p) -> double& { return p.edges.same_line_distance; })},
-        {"skip_mixed_end", plain<bool>([](P& p) -> bool& { return p.edges.skip_mixed_end; })}}},
+        {"skip_mixed_end", plain<bool>([](P& p) -> bool& { return p.edges.skip_mixed_end; })},
+        {"skip_grazing_faces",
+         plain<bool>([](P& p) -> bool& { return p.edges.skip_grazing_faces; })}}},
   });
   return k;
 }

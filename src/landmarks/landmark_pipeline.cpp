@@ -1036,6 +1036,60 @@ int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, d
              : -1;
 }
 
+// Is the end reading k of a line (c, sn: the cosine and sine of its theta) the first reading of a
+// face that turns away from it at a convex corner, seen at grazing incidence (a door recess's
+// side), rather than the end of a wall before an occlusion (EdgeRules::skip_grazing_faces)?
+// Then its breakpoint is the face's own spacing, the face is too sparse for a line, and the
+// corner is no edge. Three readings beyond (step -1 or +1 along the scan, across at most one
+// no-return each) must step away from the sensor, within the breakpoint test's grazing limit of
+// the face through the first and the last of them, and k and the middle one must lie on that face
+// (chi-square, 2 dof, 1 %, on their noise along its normal). Along a face at grazing incidence that
+// noise is the range noise times the small sine of the beams' angle to it, so a wall's end and a
+// mixed pixel beside it fall on the line of the background behind only by chance; with two
+// readings beyond instead of three they did in 20 of the laboratory's 280 edges at 2 cm. Last,
+// beam k must have hit the face: the face meets the line on the line's side of beam k, or within
+// one standard deviation of the face's position there. The other way beam k hit the wall, and
+// the wall's end is an edge (a margin of 0 kept four false positives, one of 2 sigma lost a true
+// edge, docs/evaluation.md).
+bool LandmarkPipeline::grazingFaceBeyond(const LineSegment& line, double c, double sn, int k,
+                                         int step) const {
+  if (!params_.edges.skip_grazing_faces) return false;
+  const Scan& s = *scan_;
+  const int m = static_cast<int>(s.readings());
+  int q[4] = {k, -1, -1, -1};
+  for (int i = 1; i < 4; ++i) {
+    const int o = q[i - 1] + step;
+    if (o < 0 || o >= m || std::abs(s.beam[o] - s.beam[q[i - 1]]) > 2 || !(s.r[q[i - 1]] < s.r[o]))
+      return false;
+    q[i] = o;
+  }
+  const int a = q[1], b = q[3];
+  const double len = std::hypot(s.x[b] - s.x[a], s.y[b] - s.y[a]);
+  const double fx = (s.x[b] - s.x[a]) / len, fy = (s.y[b] - s.y[a]) / len, nx = -fy, ny = fx;
+  const double grazing = std::sin(grazingLimit(params_.segmenter.breakpoints.lambda));
+  auto var = [&](int o) {
+    return params_.noise.varianceAlongCS(s.r[o], s.x[o] / s.r[o], s.y[o] / s.r[o], nx, ny);
+  };
+  // Variance along the normal of the face through a and b at parameter t (a at 0, b at 1).
+  auto faceVar = [&](double t) { return (1 - t) * (1 - t) * var(a) + t * t * var(b); };
+  double chi = 0;
+  for (int o : {k, q[2]}) {
+    if (std::fabs(s.x[o] * fy - s.y[o] * fx) > grazing * s.r[o]) return false;
+    const double dx = s.x[o] - s.x[a], dy = s.y[o] - s.y[a];
+    const double e = dx * nx + dy * ny;
+    chi += e * e / (var(o) + faceVar((dx * fx + dy * fy) / len));
+  }
+  constexpr double kChi2TwoDof = 9.21;  // 0.99
+  if (!(chi <= kChi2TwoDof)) return false;
+  // The corner, and its distance from beam k, positive on the line's side.
+  const double along = c * fx + sn * fy;
+  if (std::fabs(along) < 1e-9) return false;
+  const double u = (line.d - (c * s.x[a] + sn * s.y[a])) / along;
+  const double cx = s.x[a] + u * fx, cy = s.y[a] + u * fy;
+  const double lateral = (s.x[k] * cy - s.y[k] * cx) / s.r[k] * -step;
+  return lateral > -std::sqrt(faceVar(u / len));
+}
+
 // Is the end reading k of a line over readings [first, last], across a breakpoint from a farther
 // reading on the next beam (step -1 or +1 along the scan), more likely a mixed pixel than the
 // wall's (EdgeRules::skip_mixed_end)? Only a reading beyond the line (c, sn: the cosine and sine
@@ -1148,6 +1202,7 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
           if (heldByPiece(o) || s.r[o] <= s.r[k]) break;
         }
       }
+      if (edge && grazingFaceBeyond(line, ct, st, k, step)) edge = false;
       if (edge) emit(mixedLineEnd(line, ct, st, k, step, first, last) ? k - step : k, line, li);
     }
   }

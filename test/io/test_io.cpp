@@ -293,6 +293,8 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
                         [](const LandmarkParams& p) { return p.circles.fitted_selection; });
   onTurnedOffAndPrinted("edges.skip_mixed_end",
                         [](const LandmarkParams& p) { return p.edges.skip_mixed_end; });
+  onTurnedOffAndPrinted("edges.skip_grazing_faces",
+                        [](const LandmarkParams& p) { return p.edges.skip_grazing_faces; });
   // The circles' near-half test: -0.5 by default, set and printed.
   EXPECT_DOUBLE_EQ(c.circles.min_facing_cosine, -0.5);
   ASSERT_TRUE(io::parseParamsYaml("circles:\n  min_facing_cosine: -1\n", c).ok());

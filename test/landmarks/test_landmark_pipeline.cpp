@@ -1102,6 +1102,49 @@ TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThe
   }
 }
 
+TEST(LandmarkPipeline, AFaceThatTurnsAwayAtGrazingIncidenceFromAWallsEndReadingIsNoEdge) {
+  // A wall 2 m ahead up to a convex corner, where a face turns away at 3 deg to the corner's
+  // beam: its readings lie 0.2-0.6 m apart, each across a breakpoint, too sparse for a line.
+  // With the corner 0.1 beam before beam 25, beam 25 hits the face 3 cm from the corner, within
+  // the noise of the wall: the line takes it, but there is no edge, only a corner. With the
+  // corner 0.3 beam past beam 25, beam 25 is the wall's last reading and the face's first lies
+  // across a breakpoint: an edge. 0.5 deg steps at 2 cm, 300 scans each; counted are edges at
+  // beams 24-25. Measured: 5 and 298 with edges.skip_grazing_faces, 291 and 298 without.
+  auto edgesAtCorner = [](double corner_beam, bool skip) {
+    LandmarkParams p = twoCentimetres();
+    p.edges.skip_grazing_faces = skip;
+    ScanExtractor ex;
+    EXPECT_TRUE(ex.setParams(p).ok());
+    std::mt19937_64 rng(41);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double step = deg2rad(0.5), start = -deg2rad(10.0);
+    const double bearing = start + step * corner_beam;
+    const Eigen::Vector2d corner(2.0, 2.0 * std::tan(bearing));
+    const double away = bearing + deg2rad(3.0);
+    const Eigen::Vector2d u(std::cos(away), std::sin(away));
+    int edges = 0;
+    for (int k = 0; k < 300; ++k) {
+      std::vector<double> r(32);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i);
+        const Eigen::Vector2d b(std::cos(a), std::sin(a));
+        r[i] = (a <= bearing
+                    ? 2.0 / b.x()
+                    : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x())) +
+               noise(rng);
+      }
+      Landmarks lm;
+      EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const Edge& e : lm.edges) edges += e.index >= 24 && e.index <= 25;
+    }
+    return edges;
+  };
+  EXPECT_LE(edgesAtCorner(24.9, true), 10);
+  EXPECT_GE(edgesAtCorner(24.9, false), 280);
+  EXPECT_GE(edgesAtCorner(25.3, true), 290);
+  EXPECT_GE(edgesAtCorner(25.3, false), 290);
+}
+
 TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   // A 0.2 m post, or a flat board 0.4 m wide facing the sensor, 6 m ahead with a wall 2 m
   // behind, 0.5 degree steps at 2 cm: 7-8 readings, 400 scans each. The post's shallow arc often

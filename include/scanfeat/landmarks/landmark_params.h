@@ -106,6 +106,10 @@ struct EdgeRules {
   /// against the line through the others) stays in the line, and the edge is the reading before
   /// it: the wall's last. Without mixed pixels (a prior of 0) nothing changes.
   bool skip_mixed_end = true;
+  /// At a line's end across a breakpoint from farther readings, no edge where the end reading
+  /// and the next three lie on one face that turns away at a convex corner, seen at grazing
+  /// incidence (a door recess's side): the breakpoint is that face's spacing, not an occlusion.
+  bool skip_grazing_faces = true;
 };
 
 struct LandmarkParams {

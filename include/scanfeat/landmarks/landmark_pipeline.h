@@ -87,6 +87,7 @@ class LandmarkPipeline {
   bool lineGoesOnAt(const LineSegment& line, double c, double sn, int o) const;
   int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
                            const Cluster& cl, double breakpoint_factor) const;
+  bool grazingFaceBeyond(const LineSegment& line, double c, double sn, int k, int step) const;
   bool mixedLineEnd(const LineSegment& line, double c, double sn, int k, int step, int first,
                     int last) const;
   void findEdges(Landmarks& out);
