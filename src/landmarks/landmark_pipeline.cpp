@@ -244,11 +244,11 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
 // small_objects, 1 %): a circle. Where Akaike's criterion prefers the circle (an improvement of
 // more than 2, the price of one more parameter) and that test does not, the readings lean to a
 // circle without telling it: a line whose ends are not taken for edges (they are most often a
-// post's rims, docs/evaluation.md). Only a whole cluster in front of what lies beside it, as a
-// post stands before its background, and no wider than the largest circle. At the edge of the
-// field of view nothing is known of what lies beyond: there the other side must be in front,
-// the cluster must hold two lines' readings (a glimpse of a few readings there is as often a
-// corner cut by the view), and a circle not told is a plain line.
+// post's rims, docs/evaluation.md), or, too short for a line, a circle at 5 % (below). Only a whole
+// cluster in front of what lies beside it, as a post stands before its background, and no wider
+// than the largest circle. At the edge of the field of view nothing is known of what lies beyond:
+// there the other side must be in front, the cluster must hold two lines' readings (a glimpse of a
+// few readings there is as often a corner cut by the view), and a circle not told is a plain line.
 LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last, int cluster,
                                                             CircleFit* fit) const {
   constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
@@ -274,9 +274,18 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   if (!circleConsistent(first, last, fit)) return SmallObject::line;
   const double gain = (line.rss - fit->rms * fit->rms * n) / rangeVariance();
   if (at_view_edge) return gain > kMargin ? SmallObject::circle : SmallObject::line;
-  return gain > kMargin   ? SmallObject::circle
-         : gain > kAkaike ? SmallObject::round_line
-                          : SmallObject::line;
+  if (gain > kMargin) return SmallObject::circle;
+  if (!(gain > kAkaike)) return SmallObject::line;
+  // Leaning to a circle, and shorter than a line may be: the choice is between the circle and
+  // nothing. The circle where its gain is significant at 5 %: at Akaike's 2, short flat boards
+  // became circles three times as often for 12 % more small posts (the test
+  // ASmallPostTooShortForALineThatLeansToACircleIsACircle). Not by too few readings for a line
+  // (a flat panel far away, 5 readings over half a metre, then gave 15 circles in 300).
+  const double nc = std::sqrt(line.cc), ns = std::copysign(std::sqrt(line.ss), line.cs);
+  const double extent = std::fabs((s.x[last] - s.x[first]) * ns - (s.y[last] - s.y[first]) * nc);
+  if (extent >= params_.lines.min_length) return SmallObject::round_line;
+  constexpr double kSignificant = 3.841;  // chi-square, 1 dof, 0.95
+  return gain > kSignificant ? SmallObject::circle : SmallObject::round_line;
 }
 
 // Is reading k in front of the beam beside it (step -1 or +1), which has no reading or a

@@ -1186,6 +1186,49 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   EXPECT_LE(board_circles, 5);
 }
 
+TEST(LandmarkPipeline, ASmallPostTooShortForALineThatLeansToACircleIsACircle) {
+  // A post of 0.1 or 0.12 m, or a flat board as wide facing the sensor, 2.5-4 m ahead with a
+  // wall 2 m behind, 0.5 degree steps at 2 cm: 6-11 readings, shorter than the 0.25 m a line
+  // needs, 400 scans each. The post's arc often passes the line test; where its circle then
+  // explains the readings better than a line by more than chance at 5 %, the circle is reported,
+  // as there is no line to report. Measured over the eight cases: 2 252 posts found within the
+  // evaluator's tolerance and 77 boards taken for circles; 1 680 and 16 when such a piece stayed
+  // a line; 2 512 and 251 at Akaike's 2.
+  auto outcomes = [](bool post, double radius, double dist, int& good, int& circles) {
+    ScanExtractor ex;
+    ASSERT_TRUE(ex.setParams(twoCentimetres()).ok());
+    std::mt19937_64 rng(post ? 23 : 24);
+    std::normal_distribution<double> noise(0.0, 0.02);
+    const double step = deg2rad(0.5), start = -deg2rad(8.0);
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> r(33);
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double a = start + step * static_cast<double>(i);
+        const double c = std::cos(a), b = dist * c, disc = b * b - (dist * dist - radius * radius);
+        double range = (dist + 2.0) / c;  // the wall
+        if (post && disc >= 0) range = b - std::sqrt(disc);
+        if (!post && std::fabs((dist - radius) * std::tan(a)) <= radius)
+          range = (dist - radius) / c;
+        r[i] = range + noise(rng);
+      }
+      Landmarks lm;
+      ASSERT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
+      for (const CircleSegment& c : lm.circles) {
+        ++circles;
+        good += std::hypot(c.xc - dist, c.yc) <= 0.1 && std::fabs(c.rho - radius) <= 0.05;
+      }
+    }
+  };
+  int posts = 0, boards = 0, unused = 0;
+  for (double radius : {0.1, 0.12})
+    for (double dist : {2.5, 3.0, 3.5, 4.0}) {
+      outcomes(true, radius, dist, posts, unused);
+      outcomes(false, radius, dist, unused, boards);
+    }
+  EXPECT_GE(posts, 2150);
+  EXPECT_LE(boards, 100);
+}
+
 TEST(LandmarkPipeline, AFarPostWhoseAlgebraicCircleLosesToTwoLinesIsStillACircle) {
   // The street scene's posts at 10-25 m (scripts/evaluate.sh's far posts) at 2 cm with mixed
   // pixels at 30 % of the depth jumps and 2 % dropouts. A post seen by 9-12 readings whose rim

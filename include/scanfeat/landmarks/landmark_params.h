@@ -59,8 +59,10 @@ struct CircleRules {
   /// farther or missing) is a circle when the circle fits and explains its readings better than
   /// a line by more than the 0.99 quantile of chi-square with 1 dof (6.63 variances, the circle's
   /// one more parameter): a post seen far away by a few readings, whose shallow arc passes the
-  /// line test too. At the edge of the field of view the other side must be in front, and the
-  /// cluster must hold at least 2 lines.min_points readings.
+  /// line test too. Readings spanning less than lines.min_length, for which no line would be
+  /// reported, are a circle by more than the 0.95 quantile (3.84). At the edge of the field of
+  /// view the other side must be in front, and the cluster must hold at least 2
+  /// lines.min_points readings.
   bool small_objects = true;
   /// A solid round object is seen on its near half only: from each reading, the direction away
   /// from the centre points towards the sensor (a positive cosine with the direction to the
