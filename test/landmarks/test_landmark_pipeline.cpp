@@ -1055,6 +1055,30 @@ TEST(LandmarkPipeline, AWallsEndReadingThatIsLikelierMixedMovesTheEdgeToTheReadi
   EXPECT_EQ(edgeAt(3.5, false, true), 25);
 }
 
+namespace {
+
+// Noise-free ranges of `n` beams from bearing `start` in steps of `step`: a wall at x = `wall` up
+// to the corner on the beam of bearing `corner_bearing`, then a face that leaves the corner at
+// `away_deg` to that beam, turning away from the sensor.
+std::vector<double> wallThenFace(double wall, double corner_bearing, double away_deg, double start,
+                                 double step, std::size_t n) {
+  const Eigen::Vector2d corner(wall, wall * std::tan(corner_bearing));
+  const double away = corner_bearing + deg2rad(away_deg);
+  const Eigen::Vector2d u(std::cos(away), std::sin(away));
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = start + step * static_cast<double>(i);
+    const Eigen::Vector2d b(std::cos(a), std::sin(a));
+    // Past the corner, b t = corner + u s, solved by the 2-D cross product.
+    r[i] = a <= corner_bearing
+               ? wall / b.x()
+               : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x());
+  }
+  return r;
+}
+
+}  // namespace
+
 TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThere) {
   // A wall 4 m ahead up to 2 deg, where a second wall turns away from the sensor at 12-20 deg
   // to the beams (seen at grazing incidence, its readings too far apart for a line): its ranges
@@ -1072,22 +1096,13 @@ TEST(LandmarkPipeline, AWallThatTurnsAwayFromTheBeamsAtAConvexCornerHasNoEdgeThe
     std::mt19937_64 rng(33);
     std::normal_distribution<double> noise(0.0, 0.02);
     const double step = deg2rad(0.5), start = -deg2rad(10.0);
-    const Eigen::Vector2d corner(4.0, 4.0 * std::tan(deg2rad(2.0)));
-    // The second wall leaves the corner in direction u, at to_beams_deg to the corner's beam.
-    const double away = std::atan2(corner.y(), corner.x()) + deg2rad(to_beams_deg);
-    const Eigen::Vector2d u(std::cos(away), std::sin(away));
+    // The corner on beam 24, at 2 deg.
+    const std::vector<double> clean =
+        wallThenFace(4.0, start + 24 * step, to_beams_deg, start, step, 31);
     int at_corner = 0;
     for (int k = 0; k < 300; ++k) {
-      std::vector<double> r(31);
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        const double a = start + step * static_cast<double>(i);
-        const Eigen::Vector2d b(std::cos(a), std::sin(a));
-        // Past the corner, b t = corner + u s, solved by the 2-D cross product.
-        r[i] = (i <= 24
-                    ? 4.0 / b.x()
-                    : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x())) +
-               noise(rng);
-      }
+      std::vector<double> r = clean;
+      for (double& x : r) x += noise(rng);
       if (no_return) r[27] = std::numeric_limits<double>::quiet_NaN();
       Landmarks lm;
       EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
@@ -1118,21 +1133,12 @@ TEST(LandmarkPipeline, AFaceThatTurnsAwayAtGrazingIncidenceFromAWallsEndReadingI
     std::mt19937_64 rng(41);
     std::normal_distribution<double> noise(0.0, 0.02);
     const double step = deg2rad(0.5), start = -deg2rad(10.0);
-    const double bearing = start + step * corner_beam;
-    const Eigen::Vector2d corner(2.0, 2.0 * std::tan(bearing));
-    const double away = bearing + deg2rad(3.0);
-    const Eigen::Vector2d u(std::cos(away), std::sin(away));
+    const std::vector<double> clean =
+        wallThenFace(2.0, start + step * corner_beam, 3.0, start, step, 32);
     int edges = 0;
     for (int k = 0; k < 300; ++k) {
-      std::vector<double> r(32);
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        const double a = start + step * static_cast<double>(i);
-        const Eigen::Vector2d b(std::cos(a), std::sin(a));
-        r[i] = (a <= bearing
-                    ? 2.0 / b.x()
-                    : (corner.x() * u.y() - corner.y() * u.x()) / (b.x() * u.y() - b.y() * u.x())) +
-               noise(rng);
-      }
+      std::vector<double> r = clean;
+      for (double& x : r) x += noise(rng);
       Landmarks lm;
       EXPECT_TRUE(ex.extract(r.data(), r.size(), start, step, 0.0, std::nullopt, lm).ok());
       for (const Edge& e : lm.edges) edges += e.index >= 24 && e.index <= 25;
