@@ -267,8 +267,9 @@ const std::vector<Eigen::Vector3d>& normalSamples() {
 template <typename G, typename Cov, typename Moved, typename F>
 double matchProbability(const G& g, const Cov& cov, Moved moved, F match, const Tolerances& t) {
   constexpr int n = Cov::RowsAtCompileTime;
+  if (!cov.allFinite()) return 0.0;
   const Eigen::SelfAdjointEigenSolver<Cov> es(cov);
-  if (es.info() != Eigen::Success || !cov.allFinite()) return 0.0;
+  if (es.info() != Eigen::Success) return 0.0;
   // A square root of a positive semi-definite covariance (a reading's has rank one without
   // bearing noise): V sqrt(max(lambda, 0)).
   const Cov root = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();

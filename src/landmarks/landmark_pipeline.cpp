@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "scanfeat/fitting/circle_fitters.h"
 #include "scanfeat/fitting/ellipse_fit.h"
@@ -53,6 +54,11 @@ constexpr int kRoundObjectRemainder = 3;
 // between its beam and the line (0 along the line, the range when seen head-on).
 double acrossBeam(const Scan& s, int k, double theta) {
   return std::fabs(s.x[k] * std::cos(theta) + s.y[k] * std::sin(theta));
+}
+// The unit normal (cosine, sine) of the line a LineResidual fits, from the products of its
+// components, without trigonometry; its sign is arbitrary.
+std::pair<double, double> normalOf(const LineResidual& w) {
+  return {std::sqrt(w.cc), std::copysign(std::sqrt(w.ss), w.cs)};
 }
 // Standard normal distribution function.
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
@@ -281,7 +287,7 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   // became circles three times as often for 12 % more small posts (the test
   // ASmallPostTooShortForALineThatLeansToACircleIsACircle). Not by too few readings for a line
   // (a flat panel far away, 5 readings over half a metre, then gave 15 circles in 300).
-  const double nc = std::sqrt(line.cc), ns = std::copysign(std::sqrt(line.ss), line.cs);
+  const auto [nc, ns] = normalOf(line);
   const double extent = std::fabs((s.x[last] - s.x[first]) * ns - (s.y[last] - s.y[first]) * nc);
   if (extent >= params_.lines.min_length) return SmallObject::round_line;
   constexpr double kSignificant = 3.841;  // chi-square, 1 dof, 0.95
@@ -1116,13 +1122,13 @@ bool LandmarkPipeline::mixedLineEnd(const LineSegment& line, double c, double sn
     return false;
   if (prev < first || prev > last || std::abs(s.beam[prev] - s.beam[k]) != 1) return false;
   if (!(s.x[k] * c + s.y[k] * sn > line.d)) return false;
-  // The line through the others from the prefix sums: its normal from the products of its
-  // components (no trigonometry), turned away from the sensor, through the centroid.
+  // The line through the others from the prefix sums: its normal turned away from the sensor,
+  // through the centroid.
   const int a = step > 0 ? first : first + 1, b = step > 0 ? last - 1 : last;
   const LineResidual w = lineResidualFromScan(s, a, b);
   if (!w.ok) return false;
   const double n = b - a + 1, mx = (s.sx[b + 1] - s.sx[a]) / n, my = (s.sy[b + 1] - s.sy[a]) / n;
-  double nc = std::sqrt(w.cc), ns = std::copysign(std::sqrt(w.ss), w.cs);
+  auto [nc, ns] = normalOf(w);
   if (nc * mx + ns * my < 0) nc = -nc, ns = -ns;
   const double d = nc * mx + ns * my;
   const double bc = s.x[k] / s.r[k], bs = s.y[k] / s.r[k];
