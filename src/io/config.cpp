@@ -206,6 +206,8 @@ const Sections& keys() {
         {"min_points", plain<int>([](P& p) -> int& { return p.circles.min_points; })},
         {"ellipses", plain<bool>([](P& p) -> bool& { return p.circles.ellipses; })},
         {"small_objects", plain<bool>([](P& p) -> bool& { return p.circles.small_objects; })},
+        {"skip_grazing_faces",
+         plain<bool>([](P& p) -> bool& { return p.circles.skip_grazing_faces; })},
         {"min_facing_cosine",
          plain<double>([](P& p) -> double& { return p.circles.min_facing_cosine; })},
         {"second_order_covariance",

@@ -255,6 +255,8 @@ void LandmarkPipeline::weighMixedRims(const Piece& p) {
 // than the largest circle. At the edge of the field of view nothing is known of what lies beyond:
 // there the other side must be in front, the cluster must hold two lines' readings (a glimpse of a
 // few readings there is as often a corner cut by the view), and a circle not told is a plain line.
+// An end reading on a sparse face at grazing incidence beyond is a box's corner, not a rim
+// (CircleRules::skip_grazing_faces).
 LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last, int cluster,
                                                             CircleFit* fit) const {
   constexpr double kMargin = 6.635;  // chi-square, 1 dof, 0.99
@@ -270,6 +272,7 @@ LandmarkPipeline::SmallObject LandmarkPipeline::smallObject(int first, int last,
   const bool at_view_edge = before + after == 1;
   if (at_view_edge && n < 2 * params_.lines.min_points) return SmallObject::line;
   if (!noWiderThanACircle(first, last)) return SmallObject::line;
+  if (endOnGrazingFace(first, last, cluster)) return SmallObject::line;
   const LineResidual line = lineResidualFromScan(s, first, last);
   // The circle's residual is not negative: a line this close needs no fit to lean either way.
   if (!line.ok || line.rss <= kAkaike * rangeVariance()) return SmallObject::line;
@@ -521,8 +524,9 @@ void LandmarkPipeline::classify(int first, int last, int cluster, int depth) {
     }
     p.type = Piece::Type::line;
     p.round = small == SmallObject::round_line;
-  } else if (curveCandidate(first, last) ? circleConsistent(first, last, &circle_fit_)
-                                         : fittedCircleBeatsTwoLines(first, last, &circle_fit_)) {
+  } else if ((curveCandidate(first, last) ? circleConsistent(first, last, &circle_fit_)
+                                          : fittedCircleBeatsTwoLines(first, last, &circle_fit_)) &&
+             !endOnGrazingFace(first, last, cluster)) {
     p.type = Piece::Type::curve;
     weighMixedRims(p);
     p.fit = static_cast<int>(circle_fits_.size());
@@ -1069,6 +1073,49 @@ int LandmarkPipeline::edgeBeforeMixedPixel(int piece, const LineSegment& line, d
 bool LandmarkPipeline::grazingFaceBeyond(const LineSegment& line, double c, double sn, int k,
                                          int step) const {
   if (!params_.edges.skip_grazing_faces) return false;
+  GrazingFace f;
+  if (!grazingFaceThrough(k, step, f)) return false;
+  // The corner, and its distance from beam k, positive on the line's side.
+  const double along = c * f.fx + sn * f.fy;
+  if (std::fabs(along) < 1e-9) return false;
+  const Scan& s = *scan_;
+  const double u = (line.d - (c * s.x[f.a] + sn * s.y[f.a])) / along;
+  const double cx = s.x[f.a] + u * f.fx, cy = s.y[f.a] + u * f.fy;
+  const double lateral = (s.x[k] * cy - s.y[k] * cx) / s.r[k] * -step;
+  return lateral > -std::sqrt(f.variance(u / f.len));
+}
+
+// CircleRules::skip_grazing_faces: is an end of the curve candidate [first, last] of `cluster`,
+// in front of what lies beyond it, a box's corner whose side runs away at grazing incidence? Its
+// end reading and the three beyond lie on one face (grazingFaceThrough), and that face's
+// readings lie across breakpoints from each other: its side is too sparse for a line, and the
+// end reading, farther than the front's, looks like a rim (a car's corner 24 m away, its side's
+// readings a metre apart). Behind a post's rim such a face would have to pass through the rim
+// reading within the small noise along a grazing face's normal.
+bool LandmarkPipeline::endOnGrazingFace(int first, int last, int cluster) const {
+  if (!params_.circles.skip_grazing_faces) return false;
+  const Cluster& c = segmentation_.clusters[cluster];
+  const auto& cs = segmentation_.clusters;
+  auto clusterOf = [&](int o) {  // the index of reading o's cluster; one in none is its own
+    const auto it = std::upper_bound(cs.begin(), cs.end(), o,
+                                     [](int k, const Cluster& x) { return k < x.first; });
+    if (it == cs.begin() || std::prev(it)->last < o) return -1 - o;
+    return static_cast<int>(it - cs.begin()) - 1;
+  };
+  auto sparseFace = [&](int k, int step) {
+    GrazingFace f;
+    if (inFrontOfBeside(k, step) <= 0 || !grazingFaceThrough(k, step, f)) return false;
+    const int cm = clusterOf(f.mid);
+    return clusterOf(f.a) != cm && cm != clusterOf(f.b);
+  };
+  return (first == c.first && sparseFace(first, -1)) || (last == c.last && sparseFace(last, +1));
+}
+
+// Do reading k and the three readings beyond it (step -1 or +1 along the scan, across at most
+// one no-return each) lie on one face that steps away from the sensor at grazing incidence (the
+// test of grazingFaceBeyond without the line)? Fills the face through the first and the last
+// readings beyond.
+bool LandmarkPipeline::grazingFaceThrough(int k, int step, GrazingFace& f) const {
   const Scan& s = *scan_;
   const int m = static_cast<int>(s.readings());
   int q[4] = {k, -1, -1, -1};
@@ -1078,31 +1125,29 @@ bool LandmarkPipeline::grazingFaceBeyond(const LineSegment& line, double c, doub
       return false;
     q[i] = o;
   }
-  const int a = q[1], b = q[3];
-  const double len = std::hypot(s.x[b] - s.x[a], s.y[b] - s.y[a]);
-  const double fx = (s.x[b] - s.x[a]) / len, fy = (s.y[b] - s.y[a]) / len, nx = -fy, ny = fx;
+  f.a = q[1];
+  f.mid = q[2];
+  f.b = q[3];
+  const int a = f.a, b = f.b;
+  f.len = std::hypot(s.x[b] - s.x[a], s.y[b] - s.y[a]);
+  f.fx = (s.x[b] - s.x[a]) / f.len;
+  f.fy = (s.y[b] - s.y[a]) / f.len;
+  const double nx = -f.fy, ny = f.fx;
   const double grazing = std::sin(grazingLimit(params_.segmenter.breakpoints.lambda));
   auto var = [&](int o) {
     return params_.noise.varianceAlongCS(s.r[o], s.x[o] / s.r[o], s.y[o] / s.r[o], nx, ny);
   };
-  // Variance along the normal of the face through a and b at parameter t (a at 0, b at 1).
-  auto faceVar = [&](double t) { return (1 - t) * (1 - t) * var(a) + t * t * var(b); };
+  f.var_a = var(a);
+  f.var_b = var(b);
   double chi = 0;
   for (int o : {k, q[2]}) {
-    if (std::fabs(s.x[o] * fy - s.y[o] * fx) > grazing * s.r[o]) return false;
+    if (std::fabs(s.x[o] * f.fy - s.y[o] * f.fx) > grazing * s.r[o]) return false;
     const double dx = s.x[o] - s.x[a], dy = s.y[o] - s.y[a];
     const double e = dx * nx + dy * ny;
-    chi += e * e / (var(o) + faceVar((dx * fx + dy * fy) / len));
+    chi += e * e / (var(o) + f.variance((dx * f.fx + dy * f.fy) / f.len));
   }
   constexpr double kChi2TwoDof = 9.21;  // 0.99
-  if (!(chi <= kChi2TwoDof)) return false;
-  // The corner, and its distance from beam k, positive on the line's side.
-  const double along = c * fx + sn * fy;
-  if (std::fabs(along) < 1e-9) return false;
-  const double u = (line.d - (c * s.x[a] + sn * s.y[a])) / along;
-  const double cx = s.x[a] + u * fx, cy = s.y[a] + u * fy;
-  const double lateral = (s.x[k] * cy - s.y[k] * cx) / s.r[k] * -step;
-  return lateral > -std::sqrt(faceVar(u / len));
+  return chi <= kChi2TwoDof;
 }
 
 // Is the end reading k of a line over readings [first, last], across a breakpoint from a farther

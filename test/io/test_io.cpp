@@ -287,6 +287,8 @@ TEST(Config, YamlOverlaysAndValidatesByKey) {
   };
   onTurnedOffAndPrinted("circles.small_objects",
                         [](const LandmarkParams& p) { return p.circles.small_objects; });
+  onTurnedOffAndPrinted("circles.skip_grazing_faces",
+                        [](const LandmarkParams& p) { return p.circles.skip_grazing_faces; });
   onTurnedOffAndPrinted("circles.second_order_covariance",
                         [](const LandmarkParams& p) { return p.circles.second_order_covariance; });
   onTurnedOffAndPrinted("circles.fitted_selection",

@@ -1192,6 +1192,70 @@ TEST(LandmarkPipeline, ASmallObjectThatLeansToACircleHasNoEdges) {
   EXPECT_LE(board_circles, 5);
 }
 
+namespace {
+
+// A 270-degree, 1081-beam scan (0.25 degree steps) with nothing else in view (no returns) of
+// either a box 23.6 m ahead, 0.45 m across its front and 4.5 m deep (its front faces the sensor,
+// the side nearer the scan's axis is seen at about 5 degrees' incidence, its readings a metre
+// apart), or a 0.25 m post where the box's front is.
+std::vector<double> boxOrPostScan(bool box, double sigma, std::mt19937_64& rng) {
+  const double step = deg2rad(0.25), start = -deg2rad(135.0);
+  const double x0 = 23.56, x1 = 28.06, y0 = 2.30, y1 = 2.75;
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<double> r(1081, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double a = start + step * static_cast<double>(i), c = std::cos(a), s = std::sin(a);
+    double hit = -1;
+    if (box && c > 0 && s > 0) {
+      // The front (x = x0) and the near side (y = y0), the faces that face the sensor.
+      const double tf = x0 / c, ts = y0 / s;
+      if (tf * s >= y0 && tf * s <= y1) hit = tf;
+      if (ts * c >= x0 && ts * c <= x1 && (hit < 0 || ts < hit)) hit = ts;
+    } else if (!box) {
+      const double cx = x0 + 0.25, cy = 0.5 * (y0 + y1), b = cx * c + cy * s;
+      const double disc = b * b - (cx * cx + cy * cy - 0.0625);
+      if (disc >= 0) hit = b - std::sqrt(disc);
+    }
+    if (hit > 0) r[i] = hit + noise(rng);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(LandmarkPipeline, ABoxsCornerWhoseSideIsSeenAtGrazingIncidenceIsNoCircle) {
+  // The box's front gives 4-5 readings and its side 3-4 more, each across a breakpoint from the
+  // next: the corner reading, farther than the front's, looks like a post's rim, and the front
+  // with it like a small arc (a car 24 m down the street, scripts/evaluate.sh's far posts).
+  // With circles.skip_grazing_faces the corner reading is seen to lie on the side's sparse
+  // face, and no circle is reported; the post where the front is stays a circle as often.
+  // 300 scans of each at 2 cm.
+  auto circles = [](bool box, bool skip) {
+    LandmarkParams params = twoCentimetres();
+    params.circles.skip_grazing_faces = skip;
+    ScanExtractor ex;
+    EXPECT_TRUE(ex.setParams(params).ok());
+    std::mt19937_64 rng(box ? 31 : 32);
+    int found = 0;
+    for (int k = 0; k < 300; ++k) {
+      const std::vector<double> r = boxOrPostScan(box, 0.02, rng);
+      Landmarks lm;
+      EXPECT_TRUE(
+          ex.extract(r.data(), r.size(), -deg2rad(135.0), deg2rad(0.25), 0.0, std::nullopt, lm)
+              .ok());
+      found += static_cast<int>(lm.circles.size());
+    }
+    return found;
+  };
+  const int box_on = circles(true, true), box_off = circles(true, false);
+  const int post_on = circles(false, true), post_off = circles(false, false);
+  // Measured: the box gives 3 circles, and 236 without the test; the post 297 either way.
+  EXPECT_GE(box_off, 200);
+  EXPECT_LE(box_on, 10);
+  EXPECT_GE(post_on, 280);
+  EXPECT_EQ(post_on, post_off);
+}
+
 TEST(LandmarkPipeline, ASmallPostTooShortForALineThatLeansToACircleIsACircle) {
   // A post of 0.1 or 0.12 m, or a flat board as wide facing the sensor, 2.5-4 m ahead with a
   // wall 2 m behind, 0.5 degree steps at 2 cm: 6-11 readings, shorter than the 0.25 m a line

@@ -64,6 +64,11 @@ struct CircleRules {
   /// view the other side must be in front, and the cluster must hold at least 2
   /// lines.min_points readings.
   bool small_objects = true;
+  /// A circle candidate at its cluster's end, in front of what lies beyond, is not a circle where
+  /// its end reading and the three beyond lie on one face that steps away at grazing incidence
+  /// (chi-square, 2 dof, 1 %, along the face's normal) and whose readings lie across breakpoints
+  /// from each other: the corner of a box whose side is too sparse for a line (a car 24 m away).
+  bool skip_grazing_faces = true;
   /// A solid round object is seen on its near half only: from each reading, the direction away
   /// from the centre points towards the sensor (a positive cosine with the direction to the
   /// sensor; 0 at the silhouette). A circle with the sensor outside it is kept only when this

@@ -88,6 +88,16 @@ class LandmarkPipeline {
   int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
                            const Cluster& cl, double breakpoint_factor) const;
   bool grazingFaceBeyond(const LineSegment& line, double c, double sn, int k, int step) const;
+  /// A face through readings a and b (unit direction fx, fy; length len) and the variances of
+  /// their noise along its normal.
+  struct GrazingFace {
+    int a = -1, mid = -1, b = -1;
+    double fx = 0, fy = 0, len = 0, var_a = 0, var_b = 0;
+    /// Variance of the face's position along its normal at t (a at 0, b at 1).
+    double variance(double t) const { return (1 - t) * (1 - t) * var_a + t * t * var_b; }
+  };
+  bool grazingFaceThrough(int k, int step, GrazingFace& f) const;
+  bool endOnGrazingFace(int first, int last, int cluster) const;
   bool mixedLineEnd(const LineSegment& line, double c, double sn, int k, int step, int first,
                     int last) const;
   void findEdges(Landmarks& out);
