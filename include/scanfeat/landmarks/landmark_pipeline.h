@@ -88,8 +88,8 @@ class LandmarkPipeline {
   int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
                            const Cluster& cl, double breakpoint_factor) const;
   bool grazingFaceBeyond(const LineSegment& line, double c, double sn, int k, int step) const;
-  /// A face through readings a and b (unit direction fx, fy; length len) and the variances of
-  /// their noise along its normal.
+  /// A face through readings a and b, with mid the reading between them (unit direction fx, fy;
+  /// length len), and the variances of a's and b's noise along its normal.
   struct GrazingFace {
     int a = -1, mid = -1, b = -1;
     double fx = 0, fy = 0, len = 0, var_a = 0, var_b = 0;
