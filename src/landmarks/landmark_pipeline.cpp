@@ -969,6 +969,15 @@ void LandmarkPipeline::findVirtualCorners(Landmarks& out) {
     }
 }
 
+// The index of the accepted cluster that holds reading o, or -1 (a reading of a cluster too small
+// to accept is in none): the clusters are in scan order and do not overlap.
+int LandmarkPipeline::clusterOf(int o) const {
+  const auto& cs = segmentation_.clusters;
+  const auto it = std::upper_bound(cs.begin(), cs.end(), o,
+                                   [](int k, const Cluster& x) { return k < x.first; });
+  return it == cs.begin() || std::prev(it)->last < o ? -1 : static_cast<int>(it - cs.begin()) - 1;
+}
+
 // Whether a piece holds reading o: the pieces are in scan order and do not overlap.
 bool LandmarkPipeline::heldByPiece(int o) const {
   const auto it = std::lower_bound(pieces_.begin(), pieces_.end(), o,
@@ -1095,18 +1104,15 @@ bool LandmarkPipeline::grazingFaceBeyond(const LineSegment& line, double c, doub
 bool LandmarkPipeline::endOnGrazingFace(int first, int last, int cluster) const {
   if (!params_.circles.skip_grazing_faces) return false;
   const Cluster& c = segmentation_.clusters[cluster];
-  const auto& cs = segmentation_.clusters;
-  auto clusterOf = [&](int o) {  // the index of reading o's cluster; one in none is its own
-    const auto it = std::upper_bound(cs.begin(), cs.end(), o,
-                                     [](int k, const Cluster& x) { return k < x.first; });
-    if (it == cs.begin() || std::prev(it)->last < o) return -1 - o;
-    return static_cast<int>(it - cs.begin()) - 1;
+  auto own = [&](int o) {  // reading o's cluster; one in none is its own
+    const int i = clusterOf(o);
+    return i < 0 ? -1 - o : i;
   };
   auto sparseFace = [&](int k, int step) {
     GrazingFace f;
     if (inFrontOfBeside(k, step) <= 0 || !grazingFaceThrough(k, step, f)) return false;
-    const int cm = clusterOf(f.mid);
-    return clusterOf(f.a) != cm && cm != clusterOf(f.b);
+    const int cm = own(f.mid);
+    return own(f.a) != cm && cm != own(f.b);
   };
   return (first == c.first && sparseFace(first, -1)) || (last == c.last && sparseFace(last, +1));
 }
@@ -1224,9 +1230,10 @@ void LandmarkPipeline::findEdges(Landmarks& out) {
         const Cluster& c = segmentation_.clusters[pieces_[line_piece_[li]].cluster];
         if (k >= c.first && k <= c.last) cl = &c;
       }
-      if (!cl)
-        for (const Cluster& c : segmentation_.clusters)
-          if (k >= c.first && k <= c.last) cl = &c;
+      if (!cl) {
+        const int i = clusterOf(k);
+        if (i >= 0) cl = &segmentation_.clusters[i];
+      }
       if (!cl) continue;
       // Inside its cluster, only before a mixed pixel. Otherwise the line must reach its
       // cluster's end, so that the neighbour reading lies across a breakpoint. (A line whose end

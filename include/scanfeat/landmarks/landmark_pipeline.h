@@ -83,6 +83,7 @@ class LandmarkPipeline {
   bool meetPastWallReadings(const Landmarks& out, std::size_t j, std::size_t& nj, int& ga,
                             int& gb) const;
   void findVirtualCorners(Landmarks& out);
+  int clusterOf(int o) const;
   bool heldByPiece(int o) const;
   bool lineGoesOnAt(const LineSegment& line, double c, double sn, int o) const;
   int edgeBeforeMixedPixel(int piece, const LineSegment& line, double c, double sn, int k, int step,
