@@ -16,31 +16,29 @@ estimate with the true covariance lies within the evaluator's tolerances (the at
 4096 draws per circle), and averaged over the visible circles, this bounds the r of every
 detector that makes that choice by that test, whatever else it does well.
 
-Usage: /usr/bin/python3 scripts/circle-detectability.py DIR SIGMA [LO,HI]
+Usage: PYTHONPATH=build/python /usr/bin/python3 scripts/circle-detectability.py DIR SIGMA [LO,HI]
 (LO,HI: keep only circles whose centre lies LO to HI metres from the sensor, as
 `scanfeat evaluate --range`.)
 """
 import json
 import math
 import os
-import struct
 import sys
 
 import numpy as np
 
+import scanfeat
+
 THRESHOLDS = [(2.0, "Akaike's 2"), (3.841, "3.84 (5 %)"), (6.635, "6.63 (1 %)")]
 
 
-def load_pcd(path):
-    """(range, bearing) per beam of a binary PCD written by `scanfeat simulate`."""
-    with open(path, "rb") as f:
-        data = f.read()
-    start = data.index(b"DATA binary\n") + len(b"DATA binary\n")
-    fields = data[:start].split(b"FIELDS ")[1].split(b"\n")[0].split()
-    n = (len(data) - start) // (4 * len(fields))
-    rows = struct.unpack_from("<%df" % (n * len(fields)), data, start)
-    a = np.array(rows, dtype=float).reshape(n, len(fields))
-    return a[:, fields.index(b"range")], a[:, fields.index(b"bearing")]
+def load_scan(path):
+    """(range, bearing) per beam of a scan written by `scanfeat simulate`, read by the project's
+    reader: a cloud in the sensor frame, one point per beam (NaN for a no-return)."""
+    xy = np.asarray(next(iter(scanfeat.read(path))).xy, dtype=float)
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        raise ValueError("%s: not a cloud of 2-D points" % path)
+    return np.hypot(xy[:, 0], xy[:, 1]), np.arctan2(xy[:, 1], xy[:, 0])
 
 
 def circle_range(phi, xc, yc, rho):
@@ -111,7 +109,7 @@ def misfits(root, sigma, lo, hi):
                            if lo <= math.hypot(c["xc"], c["yc"]) <= hi]
                 if not circles:
                     continue
-                rng, phi = load_pcd(os.path.join(root, t["file"]))
+                rng, phi = load_scan(os.path.join(root, t["file"]))
                 for c in circles:
                     k = np.arange(c["first"], c["last"] + 1)
                     true = circle_range(phi[k], c["xc"], c["yc"], c["rho"])
@@ -120,7 +118,9 @@ def misfits(root, sigma, lo, hi):
                     lams.append(line_misfit(true[keep], phi[k][keep], sigma)
                                 if keep.sum() >= 3 else 0.0)
                     att.append(attainable(c, draws))
-            except (ValueError, KeyError, IndexError, TypeError, struct.error) as e:
+            except scanfeat.InputError as e:
+                raise ValueError("%s: %s" % e.args) from e
+            except (ValueError, KeyError, IndexError, TypeError, StopIteration) as e:
                 raise ValueError("%s:%d: not a ground truth line of 'scanfeat simulate' (%s)" %
                                  (truth, number, e)) from e
     return np.array(lams), np.array(att)

@@ -18,9 +18,14 @@ for scene in laboratory corridor; do
   $bin evaluate "$tmp/$scene-1cm" --json "$out/$scene-1cm.json" > "$out/$scene-1cm.md"
   $bin simulate --scene $scene --seed 1 --sigma-range 0.02 --mixed-pixels 0.5 --dropout 0.02 -o "$tmp/$scene-2cm" 2>/dev/null
   $bin evaluate "$tmp/$scene-2cm" --sigma-range 0.02 --json "$out/$scene-2cm-mixed.json" > "$out/$scene-2cm-mixed.md"
-  # How many of the circles any test can tell from a line at each level (docs/evaluation.md).
-  /usr/bin/python3 scripts/circle-detectability.py "$tmp/$scene-1cm" 0.01 > "$out/$scene-1cm-detectability.md"
-  /usr/bin/python3 scripts/circle-detectability.py "$tmp/$scene-2cm" 0.02 > "$out/$scene-2cm-mixed-detectability.md"
+  # How many of the circles any test can tell from a line at each level (docs/evaluation.md;
+  # with the Python module, when it is built).
+  if [ -d build/python ]; then
+    PYTHONPATH=build/python /usr/bin/python3 scripts/circle-detectability.py "$tmp/$scene-1cm" 0.01 \
+      > "$out/$scene-1cm-detectability.md"
+    PYTHONPATH=build/python /usr/bin/python3 scripts/circle-detectability.py "$tmp/$scene-2cm" 0.02 \
+      > "$out/$scene-2cm-mixed-detectability.md"
+  fi
 done
 # Posts and trees (0.25-0.3 m) 10-25 m away on the street, as a 270 deg, 1081-beam scanner sees
 # them: at 1 cm, and at 2 cm with mixed pixels at 30 % of the depth jumps and 2 % dropouts.
@@ -30,9 +35,12 @@ $bin simulate --scene street --beams 1081 --fov-deg 270 --seed 1 --sigma-range 0
   --dropout 0.02 -o "$tmp/street-1081-2cm" 2>/dev/null
 $bin evaluate "$tmp/street-1081-2cm" --sigma-range 0.02 --range 10,25 --json "$out/posts-2cm-mixed.json" \
   > "$out/posts-2cm-mixed.md"
-/usr/bin/python3 scripts/circle-detectability.py "$tmp/street-1081-1cm" 0.01 10,25 > "$out/posts-1cm-detectability.md"
-/usr/bin/python3 scripts/circle-detectability.py "$tmp/street-1081-2cm" 0.02 10,25 \
-  > "$out/posts-2cm-mixed-detectability.md"
+if [ -d build/python ]; then
+  PYTHONPATH=build/python /usr/bin/python3 scripts/circle-detectability.py "$tmp/street-1081-1cm" 0.01 \
+    10,25 > "$out/posts-1cm-detectability.md"
+  PYTHONPATH=build/python /usr/bin/python3 scripts/circle-detectability.py "$tmp/street-1081-2cm" 0.02 \
+    10,25 > "$out/posts-2cm-mixed-detectability.md"
+fi
 # Long walls at grazing incidence: the long corridor at 1 cm and at 2 cm with mixed pixels, by
 # default and with lines.extend_grazing, and how much of each wall one line holds (with the
 # Python module, when it is built).

@@ -2,7 +2,7 @@
 """scripts/circle-detectability.py against what it claims: the line misfit of collinear readings
 is zero, the power is the chi-square's tail at the level (Monte Carlo), the misfit is the
 non-centrality of the line statistic on noisy readings (fixed seed), and on a simulated scene
-its bound lies below the attainable r."""
+its bound lies below the attainable r; bad input names the file."""
 import importlib.util
 import math
 import os
@@ -85,3 +85,12 @@ def test_bad_input_names_the_file_and_fails():
             assert p.stderr.startswith("circle-detectability: ")
         p = subprocess.run(["/usr/bin/python3", SCRIPT, d, "0.02"], capture_output=True, text=True)
         assert "ground_truth.jsonl:1" in p.stderr
+        # A scan the ground truth names that is no PCD: the reader's message, naming the file.
+        sim = os.path.join(d, "sim")
+        subprocess.run([BIN, "simulate", "--scene", "circle", "--scans", "1", "-o", sim],
+                       check=True, capture_output=True)
+        with open(os.path.join(sim, "scan_0000.pcd"), "w") as f:
+            f.write("junk\n")
+        p = subprocess.run(["/usr/bin/python3", SCRIPT, sim, "0.01"], capture_output=True,
+                           text=True)
+        assert p.returncode == 1 and "scan_0000.pcd: not a PCD file" in p.stderr
